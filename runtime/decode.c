@@ -1,0 +1,246 @@
+/*
+ * decode.c - per-camera chunks: CRC check, decompression, unfiltering
+ * (spec §7, rules R27-R29), zero-copy access and whole-camera decoding.
+ */
+#include "ptlf_internal.h"
+
+/* Undo ROW_DELTA in place: a running sum along each row (spec §7). */
+static void unfilter_rows(uint8_t *p, uint64_t raw_length, uint32_t width,
+                          unsigned sample)
+{
+    uint64_t row_bytes = (uint64_t)width * sample, r, rows;
+    uint32_t i;
+    rows = raw_length / row_bytes;
+    for (r = 0; r < rows; r++, p += row_bytes) {
+        if (sample == 1) {
+            uint8_t acc = p[0];
+            for (i = 1; i < width; i++) {
+                acc = (uint8_t)(acc + p[i]);
+                p[i] = acc;
+            }
+        } else {
+            uint16_t acc = ptlf_le16(p);
+            for (i = 1; i < width; i++) {
+                acc = (uint16_t)(acc + ptlf_le16(p + 2u * i));
+                p[2u * i] = (uint8_t)(acc & 0xffu);
+                p[2u * i + 1u] = (uint8_t)(acc >> 8);
+            }
+        }
+    }
+}
+
+static ptlf_status camera_width(ptlf_decoder *d, uint32_t camera,
+                                uint32_t *width)
+{
+    uint8_t w[4];
+    ptlf_status s = ptlf_read(
+        d, d->cams_offset + (uint64_t)camera * PTLF_CAMERA_RECORD_SIZE, w, 4);
+    *width = ptlf_le32(w);
+    return s;
+}
+
+static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
+{
+    ptlf_chunk real;
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    if (!c)
+        return PTLF_E_ARGUMENT;
+    /* The caller's copy of the entry is not trusted: re-read it, so that
+     * every range used below is one the open checks validated. */
+    s = ptlf_get_chunk(d, c->index, &real);
+    if (s != PTLF_OK)
+        return s;
+    if (memcmp(&real, c, sizeof real) != 0)
+        return PTLF_E_ARGUMENT;
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
+                              size_t dst_size, uint32_t flags)
+{
+    ptlf_status s = check_chunk_arg(d, c);
+    uint8_t *out = (uint8_t *)dst;
+    if (s != PTLF_OK)
+        return s;
+    if (!dst || (uint64_t)dst_size < c->raw_length)
+        return PTLF_E_BUFFER;
+    if (c->codec == PTLF_CODEC_ZSTD && !d->lim.use_zstd)
+        return PTLF_E_UNSUPPORTED;
+    if (!(flags & PTLF_DECODE_NO_CRC)) {
+        uint32_t crc;
+        s = ptlf_crc_range(d, c->offset, c->stored_length, &crc);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, c->index);
+        if (crc != c->crc)
+            return ptlf_fail(d, PTLF_E_CHUNK_CRC, c->index); /* R27 */
+    }
+    if (c->codec == PTLF_CODEC_RAW) {
+        s = ptlf_read(d, c->offset, out, (size_t)c->raw_length);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, c->index);
+    } else {
+        s = ptlf_zstd_decode(d, c, out);
+        if (s != PTLF_OK)
+            return s;
+    }
+    if (c->filter == PTLF_FILTER_ROW_DELTA) {
+        uint32_t width;
+        s = camera_width(d, c->camera, &width);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, c->index);
+        unfilter_rows(out, c->raw_length, width,
+                      c->type == PTLF_CHUNK_DPTH ? 2u : 1u);
+    }
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_chunk_in_place(ptlf_decoder *d, const ptlf_chunk *c,
+                                const uint8_t **data, uint32_t flags)
+{
+    ptlf_status s = check_chunk_arg(d, c);
+    if (s != PTLF_OK)
+        return s;
+    if (!data)
+        return PTLF_E_ARGUMENT;
+    if (!d->mem || c->codec != PTLF_CODEC_RAW ||
+        c->filter != PTLF_FILTER_NONE)
+        return PTLF_E_UNSUPPORTED;
+    if (!(flags & PTLF_DECODE_NO_CRC) &&
+        ptlf_crc32c(0, d->mem + (size_t)c->offset, (size_t)c->stored_length) !=
+            c->crc)
+        return ptlf_fail(d, PTLF_E_CHUNK_CRC, c->index); /* R27 */
+    *data = d->mem + (size_t)c->offset;
+    return PTLF_OK;
+}
+
+/* The camera's plane types, in index order, and whether each is needed. */
+static const uint32_t plane_types[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
+                                        PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+
+static int plane_present(const ptlf_decoder *d, int i)
+{
+    if (i == 1)
+        return (d->flags & PTLF_FLAG_HAS_BACK) != 0;
+    if (i == 3)
+        return (d->flags & PTLF_FLAG_HAS_DEPTH) != 0;
+    return 1;
+}
+
+ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
+                                    size_t *size)
+{
+    uint64_t total = 0;
+    int i;
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    if (!size || camera >= d->camera_count)
+        return PTLF_E_ARGUMENT;
+    for (i = 0; i < 4; i++) {
+        ptlf_chunk c;
+        if (!plane_present(d, i))
+            continue;
+        s = ptlf_find_chunk(d, camera, plane_types[i], &c);
+        if (s != PTLF_OK)
+            return s;
+        /* Keep every plane 64-byte aligned inside the buffer. */
+        total += ptlf_align64(c.raw_length);
+    }
+    if (total > (uint64_t)(size_t)-1)
+        return PTLF_E_LIMIT;
+    *size = (size_t)total;
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
+                               ptlf_planes *planes, uint8_t *buf,
+                               size_t buf_size, uint32_t flags)
+{
+    const uint8_t *ptr[4] = {0, 0, 0, 0};
+    ptlf_camera cam;
+    size_t used = 0;
+    int i;
+    ptlf_status s = ptlf_get_camera(d, camera, &cam);
+    if (s != PTLF_OK)
+        return s;
+    if (!planes)
+        return PTLF_E_ARGUMENT;
+    for (i = 0; i < 4; i++) {
+        ptlf_chunk c;
+        if (!plane_present(d, i))
+            continue;
+        s = ptlf_find_chunk(d, camera, plane_types[i], &c);
+        if (s != PTLF_OK)
+            return s;
+        s = ptlf_chunk_in_place(d, &c, &ptr[i], flags);
+        if (s == PTLF_E_UNSUPPORTED) {
+            size_t need = (size_t)ptlf_align64(c.raw_length);
+            if (!buf || used > buf_size || buf_size - used < c.raw_length)
+                return PTLF_E_BUFFER;
+            s = ptlf_decode_chunk(d, &c, buf + used, buf_size - used, flags);
+            ptr[i] = buf + used;
+            used = need > buf_size - used ? buf_size : used + need;
+        }
+        if (s != PTLF_OK)
+            return s;
+    }
+    planes->width = cam.width;
+    planes->height = cam.height;
+    planes->lum_front = ptr[0];
+    planes->lum_back = ptr[1];
+    planes->chroma = ptr[2];
+    planes->depth_le = ptr[3];
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_verify(ptlf_decoder *d)
+{
+    uint32_t i;
+    uint64_t pos;
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    for (i = 0; i < d->chunk_count; i++) { /* R27, R28 */
+        ptlf_chunk c;
+        uint32_t crc;
+        s = ptlf_get_chunk(d, i, &c);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, i);
+        s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, i);
+        if (crc != c.crc)
+            return ptlf_fail(d, PTLF_E_CHUNK_CRC, i);
+        if (c.codec == PTLF_CODEC_ZSTD) {
+            uint8_t head[18];
+            size_t n = c.stored_length < sizeof head ? (size_t)c.stored_length
+                                                     : sizeof head;
+            s = ptlf_read(d, c.offset, head, n);
+            if (s == PTLF_OK)
+                s = ptlf_zstd_check_header(head, n, c.raw_length);
+            if (s != PTLF_OK)
+                return ptlf_fail(d, s, i);
+        }
+    }
+    /* R30: the padding after the index and after every chunk but the last. */
+    pos = PTLF_HEADER_SIZE + (uint64_t)PTLF_INDEX_ENTRY_SIZE * d->chunk_count;
+    for (i = 0; i < d->chunk_count; i++) {
+        ptlf_chunk c;
+        uint8_t pad[64];
+        size_t n, j;
+        s = ptlf_get_chunk(d, i, &c);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, i);
+        n = (size_t)(c.offset - pos); /* < 64 by the layout rule */
+        s = ptlf_read(d, pos, pad, n);
+        if (s != PTLF_OK)
+            return ptlf_fail(d, s, i);
+        for (j = 0; j < n; j++)
+            if (pad[j] != 0)
+                return ptlf_fail(d, PTLF_E_PADDING, i);
+        pos = c.offset + c.stored_length;
+    }
+    return PTLF_OK;
+}

@@ -1,0 +1,294 @@
+/*
+ * ptlf.h - the embeddable .ptlf decoder and relighter.
+ *
+ * C99. No heap, no floating point, no global state, no stdio. The caller
+ * owns every buffer: the decoder object, a workspace whose size depends only
+ * on limits the caller sets (ptlf_workspace_size), and the output planes.
+ * The container format is specified in spec/ptlf-format.md; section numbers
+ * below (§n) and rule numbers (Rn) refer to it.
+ *
+ * Errors travel in the return value (ptlf_status). Errors caused by the
+ * file are sticky: after one, every call on the same decoder returns it
+ * again until the decoder is opened anew.
+ *
+ * Build options: define PTLF_NO_ZSTD to compile out zstd decoding (chunks
+ * stored with codec ZSTD then give PTLF_E_UNSUPPORTED).
+ */
+#ifndef PTLF_H
+#define PTLF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PTLF_VERSION_MAJOR 1
+#define PTLF_VERSION_MINOR 0
+#define PTLF_LIBRARY_VERSION "0.1.0"
+
+/* Status codes: values are frozen (spec §11). */
+typedef enum ptlf_status {
+    PTLF_OK = 0,
+    PTLF_E_ARGUMENT = 1,
+    PTLF_E_IO = 2,
+    PTLF_E_LIMIT = 3,
+    PTLF_E_WORKSPACE = 4,
+    PTLF_E_BUFFER = 5,
+    PTLF_E_UNSUPPORTED = 6,
+    PTLF_E_STATE = 7,
+    PTLF_E_TRUNCATED = 10,
+    PTLF_E_SIGNATURE = 11,
+    PTLF_E_VERSION = 12,
+    PTLF_E_HEADER_CRC = 13,
+    PTLF_E_RESERVED = 14,
+    PTLF_E_HEADER = 15,
+    PTLF_E_FILE_SIZE = 16,
+    PTLF_E_LAYOUT = 17,
+    PTLF_E_INDEX_CRC = 18,
+    PTLF_E_CHUNK_UNKNOWN = 19,
+    PTLF_E_CHUNK_ORDER = 20,
+    PTLF_E_CODEC = 21,
+    PTLF_E_CHUNK_LENGTH = 22,
+    PTLF_E_CHUNK_MISSING = 23,
+    PTLF_E_CHUNK_CRC = 24,
+    PTLF_E_CAMERA = 25,
+    PTLF_E_LIGHTS = 26,
+    PTLF_E_TOPOLOGY = 27,
+    PTLF_E_METADATA = 28,
+    PTLF_E_ZSTD_FRAME = 29,
+    PTLF_E_ZSTD_DATA = 30,
+    PTLF_E_PADDING = 31
+} ptlf_status;
+
+/* "PTLF_E_CHUNK_CRC" for PTLF_E_CHUNK_CRC; "PTLF_E_?" for unknown values. */
+const char *ptlf_status_name(ptlf_status s);
+/* One sentence in English, e.g. "chunk checksum mismatch". */
+const char *ptlf_status_message(ptlf_status s);
+
+/* Format constants (spec §4-§6). */
+#define PTLF_HEADER_SIZE 64u
+#define PTLF_INDEX_ENTRY_SIZE 40u
+#define PTLF_CAMERA_RECORD_SIZE 144u
+#define PTLF_ALIGNMENT 64u
+#define PTLF_MAX_CAMERAS 16384u
+#define PTLF_MAX_DIMENSION 8192u
+#define PTLF_MAX_CHUNKS 131072u
+#define PTLF_GLOBAL 0xFFFFFFFFu /* camera field of a global chunk */
+#define PTLF_DEPTH_NONE 0xFFFFu /* depth sentinel: no surface */
+
+#define PTLF_PROFILE_LIGHT_FIELD 1u
+#define PTLF_PROFILE_PTM_2D 2u
+#define PTLF_FLAG_HAS_BACK 1u
+#define PTLF_FLAG_HAS_DEPTH 2u
+#define PTLF_PROJ_PLANAR 0u
+#define PTLF_PROJ_PARABOLIC 1u
+#define PTLF_CODEC_RAW 0u
+#define PTLF_CODEC_ZSTD 1u
+#define PTLF_FILTER_NONE 0u
+#define PTLF_FILTER_ROW_DELTA 1u
+
+#define PTLF_FOURCC(a, b, c, d)                                                \
+    ((uint32_t)(uint8_t)(a) | ((uint32_t)(uint8_t)(b) << 8) |                  \
+     ((uint32_t)(uint8_t)(c) << 16) | ((uint32_t)(uint8_t)(d) << 24))
+#define PTLF_CHUNK_CAMS PTLF_FOURCC('C', 'A', 'M', 'S')
+#define PTLF_CHUNK_LGHT PTLF_FOURCC('L', 'G', 'H', 'T')
+#define PTLF_CHUNK_TOPO PTLF_FOURCC('T', 'O', 'P', 'O')
+#define PTLF_CHUNK_META PTLF_FOURCC('M', 'E', 'T', 'A')
+#define PTLF_CHUNK_LUMF PTLF_FOURCC('L', 'U', 'M', 'F')
+#define PTLF_CHUNK_LUMB PTLF_FOURCC('L', 'U', 'M', 'B')
+#define PTLF_CHUNK_CHRM PTLF_FOURCC('C', 'H', 'R', 'M')
+#define PTLF_CHUNK_DPTH PTLF_FOURCC('D', 'P', 'T', 'H')
+
+/* Limits the caller sets. A file beyond them is refused with PTLF_E_LIMIT.
+ * The workspace size depends on these alone, never on the file. */
+typedef struct ptlf_limits {
+    uint32_t max_cameras;  /* 1 .. PTLF_MAX_CAMERAS */
+    uint32_t max_width;    /* 1 .. PTLF_MAX_DIMENSION */
+    uint32_t max_height;   /* 1 .. PTLF_MAX_DIMENSION */
+    uint32_t max_chunks;   /* 3 .. PTLF_MAX_CHUNKS */
+    uint32_t io_block;     /* staging bytes for reads: 512 .. 1 MiB */
+    uint32_t use_zstd;     /* 1: reserve workspace for zstd; 0: refuse ZSTD chunks */
+} ptlf_limits;
+
+/* Everything at the format maximum, io_block 4096, zstd on when built in. */
+void ptlf_limits_default(ptlf_limits *lim);
+
+/* Workspace bytes needed for these limits (0 when the limits are invalid).
+ * Alignment: the workspace pointer must be aligned to 8 bytes. */
+size_t ptlf_workspace_size(const ptlf_limits *lim);
+
+/* Read callback for storage that is not memory-mapped: copy len bytes at
+ * offset into dst; return 0 on success, anything else on failure. */
+typedef int (*ptlf_read_fn)(void *user, uint64_t offset, void *dst, size_t len);
+
+/* The decoder object: place it anywhere (static, stack). Its fields are
+ * private; use the functions below. */
+typedef struct ptlf_decoder {
+    const uint8_t *mem;
+    size_t mem_size;
+    ptlf_read_fn read;
+    void *user;
+    uint8_t *ws;
+    size_t ws_size;
+    ptlf_limits lim;
+    uint32_t state;
+    ptlf_status sticky;
+    uint32_t err_chunk;
+    uint16_t version_major, version_minor;
+    uint32_t profile, flags, camera_count, chunk_count;
+    uint64_t file_size;
+    uint64_t cams_offset, lght_offset, topo_offset, meta_offset;
+    uint64_t meta_length;
+    uint32_t light_count, triangle_count, meta_count;
+    uint16_t tau_q14;
+} ptlf_decoder;
+
+/* Open a file held in memory (memory-mapped, or in execute-in-place
+ * flash). Raw chunks can then be used in place. Validates header, index and
+ * global chunks (spec phases A-C). data must stay valid while d is used. */
+ptlf_status ptlf_open_memory(ptlf_decoder *d, const uint8_t *data, size_t size,
+                             const ptlf_limits *lim, void *ws, size_t ws_size);
+
+/* Open a file read through a callback; size is the file's actual size. */
+ptlf_status ptlf_open_reader(ptlf_decoder *d, ptlf_read_fn read, void *user,
+                             uint64_t size, const ptlf_limits *lim, void *ws,
+                             size_t ws_size);
+
+/* Where the last file error was found: index entry number, or PTLF_GLOBAL
+ * when it was not in an index entry or chunk. */
+uint32_t ptlf_error_chunk(const ptlf_decoder *d);
+
+typedef struct ptlf_info {
+    uint16_t version_major, version_minor;
+    uint32_t profile, flags;
+    uint32_t camera_count, chunk_count;
+    uint64_t file_size;
+    uint16_t tau_q14;
+    uint32_t light_count, triangle_count, meta_count;
+} ptlf_info;
+
+ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info);
+
+/* A camera record (spec §6.1). Index 0 of scale/bias is front, 1 back. */
+typedef struct ptlf_camera {
+    uint32_t width, height;
+    uint32_t projection;
+    uint32_t extent_q16;
+    int32_t position_q16[3];
+    int32_t axis_q30[3][3]; /* axis_q30[0] = x axis, [1] = y, [2] = z */
+    int32_t depth_near_q16, depth_far_q16;
+    uint32_t scale_q24[2][6];
+    int16_t bias[2][6];
+} ptlf_camera;
+
+ptlf_status ptlf_get_camera(ptlf_decoder *d, uint32_t camera, ptlf_camera *cam);
+
+/* Acquisition light i (camera frame, q14) and its use flags (spec §6.2). */
+ptlf_status ptlf_get_light(ptlf_decoder *d, uint32_t i, int16_t dir_q14[3],
+                           uint8_t *use);
+
+/* Camera-sphere triangle i (spec §6.3). */
+ptlf_status ptlf_get_triangle(ptlf_decoder *d, uint32_t i, uint16_t cams[3]);
+
+/* Metadata entry i (spec §6.4), copied out. key gets a terminating NUL
+ * (key_cap >= 256 always suffices); value is not terminated. Lengths are
+ * reported even when the buffers are too small (then PTLF_E_BUFFER). */
+ptlf_status ptlf_get_meta(ptlf_decoder *d, uint32_t i, char *key,
+                          size_t key_cap, uint8_t *value, size_t value_cap,
+                          uint32_t *key_len, uint32_t *value_len);
+
+/* An index entry (spec §5). */
+typedef struct ptlf_chunk {
+    uint32_t index; /* entry number */
+    uint32_t type, camera;
+    uint32_t codec, filter;
+    uint32_t crc;
+    uint64_t offset, stored_length, raw_length;
+} ptlf_chunk;
+
+ptlf_status ptlf_get_chunk(ptlf_decoder *d, uint32_t index, ptlf_chunk *c);
+/* Find the chunk of a type in a camera's group (PTLF_GLOBAL: global group).
+ * PTLF_E_ARGUMENT when there is none. O(log chunk_count) reads. */
+ptlf_status ptlf_find_chunk(ptlf_decoder *d, uint32_t camera, uint32_t type,
+                            ptlf_chunk *c);
+
+#define PTLF_DECODE_NO_CRC 1u /* skip rule R27 (for speed) */
+
+/* Decode a chunk into dst (at least raw_length bytes): read, check CRC,
+ * decompress, unfilter (spec §7). */
+ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
+                              size_t dst_size, uint32_t flags);
+
+/* Zero copy: the raw bytes of a RAW/NONE chunk of a memory-opened file.
+ * PTLF_E_UNSUPPORTED when the chunk is compressed or filtered, or the file
+ * was opened through a reader. Checks the CRC unless PTLF_DECODE_NO_CRC. */
+ptlf_status ptlf_chunk_in_place(ptlf_decoder *d, const ptlf_chunk *c,
+                                const uint8_t **data, uint32_t flags);
+
+/* The decoded planes of one camera (spec §6.5); depth is little-endian. */
+typedef struct ptlf_planes {
+    uint32_t width, height;
+    const uint8_t *lum_front; /* 6 * width * height */
+    const uint8_t *lum_back;  /* 6 * width * height, or NULL */
+    const uint8_t *chroma;    /* 3 * width * height */
+    const uint8_t *depth_le;  /* 2 * width * height, or NULL */
+} ptlf_planes;
+
+/* Bytes of buffer ptlf_decode_camera needs for a camera (worst case: all
+ * planes copied). */
+ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
+                                    size_t *size);
+
+/* Decode all planes of a camera. Raw planes of a memory-opened file are
+ * used in place; the others are decoded into buf. */
+ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
+                               ptlf_planes *planes, uint8_t *buf,
+                               size_t buf_size, uint32_t flags);
+
+/* Full check of the parts open does not check: every chunk's CRC and zstd
+ * frame header, and all padding (spec R27, R28, R30). It does not
+ * decompress: decode every chunk to check R29 too. */
+ptlf_status ptlf_verify(ptlf_decoder *d);
+
+/* ---- Relighting (spec §9) ---- */
+
+typedef enum ptlf_pixel_format {
+    PTLF_RGB888 = 0, /* 3 bytes R, G, B */
+    PTLF_RGB565 = 1  /* native-endian uint16 */
+} ptlf_pixel_format;
+
+/* Per-light constants for one camera: weights already folded with scales,
+ * monomials, the hemisphere blend and the biases. */
+typedef struct ptlf_relight_setup {
+    int32_t wf[6], wb[6]; /* F_k and B_k of spec §9.3 */
+    int32_t k;            /* -sum F_k*bf_k - sum B_k*bb_k */
+    uint8_t use_front, use_back;
+    int16_t lx_q14, ly_q14, lz_q14; /* the normalised light */
+} ptlf_relight_setup;
+
+/* Prepare a light (Lx, Ly, Lz) in the camera frame, |component| <= 2^24,
+ * for a camera (spec §9.1-9.3). has_back: the file's HAS_BACK flag. */
+ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
+                                 uint16_t tau_q14, const int32_t light[3],
+                                 ptlf_relight_setup *s);
+
+/* Relight rows row0 .. row0+rows-1 of a camera into dst, stride bytes
+ * apart (spec §9.4-9.5). */
+ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, uint32_t row0,
+                              uint32_t rows, ptlf_pixel_format fmt, void *dst,
+                              size_t stride);
+
+/* A world direction (q16) into a camera's frame (q16): (w.x, w.y, w.z). */
+void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
+                          int32_t cam_q16[3]);
+
+/* CRC-32C (spec §2) of len bytes, continuing from crc (start with 0). */
+uint32_t ptlf_crc32c(uint32_t crc, const void *data, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,104 @@
+/*
+ * ptlf_internal.h - helpers shared by the runtime's files. Not installed.
+ */
+#ifndef PTLF_INTERNAL_H
+#define PTLF_INTERNAL_H
+
+#include <string.h>
+#include "ptlf.h"
+
+#define PTLF_STATE_OPEN 0x4f50454eu /* "OPEN": set by a successful open */
+
+/* Unaligned little-endian loads; compilers turn them into single loads. */
+static inline uint16_t ptlf_le16(const uint8_t *p)
+{
+    return (uint16_t)(p[0] | (uint16_t)(p[1] << 8));
+}
+static inline uint32_t ptlf_le32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+           (uint32_t)p[3] << 24;
+}
+static inline uint64_t ptlf_le64(const uint8_t *p)
+{
+    return (uint64_t)ptlf_le32(p) | (uint64_t)ptlf_le32(p + 4) << 32;
+}
+static inline int32_t ptlf_lei32(const uint8_t *p)
+{
+    uint32_t u = ptlf_le32(p);
+    /* Two's complement without implementation-defined conversion. */
+    return u < 0x80000000u ? (int32_t)u : -(int32_t)(~u) - 1;
+}
+static inline int16_t ptlf_lei16(const uint8_t *p)
+{
+    uint16_t u = ptlf_le16(p);
+    return u < 0x8000u ? (int16_t)u : (int16_t)(-(int32_t)(uint16_t)~u - 1);
+}
+
+/* floor(x / 2^n) for any sign: C99 leaves >> of negatives to the
+ * implementation, so negative values go through ~x, which is >= 0. */
+static inline int64_t ptlf_asr64(int64_t x, unsigned n)
+{
+    return x >= 0 ? x >> n : ~((~x) >> n);
+}
+static inline int32_t ptlf_asr32(int32_t x, unsigned n)
+{
+    return x >= 0 ? x >> n : ~((~x) >> n);
+}
+/* rshr of spec §2: floor((x + 2^(n-1)) / 2^n). */
+static inline int64_t ptlf_rshr64(int64_t x, unsigned n)
+{
+    return ptlf_asr64(x + ((int64_t)1 << (n - 1)), n);
+}
+
+static inline uint64_t ptlf_align64(uint64_t x)
+{
+    return (x + 63u) & ~(uint64_t)63u;
+}
+
+/* Record a file error (sticky) and return it. */
+static inline ptlf_status ptlf_fail(ptlf_decoder *d, ptlf_status s,
+                                    uint32_t chunk)
+{
+    d->sticky = s;
+    d->err_chunk = chunk;
+    return s;
+}
+
+/* Bytes [offset, offset+len) of the file into dst. The range must lie in
+ * the file (callers check against file_size first). */
+ptlf_status ptlf_read(ptlf_decoder *d, uint64_t offset, void *dst, size_t len);
+
+/* CRC-32C of a file range, through the workspace staging block when the
+ * file is read through a callback. */
+ptlf_status ptlf_crc_range(ptlf_decoder *d, uint64_t offset, uint64_t len,
+                           uint32_t *crc);
+
+/* Decode a 40-byte index entry. */
+void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c);
+
+/* Sort rank of a type within its group (spec §5). */
+uint64_t ptlf_type_rank(uint32_t type, int global);
+
+/* Check the decoder is open and not failed. */
+ptlf_status ptlf_check_open(const ptlf_decoder *d);
+
+/* Parse a 144-byte camera record (no validation). */
+void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam);
+
+/* Zstd glue (zstd_glue.c): workspace bytes for zstd, 0 when compiled out. */
+size_t ptlf_zstd_workspace_size(void);
+/* Check the frame header rules (R28) from the first bytes of the frame. */
+ptlf_status ptlf_zstd_check_header(const uint8_t *head, size_t head_len,
+                                   uint64_t raw_length);
+/* Decompress a chunk of the file into dst (raw_length bytes). */
+ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
+                             uint8_t *dst);
+
+/* Where the zstd context lives in the workspace: after the staging block. */
+static inline size_t ptlf_ws_zstd_offset(const ptlf_limits *lim)
+{
+    return ((size_t)lim->io_block + 63u) & ~(size_t)63u;
+}
+
+#endif

@@ -1,0 +1,172 @@
+/*
+ * relight.c - the normative fixed-point relight of spec §9.
+ *
+ * Everything that depends only on the light is folded into per-light
+ * weights once (ptlf_relight_prepare), so the per-pixel work is 6 (12 in
+ * the blend band) byte x int32 multiply-adds over planar streams, which
+ * compilers vectorise.
+ */
+#include "ptlf_internal.h"
+
+/* Largest r with r*r <= v (spec §9.1), bit by bit: exact for any v. */
+static uint64_t isqrt64(uint64_t v)
+{
+    uint64_t r = 0, bit = (uint64_t)1 << 62;
+    while (bit > v)
+        bit >>= 2;
+    while (bit) {
+        if (v >= r + bit) {
+            v -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return r;
+}
+
+/* rdiv of spec §9.1: round half away from zero, b > 0. */
+static int32_t rdiv(int64_t a, uint64_t b)
+{
+    uint64_t m = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
+    uint64_t q = (2u * m + b) / (2u * b);
+    return a < 0 ? -(int32_t)q : (int32_t)q;
+}
+
+static void weights(const uint32_t scale[6], const int32_t m[6], int64_t w[6])
+{
+    int k;
+    for (k = 0; k < 6; k++)
+        w[k] = ptlf_rshr64((int64_t)scale[k] * m[k], 14);
+}
+
+ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
+                                 uint16_t tau_q14, const int32_t light[3],
+                                 ptlf_relight_setup *s)
+{
+    const int32_t lim = 1 << 24;
+    int64_t wf[6], wb[6], k = 0;
+    int32_t m[6], lx, ly, lz, tau = tau_q14;
+    uint64_t n;
+    int i;
+    if (!cam || !light || !s || tau_q14 >= 16384u)
+        return PTLF_E_ARGUMENT;
+    for (i = 0; i < 3; i++)
+        if (light[i] > lim || light[i] < -lim)
+            return PTLF_E_ARGUMENT;
+    n = isqrt64((uint64_t)((int64_t)light[0] * light[0] +
+                           (int64_t)light[1] * light[1] +
+                           (int64_t)light[2] * light[2]));
+    if (n == 0)
+        return PTLF_E_ARGUMENT;
+    lx = rdiv((int64_t)light[0] * 16384, n);
+    ly = rdiv((int64_t)light[1] * 16384, n);
+    lz = rdiv((int64_t)light[2] * 16384, n);
+    m[0] = (int32_t)ptlf_rshr64((int64_t)lx * lx, 14);
+    m[1] = (int32_t)ptlf_rshr64((int64_t)ly * ly, 14);
+    m[2] = (int32_t)ptlf_rshr64((int64_t)lx * ly, 14);
+    m[3] = lx;
+    m[4] = ly;
+    m[5] = 16384;
+    weights(cam->scale_q24[0], m, wf);
+    weights(cam->scale_q24[1], m, wb);
+    s->use_front = 1;
+    s->use_back = 0;
+    if (has_back && ((tau > 0 && lz < tau) || (tau == 0 && lz < 0))) {
+        if ((tau > 0 && lz <= -tau) || tau == 0) {
+            s->use_front = 0; /* back hemisphere alone */
+            s->use_back = 1;
+        } else { /* blend band, spec Eq. 10 */
+            int64_t alpha = ((int64_t)(tau - lz) * 16384 + tau) / (2 * tau);
+            for (i = 0; i < 6; i++) {
+                wf[i] = ptlf_rshr64(wf[i] * (16384 - alpha), 14);
+                wb[i] = ptlf_rshr64(wb[i] * alpha, 14);
+            }
+            s->use_back = 1;
+        }
+    }
+    for (i = 0; i < 6; i++) {
+        if (!s->use_front)
+            wf[i] = 0;
+        if (!s->use_back)
+            wb[i] = 0;
+        s->wf[i] = (int32_t)wf[i];
+        s->wb[i] = (int32_t)wb[i];
+        k -= wf[i] * cam->bias[0][i] + wb[i] * cam->bias[1][i];
+    }
+    s->k = (int32_t)k;
+    s->lx_q14 = (int16_t)lx;
+    s->ly_q14 = (int16_t)ly;
+    s->lz_q14 = (int16_t)lz;
+    return PTLF_OK;
+}
+
+/* spec §9.4: luminance q24 -> q14 clamped at 0 -> byte per channel. */
+static inline uint32_t to_byte(int32_t l, uint32_t c)
+{
+    int32_t t = l + 512;
+    uint32_t y = t < 0 ? 0u : (uint32_t)t >> 10;
+    uint32_t v = (y * c + 8192u) >> 14;
+    return v > 255u ? 255u : v;
+}
+
+ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, uint32_t row0,
+                              uint32_t rows, ptlf_pixel_format fmt, void *dst,
+                              size_t stride)
+{
+    size_t plane, base, bpp = fmt == PTLF_RGB565 ? 2u : 3u;
+    uint32_t r, i, w;
+    if (!s || !p || !dst || !p->lum_front || !p->chroma ||
+        (s->use_back && !p->lum_back) || (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
+        return PTLF_E_ARGUMENT;
+    if (row0 > p->height || rows > p->height - row0)
+        return PTLF_E_ARGUMENT;
+    w = p->width;
+    if (stride < (size_t)w * bpp)
+        return PTLF_E_BUFFER;
+    plane = (size_t)w * p->height;
+    for (r = 0; r < rows; r++) {
+        const uint8_t *f = p->lum_front, *b = p->lum_back, *c = p->chroma;
+        uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
+        base = (size_t)(row0 + r) * w;
+        for (i = 0; i < w; i++) {
+            size_t q = base + i;
+            int32_t l = s->k;
+            uint32_t R, G, B;
+            if (s->use_front)
+                l += s->wf[0] * f[q] + s->wf[1] * f[plane + q] +
+                     s->wf[2] * f[2 * plane + q] + s->wf[3] * f[3 * plane + q] +
+                     s->wf[4] * f[4 * plane + q] + s->wf[5] * f[5 * plane + q];
+            if (s->use_back)
+                l += s->wb[0] * b[q] + s->wb[1] * b[plane + q] +
+                     s->wb[2] * b[2 * plane + q] + s->wb[3] * b[3 * plane + q] +
+                     s->wb[4] * b[4 * plane + q] + s->wb[5] * b[5 * plane + q];
+            R = to_byte(l, c[q]);
+            G = to_byte(l, c[plane + q]);
+            B = to_byte(l, c[2 * plane + q]);
+            if (fmt == PTLF_RGB888) {
+                o[3 * i] = (uint8_t)R;
+                o[3 * i + 1] = (uint8_t)G;
+                o[3 * i + 2] = (uint8_t)B;
+            } else {
+                uint16_t v = (uint16_t)((R >> 3) << 11 | (G >> 2) << 5 | (B >> 3));
+                memcpy(o + 2 * i, &v, 2);
+            }
+        }
+    }
+    return PTLF_OK;
+}
+
+void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
+                          int32_t cam_q16[3])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        int64_t acc = (int64_t)world_q16[0] * cam->axis_q30[i][0] +
+                      (int64_t)world_q16[1] * cam->axis_q30[i][1] +
+                      (int64_t)world_q16[2] * cam->axis_q30[i][2];
+        cam_q16[i] = (int32_t)ptlf_rshr64(acc, 30);
+    }
+}
