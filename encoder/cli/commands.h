@@ -1,0 +1,13 @@
+/*
+ * commands.h - the subcommands of the ptlf tool. Each takes the arguments
+ * after its name and returns the process exit code: 0 success, 1 invalid
+ * input or failed operation, 2 usage error.
+ */
+#ifndef PTLF_COMMANDS_H
+#define PTLF_COMMANDS_H
+
+int cmd_info(int argc, char **argv);
+int cmd_verify(int argc, char **argv);
+int cmd_synth(int argc, char **argv);
+
+#endif

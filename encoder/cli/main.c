@@ -1,0 +1,52 @@
+/*
+ * main.c - the ptlf command line tool: dispatch to subcommands.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "commands.h"
+#include "ptlf.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ptlf COMMAND [ARGS]\n"
+            "\n"
+            "commands:\n"
+            "  info FILE [--json]     print header, cameras, metadata, index\n"
+            "  verify FILE...         check every rule of the format\n"
+            "  synth -o FILE [...]    build the built-in demo scene\n"
+            "\n"
+            "  ptlf COMMAND --help    options of a command\n"
+            "  ptlf --version         versions of the tool and the format\n"
+            "\n"
+            "exit codes: 0 success, 1 invalid input or failed operation,\n"
+            "2 usage error.\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") ||
+        !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("ptlf %s (container format %d.%d)\n", PTLF_LIBRARY_VERSION,
+               PTLF_VERSION_MAJOR, PTLF_VERSION_MINOR);
+        return 0;
+    }
+    if (!strcmp(argv[1], "info"))
+        return cmd_info(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "verify"))
+        return cmd_verify(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "synth"))
+        return cmd_synth(argc - 2, argv + 2);
+    fprintf(stderr, "ptlf: unknown command '%s'\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

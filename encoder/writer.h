@@ -1,0 +1,81 @@
+/*
+ * writer.h - building .ptlf containers (spec/ptlf-format.md).
+ *
+ * The writer streams: global chunks are written when the writer is
+ * created, each camera's planes when the caller hands them over, and the
+ * header and index last. Output goes to a temporary file beside the
+ * destination that is renamed over it only when complete, so a destination
+ * is either the whole new file or untouched. The same planes and options
+ * always give the same bytes.
+ */
+#ifndef PTLF_WRITER_H
+#define PTLF_WRITER_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "ptlf.h"
+
+typedef enum ptlfw_filter_mode {
+    PTLFW_FILTER_AUTO = 0, /* per plane, keep whichever stores smaller */
+    PTLFW_FILTER_OFF = 1,
+    PTLFW_FILTER_ON = 2
+} ptlfw_filter_mode;
+
+typedef struct ptlfw_options {
+    int zstd_level;                /* 0: store planes raw; 1..22: zstd */
+    ptlfw_filter_mode filter;      /* ROW_DELTA use, with zstd only */
+    uint16_t version_minor;        /* 0 */
+} ptlfw_options;
+
+typedef struct ptlfw_meta {
+    const char *key;
+    const uint8_t *value;
+    size_t value_len;
+} ptlfw_meta;
+
+typedef struct ptlfw_light {
+    int16_t dir_q14[3];
+    uint8_t use; /* bit 0 front fit, bit 1 back fit */
+} ptlfw_light;
+
+/* Everything global, known before the first camera is written. */
+typedef struct ptlfw_desc {
+    uint32_t profile; /* PTLF_PROFILE_* */
+    uint32_t flags;   /* PTLF_FLAG_* */
+    uint32_t camera_count;
+    const ptlf_camera *cameras; /* camera_count records */
+    uint16_t tau_q14;
+    uint32_t light_count;
+    const ptlfw_light *lights;
+    uint32_t triangle_count;
+    const uint16_t (*triangles)[3];
+    uint32_t meta_count; /* entries are sorted by the writer */
+    const ptlfw_meta *meta;
+} ptlfw_desc;
+
+typedef struct ptlfw_writer ptlfw_writer;
+
+/* Start writing path. On failure returns NULL and puts a message in err. */
+ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
+                         const ptlfw_options *opt, char *err, size_t err_cap);
+
+/* Planes of the next camera (cameras go in order 0, 1, ...), laid out as
+ * spec §6.5: lum 6*w*h bytes, chroma 3*w*h, depth w*h native uint16 (the
+ * writer stores little-endian). lum_back / depth NULL when the flags say
+ * the file has none. Returns 0, or -1 with the message in err. */
+int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
+                     const uint8_t *lum_back, const uint8_t *chroma,
+                     const uint16_t *depth, char *err, size_t err_cap);
+
+/* Write header and index, flush to disk, rename into place, free w.
+ * Returns 0, or -1 with the message in err (the destination is then
+ * untouched and the temporary file removed). */
+int ptlfw_finish(ptlfw_writer *w, char *err, size_t err_cap);
+
+/* Give up: remove the temporary file, free w. */
+void ptlfw_abort(ptlfw_writer *w);
+
+/* Bytes stored so far (for statistics). */
+uint64_t ptlfw_bytes_written(const ptlfw_writer *w);
+
+#endif

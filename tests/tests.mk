@@ -1,0 +1,44 @@
+# tests/tests.mk - included by the top Makefile.
+#
+# Every tests/unit/test_*.c is a cmocka program linked with the encoder and
+# runtime libraries; `make test` builds and runs them all, then the
+# conformance suite, the round trip, the runtime's promises (symbols,
+# compilers, freestanding) and the fuzz corpus replay under sanitizers.
+
+UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
+UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(B)/tests/%)
+TEST_CFLAGS := -std=c11 -Wall -Wextra -Werror -O1 -g -Iruntime -Iencoder -Iencoder/cli -Itests/unit
+TEST_LIBS := $(B)/libptlf_encoder.a $(B)/libptlf.a -lcmocka $(ENC_LIBS)
+
+$(B)/tests/test_%: tests/unit/test_%.c $(wildcard tests/unit/*.h) $(B)/libptlf_encoder.a $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
+
+$(B)/tests/conformance_runner: tests/conformance_runner.c $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(B)/libptlf.a -lzstd
+
+.PHONY: test test-build test-unit test-conformance test-vectors test-cli test-runtime-promises
+test: deps
+	@$(MAKE) --no-print-directory test-build
+	@$(MAKE) --no-print-directory test-vectors test-unit test-conformance test-cli test-runtime-promises
+	@$(MAKE) --no-print-directory fuzz-replay
+	@echo "make test: all test groups passed"
+
+test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner
+
+# The checked-in vectors are exactly what the spec-only generator makes.
+test-vectors:
+	$(PYTHON) tests/conformance/gen_vectors.py --check
+
+test-unit: $(UNIT_BIN)
+	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; PTLF_SHARED=../shared $$t; done
+
+test-conformance: $(B)/tests/conformance_runner
+	$(B)/tests/conformance_runner tests/conformance
+
+test-cli: $(B)/ptlf
+	sh tests/cli/test_cli.sh $(B)/ptlf
+
+test-runtime-promises:
+	sh tests/runtime_promises.sh

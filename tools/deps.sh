@@ -1,0 +1,22 @@
+#!/bin/sh
+# deps.sh - install the Debian packages ptlf builds and tests with.
+# Quick when everything is there; as root it installs what is missing,
+# otherwise it names the packages and fails.
+set -eu
+PKGS="gcc make libzstd-dev zstd libcmocka-dev liblapacke-dev libpng-dev clang libclang-rt-14-dev python3 valgrind"
+missing=""
+for p in $PKGS; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+# python3 may come from elsewhere than Debian (pyenv): accept it if it runs.
+case " $missing " in *" python3 "*) command -v python3 >/dev/null 2>&1 && missing=$(echo "$missing" | sed 's/ python3//') ;; esac
+[ -z "$missing" ] && exit 0
+if [ "$(id -u)" -ne 0 ]; then
+    echo "ptlf needs these Debian packages: $missing" >&2
+    echo "install them with: sudo apt-get install -y$missing" >&2
+    exit 1
+fi
+echo "installing:$missing" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq >/dev/null
+apt-get install -y -qq $missing >/dev/null
