@@ -156,7 +156,7 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     s = ptlf_read(d, 0, h, sizeof h);
     if (s != PTLF_OK)
         return ptlf_fail(d, s, PTLF_GLOBAL);
-    if (memcmp(h, ptlf_identifier, sizeof ptlf_identifier) != 0)
+    if (ptlf_bytecmp(h, ptlf_identifier, sizeof ptlf_identifier) != 0)
         return ptlf_fail(d, PTLF_E_SIGNATURE, PTLF_GLOBAL); /* R2 */
     d->version_major = ptlf_le16(h + 12);
     d->version_minor = ptlf_le16(h + 14);

@@ -52,7 +52,11 @@ static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
     s = ptlf_get_chunk(d, c->index, &real);
     if (s != PTLF_OK)
         return s;
-    if (memcmp(&real, c, sizeof real) != 0)
+    if (real.type != c->type || real.camera != c->camera ||
+        real.codec != c->codec || real.filter != c->filter ||
+        real.crc != c->crc || real.offset != c->offset ||
+        real.stored_length != c->stored_length ||
+        real.raw_length != c->raw_length)
         return PTLF_E_ARGUMENT;
     return PTLF_OK;
 }

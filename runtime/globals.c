@@ -222,7 +222,7 @@ static int key_less(const uint8_t *a, uint32_t al, const uint8_t *b,
                     uint32_t bl)
 {
     uint32_t n = al < bl ? al : bl;
-    int c = memcmp(a, b, n);
+    int c = ptlf_bytecmp(a, b, n);
     return c < 0 || (c == 0 && al < bl);
 }
 

@@ -51,6 +51,17 @@ static inline int64_t ptlf_rshr64(int64_t x, unsigned n)
     return ptlf_asr64(x + ((int64_t)1 << (n - 1)), n);
 }
 
+/* memcmp(a, b, n) sign: the runtime needs only memcpy and memset from the
+ * C library, so that a freestanding build links against nothing else. */
+static inline int ptlf_bytecmp(const uint8_t *a, const uint8_t *b, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (a[i] != b[i])
+            return a[i] < b[i] ? -1 : 1;
+    return 0;
+}
+
 static inline uint64_t ptlf_align64(uint64_t x)
 {
     return (x + 63u) & ~(uint64_t)63u;

@@ -1,71 +1,141 @@
 /*
  * status.c - names and messages of the frozen status codes (spec §11).
+ * Switches rather than a table of pointers: a pointer table needs load-time
+ * relocation (.data.rel.ro) in position-independent builds, and the runtime
+ * keeps no writable data at all.
  */
 #include "ptlf.h"
 
-typedef struct status_text {
-    ptlf_status code;
-    const char *name;
-    const char *message;
-} status_text;
-
-static const status_text status_texts[] = {
-    {PTLF_OK, "PTLF_OK", "success"},
-    {PTLF_E_ARGUMENT, "PTLF_E_ARGUMENT", "invalid argument"},
-    {PTLF_E_IO, "PTLF_E_IO", "read callback failed"},
-    {PTLF_E_LIMIT, "PTLF_E_LIMIT", "file exceeds a limit set by the caller"},
-    {PTLF_E_WORKSPACE, "PTLF_E_WORKSPACE", "workspace too small or misaligned"},
-    {PTLF_E_BUFFER, "PTLF_E_BUFFER", "output buffer too small"},
-    {PTLF_E_UNSUPPORTED, "PTLF_E_UNSUPPORTED",
-     "feature not built in, or data not usable in place"},
-    {PTLF_E_STATE, "PTLF_E_STATE", "decoder is not open"},
-    {PTLF_E_TRUNCATED, "PTLF_E_TRUNCATED", "file is truncated"},
-    {PTLF_E_SIGNATURE, "PTLF_E_SIGNATURE",
-     "not a .ptlf file (identifier mismatch, or text-mode damage)"},
-    {PTLF_E_VERSION, "PTLF_E_VERSION", "unsupported major version"},
-    {PTLF_E_HEADER_CRC, "PTLF_E_HEADER_CRC", "header checksum mismatch"},
-    {PTLF_E_RESERVED, "PTLF_E_RESERVED", "a reserved field is not zero"},
-    {PTLF_E_HEADER, "PTLF_E_HEADER", "invalid header field"},
-    {PTLF_E_FILE_SIZE, "PTLF_E_FILE_SIZE",
-     "file is longer than its header says (trailing bytes)"},
-    {PTLF_E_LAYOUT, "PTLF_E_LAYOUT",
-     "chunk offsets or lengths do not match the prescribed layout"},
-    {PTLF_E_INDEX_CRC, "PTLF_E_INDEX_CRC", "index checksum mismatch"},
-    {PTLF_E_CHUNK_UNKNOWN, "PTLF_E_CHUNK_UNKNOWN",
-     "unknown or misplaced chunk type"},
-    {PTLF_E_CHUNK_ORDER, "PTLF_E_CHUNK_ORDER",
-     "index entries out of order or duplicated"},
-    {PTLF_E_CODEC, "PTLF_E_CODEC", "codec or filter not allowed"},
-    {PTLF_E_CHUNK_LENGTH, "PTLF_E_CHUNK_LENGTH", "wrong chunk length"},
-    {PTLF_E_CHUNK_MISSING, "PTLF_E_CHUNK_MISSING", "a required chunk is missing"},
-    {PTLF_E_CHUNK_CRC, "PTLF_E_CHUNK_CRC", "chunk checksum mismatch"},
-    {PTLF_E_CAMERA, "PTLF_E_CAMERA", "invalid camera record"},
-    {PTLF_E_LIGHTS, "PTLF_E_LIGHTS", "invalid light model"},
-    {PTLF_E_TOPOLOGY, "PTLF_E_TOPOLOGY", "invalid camera-sphere topology"},
-    {PTLF_E_METADATA, "PTLF_E_METADATA", "invalid metadata"},
-    {PTLF_E_ZSTD_FRAME, "PTLF_E_ZSTD_FRAME",
-     "zstd frame breaks the format's rules"},
-    {PTLF_E_ZSTD_DATA, "PTLF_E_ZSTD_DATA", "zstd data is corrupt"},
-    {PTLF_E_PADDING, "PTLF_E_PADDING", "padding byte is not zero"},
-};
-
-static const status_text *find(ptlf_status s)
-{
-    size_t i;
-    for (i = 0; i < sizeof status_texts / sizeof status_texts[0]; i++)
-        if (status_texts[i].code == s)
-            return &status_texts[i];
-    return 0;
-}
-
 const char *ptlf_status_name(ptlf_status s)
 {
-    const status_text *t = find(s);
-    return t ? t->name : "PTLF_E_?";
+    switch (s) {
+    case PTLF_OK:
+        return "PTLF_OK";
+    case PTLF_E_ARGUMENT:
+        return "PTLF_E_ARGUMENT";
+    case PTLF_E_IO:
+        return "PTLF_E_IO";
+    case PTLF_E_LIMIT:
+        return "PTLF_E_LIMIT";
+    case PTLF_E_WORKSPACE:
+        return "PTLF_E_WORKSPACE";
+    case PTLF_E_BUFFER:
+        return "PTLF_E_BUFFER";
+    case PTLF_E_UNSUPPORTED:
+        return "PTLF_E_UNSUPPORTED";
+    case PTLF_E_STATE:
+        return "PTLF_E_STATE";
+    case PTLF_E_TRUNCATED:
+        return "PTLF_E_TRUNCATED";
+    case PTLF_E_SIGNATURE:
+        return "PTLF_E_SIGNATURE";
+    case PTLF_E_VERSION:
+        return "PTLF_E_VERSION";
+    case PTLF_E_HEADER_CRC:
+        return "PTLF_E_HEADER_CRC";
+    case PTLF_E_RESERVED:
+        return "PTLF_E_RESERVED";
+    case PTLF_E_HEADER:
+        return "PTLF_E_HEADER";
+    case PTLF_E_FILE_SIZE:
+        return "PTLF_E_FILE_SIZE";
+    case PTLF_E_LAYOUT:
+        return "PTLF_E_LAYOUT";
+    case PTLF_E_INDEX_CRC:
+        return "PTLF_E_INDEX_CRC";
+    case PTLF_E_CHUNK_UNKNOWN:
+        return "PTLF_E_CHUNK_UNKNOWN";
+    case PTLF_E_CHUNK_ORDER:
+        return "PTLF_E_CHUNK_ORDER";
+    case PTLF_E_CODEC:
+        return "PTLF_E_CODEC";
+    case PTLF_E_CHUNK_LENGTH:
+        return "PTLF_E_CHUNK_LENGTH";
+    case PTLF_E_CHUNK_MISSING:
+        return "PTLF_E_CHUNK_MISSING";
+    case PTLF_E_CHUNK_CRC:
+        return "PTLF_E_CHUNK_CRC";
+    case PTLF_E_CAMERA:
+        return "PTLF_E_CAMERA";
+    case PTLF_E_LIGHTS:
+        return "PTLF_E_LIGHTS";
+    case PTLF_E_TOPOLOGY:
+        return "PTLF_E_TOPOLOGY";
+    case PTLF_E_METADATA:
+        return "PTLF_E_METADATA";
+    case PTLF_E_ZSTD_FRAME:
+        return "PTLF_E_ZSTD_FRAME";
+    case PTLF_E_ZSTD_DATA:
+        return "PTLF_E_ZSTD_DATA";
+    case PTLF_E_PADDING:
+        return "PTLF_E_PADDING";
+    }
+    return "PTLF_E_?";
 }
 
 const char *ptlf_status_message(ptlf_status s)
 {
-    const status_text *t = find(s);
-    return t ? t->message : "unknown status";
+    switch (s) {
+    case PTLF_OK:
+        return "success";
+    case PTLF_E_ARGUMENT:
+        return "invalid argument";
+    case PTLF_E_IO:
+        return "read callback failed";
+    case PTLF_E_LIMIT:
+        return "file exceeds a limit set by the caller";
+    case PTLF_E_WORKSPACE:
+        return "workspace too small or misaligned";
+    case PTLF_E_BUFFER:
+        return "output buffer too small";
+    case PTLF_E_UNSUPPORTED:
+        return "feature not built in, or data not usable in place";
+    case PTLF_E_STATE:
+        return "decoder is not open";
+    case PTLF_E_TRUNCATED:
+        return "file is truncated";
+    case PTLF_E_SIGNATURE:
+        return "not a .ptlf file (identifier mismatch, or text-mode damage)";
+    case PTLF_E_VERSION:
+        return "unsupported major version";
+    case PTLF_E_HEADER_CRC:
+        return "header checksum mismatch";
+    case PTLF_E_RESERVED:
+        return "a reserved field is not zero";
+    case PTLF_E_HEADER:
+        return "invalid header field";
+    case PTLF_E_FILE_SIZE:
+        return "file is longer than its header says (trailing bytes)";
+    case PTLF_E_LAYOUT:
+        return "chunk offsets or lengths do not match the prescribed layout";
+    case PTLF_E_INDEX_CRC:
+        return "index checksum mismatch";
+    case PTLF_E_CHUNK_UNKNOWN:
+        return "unknown or misplaced chunk type";
+    case PTLF_E_CHUNK_ORDER:
+        return "index entries out of order or duplicated";
+    case PTLF_E_CODEC:
+        return "codec or filter not allowed";
+    case PTLF_E_CHUNK_LENGTH:
+        return "wrong chunk length";
+    case PTLF_E_CHUNK_MISSING:
+        return "a required chunk is missing";
+    case PTLF_E_CHUNK_CRC:
+        return "chunk checksum mismatch";
+    case PTLF_E_CAMERA:
+        return "invalid camera record";
+    case PTLF_E_LIGHTS:
+        return "invalid light model";
+    case PTLF_E_TOPOLOGY:
+        return "invalid camera-sphere topology";
+    case PTLF_E_METADATA:
+        return "invalid metadata";
+    case PTLF_E_ZSTD_FRAME:
+        return "zstd frame breaks the format's rules";
+    case PTLF_E_ZSTD_DATA:
+        return "zstd data is corrupt";
+    case PTLF_E_PADDING:
+        return "padding byte is not zero";
+    }
+    return "unknown status";
 }

@@ -11,6 +11,11 @@
 
 #include "test_support.h"
 
+#include <dirent.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
 static void test_crc32c_check_value(void **state)
 {
     (void)state;
@@ -351,6 +356,103 @@ static void test_api_misuse(void **state)
     ts_free(&t);
 }
 
+static int count_temporaries(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int n = 0;
+    size_t pl = strlen(prefix);
+    while (d && (e = readdir(d)))
+        if (!strncmp(e->d_name, prefix, pl) && strstr(e->d_name, ".tmp."))
+            n++;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+/* Write a 6-camera container over path with the given file size limit.
+ * Returns the writer's result (0 ok, -1 failed). */
+static int write_over(const char *path, rlim_t limit)
+{
+    ts_container t;
+    ptlfw_desc d;
+    ptlfw_writer *w;
+    char err[256];
+    int rc;
+    uint16_t tris[1][3] = {{0, 1, 2}};
+    ptlfw_light l = {{0, 0, 16384}, 1};
+    uint32_t i;
+    if (ts_make(&t, 1, 1, 0, PTLFW_FILTER_OFF, 64, 64, 3) != 0)
+        return -2;
+    if (limit) {
+        struct rlimit rl = {limit, limit};
+        signal(SIGXFSZ, SIG_IGN); /* get EFBIG instead of dying */
+        setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    memset(&d, 0, sizeof d);
+    d.profile = PTLF_PROFILE_LIGHT_FIELD;
+    d.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
+    d.camera_count = 6;
+    d.cameras = t.cams;
+    d.light_count = 1;
+    d.lights = &l;
+    d.triangle_count = 1;
+    d.triangles = (const uint16_t(*)[3])tris;
+    w = ptlfw_open(path, &d, NULL, err, sizeof err);
+    rc = w ? 0 : -1;
+    for (i = 0; rc == 0 && i < 6; i++)
+        rc = ptlfw_add_camera(w, t.lumf[i], t.lumb[i], t.chrm[i], t.dpth[i],
+                              err, sizeof err);
+    if (w && rc == 0)
+        rc = ptlfw_finish(w, err, sizeof err);
+    else if (w)
+        ptlfw_abort(w);
+    ts_free(&t);
+    return rc;
+}
+
+/* A write that fails half way (here: the file size limit, as a full disk
+ * would) leaves the old destination intact and no temporary behind; an
+ * abandoned writer likewise; a successful one replaces the file. */
+static void test_atomic_output(void **state)
+{
+    const char *path = "/tmp/ptlf-atomic-test.ptlf";
+    FILE *f;
+    char buf[32] = {0};
+    pid_t pid;
+    int status;
+    (void)state;
+    f = fopen(path, "w");
+    fputs("precious", f);
+    fclose(f);
+    pid = fork();
+    if (pid == 0) {
+        _exit(write_over(path, 100000) == -1 ? 0 : 1);
+    }
+    assert_true(pid > 0);
+    waitpid(pid, &status, 0);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(buf, sizeof buf, f));
+    fclose(f);
+    assert_string_equal(buf, "precious");
+    assert_int_equal(count_temporaries("/tmp", "ptlf-atomic-test.ptlf"), 0);
+    /* Now without the limit: replaced by a valid container. */
+    assert_int_equal(write_over(path, 0), 0);
+    {
+        size_t n;
+        uint8_t *data = ts_read_file(path, &n);
+        ts_decoder td;
+        assert_int_equal(ts_open(&td, data, n), PTLF_OK);
+        assert_int_equal(ptlf_verify(&td.d), PTLF_OK);
+        ts_close(&td);
+        free(data);
+    }
+    assert_int_equal(count_temporaries("/tmp", "ptlf-atomic-test.ptlf"), 0);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -369,6 +471,7 @@ int main(void)
         cmocka_unit_test(test_reader_io_error),
         cmocka_unit_test(test_limits_and_workspace),
         cmocka_unit_test(test_api_misuse),
+        cmocka_unit_test(test_atomic_output),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

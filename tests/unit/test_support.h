@@ -31,6 +31,7 @@ static inline uint8_t *ts_read_file(const char *path, size_t *size)
     FILE *f = fopen(path, "rb");
     uint8_t *buf;
     long n;
+    *size = 0;
     if (!f)
         return NULL;
     fseek(f, 0, SEEK_END);

@@ -1,0 +1,92 @@
+#!/bin/sh
+# test_cli.sh - the ptlf tool end to end: exit codes, messages, JSON,
+# verify catching damage, atomic output. Usage: test_cli.sh path/to/ptlf
+set -u
+PTLF=${1:-build/ptlf}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+no() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+# expect CODE CMD...: run, compare the exit code
+expect() {
+    want=$1
+    shift
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then ok; else no "'$*' exited $got, expected $want: $(head -c 300 "$T/err")"; fi
+}
+
+V=tests/conformance/valid
+I=tests/conformance/invalid
+
+expect 0 "$PTLF" --version
+grep -q "container format 1.0" "$T/out" && ok || no "--version does not name the format"
+expect 0 "$PTLF" --help
+expect 2 "$PTLF"
+expect 2 "$PTLF" frobnicate
+expect 2 "$PTLF" info
+expect 2 "$PTLF" info --bogus x
+expect 1 "$PTLF" info "$T/does-not-exist.ptlf"
+grep -q "cannot open" "$T/err" && ok || no "missing file: no clear message"
+: >"$T/empty.ptlf"
+expect 1 "$PTLF" verify "$T/empty.ptlf"
+grep -q "truncated" "$T/err" && ok || no "empty file: message does not say truncated"
+expect 1 "$PTLF" verify /
+printf 'hello, this is text and not a light field at all, really, it is long enough to be read as a header\n' >"$T/text.ptlf"
+expect 1 "$PTLF" verify "$T/text.ptlf"
+grep -q "PTLF_E_SIGNATURE" "$T/err" && ok || no "text file: not reported as bad identifier"
+
+for f in "$V"/*.ptlf; do
+    [ -e "$f" ] || { no "no valid vectors in $V"; break; }
+    expect 0 "$PTLF" verify "$f"
+    expect 0 "$PTLF" info "$f"
+    expect 0 "$PTLF" info --json "$f"
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["version"][0]==1 and len(d["chunks"])==d["chunk_count"] and len(d["cameras"])==d["camera_count"]' "$T/out" && ok || no "info --json of $f is not valid JSON with matching counts"
+done
+for f in "$I"/*.ptlf; do
+    [ -e "$f" ] || { no "no invalid vectors in $I"; break; }
+    want=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
+    expect 1 "$PTLF" verify "$f"
+    grep -q "$want" "$T/err" && ok || no "verify $f: message lacks $want: $(cat "$T/err")"
+done
+
+# Every single-byte change of a valid file is reported by verify.
+f=$(ls "$V"/*.ptlf 2>/dev/null | head -n 1)
+if [ -n "$f" ]; then
+    size=$(wc -c <"$f")
+    python3 - "$f" "$T" <<'PY'
+import sys
+src, t = sys.argv[1], sys.argv[2]
+data = bytearray(open(src, 'rb').read())
+for i in range(len(data)):
+    d = bytearray(data)
+    d[i] ^= 0x10
+    open('%s/flip-%06d.ptlf' % (t, i), 'wb').write(d)
+PY
+    missed=0
+    for g in "$T"/flip-*.ptlf; do
+        if "$PTLF" verify -q "$g" 2>/dev/null; then missed=$((missed + 1)); fi
+        rm -f "$g"
+    done
+    [ $missed -eq 0 ] && ok || no "verify missed $missed of $size flipped bytes in $f"
+fi
+
+# Atomic output: a failing write leaves an existing destination intact.
+if "$PTLF" synth --help >/dev/null 2>&1; then
+    echo "precious" >"$T/keep.ptlf"
+    expect 0 "$PTLF" synth -o "$T/scene.ptlf"
+    expect 0 "$PTLF" verify "$T/scene.ptlf"
+    # /dev/full-like failure: a directory we cannot write into.
+    mkdir "$T/ro" && chmod 555 "$T/ro"
+    if [ "$(id -u)" -ne 0 ]; then
+        expect 1 "$PTLF" synth -o "$T/ro/x.ptlf"
+    fi
+    ls "$T" | grep -q '\.tmp\.' && no "temporary file left behind" || ok
+    [ "$(cat "$T/keep.ptlf")" = "precious" ] && ok || no "existing file changed"
+fi
+
+echo "cli: $pass passed, $fail failed"
+[ $fail -eq 0 ]

@@ -1,0 +1,352 @@
+/*
+ * conformance_runner.c - runs the runtime over tests/conformance: every
+ * valid vector must open, verify, decode to the expected plane checksums
+ * and relight to the expected pixel checksums; every invalid vector must
+ * fail at the expected stage with the expected status. The vectors and
+ * their .expect files come from gen_vectors.py, written from the spec
+ * without this code (format in tests/conformance/README.md).
+ *
+ * Each vector is run twice: opened from memory and through a read
+ * callback with a small staging block.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ptlf.h"
+
+static int failures, checks;
+
+static void fail(const char *vec, const char *mode, const char *fmt,
+                 const char *a, unsigned long long x, unsigned long long y)
+{
+    failures++;
+    fprintf(stderr, "FAIL %s [%s]: ", vec, mode);
+    fprintf(stderr, fmt, a, x, y);
+    fputc('\n', stderr);
+}
+
+static uint8_t *read_all(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    uint8_t *b = NULL;
+    long len;
+    if (!f)
+        return NULL;
+    if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0) {
+        rewind(f);
+        b = malloc((size_t)len + 1);
+        if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
+            free(b);
+            b = NULL;
+        }
+        *n = (size_t)len;
+    }
+    fclose(f);
+    return b;
+}
+
+typedef struct src {
+    const uint8_t *p;
+    size_t n;
+} src;
+
+static int read_cb(void *user, uint64_t off, void *dst, size_t len)
+{
+    src *s = user;
+    if (off > s->n || len > s->n - off)
+        return -1;
+    memcpy(dst, s->p + off, len);
+    return 0;
+}
+
+static uint32_t fourcc(const char *t)
+{
+    return PTLF_FOURCC(t[0], t[1], t[2], t[3]);
+}
+
+/* Decode every per-camera chunk in index order (stage "decode"). */
+static ptlf_status decode_all(ptlf_decoder *d)
+{
+    ptlf_info in;
+    uint32_t i;
+    ptlf_status s = ptlf_get_info(d, &in);
+    for (i = 0; s == PTLF_OK && i < in.chunk_count; i++) {
+        ptlf_chunk c;
+        uint8_t *buf;
+        s = ptlf_get_chunk(d, i, &c);
+        if (s != PTLF_OK || c.camera == PTLF_GLOBAL)
+            continue;
+        buf = malloc((size_t)c.raw_length + 1);
+        s = ptlf_decode_chunk(d, &c, buf, (size_t)c.raw_length, 0);
+        free(buf);
+    }
+    return s;
+}
+
+static unsigned long long num(const char *s)
+{
+    return strtoull(s, NULL, 0);
+}
+
+static void check_valid(const char *vec, const char *mode, ptlf_decoder *d,
+                        FILE *ex)
+{
+    char line[1024];
+    ptlf_info in;
+    ptlf_status s = ptlf_verify(d);
+    if (s != PTLF_OK) {
+        fail(vec, mode, "verify: %s", ptlf_status_name(s), 0, 0);
+        return;
+    }
+    s = decode_all(d);
+    if (s != PTLF_OK) {
+        fail(vec, mode, "decode: %s", ptlf_status_name(s), 0, 0);
+        return;
+    }
+    ptlf_get_info(d, &in);
+    rewind(ex);
+    while (fgets(line, sizeof line, ex)) {
+        char *tok[16];
+        int n = 0;
+        char *p = strtok(line, " \t\r\n");
+        while (p && n < 16) {
+            tok[n++] = p;
+            p = strtok(NULL, " \t\r\n");
+        }
+        if (n == 0 || tok[0][0] == '#')
+            continue;
+#define FIELD(name, value)                                                     \
+    if (!strcmp(tok[0], name) && n >= 2) {                                     \
+        checks++;                                                              \
+        if ((unsigned long long)(value) != num(tok[1]))                        \
+            fail(vec, mode, "%s: got %llu, expected %llu", name,               \
+                 (unsigned long long)(value), num(tok[1]));                    \
+        continue;                                                              \
+    }
+        FIELD("profile", in.profile)
+        FIELD("flags", in.flags)
+        FIELD("camera_count", in.camera_count)
+        FIELD("chunk_count", in.chunk_count)
+        FIELD("file_size", in.file_size)
+        FIELD("tau_q14", in.tau_q14)
+        FIELD("light_count", in.light_count)
+        FIELD("triangle_count", in.triangle_count)
+        FIELD("meta_count", in.meta_count)
+#undef FIELD
+        if (!strcmp(tok[0], "version") && n >= 3) {
+            checks++;
+            if (in.version_major != num(tok[1]) ||
+                in.version_minor != num(tok[2]))
+                fail(vec, mode, "%sversion %llu.%llu", "", in.version_major,
+                     in.version_minor);
+        } else if (!strcmp(tok[0], "camera") && n >= 10) {
+            ptlf_camera cam;
+            uint32_t ci = (uint32_t)num(tok[1]);
+            checks++;
+            s = ptlf_get_camera(d, ci, &cam);
+            if (s != PTLF_OK || cam.width != num(tok[3]) ||
+                cam.height != num(tok[5]) || cam.projection != num(tok[7]) ||
+                cam.extent_q16 != num(tok[9]))
+                fail(vec, mode, "camera %s: record differs (%llu x %llu)",
+                     tok[1], cam.width, cam.height);
+        } else if (!strcmp(tok[0], "meta") && n >= 4) {
+            /* meta KEY VALUELEN CRC, in file order */
+            char key[256];
+            uint8_t val[65536];
+            uint32_t kl, vl, i, found = 0;
+            checks++;
+            for (i = 0; i < in.meta_count; i++) {
+                if (ptlf_get_meta(d, i, key, sizeof key, val, sizeof val, &kl,
+                                  &vl) == PTLF_OK &&
+                    !strcmp(key, tok[1])) {
+                    found = 1;
+                    if (vl != num(tok[2]) ||
+                        ptlf_crc32c(0, val, vl) != (uint32_t)num(tok[3]))
+                        fail(vec, mode, "meta %s: value differs (len %llu)",
+                             tok[1], vl, 0);
+                }
+            }
+            if (!found)
+                fail(vec, mode, "meta %s: missing", tok[1], 0, 0);
+        } else if (!strcmp(tok[0], "plane") && n >= 7) {
+            ptlf_chunk c;
+            uint32_t ci = (uint32_t)num(tok[1]);
+            uint8_t *buf;
+            checks++;
+            s = ptlf_find_chunk(d, ci, fourcc(tok[2]), &c);
+            if (s != PTLF_OK) {
+                fail(vec, mode, "plane %s: %s", tok[2], 0, 0);
+                continue;
+            }
+            buf = malloc((size_t)c.raw_length + 1);
+            s = ptlf_decode_chunk(d, &c, buf, (size_t)c.raw_length, 0);
+            if (s != PTLF_OK || c.raw_length != num(tok[4]) ||
+                ptlf_crc32c(0, buf, (size_t)c.raw_length) !=
+                    (uint32_t)num(tok[6]))
+                fail(vec, mode, "plane %s of camera %llu: crc 0x%08llx",
+                     tok[2], ci, ptlf_crc32c(0, buf, (size_t)c.raw_length));
+            free(buf);
+        } else if (!strcmp(tok[0], "relight") && n >= 7) {
+            ptlf_camera cam;
+            ptlf_planes pl;
+            ptlf_relight_setup rs;
+            uint32_t ci = (uint32_t)num(tok[1]);
+            int32_t l[3];
+            size_t need;
+            uint8_t *buf, *rgb;
+            checks++;
+            l[0] = (int32_t)strtol(tok[2], NULL, 10);
+            l[1] = (int32_t)strtol(tok[3], NULL, 10);
+            l[2] = (int32_t)strtol(tok[4], NULL, 10);
+            if (ptlf_get_camera(d, ci, &cam) != PTLF_OK ||
+                ptlf_camera_buffer_size(d, ci, &need) != PTLF_OK) {
+                fail(vec, mode, "relight: camera %s", tok[1], 0, 0);
+                continue;
+            }
+            buf = malloc(need + 1);
+            rgb = malloc((size_t)cam.width * cam.height * 3);
+            s = ptlf_decode_camera(d, ci, &pl, buf, need, 0);
+            if (s == PTLF_OK)
+                s = ptlf_relight_prepare(&cam, in.flags & PTLF_FLAG_HAS_BACK,
+                                         in.tau_q14, l, &rs);
+            if (s == PTLF_OK)
+                s = ptlf_relight_rows(&rs, &pl, 0, cam.height, PTLF_RGB888,
+                                      rgb, (size_t)cam.width * 3);
+            if (s != PTLF_OK)
+                fail(vec, mode, "relight: %s", ptlf_status_name(s), 0, 0);
+            else if (ptlf_crc32c(0, rgb, (size_t)cam.width * cam.height * 3) !=
+                     (uint32_t)num(tok[6]))
+                fail(vec, mode, "relight camera %s light %llu: crc 0x%08llx",
+                     tok[1], (unsigned long long)checks,
+                     ptlf_crc32c(0, rgb, (size_t)cam.width * cam.height * 3));
+            free(buf);
+            free(rgb);
+        }
+    }
+}
+
+static void run_vector(const char *dir, const char *name)
+{
+    char path[4096], expath[4096], line[512], want_status[64] = "",
+         want_stage[64] = "", kind[64] = "";
+    size_t size = 0;
+    uint8_t *data;
+    FILE *ex;
+    int mode;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(expath, sizeof expath, "%.*s.expect",
+             (int)(strlen(path) - strlen(".ptlf")), path);
+    ex = fopen(expath, "r");
+    if (!ex) {
+        fail(name, "-", "%s: no .expect file", expath, 0, 0);
+        return;
+    }
+    while (fgets(line, sizeof line, ex)) {
+        char a[64], b[64];
+        if (sscanf(line, "%63s %63s", a, b) != 2)
+            continue;
+        if (!strcmp(a, "expect"))
+            snprintf(kind, sizeof kind, "%s", b);
+        else if (!strcmp(a, "status"))
+            snprintf(want_status, sizeof want_status, "%s", b);
+        else if (!strcmp(a, "stage"))
+            snprintf(want_stage, sizeof want_stage, "%s", b);
+    }
+    data = read_all(path, &size);
+    if (!data) {
+        fail(name, "-", "%s: unreadable", path, 0, 0);
+        fclose(ex);
+        return;
+    }
+    for (mode = 0; mode < 2; mode++) {
+        const char *mname = mode ? "reader" : "memory";
+        ptlf_limits lim;
+        ptlf_decoder d;
+        void *ws;
+        size_t wsn;
+        src sr = {data, size};
+        ptlf_status s;
+        const char *stage = "open";
+        ptlf_limits_default(&lim);
+        if (mode)
+            lim.io_block = 512;
+        wsn = ptlf_workspace_size(&lim);
+        ws = aligned_alloc(64, (wsn + 63) & ~(size_t)63);
+        if (mode)
+            s = ptlf_open_reader(&d, read_cb, &sr, size, &lim, ws, wsn);
+        else
+            s = ptlf_open_memory(&d, data, size, &lim, ws, wsn);
+        if (!strcmp(kind, "valid")) {
+            checks++;
+            if (s != PTLF_OK)
+                fail(name, mname, "open: %s", ptlf_status_name(s), 0, 0);
+            else
+                check_valid(name, mname, &d, ex);
+        } else {
+            if (s == PTLF_OK) {
+                stage = "decode";
+                s = decode_all(&d);
+            }
+            if (s == PTLF_OK) {
+                stage = "verify";
+                s = ptlf_verify(&d);
+            }
+            checks++;
+            if (s == PTLF_OK)
+                fail(name, mname, "accepted; expected %s at %s", want_status,
+                     0, 0);
+            else if (strcmp(ptlf_status_name(s), want_status) != 0 ||
+                     strcmp(stage, want_stage) != 0) {
+                char got[300];
+                snprintf(got, sizeof got, "%s at %s (expected %s at %s)",
+                         ptlf_status_name(s), stage, want_status, want_stage);
+                fail(name, mname, "%s", got, 0, 0);
+            }
+        }
+        free(ws);
+    }
+    free(data);
+    fclose(ex);
+}
+
+static int run_dir(const char *root, const char *sub)
+{
+    char dir[4096];
+    struct dirent **list;
+    int n, i, count = 0;
+    snprintf(dir, sizeof dir, "%s/%s", root, sub);
+    n = scandir(dir, &list, NULL, alphasort);
+    if (n < 0) {
+        fprintf(stderr, "conformance: cannot read %s\n", dir);
+        failures++;
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        size_t l = strlen(list[i]->d_name);
+        if (l > 5 && !strcmp(list[i]->d_name + l - 5, ".ptlf")) {
+            run_vector(dir, list[i]->d_name);
+            count++;
+        }
+        free(list[i]);
+    }
+    free(list);
+    return count;
+}
+
+int main(int argc, char **argv)
+{
+    const char *root = argc > 1 ? argv[1] : "tests/conformance";
+    int valid = run_dir(root, "valid");
+    int invalid = run_dir(root, "invalid");
+    printf("conformance: %d valid and %d invalid vectors, %d checks\n", valid,
+           invalid, checks);
+    if (valid < 8 || invalid < 15) {
+        fprintf(stderr, "conformance: too few vectors\n");
+        failures++;
+    }
+    printf("%d passed, %d failed\n", checks - failures, failures);
+    return failures ? 1 : 0;
+}
