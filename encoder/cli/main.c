@@ -16,6 +16,8 @@ static void usage(FILE *f)
             "  info FILE [--json]     print header, cameras, metadata, index\n"
             "  verify FILE...         check every rule of the format\n"
             "  synth -o FILE [...]    build the built-in demo scene\n"
+            "  import IN.ptm -o OUT   HP PTM into a PTM_2D container\n"
+            "  export IN [--camera N] -o OUT.ptm   a camera as HP PTM\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
             "  ptlf --version         versions of the tool and the format\n"
@@ -44,6 +46,10 @@ int main(int argc, char **argv)
         return cmd_info(argc - 2, argv + 2);
     if (!strcmp(argv[1], "verify"))
         return cmd_verify(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "import"))
+        return cmd_import(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "export"))
+        return cmd_export(argc - 2, argv + 2);
     if (!strcmp(argv[1], "synth"))
         return cmd_synth(argc - 2, argv + 2);
     fprintf(stderr, "ptlf: unknown command '%s'\n", argv[1]);
