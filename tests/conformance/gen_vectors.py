@@ -1,0 +1,2003 @@
+#!/usr/bin/env python3
+"""Independent conformance-vector generator for the .ptlf container.
+
+Written from spec/ptlf-format.md alone (no C code of the project was read).
+Python 3 standard library only; zstd frames are produced by the `zstd`
+command line tool (v1.5.4 was used to make the checked-in vectors).
+
+Usage:
+    python3 tests/conformance/gen_vectors.py           # (re)write valid/ and invalid/
+    python3 tests/conformance/gen_vectors.py --check   # regenerate into a temp dir, compare
+    python3 tests/conformance/gen_vectors.py --table   # print the README vector table
+
+Besides writing the vectors the generator runs its own reference checker
+(phases A-E of spec section 10, written from the spec) over every vector and
+asserts that valid vectors pass and that every invalid vector fails exactly
+at the clause it was built for. It also cross-checks the integer relight of
+spec section 9 against a float64 evaluation of the same mathematics.
+"""
+
+import copy
+import math
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+from fractions import Fraction
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# ---------------------------------------------------------------------------
+# basics
+# ---------------------------------------------------------------------------
+
+def _crc_table():
+    t = []
+    for i in range(256):
+        c = i
+        for _ in range(8):
+            c = (c >> 1) ^ 0x82F63B78 if c & 1 else c >> 1
+        t.append(c)
+    return t
+
+_CRC_T = _crc_table()
+
+
+def crc32c(data):
+    c = 0xFFFFFFFF
+    t = _CRC_T
+    for b in data:
+        c = t[(c ^ b) & 0xFF] ^ (c >> 8)
+    return c ^ 0xFFFFFFFF
+
+assert crc32c(b"123456789") == 0xE3069283
+assert crc32c(b"") == 0
+
+
+def align64(x):
+    return (x + 63) // 64 * 64
+
+
+def hx(v):
+    return "0x%08x" % v
+
+
+class XorShift32:
+    def __init__(self, seed):
+        assert seed != 0
+        self.x = seed & 0xFFFFFFFF
+
+    def next(self):
+        x = self.x
+        x ^= (x << 13) & 0xFFFFFFFF
+        x ^= x >> 17
+        x ^= (x << 5) & 0xFFFFFFFF
+        self.x = x
+        return x
+
+    def byte(self):
+        return self.next() >> 24
+
+    def range(self, lo, hi):  # inclusive
+        return lo + self.next() % (hi - lo + 1)
+
+
+IDENT = bytes([0xAB, 0x50, 0x54, 0x4C, 0x46, 0x20, 0x31, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A])
+GLOBAL = 0xFFFFFFFF
+KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META"]
+KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH"]
+HAS_BACK, HAS_DEPTH = 1, 2
+LIGHT_FIELD, PTM_2D = 1, 2
+PLANAR, PARABOLIC = 0, 1
+Q30 = 1 << 30
+
+
+def fourcc(t):
+    return int.from_bytes(t, "little")
+
+
+def tname(u):
+    b = u.to_bytes(4, "little")
+    try:
+        s = b.decode("ascii")
+        if s.isprintable():
+            return s
+    except UnicodeDecodeError:
+        pass
+    return "0x%08x" % u
+
+# ---------------------------------------------------------------------------
+# zstd
+# ---------------------------------------------------------------------------
+
+ZSTD = shutil.which("zstd") or "/usr/bin/zstd"
+ZMAGIC = 0xFD2FB528
+_zcache = {}
+
+
+def zstd_compress(data, level=19, check=False, stream_size=True):
+    key = (bytes(data), level, check, stream_size)
+    if key in _zcache:
+        return _zcache[key]
+    cmd = [ZSTD, "-q", "-c", "--single-thread", "-%d" % level,
+           "--check" if check else "--no-check"]
+    if stream_size:
+        cmd.append("--stream-size=%d" % len(data))
+    r = subprocess.run(cmd, input=bytes(data), stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, check=True)
+    _zcache[key] = r.stdout
+    return r.stdout
+
+
+def zstd_decompress(data):
+    """Decode with the zstd tool; returns bytes or None on failure."""
+    r = subprocess.run([ZSTD, "-d", "-q", "-c"], input=bytes(data),
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    if r.returncode != 0:
+        return None
+    return r.stdout
+
+
+class ZFrameError(Exception):
+    pass
+
+
+def zstd_parse(buf):
+    """Parse one zstd frame header and walk its block headers (RFC 8878).
+    Returns a dict; raises ZFrameError for things that make the frame
+    undelimitable or non-conforming at header level."""
+    if len(buf) < 4:
+        raise ZFrameError("too short")
+    magic = int.from_bytes(buf[0:4], "little")
+    if 0x184D2A50 <= magic <= 0x184D2A5F:
+        raise ZFrameError("skippable frame")
+    if magic != ZMAGIC:
+        raise ZFrameError("bad magic")
+    if len(buf) < 5:
+        raise ZFrameError("truncated header")
+    fhd = buf[4]
+    fcs_flag = fhd >> 6
+    single = (fhd >> 5) & 1
+    reserved = (fhd >> 3) & 1
+    checksum = (fhd >> 2) & 1
+    did_flag = fhd & 3
+    if reserved:
+        raise ZFrameError("reserved bit")
+    p = 5
+    window = None
+    wdesc = None
+    if not single:
+        if p >= len(buf):
+            raise ZFrameError("truncated header")
+        wdesc = buf[p]
+        p += 1
+        wlog = 10 + (wdesc >> 3)
+        base = 1 << wlog
+        window = base + (base // 8) * (wdesc & 7)
+    did_size = [0, 1, 2, 4][did_flag]
+    dictid = int.from_bytes(buf[p:p + did_size], "little")
+    p += did_size
+    fcs_size = [1 if single else 0, 2, 4, 8][fcs_flag]
+    fcs = None
+    if fcs_size:
+        fcs = int.from_bytes(buf[p:p + fcs_size], "little")
+        if fcs_size == 2:
+            fcs += 256
+    p += fcs_size
+    if p > len(buf):
+        raise ZFrameError("truncated header")
+    if single:
+        window = fcs
+    hdr_end = p
+    blocks = []
+    while True:
+        if p + 3 > len(buf):
+            raise ZFrameError("truncated block header")
+        bh = int.from_bytes(buf[p:p + 3], "little")
+        last, btype, bsize = bh & 1, (bh >> 1) & 3, bh >> 3
+        if btype == 3:
+            raise ZFrameError("reserved block type")
+        clen = 1 if btype == 1 else bsize
+        if p + 3 + clen > len(buf):
+            raise ZFrameError("truncated block")
+        blocks.append((btype, bsize, p))
+        p += 3 + clen
+        if last:
+            break
+    blocks_end = p
+    if checksum:
+        p += 4
+        if p > len(buf):
+            raise ZFrameError("truncated checksum")
+    return dict(fcs=fcs, single=single, window=window, wdesc=wdesc,
+                dictid=dictid, did_size=did_size, checksum=checksum,
+                hdr_end=hdr_end, blocks_end=blocks_end, end=p,
+                block_bytes=bytes(buf[hdr_end:blocks_end]),
+                checksum_bytes=bytes(buf[blocks_end:p]), blocks=blocks)
+
+
+def zstd_frame(block_bytes, fcs, single=True, fcs_size=None, wdesc=None,
+               dictid=None, did_size=0, checksum_bytes=b""):
+    """Assemble a frame from block bytes with a chosen header form."""
+    if fcs_size is None:
+        if fcs is None:
+            fcs_size = 0
+        elif single and fcs < 256:
+            fcs_size = 1
+        elif 256 <= fcs < 65536 + 256:
+            fcs_size = 2
+        elif fcs < (1 << 32):
+            fcs_size = 4
+        else:
+            fcs_size = 8
+    if single:
+        assert fcs_size in (1, 2, 4, 8) and wdesc is None
+        fcs_flag = {1: 0, 2: 1, 4: 2, 8: 3}[fcs_size]
+    else:
+        assert fcs_size in (0, 2, 4, 8) and wdesc is not None
+        fcs_flag = {0: 0, 2: 1, 4: 2, 8: 3}[fcs_size]
+    did_flag = {0: 0, 1: 1, 2: 2, 4: 3}[did_size]
+    fhd = (fcs_flag << 6) | (single << 5) | ((1 if checksum_bytes else 0) << 2) | did_flag
+    out = bytearray(struct.pack("<IB", ZMAGIC, fhd))
+    if not single:
+        out.append(wdesc)
+    if did_size:
+        out += (dictid or 0).to_bytes(did_size, "little")
+    if fcs_size:
+        v = fcs - 256 if fcs_size == 2 else fcs
+        out += v.to_bytes(fcs_size, "little")
+    out += block_bytes
+    out += checksum_bytes
+    return bytes(out)
+
+
+def zblock(btype, content, last, rle_size=None):
+    if btype == 1:
+        bsize = rle_size
+        assert len(content) == 1
+    else:
+        bsize = len(content)
+    return (((bsize << 3) | (btype << 1) | (1 if last else 0))).to_bytes(3, "little") + content
+
+
+def zstd_frame_check(stored, raw_length):
+    """Spec section 7 frame rules. Returns None or ('R28'|'R29', reason)."""
+    try:
+        f = zstd_parse(stored)
+    except ZFrameError as e:
+        if str(e) == "reserved block type":
+            return ("R29", str(e))
+        return ("R28", str(e))
+    if f["fcs"] is None:
+        return ("R28", "no Frame_Content_Size")
+    if f["dictid"] != 0:
+        return ("R28", "dictionary")
+    if f["window"] > (1 << 23):
+        return ("R28", "window too large")
+    if f["fcs"] != raw_length:
+        return ("R28", "content size differs from raw_length")
+    if f["end"] != len(stored):
+        return ("R28", "frame does not end at stored_length")
+    return None
+
+
+def zstd_assert_legal(stored, raw_length):
+    r = zstd_frame_check(stored, raw_length)
+    assert r is None, r
+    f = zstd_parse(stored)
+    assert f["window"] <= 1 << 23
+    assert len(stored) <= raw_length + raw_length // 256 + 1024
+
+# ---------------------------------------------------------------------------
+# filters
+# ---------------------------------------------------------------------------
+
+def row_delta(raw, width, ss):
+    out = bytearray(len(raw))
+    mod = 1 << (8 * ss)
+    row = width * ss
+    assert len(raw) % row == 0
+    for r0 in range(0, len(raw), row):
+        prev = 0
+        for i in range(width):
+            o = r0 + i * ss
+            v = int.from_bytes(raw[o:o + ss], "little")
+            out[o:o + ss] = ((v - prev) % mod if i else v).to_bytes(ss, "little")
+            prev = v
+    return bytes(out)
+
+
+def row_undelta(filt, width, ss):
+    out = bytearray(len(filt))
+    mod = 1 << (8 * ss)
+    row = width * ss
+    for r0 in range(0, len(filt), row):
+        acc = 0
+        for i in range(width):
+            o = r0 + i * ss
+            v = int.from_bytes(filt[o:o + ss], "little")
+            acc = (acc + v) % mod if i else v
+            out[o:o + ss] = acc.to_bytes(ss, "little")
+    return bytes(out)
+
+# ---------------------------------------------------------------------------
+# structures
+# ---------------------------------------------------------------------------
+
+CAM_FMT = "<IIB3sI3i3i3i3iii6I6I6h6h"
+assert struct.calcsize(CAM_FMT) == 144
+HDR_FMT = "<12sHHIIIIIIQQII"
+assert struct.calcsize(HDR_FMT) == 64
+IDX_FMT = "<IIBBHIQQQ"
+assert struct.calcsize(IDX_FMT) == 40
+
+
+def pack_cam(c):
+    return struct.pack(CAM_FMT, c["width"], c["height"], c["projection"],
+                       c.get("reserved", b"\0\0\0"), c["extent"],
+                       *c["pos"], *c["ax"], *c["ay"], *c["az"],
+                       c["near"], c["far"], *c["fs"], *c["bs"], *c["fb"], *c["bb"])
+
+
+def unpack_cam(b):
+    v = struct.unpack(CAM_FMT, b)
+    return dict(width=v[0], height=v[1], projection=v[2], reserved=v[3],
+                extent=v[4], pos=list(v[5:8]), ax=list(v[8:11]),
+                ay=list(v[11:14]), az=list(v[14:17]), near=v[17], far=v[18],
+                fs=list(v[19:25]), bs=list(v[25:31]), fb=list(v[31:37]),
+                bb=list(v[37:43]))
+
+
+def pack_lght(m):
+    out = struct.pack("<HHI", m["tau"], m.get("lght_res", 0),
+                      m.get("light_count", len(m["lights"])))
+    for l in m["lights"]:
+        x, y, z, use = l[:4]
+        res = l[4] if len(l) > 4 else 0
+        out += struct.pack("<3hBB", x, y, z, use, res)
+    return out
+
+
+def pack_topo(m):
+    out = struct.pack("<I", m.get("tri_count", len(m["tris"])))
+    for t in m["tris"]:
+        out += struct.pack("<3H", *t)
+    return out
+
+
+def pack_meta(m):
+    out = struct.pack("<I", m.get("meta_count", len(m["meta"])))
+    for k, v in m["meta"]:
+        out += struct.pack("<HH", len(k), len(v)) + k + v
+    return out
+
+
+def store(raw, codec, filt, width=None, ss=1, zlevel=19):
+    data = raw
+    if filt == 1:
+        data = row_delta(raw, width, ss)
+    if codec == 1:
+        s = zstd_compress(data, zlevel)
+        zstd_assert_legal(s, len(raw))
+        return s
+    return data
+
+
+def E(t, camera, raw, codec=0, filt=0, width=None, ss=1):
+    return dict(type=fourcc(t), camera=camera, codec=codec, filter=filt,
+                reserved=0, raw=raw, raw_length=len(raw),
+                stored=store(raw, codec, filt, width, ss))
+
+
+def encode(m):
+    """Model -> (header dict, list of index entries with stored bytes)."""
+    es = []
+    gcf = m.get("gcf", {})
+    es.append(E(b"CAMS", GLOBAL, m.get("cams_raw") or b"".join(pack_cam(c) for c in m["cams"]),
+                *gcf.get(b"CAMS", (0, 0))))
+    es.append(E(b"LGHT", GLOBAL, m.get("lght_raw") or pack_lght(m), *gcf.get(b"LGHT", (0, 0))))
+    if m.get("tris") is not None:
+        es.append(E(b"TOPO", GLOBAL, m.get("topo_raw") or pack_topo(m), *gcf.get(b"TOPO", (0, 0))))
+    if m.get("meta") is not None:
+        es.append(E(b"META", GLOBAL, m.get("meta_raw") or pack_meta(m), *gcf.get(b"META", (0, 0))))
+    for t, raw, codec, filt in sorted(m.get("ganc", []), key=lambda a: fourcc(a[0])):
+        es.append(E(t, GLOBAL, raw, codec, filt))
+    for ci, c in enumerate(m["cams"]):
+        for t in KNOWN_C:
+            if t in c["planes"]:
+                codec, filt = c.get("cf", {}).get(t, m.get("cf", (0, 0)))
+                e = E(t, ci, c["planes"][t], codec, filt, c["width"], 2 if t == b"DPTH" else 1)
+                if t in c.get("frames", {}):
+                    e["stored"] = c["frames"][t]
+                es.append(e)
+        for t, raw, codec, filt in sorted(c.get("anc", []), key=lambda a: fourcc(a[0])):
+            es.append(E(t, ci, raw, codec, filt, c["width"], 1))
+    h = dict(ident=IDENT, vmaj=m.get("vmaj", 1), vmin=m.get("vmin", 0), header_size=64,
+             profile=m["profile"], flags=m["flags"], camera_count=len(m["cams"]),
+             reserved=0, index_offset=64)
+    return h, es
+
+
+def serialize(h, es, first_offset=None, trailing=b""):
+    n = len(es)
+    pos = align64(64 + 40 * n) if first_offset is None else first_offset
+    places = []
+    for e in es:
+        off = pos + e.get("gap", 0)
+        places.append(off)
+        end = off + len(e["stored"])
+        pos = end if e.get("no_pad_after") else align64(end)
+    end = places[-1] + len(es[-1]["stored"]) if es else 64 + 40 * n
+    buf = bytearray(max(end, 64 + 40 * n))
+    idx = bytearray()
+    for e, off in zip(es, places):
+        buf[off:off + len(e["stored"])] = e["stored"]
+        idx += struct.pack(IDX_FMT, e["type"], e["camera"], e["codec"], e["filter"],
+                           e["reserved"], e.get("crc", crc32c(e["stored"])),
+                           e.get("offset", off), e.get("stored_length", len(e["stored"])),
+                           e["raw_length"])
+    buf[64:64 + len(idx)] = idx
+    buf += trailing
+    hdr = struct.pack(HDR_FMT[:-1], h["ident"], h["vmaj"], h["vmin"], h["header_size"],
+                      h["profile"], h["flags"], h["camera_count"], h.get("chunk_count", n),
+                      h["reserved"], h["index_offset"], h.get("file_size", len(buf)),
+                      h.get("index_crc", crc32c(idx)))
+    hdr += struct.pack("<I", h.get("header_crc", crc32c(hdr)))
+    buf[0:64] = hdr
+    return bytes(buf)
+
+
+def fix_header_crc(data):
+    d = bytearray(data)
+    d[60:64] = struct.pack("<I", crc32c(d[0:60]))
+    return bytes(d)
+
+
+def fix_index_crc(data):
+    d = bytearray(data)
+    n = struct.unpack_from("<I", d, 32)[0]
+    d[56:60] = struct.pack("<I", crc32c(d[64:64 + 40 * n]))
+    return fix_header_crc(bytes(d))
+
+
+def index_entries(data):
+    n = struct.unpack_from("<I", data, 32)[0]
+    out = []
+    for i in range(n):
+        v = struct.unpack_from(IDX_FMT, data, 64 + 40 * i)
+        out.append(dict(type=v[0], camera=v[1], codec=v[2], filter=v[3], reserved=v[4],
+                        crc=v[5], offset=v[6], stored_length=v[7], raw_length=v[8]))
+    return out
+
+# ---------------------------------------------------------------------------
+# reference checker (spec section 10, phases A-E)
+# ---------------------------------------------------------------------------
+
+STATUS = {
+    "R1": "PTLF_E_TRUNCATED", "R2": "PTLF_E_SIGNATURE", "R3": "PTLF_E_VERSION",
+    "R4": "PTLF_E_HEADER_CRC", "R5": "PTLF_E_RESERVED", "R6": "PTLF_E_HEADER",
+    "R7": "PTLF_E_TRUNCATED", "R8": "PTLF_E_FILE_SIZE", "R9": "PTLF_E_LAYOUT",
+    "R10": "PTLF_E_INDEX_CRC", "R11": "PTLF_E_RESERVED", "R12": "PTLF_E_CHUNK_UNKNOWN",
+    "R13": "PTLF_E_CHUNK_ORDER", "R14": "PTLF_E_CODEC", "R15": "PTLF_E_CHUNK_LENGTH",
+    "R16": "PTLF_E_LAYOUT", "R17": "PTLF_E_CHUNK_MISSING", "R18": "PTLF_E_LAYOUT",
+    "R19": "PTLF_E_CHUNK_CRC", "R20": "PTLF_E_CHUNK_LENGTH", "R21": "PTLF_E_CAMERA",
+    "R22": "PTLF_E_RESERVED", "R23": "PTLF_E_LIGHTS", "R24": "PTLF_E_TOPOLOGY",
+    "R25": "PTLF_E_METADATA", "R26": "PTLF_E_CHUNK_LENGTH", "R27": "PTLF_E_CHUNK_CRC",
+    "R28": "PTLF_E_ZSTD_FRAME", "R29": "PTLF_E_ZSTD_DATA", "R30": "PTLF_E_PADDING",
+}
+
+
+def stage_of(rule):
+    n = int(rule[1:])
+    return "open" if n <= 26 else ("decode" if n <= 29 else "verify")
+
+
+class Reject(Exception):
+    def __init__(self, rule, why, status=None):
+        super().__init__("%s %s" % (rule, why))
+        self.rule, self.why = rule, why
+        self.status = status or STATUS[rule]
+
+
+def frame_c3(c):
+    x, y, z = c["ax"], c["ay"], c["az"]
+    dot = lambda a, b: a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    for a in (x, y, z):
+        if abs(dot(a, a) - (1 << 60)) > (1 << 50):
+            return False
+    for a, b in ((x, y), (y, z), (z, x)):
+        if abs(dot(a, b)) > (1 << 50):
+            return False
+    cr = (x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0])
+    return dot(cr, z) > 0
+
+
+def c5_ok(scales, biases):
+    return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
+
+
+def check_file(data):
+    """Returns a dict describing the decoded file, or raises Reject."""
+    # Phase A
+    if len(data) < 64:
+        raise Reject("R1", "short")
+    (ident, vmaj, vmin, hsize, profile, flags, ncam, nch, hres, idxoff, fsize,
+     icrc, hcrc) = struct.unpack_from(HDR_FMT, data, 0)
+    if ident != IDENT:
+        raise Reject("R2", "identifier")
+    if vmaj != 1:
+        raise Reject("R3", "version")
+    if hcrc != crc32c(data[0:60]):
+        raise Reject("R4", "header crc")
+    if hres != 0 or flags & ~3:
+        raise Reject("R5", "header reserved")
+    if hsize != 64 or idxoff != 64 or profile not in (1, 2) or not 1 <= ncam <= 16384 \
+            or not 3 <= nch <= 131072:
+        raise Reject("R6", "header field")
+    if profile == LIGHT_FIELD and not (ncam >= 3 and flags & HAS_DEPTH):
+        raise Reject("R6", "LF combination")
+    if profile == PTM_2D and not (ncam == 1 and flags == 0):
+        raise Reject("R6", "PTM_2D combination")
+    if len(data) < fsize:
+        raise Reject("R7", "truncated")
+    if len(data) > fsize:
+        raise Reject("R8", "too long")
+    if 64 + 40 * nch > fsize:
+        raise Reject("R9", "index does not fit")
+    if icrc != crc32c(data[64:64 + 40 * nch]):
+        raise Reject("R10", "index crc")
+    ents = index_entries(data)
+    # Phase B
+    prev_key = None
+    prev = None
+    for i, e in enumerate(ents):
+        if e["reserved"]:
+            raise Reject("R11", "index reserved")
+        t = e["type"]
+        first = t & 0xFF
+        tb = t.to_bytes(4, "little")
+        crit = 0x41 <= first <= 0x5A
+        anc = 0x61 <= first <= 0x7A
+        if not (crit or anc):
+            raise Reject("R12", "type first byte")
+        if crit and tb not in KNOWN_G + KNOWN_C:
+            raise Reject("R12", "unknown critical")
+        cam = e["camera"]
+        if cam != GLOBAL and cam >= ncam:
+            raise Reject("R12", "camera number")
+        if tb in KNOWN_G and cam != GLOBAL or tb in KNOWN_C and cam == GLOBAL:
+            raise Reject("R12", "wrong group")
+        if profile == PTM_2D and tb in (b"TOPO", b"LUMB", b"DPTH"):
+            raise Reject("R12", "forbidden by profile")
+        if tb == b"LUMB" and not flags & HAS_BACK:
+            raise Reject("R12", "LUMB without HAS_BACK")
+        grp = 0 if cam == GLOBAL else cam + 1
+        if crit:
+            rank = (KNOWN_G if cam == GLOBAL else KNOWN_C).index(tb)
+        else:
+            rank = 4 + t
+        key = (grp, rank)
+        if prev_key is not None and key <= prev_key:
+            raise Reject("R13", "order")
+        prev_key = key
+        if e["codec"] not in (0, 1) or e["filter"] not in (0, 1):
+            raise Reject("R14", "codec/filter unknown")
+        if cam == GLOBAL and (e["codec"] or e["filter"]):
+            raise Reject("R14", "global chunk not RAW/NONE")
+        sl, rl = e["stored_length"], e["raw_length"]
+        if sl == 0:
+            raise Reject("R15", "stored_length 0")
+        if e["codec"] == 0 and sl != rl:
+            raise Reject("R15", "RAW stored != raw")
+        if e["codec"] == 1 and sl > rl + rl // 256 + 1024:
+            raise Reject("R15", "zstd bound")
+        want = align64(64 + 40 * nch) if i == 0 else align64(prev["offset"] + prev["stored_length"])
+        if e["offset"] != want:
+            raise Reject("R16", "offset")
+        prev = e
+    # Phase C
+    have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
+    req = [(GLOBAL, b"CAMS"), (GLOBAL, b"LGHT")]
+    if profile == LIGHT_FIELD:
+        req.append((GLOBAL, b"TOPO"))
+        for c in range(ncam):
+            req += [(c, b"LUMF"), (c, b"CHRM"), (c, b"DPTH")]
+            if flags & HAS_BACK:
+                req.append((c, b"LUMB"))
+    else:
+        req += [(0, b"LUMF"), (0, b"CHRM")]
+    for r in req:
+        if r not in have:
+            raise Reject("R17", "missing %s" % (r,))
+    last = ents[-1]
+    if last["offset"] + last["stored_length"] != fsize:
+        raise Reject("R18", "last chunk end")
+    chunk = lambda e: data[e["offset"]:e["offset"] + e["stored_length"]]
+    g = {}
+    for e in ents:
+        if e["camera"] == GLOBAL:
+            if crc32c(chunk(e)) != e["crc"]:
+                raise Reject("R19", "global crc")
+            g[e["type"].to_bytes(4, "little")] = e
+    cams_e = g[b"CAMS"]
+    if cams_e["raw_length"] != 144 * ncam:
+        raise Reject("R20", "CAMS length")
+    cb = chunk(cams_e)
+    cams = [unpack_cam(cb[144 * i:144 * i + 144]) for i in range(ncam)]
+    for c in cams:
+        if not (1 <= c["width"] <= 8192 and 1 <= c["height"] <= 8192):
+            raise Reject("R21", "C1 size")
+        if c["projection"] != (PARABOLIC if profile == LIGHT_FIELD else PLANAR):
+            raise Reject("R21", "C1 projection")
+        if profile == LIGHT_FIELD and not 1 <= c["extent"] <= 65536:
+            raise Reject("R21", "C2 extent")
+        if profile == PTM_2D and c["extent"] != 65536:
+            raise Reject("R21", "C2 extent planar")
+        if not frame_c3(c):
+            raise Reject("R21", "C3 frame")
+        if profile == LIGHT_FIELD and not 0 <= c["near"] < c["far"]:
+            raise Reject("R21", "C4 depth range")
+        if profile == PTM_2D and (c["near"] or c["far"] or c["pos"] != [0, 0, 0] or
+                                  c["ax"] != [Q30, 0, 0] or c["ay"] != [0, Q30, 0] or
+                                  c["az"] != [0, 0, Q30]):
+            raise Reject("R21", "C4 planar")
+        if not c5_ok(c["fs"], c["fb"]):
+            raise Reject("R21", "C5 front")
+        if flags & HAS_BACK and not c5_ok(c["bs"], c["bb"]):
+            raise Reject("R21", "C5 back")
+    for c in cams:
+        if c["reserved"] != b"\0\0\0":
+            raise Reject("R22", "camera reserved")
+        if not flags & HAS_BACK and (any(c["bs"]) or any(c["bb"])):
+            raise Reject("R22", "C6")
+    le = g[b"LGHT"]
+    lb = chunk(le)
+    if len(lb) < 8:
+        raise Reject("R23", "LGHT short")
+    tau, lres, nl = struct.unpack_from("<HHI", lb, 0)
+    if len(lb) != 8 + 8 * nl:
+        raise Reject("R23", "LGHT length")
+    if lres:
+        raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
+    if nl > 65536:
+        raise Reject("R23", "light_count")
+    if tau >= 16384 or (profile == PTM_2D and tau != 0):
+        raise Reject("R23", "L1 tau")
+    lights = []
+    for i in range(nl):
+        x, y, z, use, res = struct.unpack_from("<3hBB", lb, 8 + 8 * i)
+        if res or use & 0xFC:
+            raise Reject("R23", "light reserved", "PTLF_E_RESERVED")
+        if abs(x * x + y * y + z * z - (1 << 28)) > (1 << 18):
+            raise Reject("R23", "L2 unit")
+        if use == 0 or (use & 2 and not flags & HAS_BACK):
+            raise Reject("R23", "L3 use")
+        lights.append((x, y, z, use))
+    tris = []
+    if b"TOPO" in g:
+        tb = chunk(g[b"TOPO"])
+        if len(tb) < 4:
+            raise Reject("R24", "TOPO short")
+        T = struct.unpack_from("<I", tb, 0)[0]
+        if not 1 <= T <= 2 * ncam:
+            raise Reject("R24", "T1")
+        if len(tb) != 4 + 6 * T:
+            raise Reject("R24", "TOPO length")
+        for i in range(T):
+            t = struct.unpack_from("<3H", tb, 4 + 6 * i)
+            if max(t) >= ncam:
+                raise Reject("R24", "T2")
+            if len(set(t)) != 3:
+                raise Reject("R24", "T3")
+            tris.append(t)
+    meta = []
+    if b"META" in g:
+        mb = chunk(g[b"META"])
+        if len(mb) > 1048576 or len(mb) < 4:
+            raise Reject("R25", "META size")
+        cnt = struct.unpack_from("<I", mb, 0)[0]
+        if not 1 <= cnt <= 256:
+            raise Reject("R25", "M1 count")
+        p = 4
+        prevk = None
+        for i in range(cnt):
+            if p + 4 > len(mb):
+                raise Reject("R25", "M1 fill")
+            kl, vl = struct.unpack_from("<HH", mb, p)
+            p += 4
+            if not 1 <= kl <= 255 or p + kl + vl > len(mb):
+                raise Reject("R25", "M1 lengths")
+            k = mb[p:p + kl]
+            v = mb[p + kl:p + kl + vl]
+            p += kl + vl
+            if any(not 0x21 <= b <= 0x7E for b in k):
+                raise Reject("R25", "M2 key bytes")
+            if prevk is not None and not k > prevk:
+                raise Reject("R25", "M3 order")
+            prevk = k
+            meta.append((k, v))
+        if p != len(mb):
+            raise Reject("R25", "M1 fill")
+    sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2}
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if e["camera"] != GLOBAL and tb in sizes:
+            c = cams[e["camera"]]
+            if e["raw_length"] != sizes[tb] * c["width"] * c["height"]:
+                raise Reject("R26", "plane length")
+    # Phase D
+    planes = {}
+    for e in ents:
+        if e["camera"] == GLOBAL:
+            continue
+        tb = e["type"].to_bytes(4, "little")
+        s = chunk(e)
+        if crc32c(s) != e["crc"]:
+            raise Reject("R27", "chunk crc")
+        if e["codec"] == 1:
+            r = zstd_frame_check(s, e["raw_length"])
+            if r:
+                raise Reject(r[0], r[1])
+            d = zstd_decompress(s)
+            if d is None or len(d) != e["raw_length"]:
+                raise Reject("R29", "zstd data")
+        else:
+            d = s
+        if e["filter"] == 1:
+            w = cams[e["camera"]]["width"]
+            ss = 2 if tb == b"DPTH" else 1
+            if len(d) % (w * ss):
+                raise Reject("X-ROWDELTA", "ancillary raw_length not a multiple of width",
+                             "PTLF_E_CHUNK_LENGTH")
+            d = row_undelta(d, w, ss)
+        planes[(e["camera"], tb)] = d
+    # Phase E
+    ends = [align64(64 + 40 * nch)] + [e["offset"] for e in ents]
+    starts = [64 + 40 * nch] + [e["offset"] + e["stored_length"] for e in ents]
+    for a, b in zip(starts, ends[1:]):
+        if any(data[a:b]):
+            raise Reject("R30", "padding")
+    return dict(profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam, nch=nch,
+                fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
+                planes=planes, ents=ents)
+
+# ---------------------------------------------------------------------------
+# relight (spec section 9), integer and float64
+# ---------------------------------------------------------------------------
+
+def rshr(x, n):
+    return (x + (1 << (n - 1))) >> n  # Python >> floors, also for negatives
+
+
+def rdiv(a, b):
+    assert b > 0
+    s = -1 if a < 0 else 1
+    return s * ((2 * abs(a) + b) // (2 * b))
+
+
+def norm_light(L):
+    Lx, Ly, Lz = L
+    assert all(abs(v) <= 1 << 24 for v in L) and any(L)
+    S = Lx * Lx + Ly * Ly + Lz * Lz
+    assert S < 1 << 51
+    n = math.isqrt(S)
+    l = (rdiv(Lx * 16384, n), rdiv(Ly * 16384, n), rdiv(Lz * 16384, n))
+    assert all(abs(v) <= 16384 for v in l)
+    return l, n
+
+
+def hemi(flags, tau, lz):
+    """('front'|'back'|'blend', alpha)"""
+    if not flags & HAS_BACK or (tau > 0 and lz >= tau) or (tau == 0 and lz >= 0):
+        return "front", 0
+    if (tau > 0 and lz <= -tau) or (tau == 0 and lz < 0):
+        return "back", 16384
+    alpha = ((tau - lz) * 16384 + tau) // (2 * tau)
+    assert 0 <= alpha <= 16384
+    return "blend", alpha
+
+
+def relight_int(cam, planes, flags, tau, L):
+    (lx, ly, lz), _ = norm_light(L)
+    m = [rshr(lx * lx, 14), rshr(ly * ly, 14), rshr(lx * ly, 14), lx, ly, 16384]
+    Wf = [rshr(s * mk, 14) for s, mk in zip(cam["fs"], m)]
+    Wb = [rshr(s * mk, 14) for s, mk in zip(cam["bs"], m)]
+    for W, S in ((Wf, cam["fs"]), (Wb, cam["bs"])):
+        assert all(abs(w) <= s for w, s in zip(W, S))
+    mode, alpha = hemi(flags, tau, lz)
+    if mode == "front":
+        F, B = Wf, [0] * 6
+    elif mode == "back":
+        F, B = [0] * 6, Wb
+    else:
+        F = [rshr(w * (16384 - alpha), 14) for w in Wf]
+        B = [rshr(w * alpha, 14) for w in Wb]
+    w, h = cam["width"], cam["height"]
+    n = w * h
+    lf = planes.get(b"LUMF")
+    lb = planes.get(b"LUMB")
+    ch = planes[b"CHRM"]
+    out = bytearray(3 * n)
+    for p in range(n):
+        Ls = 0
+        for k in range(6):
+            if F[k]:
+                Ls += F[k] * (lf[k * n + p] - cam["fb"][k])
+            if B[k]:
+                Ls += B[k] * (lb[k * n + p] - cam["bb"][k])
+        assert abs(Ls) < 1 << 31
+        Y = max(0, rshr(Ls, 10))
+        for c in range(3):
+            cc = ch[c * n + p]
+            assert Y * cc < 1 << 31
+            out[3 * p + c] = min(255, rshr(Y * cc, 14))
+    return bytes(out)
+
+
+def relight_float(cam, planes, flags, tau, L):
+    """float64 evaluation of the same mathematics: the light divided by the
+    spec's n = isqrt(S), exact (unrounded) monomials and blend weight, a_k =
+    scale*(c-bias)/2^24, out = clamp(round(L*chroma)). The hemisphere decision
+    uses the integer lz (so both sides choose the same branch)."""
+    (_, _, lzi), n = norm_light(L)
+    lx, ly, lz = (v / n for v in L)
+    m = [lx * lx, ly * ly, lx * ly, lx, ly, 1.0]
+    mode, _ = hemi(flags, tau, lzi)
+    if mode == "front":
+        af, ab = 1.0, 0.0
+    elif mode == "back":
+        af, ab = 0.0, 1.0
+    else:
+        t = tau / 16384.0
+        ab = min(1.0, max(0.0, (t - lz) / (2 * t)))
+        af = 1.0 - ab
+    w, h = cam["width"], cam["height"]
+    npx = w * h
+    lf = planes.get(b"LUMF")
+    lb = planes.get(b"LUMB")
+    ch = planes[b"CHRM"]
+    out = []
+    for p in range(npx):
+        Ls = 0.0
+        for k in range(6):
+            if af:
+                Ls += af * cam["fs"][k] * (lf[k * npx + p] - cam["fb"][k]) / 2 ** 24 * m[k]
+            if ab:
+                Ls += ab * cam["bs"][k] * (lb[k * npx + p] - cam["bb"][k]) / 2 ** 24 * m[k]
+        Y = max(0.0, Ls)
+        for c in range(3):
+            out.append(min(255, max(0, int(math.floor(Y * ch[c * npx + p] + 0.5)))))
+    return out
+
+
+MAXDIFF = [0]
+
+# ---------------------------------------------------------------------------
+# geometry and content
+# ---------------------------------------------------------------------------
+
+def rot_from_quat(a, b, c, d):
+    n = a * a + b * b + c * c + d * d
+    M = [[a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)],
+         [2 * (b * c + a * d), a * a - b * b + c * c - d * d, 2 * (c * d - a * b)],
+         [2 * (b * d - a * c), 2 * (c * d + a * b), a * a - b * b - c * c + d * d]]
+    return [[Fraction(v, n) for v in row] for row in M]
+
+
+def matvec(M, v):
+    return [sum(M[i][j] * v[j] for j in range(3)) for i in range(3)]
+
+
+def fnorm(v):
+    l = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    return [x / l for x in v]
+
+
+def fcross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def fdot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def camera_frame(p):
+    z = fnorm(p)
+    up = [0.0, 0.0, 1.0] if abs(z[2]) < 0.9 else [0.0, 1.0, 0.0]
+    x = fnorm(fcross(up, z))
+    y = fcross(z, x)
+    return x, y, z
+
+
+def oriented(tris, pts):
+    out = []
+    for a, b, c in tris:
+        pa, pb, pc = pts[a], pts[b], pts[c]
+        nrm = fcross([pb[i] - pa[i] for i in range(3)], [pc[i] - pa[i] for i in range(3)])
+        out.append((a, b, c) if fdot(nrm, pa) > 0 else (a, c, b))
+    return out
+
+
+ROT = rot_from_quat(1, 2, 3, 4)
+
+
+def octahedron():
+    base = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]]
+    pts = [[float(v) for v in matvec(ROT, b)] for b in base]
+    tris = []
+    for xi in (0, 1):
+        for yi in (2, 3):
+            for zi in (4, 5):
+                tris.append((xi, yi, zi))
+    return pts, oriented(tris, pts)
+
+
+def tetrahedron():
+    base = [[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]]
+    pts = [fnorm([float(v) for v in matvec(ROT, b)]) for b in base]
+    tris = [(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)]
+    return pts, oriented(tris, pts)
+
+
+def triangle_ring():
+    pts = [fnorm([float(v) for v in matvec(ROT, b)])
+           for b in ([2, 0, 0], [-1, Fraction(17, 10), 0], [-1, Fraction(-17, 10), 0])]
+    return pts, oriented([(0, 1, 2), (0, 2, 1)], pts)
+
+
+def is_background_geom(i, j, w, h, extent):
+    """r^2 >= 1 of spec section 8.2, decided exactly in integers:
+    u = e*s, s = (2i+1-w)/w, t = (h-2j-1)/h, e = extent/65536."""
+    sn, tn = 2 * i + 1 - w, h - 2 * j - 1
+    return extent * extent * (sn * sn * h * h + tn * tn * w * w) >= (1 << 32) * w * w * h * h
+
+
+def q30(v):
+    return [int(round(x * Q30)) for x in v]
+
+
+def q14(v):
+    return [int(round(x * 16384)) for x in v]
+
+
+def rand_scales(rng):
+    fs, fb = [], []
+    for k in range(6):
+        if k < 5:
+            b = rng.range(96, 160)
+            s = rng.range(60000, 140000)
+        else:
+            b = rng.range(-24, 24)
+            s = rng.range(50000, 70000)
+        assert s * (255 + abs(b)) <= 1 << 27
+        fs.append(s)
+        fb.append(b)
+    return fs, fb
+
+
+EXTREME_F = ([524288, 4064, 262144, 526344, 1, 524288], [-1, -32768, 257, 0, 32767, 1])
+EXTREME_B = ([4064, 524288, 1, 262144, 526344, 524288], [32767, 1, -32768, -257, 0, -1])
+
+
+def make_planes(rng, w, h, bg, has_back, depth, nonzero_bg=False, smooth=False):
+    n = w * h
+    lumf, lumb, chrm = bytearray(6 * n), bytearray(6 * n), bytearray(3 * n)
+    for p in range(n):
+        if bg[p] and not nonzero_bg:
+            continue
+        for k in range(6):
+            if smooth:
+                i, j = p % w, p // w
+                lumf[k * n + p] = (60 + 11 * k + 9 * i + 5 * j + rng.range(0, 3)) & 0xFF
+                lumb[k * n + p] = (200 - 13 * k - 7 * i + 3 * j + rng.range(0, 3)) & 0xFF
+            else:
+                lumf[k * n + p] = rng.byte()
+                lumb[k * n + p] = rng.byte()
+        for c in range(3):
+            chrm[c * n + p] = rng.range(40, 255)
+    planes = {b"LUMF": bytes(lumf), b"CHRM": bytes(chrm)}
+    if has_back:
+        planes[b"LUMB"] = bytes(lumb)
+    if depth is not None:
+        planes[b"DPTH"] = b"".join(struct.pack("<H", d) for d in depth)
+    return planes
+
+
+def ptm2d_model(w, h, seed, lights=(), extreme=False, meta=None, cf=(0, 0)):
+    rng = XorShift32(seed)
+    fs, fb = EXTREME_F if extreme else rand_scales(rng)
+    cam = dict(width=w, height=h, projection=PLANAR, extent=65536, pos=[0, 0, 0],
+               ax=[Q30, 0, 0], ay=[0, Q30, 0], az=[0, 0, Q30], near=0, far=0,
+               fs=list(fs), bs=[0] * 6, fb=list(fb), bb=[0] * 6)
+    cam["planes"] = make_planes(rng, w, h, [False] * (w * h), False, None)
+    return dict(profile=PTM_2D, flags=0, tau=0, lights=list(lights), tris=None,
+                meta=meta, cams=[cam], cf=cf)
+
+
+OBJ_R = 1.5
+RADIUS = 2.0
+
+
+def lf_model(shape, sizes, seed, flags=HAS_BACK | HAS_DEPTH, tau=4096, lights=None,
+             extents=None, cf=(0, 0), extreme_cams=(), nonzero_bg_cams=(), smooth=False,
+             perturb_cams=()):
+    rng = XorShift32(seed)
+    pts, tris = shape()
+    cams = []
+    for ci, p in enumerate(pts):
+        w, h = sizes[ci % len(sizes)]
+        extent = extents[ci % len(extents)] if extents else 65536
+        x, y, z = camera_frame(p)
+        pos = [int(round(v * RADIUS * 65536)) for v in z]
+        ax, ay, az = q30(x), q30(y), q30(z)
+        if ci in perturb_cams:
+            # stretch x by 2^-12 and tilt y towards z by 2^-12: still inside the C3 tolerance
+            ax = [v + (v >> 12) for v in ax]
+            ay = [a + (b >> 12) for a, b in zip(ay, az)]
+        near = int(round((RADIUS - OBJ_R) * 65536))
+        far = int(round((RADIUS + OBJ_R) * 65536))
+        if ci in extreme_cams:
+            fs, fb = EXTREME_F
+            bs, bb = EXTREME_B
+        else:
+            fs, fb = rand_scales(rng)
+            bs, bb = rand_scales(rng)
+        if not flags & HAS_BACK:
+            bs, bb = [0] * 6, [0] * 6
+        cam = dict(width=w, height=h, projection=PARABOLIC, extent=extent, pos=pos,
+                   ax=ax, ay=ay, az=az, near=near, far=far, fs=list(fs), bs=list(bs),
+                   fb=list(fb), bb=list(bb))
+        assert frame_c3(cam), ci
+        # depth by casting the pixel rays at a sphere of radius OBJ_R at the origin
+        e = extent / 65536.0
+        C = [v / 65536.0 for v in pos]
+        X = [v / Q30 for v in ax]
+        Y = [v / Q30 for v in ay]
+        Z = [v / Q30 for v in az]
+        depth, bg = [], []
+        for j in range(h):
+            for i in range(w):
+                if is_background_geom(i, j, w, h, extent):
+                    depth.append(0xFFFF)
+                    bg.append(True)
+                    continue
+                s = 2 * (i + 0.5) / w - 1
+                t = 1 - 2 * (j + 0.5) / h
+                u, v = e * s, e * t
+                r2 = u * u + v * v
+                d = [2 * u / (1 + r2), 2 * v / (1 + r2), -(1 - r2) / (1 + r2)]
+                dw = [d[0] * X[k] + d[1] * Y[k] + d[2] * Z[k] for k in range(3)]
+                b = fdot(C, dw)
+                cc = fdot(C, C) - OBJ_R * OBJ_R
+                disc = b * b - cc
+                if disc < 0:
+                    depth.append(0xFFFF)
+                    bg.append(True)
+                    continue
+                tt = -b - math.sqrt(disc)
+                code = int(round((tt - (near / 65536.0)) / ((far - near) / 65536.0) * 65534))
+                depth.append(min(65534, max(0, code)))
+                bg.append(False)
+        assert not all(bg), "camera %d sees no object" % ci
+        cam["planes"] = make_planes(rng, w, h, bg, flags & HAS_BACK, depth,
+                                    nonzero_bg=ci in nonzero_bg_cams, smooth=smooth)
+        cam["bgmask"] = bg
+        cams.append(cam)
+    if lights is None:
+        lights = default_lights(flags)
+    return dict(profile=LIGHT_FIELD, flags=flags, tau=tau, lights=lights, tris=tris,
+                meta=None, cams=cams, cf=cf)
+
+
+def default_lights(flags):
+    dirs = [(0, 0, 1), (1, 0, 2), (0, 1, 2), (-1, 0, 2), (0, -1, 2), (2, 2, 1), (-3, 1, 1),
+            (1, -3, 1), (1, 0, 0), (0, 1, -1), (-1, 1, -2), (0, 0, -1)]
+    out = []
+    for d in dirs:
+        v = q14(fnorm([float(x) for x in d]))
+        if not flags & HAS_BACK:
+            if v[2] < 0:
+                continue
+            use = 1
+        else:
+            use = 1 if v[2] > 0 else (2 if v[2] < 0 else 3)
+        out.append((v[0], v[1], v[2], use))
+    # a legal near-tolerance light: |v|^2 - 2^28 = 229425 <= 2^18
+    out.append((16391, 0, 0, 3 if flags & HAS_BACK else 1))
+    return out
+
+# ---------------------------------------------------------------------------
+# relight light sets for the .expect files
+# ---------------------------------------------------------------------------
+
+def find_lz(target, xmax=3000):
+    """smallest-magnitude (x, 0, z), x > 0, whose normalised lz equals target exactly"""
+    sgn = 1 if target >= 0 else -1
+    for x in range(1, xmax):
+        for z in range(1, 4 * xmax):
+            (lx, ly, lz), _ = norm_light((x, 0, sgn * z))
+            if lz == target:
+                return (x, 0, sgn * z)
+            if abs(lz) > abs(target):
+                break
+    raise AssertionError("no light for lz=%d" % target)
+
+
+def relight_lights(tau, flags):
+    E24 = 1 << 24
+    L = [(0, 0, 65536),                 # straight on
+         (65536, 0, 1),                 # grazing, just in front
+         (0, -65536, 0),                # grazing, lz = 0 exactly
+         (1000, -2000, -60000),         # strictly back
+         (3, 4, 12),                    # non-normalised, exact n = 13
+         (1000000, -2000000, 500000),   # non-normalised
+         (E24, -E24, E24),              # edge values
+         (-E24, E24, -E24),
+         (E24, 0, -1),                  # lz rounds to 0 from below
+         (1, 1, 0),                     # coarse normalisation: n = 1, lx = ly = 1.0
+         (-7, 3, 2),
+         (-40000, 30000, 20000)]
+    if flags & HAS_BACK and tau > 0:
+        L += [(65536, 0, 4 * tau),          # inside the band
+              (65536, -30000, -3 * tau),    # inside the band, negative
+              find_lz(tau), find_lz(-tau)]  # exactly on the band edges
+        if tau > 1:
+            L.append(find_lz(tau - 1))
+    seen, out = set(), []
+    for l in L:
+        if l not in seen:
+            seen.add(l)
+            out.append(l)
+    return out
+
+# ---------------------------------------------------------------------------
+# valid vectors
+# ---------------------------------------------------------------------------
+
+def meta_entries():
+    kv = [(b"Zeta", b"upper-case keys sort first"), (b"author", b"ptlf conformance"),
+          (b"date", b"2026-12-13"), (b"object", b"\xc3\xa9toile (UTF-8 value)"),
+          (b"producer", b"tests/conformance/gen_vectors.py"), (b"units", b"mm"),
+          (b"x-a", b""), (b"x-ab", b"prefix sorts after x-a")]
+    keys = [k for k, _ in kv]
+    assert keys == sorted(keys)
+    return kv
+
+
+def v_ptm2d_minimal():
+    m = ptm2d_model(2, 1, 0x1001)
+    return m, "PTM_2D 2x1 raw, no lights: the annotated example of spec section 12 (file_size 582)"
+
+
+def v_ptm2d_raw_lights():
+    lights = [(0, 0, 16384, 1), (11585, 0, 11585, 1), (0, -11585, 11585, 1),
+              (-9459, 9459, 9459, 1), (16384, 0, 0, 1)]
+    m = ptm2d_model(8, 6, 0x1002, lights=lights, extreme=True)
+    return m, "PTM_2D 8x6 raw, 5 lights (use 1), extreme legal scales/biases (C5 bound, bias -32768/32767)"
+
+
+def v_ptm2d_zstd():
+    m = ptm2d_model(8, 6, 0x1003, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    return m, "PTM_2D 8x6, LUMF and CHRM zstd"
+
+
+def v_ptm2d_meta():
+    m = ptm2d_model(4, 3, 0x1004, lights=[(0, 0, 16384, 1), (0, 16384, 0, 1)], meta=meta_entries())
+    return m, "PTM_2D 4x3 raw with META: 8 sorted keys (upper-case first, prefix, empty value, UTF-8)"
+
+
+def v_lf_octa_raw():
+    m = lf_model(octahedron, [(6, 4)], 0x2001, tau=4096,
+                 extents=[65536, 16384, 45000, 30000, 65536, 40000])
+    return m, "LIGHT_FIELD octahedron 6 cams 6x4, HAS_BACK|HAS_DEPTH, raw, tau 4096, 13 lights use 1/2/3, TOPO 8"
+
+
+def v_lf_octa_zstd():
+    m = lf_model(octahedron, [(6, 4)], 0x2001, tau=4096,
+                 extents=[65536, 16384, 45000, 30000, 65536, 40000], cf=(1, 0))
+    return m, "as lf_octa_raw with every plane zstd"
+
+
+def v_lf_rowdelta_raw():
+    m = lf_model(tetrahedron, [(6, 4)], 0x2003, tau=2048, extents=[40000], cf=(0, 1), smooth=True)
+    return m, "LIGHT_FIELD tetrahedron 4 cams 6x4, every plane ROW_DELTA, RAW"
+
+
+def v_lf_rowdelta_zstd():
+    m = lf_model(tetrahedron, [(6, 4)], 0x2004, tau=2048, extents=[40000], cf=(1, 1), smooth=True)
+    m["cams"][1]["cf"] = {b"LUMF": (0, 0), b"CHRM": (1, 0), b"DPTH": (0, 1)}
+    return m, "tetrahedron, ROW_DELTA+zstd planes, camera 1 mixing RAW/NONE, ZSTD/NONE, RAW/ROW_DELTA"
+
+
+def v_lf_noback():
+    m = lf_model(tetrahedron, [(4, 3)], 0x2005, flags=HAS_DEPTH, tau=0, extents=[45000, 20000])
+    return m, "LIGHT_FIELD without HAS_BACK (no LUMB, back scales 0), tau 0: back lights use the front set"
+
+
+def v_lf_ancillary():
+    m = lf_model(tetrahedron, [(3, 2)], 0x2006, tau=1000, extents=[30000])
+    m["ganc"] = [(b"xtra", b"global ancillary chunk, RAW", 0, 0)]
+    c0 = m["cams"][0]
+    c0["anc"] = [(b"zaaa", b"numerically first (0x6161617a)", 0, 0),
+                 (b"abcz", b"numerically second (0x7a636261)", 0, 0)]
+    m["cams"][2]["anc"] = [(b"xtra", bytes(range(60)) * 4, 1, 0),          # zstd ancillary
+                           (b"ydlt", bytes((7 * i) & 0xFF for i in range(12)), 0, 1)]  # ROW_DELTA, 12 = 4*width
+    return m, ("ancillary chunks to skip: global 'xtra'; camera 0 'zaaa' then 'abcz' (numeric, not "
+               "lexicographic order); camera 2 zstd 'xtra' and ROW_DELTA 'ydlt'")
+
+
+def v_version_1_3():
+    m = lf_model(triangle_ring, [(2, 2)], 0x2007, tau=500, extents=[40000])
+    m["vmin"] = 3
+    m["cams"][1]["anc"] = [(b"nvel", b"a chunk type a later minor version might define", 0, 0)]
+    return m, "version 1.3 (must be accepted), 3 cameras (minimum), T = 2 closed ring, ancillary 'nvel'"
+
+
+def v_lf_mixed():
+    m = lf_model(tetrahedron, [(2, 1), (3, 5), (8, 6), (7, 2)], 0x2008, tau=3000,
+                 extents=[30000, 16384, 65536, 1], extreme_cams=(1,), nonzero_bg_cams=(2,),
+                 perturb_cams=(3,))
+    return m, ("cameras 2x1, 3x5, 8x6, 7x2, extents 30000/16384/65536/1; camera 1 extreme C5 values; "
+               "camera 2 non-zero codes in background pixels; camera 3 frame near the C3 tolerance")
+
+
+def v_lf_blend():
+    m = lf_model(tetrahedron, [(4, 4)], 0x2009, tau=12000, extents=[50000])
+    return m, "tau_q14 12000 (wide blend band); relights inside the band and on its edges"
+
+
+def v_zstd_frames():
+    m = lf_model(tetrahedron, [(8, 6)], 0x200A, tau=4096, extents=[65536, 35000], cf=(1, 0))
+    notes = []
+    c = m["cams"]
+    # camera 0: LUMF with content checksum; LUMB dictionary id field present but 0;
+    # CHRM FCS in the 8-byte field; DPTH non-single-segment, window 2^23 exactly
+    def reframe(cam, t, **kw):
+        raw = cam["planes"][t]
+        f = zstd_parse(zstd_compress(raw, 19, check=kw.pop("check", False)))
+        fr = zstd_frame(f["block_bytes"], len(raw), checksum_bytes=f["checksum_bytes"], **kw)
+        zstd_assert_legal(fr, len(raw))
+        assert zstd_decompress(fr) == raw
+        cam.setdefault("frames", {})[t] = fr
+    reframe(c[0], b"LUMF", check=True)
+    reframe(c[0], b"LUMB", dictid=0, did_size=1)
+    reframe(c[0], b"CHRM", fcs_size=8)
+    reframe(c[0], b"DPTH", single=False, wdesc=0x68, fcs_size=4)   # 0x68: 2^23
+    # camera 1: LUMF FCS in the 2-byte form (value - 256); LUMB dict id 4-byte field 0;
+    # CHRM hand-made frame of raw + RLE blocks; DPTH window 1 KiB (smallest) non-single-segment
+    reframe(c[1], b"LUMF", fcs_size=2)
+    reframe(c[1], b"LUMB", dictid=0, did_size=4, check=True)
+    raw = c[1]["planes"][b"CHRM"]
+    blocks = zblock(0, raw[:50], False) + zblock(1, raw[50:51], False, rle_size=1) + \
+        zblock(0, raw[51:], True)
+    fr = zstd_frame(blocks, len(raw))
+    zstd_assert_legal(fr, len(raw))
+    assert zstd_decompress(fr) == raw
+    c[1].setdefault("frames", {})[b"CHRM"] = fr
+    reframe(c[1], b"DPTH", single=False, wdesc=0x00, fcs_size=4)
+    assert len(c[1]["planes"][b"DPTH"]) <= 1024
+    return m, ("zstd frame variants that are legal: checksum, Dictionary_ID field = 0 (1 and 4 bytes), "
+               "8- and 2-byte FCS fields, non-single-segment window 2^23 and 1 KiB, raw+RLE blocks")
+
+
+VALID = [
+    ("v01_ptm2d_minimal", v_ptm2d_minimal),
+    ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
+    ("v03_ptm2d_zstd", v_ptm2d_zstd),
+    ("v04_ptm2d_meta", v_ptm2d_meta),
+    ("v05_lf_octa_raw", v_lf_octa_raw),
+    ("v06_lf_octa_zstd", v_lf_octa_zstd),
+    ("v07_lf_rowdelta_raw", v_lf_rowdelta_raw),
+    ("v08_lf_rowdelta_zstd", v_lf_rowdelta_zstd),
+    ("v09_lf_noback", v_lf_noback),
+    ("v10_lf_ancillary", v_lf_ancillary),
+    ("v11_version_1_3", v_version_1_3),
+    ("v12_lf_mixed_sizes", v_lf_mixed),
+    ("v13_lf_blend_band", v_lf_blend),
+    ("v14_zstd_frame_variants", v_zstd_frames),
+]
+
+
+def build(m, **kw):
+    h, es = encode(m)
+    return serialize(h, es, **kw)
+
+
+def expect_valid(name, m, data):
+    info = check_file(data)
+    # decoded planes equal the model's planes
+    for ci, c in enumerate(m["cams"]):
+        for t, raw in c["planes"].items():
+            assert info["planes"][(ci, t)] == raw, (name, ci, t)
+        for t, raw, _, _ in c.get("anc", []):
+            assert info["planes"][(ci, t)] == raw, (name, ci, t)
+        if "bgmask" in c:
+            d = c["planes"][b"DPTH"]
+            for p in range(c["width"] * c["height"]):
+                if is_background_geom(p % c["width"], p // c["width"], c["width"], c["height"],
+                                      c["extent"]):
+                    assert d[2 * p:2 * p + 2] == b"\xff\xff"
+    L = ["# %s: generated by tests/conformance/gen_vectors.py from spec/ptlf-format.md" % name,
+         "expect valid",
+         "profile %d" % info["profile"],
+         "version %d %d" % (info["vmaj"], info["vmin"]),
+         "flags %d" % info["flags"],
+         "camera_count %d" % info["ncam"],
+         "chunk_count %d" % info["nch"],
+         "file_size %d" % info["fsize"],
+         "tau_q14 %d" % info["tau"],
+         "light_count %d" % len(info["lights"]),
+         "triangle_count %d" % len(info["tris"]),
+         "meta_count %d" % len(info["meta"])]
+    for k, v in info["meta"]:
+        L.append("meta %s %d %s" % (k.decode("ascii"), len(v), hx(crc32c(v))))
+    for ci, c in enumerate(info["cams"]):
+        L.append("camera %d width %d height %d projection %d extent_q16 %d" %
+                 (ci, c["width"], c["height"], c["projection"], c["extent"]))
+    for e in info["ents"]:
+        tb = e["type"].to_bytes(4, "little")
+        if e["camera"] != GLOBAL and tb in KNOWN_C:
+            raw = info["planes"][(e["camera"], tb)]
+            L.append("plane %d %s raw_length %d crc %s" % (e["camera"], tb.decode(), len(raw),
+                                                           hx(crc32c(raw))))
+    lights = relight_lights(info["tau"], info["flags"])
+    # every light for cameras 0, 1 and the last one; a subset (straight on, grazing,
+    # back, non-normalised, edge values, band) for the others
+    subset = [l for i, l in enumerate(lights) if i in (0, 1, 3, 5, 6) or i == 12]
+    crcs, lit = set(), set()
+    for ci, c in enumerate(info["cams"]):
+        planes = {t: info["planes"][(ci, t)] for t in KNOWN_C if (ci, t) in info["planes"]}
+        for l in (lights if ci in (0, 1, info["ncam"] - 1) else subset):
+            out = relight_int(c, planes, info["flags"], info["tau"], l)
+            ref = relight_float(c, planes, info["flags"], info["tau"], l)
+            d = max(abs(a - b) for a, b in zip(out, ref))
+            MAXDIFF[0] = max(MAXDIFF[0], d)
+            assert d <= 2, (name, ci, l, d)
+            L.append("relight %d %d %d %d crc %s" % (ci, l[0], l[1], l[2], hx(crc32c(out))))
+            crcs.add(crc32c(out))
+            if any(out[:3 * c["width"] * c["height"]]):
+                lit.add(ci)
+        assert len(crcs) >= 3, (name, ci, "relights hardly differ")
+        crcs = set()
+    assert len(lit) == info["ncam"], (name, "some camera relights to all black")
+    return "\n".join(L) + "\n"
+
+# ---------------------------------------------------------------------------
+# invalid vectors
+# ---------------------------------------------------------------------------
+
+def _P2():
+    return ptm2d_model(2, 1, 0x3001, lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1)])
+
+
+def _P2Z():
+    return ptm2d_model(4, 3, 0x3002, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+
+
+def _P2M():
+    m = ptm2d_model(2, 2, 0x3003, lights=[(0, 0, 16384, 1)])
+    m["meta"] = [(b"author", b"x"), (b"units", b"mm"), (b"x-a", b"1"), (b"x-ab", b"2")]
+    return m
+
+
+def _LF():
+    return lf_model(triangle_ring, [(3, 2), (2, 1)], 0x3004, tau=2048, extents=[40000, 30000],
+                    lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1), (16384, 0, 0, 3), (0, 0, -16384, 2)])
+
+
+def _LFN():
+    return lf_model(triangle_ring, [(2, 1)], 0x3005, flags=HAS_DEPTH, tau=0, extents=[40000],
+                    lights=[(0, 0, 16384, 1), (16384, 0, 0, 1)])
+
+
+_BASES = {}
+
+
+def base(name):
+    if name not in _BASES:
+        _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN}[name]()
+    return copy.deepcopy(_BASES[name])
+
+
+def B(name, mut=None, ents=None, hdr=None, post=None, **kw):
+    m = base(name)
+    if mut:
+        mut(m)
+    h, es = encode(m)
+    if hdr:
+        hdr(h)
+    if ents:
+        es = ents(es) or es
+    data = serialize(h, es, **kw)
+    if post:
+        data = post(data)
+    return data
+
+
+def set_hdr(**f):
+    def fn(h):
+        h.update(f)
+    return fn
+
+
+def patch(off, b):
+    def fn(d):
+        d = bytearray(d)
+        d[off:off + len(b)] = b
+        return bytes(d)
+    return fn
+
+
+def find(es, t, cam=None):
+    t = fourcc(t)
+    for i, e in enumerate(es):
+        if e["type"] == t and (cam is None or e["camera"] == cam):
+            return i
+    raise KeyError(t)
+
+
+def ent_set(t, cam=None, **f):
+    def fn(es):
+        es[find(es, t, cam)].update(f)
+    return fn
+
+
+def ent_del(t, cam=None):
+    def fn(es):
+        del es[find(es, t, cam)]
+    return fn
+
+
+def cam_set(ci=0, **f):
+    def fn(m):
+        m["cams"][ci].update(f)
+    return fn
+
+
+def seq(*fns):
+    def fn(x):
+        for f in fns:
+            r = f(x)
+            if r is not None:
+                x = r
+        return x
+    return fn
+
+
+def flip_chunk_byte(t, cam, at=0, keep_index=True):
+    """change one stored byte of a chunk, leaving its index crc as it was"""
+    def fn(d):
+        es = index_entries(d)
+        e = next(e for e in es if e["type"] == fourcc(t) and e["camera"] == cam)
+        d = bytearray(d)
+        d[e["offset"] + at] ^= 0x01
+        return bytes(d)
+    return fn
+
+
+def set_frame(t, make, ci=0):
+    """replace the stored bytes of camera ci's plane t (a ZSTD chunk) with make(raw)"""
+    def fn(m):
+        c = m["cams"][ci]
+        c.setdefault("frames", {})[t] = make(c["planes"][t])
+    return fn
+
+
+def reheader(raw, **kw):
+    f = zstd_parse(zstd_compress(raw))
+    return zstd_frame(f["block_bytes"], kw.pop("fcs", len(raw)), **kw)
+
+
+def add_entry_after(t_after, cam_after, newe):
+    def fn(es):
+        es.insert(find(es, t_after, cam_after) + 1, newe)
+    return fn
+
+
+def move_entry(t, cam, t_after, cam_after):
+    def fn(es):
+        e = es.pop(find(es, t, cam))
+        es.insert(find(es, t_after, cam_after) + 1, e)
+    return fn
+
+
+def swap_entries(t1, c1, t2, c2):
+    def fn(es):
+        i, j = find(es, t1, c1), find(es, t2, c2)
+        es[i], es[j] = es[j], es[i]
+    return fn
+
+
+def text_mode(a, b):
+    def fn(d):
+        return d.replace(a, b)
+    return fn
+
+
+def bigcam_model():
+    # 1183*1183*6 = 8396934 > 2^23: a single-segment LUMF frame has a window over 2^23
+    m = ptm2d_model(1, 1, 0x3006, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    c = m["cams"][0]
+    c["width"] = c["height"] = 1183
+    n = 1183 * 1183
+    c["planes"] = {b"LUMF": bytes(6 * n), b"CHRM": bytes(3 * n)}
+    raw = c["planes"][b"LUMF"]
+    f = zstd_parse(zstd_compress(raw, 3))
+    fr = zstd_frame(f["block_bytes"], len(raw), single=True, fcs_size=4)
+    assert zstd_frame_check(fr, len(raw)) == ("R28", "window too large")
+    c["frames"] = {b"LUMF": fr}
+    return m
+
+
+def gen_bigcam():
+    m = bigcam_model()
+    c = m["cams"][0]
+    h, es = encode_lazy(m)
+    return serialize(h, es)
+
+
+def encode_lazy(m):
+    # like encode, but the big planes are compressed at a low level to keep it quick
+    c = m["cams"][0]
+    es = [E(b"CAMS", GLOBAL, pack_cam(c)), E(b"LGHT", GLOBAL, pack_lght(m))]
+    for t in (b"LUMF", b"CHRM"):
+        raw = c["planes"][t]
+        e = dict(type=fourcc(t), camera=0, codec=1, filter=0, reserved=0, raw=raw,
+                 raw_length=len(raw), stored=c["frames"][t] if t in c["frames"] else zstd_compress(raw, 3))
+        es.append(e)
+    zstd_assert_legal(es[-1]["stored"], len(c["planes"][b"CHRM"]))
+    h = dict(ident=IDENT, vmaj=1, vmin=0, header_size=64, profile=PTM_2D, flags=0,
+             camera_count=1, reserved=0, index_offset=64)
+    return h, es
+
+
+def lit_overrun(raw):
+    # compressed block: raw literals header claiming 31 literals, only 2 bytes follow
+    return zstd_frame(zblock(2, bytes([31 << 3, 0x41, 0x42]), True), len(raw))
+
+
+def short_frame(raw):
+    f = zstd_parse(zstd_compress(raw[:-1]))
+    return zstd_frame(f["block_bytes"], len(raw))
+
+
+def long_frame(raw):
+    f = zstd_parse(zstd_compress(raw + b"\x00"))
+    return zstd_frame(f["block_bytes"], len(raw))
+
+
+def window_frame(wdesc):
+    def mk(raw):
+        f = zstd_parse(zstd_compress(raw))
+        return zstd_frame(f["block_bytes"], len(raw), single=False, wdesc=wdesc, fcs_size=4)
+    return mk
+
+
+def bad_frame_mutations():
+    return dict(
+        no_fcs=lambda raw: zstd_compress(raw, stream_size=False),
+        fcs_mismatch=lambda raw: zstd_compress(raw + b"\x07"),
+        dictid=lambda raw: reheader(raw, dictid=7, did_size=1),
+        trailing=lambda raw: zstd_compress(raw) + b"\x00\x01\x02",
+        second=lambda raw: zstd_compress(raw) + zstd_compress(raw[:1]),
+        skip_after=lambda raw: zstd_compress(raw) + struct.pack("<II", 0x184D2A50, 4) + b"skip",
+        skip_before=lambda raw: struct.pack("<II", 0x184D2A5F, 4) + b"skip" + zstd_compress(raw),
+        truncated=lambda raw: zstd_compress(raw)[:-2],
+    )
+
+
+def meta_raw(entries, count=None):
+    out = struct.pack("<I", len(entries) if count is None else count)
+    for k, v in entries:
+        out += struct.pack("<HH", len(k), len(v)) + k + v
+    return out
+
+
+def invalid_vectors():
+    Z = bad_frame_mutations()
+    V = []
+
+    def add(name, rule, desc, data, status=None):
+        V.append((name, rule, status or STATUS[rule], desc, data))
+
+    add("r01_empty", "R1", "empty file", lambda: b"")
+    add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
+    add("r01_truncated_63", "R1", "valid PTM_2D cut to 63 bytes", lambda: B("P2")[:63])
+    add("r02_first_byte", "R2", "identifier byte 0 is 0xAC instead of 0xAB", lambda: B("P2", post=patch(0, b"\xac")))
+    add("r02_crlf_to_lf", "R2", "text-mode damage CR LF -> LF over the whole file",
+        lambda: B("P2", post=text_mode(b"\r\n", b"\n")))
+    add("r02_lf_to_crlf", "R2", "text-mode damage LF -> CR LF over the whole file",
+        lambda: B("P2", post=text_mode(b"\n", b"\r\n")))
+    add("r02_ptlf_2", "R2", "identifier reads 'PTLF 2'", lambda: B("P2", post=seq(patch(6, b"2"), fix_header_crc)))
+    add("r03_version_2_0", "R3", "version 2.0", lambda: B("P2", hdr=set_hdr(vmaj=2)))
+    add("r03_version_0_9", "R3", "version 0.9", lambda: B("P2", hdr=set_hdr(vmaj=0, vmin=9)))
+    add("r04_header_crc", "R4", "header_crc with one bit flipped",
+        lambda: B("P2", post=lambda d: patch(60, bytes([d[60] ^ 0x10]))(d)))
+    add("r04_stale_crc", "R4", "file_size changed by +1, header_crc not updated (R4 precedes R7)",
+        lambda: B("P2", post=lambda d: patch(48, struct.pack("<Q", len(d) + 1))(d)))
+    add("r05_header_reserved", "R5", "header reserved field (offset 36) = 1", lambda: B("P2", hdr=set_hdr(reserved=1)))
+    add("r05_flag_bit2", "R5", "flags bit 2 set (LIGHT_FIELD)", lambda: B("LF", hdr=set_hdr(flags=7)))
+    add("r05_flag_bit5", "R5", "flags bit 5 set (PTM_2D)", lambda: B("P2", hdr=set_hdr(flags=32)))
+    add("r06_header_size_68", "R6", "header_size 68", lambda: B("P2", hdr=set_hdr(header_size=68)))
+    add("r06_index_offset_128", "R6", "index_offset 128", lambda: B("P2", hdr=set_hdr(index_offset=128)))
+    add("r06_profile_3", "R6", "profile 3", lambda: B("P2", hdr=set_hdr(profile=3)))
+    add("r06_profile_0", "R6", "profile 0", lambda: B("P2", hdr=set_hdr(profile=0)))
+    add("r06_camera_count_0", "R6", "camera_count 0 (PTM_2D)", lambda: B("P2", hdr=set_hdr(camera_count=0)))
+    add("r06_camera_count_16385", "R6", "camera_count 16385 (LIGHT_FIELD)",
+        lambda: B("LFN", hdr=set_hdr(camera_count=16385)))
+    add("r06_ptm2d_two_cameras", "R6", "PTM_2D with camera_count 2", lambda: B("P2", hdr=set_hdr(camera_count=2)))
+    add("r06_ptm2d_has_depth", "R6", "PTM_2D with flags HAS_DEPTH", lambda: B("P2", hdr=set_hdr(flags=2)))
+    add("r06_ptm2d_has_back", "R6", "PTM_2D with flags HAS_BACK", lambda: B("P2", hdr=set_hdr(flags=1)))
+    add("r06_lf_two_cameras", "R6", "LIGHT_FIELD with camera_count 2", lambda: B("LFN", hdr=set_hdr(camera_count=2)))
+    add("r06_lf_no_depth", "R6", "LIGHT_FIELD with flags HAS_BACK only (no HAS_DEPTH)",
+        lambda: B("LFN", hdr=set_hdr(flags=1)))
+    add("r06_chunk_count_2", "R6", "chunk_count 2", lambda: B("P2", hdr=set_hdr(chunk_count=2)))
+    add("r06_chunk_count_131073", "R6", "chunk_count 131073", lambda: B("P2", hdr=set_hdr(chunk_count=131073)))
+    add("r07_cut_last_chunk", "R7", "file cut in the middle of the last chunk, file_size unchanged",
+        lambda: (lambda d: d[:len(d) - 3])(B("P2")))
+    add("r07_header_only", "R7", "only the 64 header bytes of a valid file", lambda: B("P2")[:64])
+    add("r08_one_trailing_byte", "R8", "one byte appended", lambda: B("P2") + b"\x00")
+    add("r09_chunk_count_13", "R9", "chunk_count 13: 64+40*13 = 584 > file_size 582 (v01-sized file)",
+        lambda: serialize(*(lambda h, es: (dict(h, chunk_count=13), es))(*encode(ptm2d_model(2, 1, 0x1001)))))
+    add("r09_chunk_count_1000", "R9", "chunk_count 1000", lambda: B("P2", hdr=set_hdr(chunk_count=1000)))
+    add("r10_index_crc", "R10", "index_crc with one bit flipped",
+        lambda: B("P2", post=seq(lambda d: patch(56, bytes([d[56] ^ 1]))(d), fix_header_crc)))
+    add("r10_index_byte", "R10", "an index byte (CHRM crc) changed, index_crc not updated",
+        lambda: B("P2", post=lambda d: patch(64 + 3 * 40 + 12, bytes([d[64 + 3 * 40 + 12] ^ 0x80]))(d)))
+    add("r11_index_reserved", "R11", "reserved u16 of index entry 2 (LUMF) = 1",
+        lambda: B("P2", ents=ent_set(b"LUMF", reserved=1)))
+    def anc(t, cam, raw=b"\x01\x02\x03", codec=0, filt=0):
+        e = dict(type=fourcc(t), camera=cam, codec=codec, filter=filt, reserved=0, raw=raw,
+                 raw_length=len(raw), stored=raw)
+        return e
+    add("r12_unknown_critical", "R12", "unknown critical type 'ABCD' in the global group after LGHT",
+        lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"ABCD", GLOBAL))))
+    add("r12_type_digit", "R12", "type '9xyz' (first byte not a letter), camera 0 after CHRM",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"9xyz", 0))))
+    add("r12_type_underscore", "R12", "type '_abc' (0x5F between the letter ranges), global",
+        lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"_abc", GLOBAL))))
+    add("r12_lumb_in_ptm2d", "R12", "LUMB chunk in a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"LUMF", 0, anc(b"LUMB", 0, bytes(72)))))
+    add("r12_dpth_in_ptm2d", "R12", "DPTH chunk in a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"DPTH", 0, bytes(24)))))
+    add("r12_topo_in_ptm2d", "R12", "TOPO chunk in a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"TOPO", GLOBAL, struct.pack("<I3H", 1, 0, 0, 0)))))
+    add("r12_lumb_without_has_back", "R12", "LIGHT_FIELD without HAS_BACK carrying a LUMB for camera 0",
+        lambda: B("LFN", ents=add_entry_after(b"LUMF", 0, anc(b"LUMB", 0, bytes(36)))))
+    add("r12_camera_out_of_range", "R12", "CHRM with camera 1 in a one-camera file",
+        lambda: B("P2", ents=ent_set(b"CHRM", 0, camera=1)))
+    add("r12_cams_in_camera_group", "R12", "CAMS with camera 0 (a global type in a camera group)",
+        lambda: B("P2", ents=ent_set(b"CAMS", camera=0)))
+    add("r12_lumf_global", "R12", "LUMF with camera 0xFFFFFFFF (a plane type in the global group)",
+        lambda: B("P2", ents=ent_set(b"LUMF", camera=GLOBAL)))
+
+    add("r13_swap_lumf_chrm", "R13", "LUMF and CHRM of camera 0 swapped (index and data)",
+        lambda: B("P2", ents=swap_entries(b"LUMF", 0, b"CHRM", 0)))
+    add("r13_swap_cams_lght", "R13", "CAMS and LGHT swapped",
+        lambda: B("P2", ents=swap_entries(b"CAMS", GLOBAL, b"LGHT", GLOBAL)))
+    add("r13_duplicate_chrm", "R13", "CHRM of camera 0 twice",
+        lambda: B("P2", ents=lambda es: es.insert(find(es, b"CHRM", 0), copy.deepcopy(es[find(es, b"CHRM", 0)]))))
+    add("r13_camera_groups_swapped", "R13", "group of camera 1 before the group of camera 0",
+        lambda: B("LFN", ents=lambda es: [e for e in es if e["camera"] == GLOBAL] +
+                  [e for e in es if e["camera"] == 1] + [e for e in es if e["camera"] not in (GLOBAL, 1)]))
+    add("r13_global_after_camera", "R13", "TOPO (global) after the group of camera 0",
+        lambda: B("LFN", ents=move_entry(b"TOPO", GLOBAL, b"DPTH", 0)))
+    add("r13_ancillary_before_critical", "R13", "ancillary 'xtra' before CHRM in camera 0's group",
+        lambda: B("P2", ents=add_entry_after(b"LUMF", 0, anc(b"xtra", 0))))
+    add("r13_ancillary_lexicographic", "R13",
+        "camera 0 ancillary 'abcz' then 'zaaa' (lexicographic, but numerically 0x7a636261 > 0x6161617a)",
+        lambda: B("P2", ents=seq(add_entry_after(b"CHRM", 0, anc(b"abcz", 0)),
+                                 add_entry_after(b"abcz", 0, anc(b"zaaa", 0)))))
+    add("r13_ancillary_duplicate", "R13", "global ancillary 'xtra' twice",
+        lambda: B("P2", ents=seq(add_entry_after(b"LGHT", GLOBAL, anc(b"xtra", GLOBAL)),
+                                 add_entry_after(b"xtra", GLOBAL, anc(b"xtra", GLOBAL)))))
+
+    add("r14_codec_2", "R14", "LUMF codec 2", lambda: B("P2", ents=ent_set(b"LUMF", codec=2)))
+    add("r14_filter_2", "R14", "CHRM filter 2", lambda: B("P2", ents=ent_set(b"CHRM", filter=2)))
+    add("r14_filter_7", "R14", "LUMF filter 7", lambda: B("P2", ents=ent_set(b"LUMF", filter=7)))
+    add("r14_global_zstd", "R14", "LGHT stored as a (well-formed) zstd frame",
+        lambda: B("P2", mut=lambda m: m.update(gcf={b"LGHT": (1, 0)})))
+    add("r14_global_row_delta", "R14", "CAMS with filter ROW_DELTA",
+        lambda: B("P2", ents=ent_set(b"CAMS", filter=1)))
+    add("r14_global_ancillary_zstd", "R14", "global ancillary chunk 'xtra' with codec ZSTD (X2 reading)",
+        lambda: B("P2", mut=lambda m: m.update(ganc=[(b"xtra", bytes(40), 1, 0)])))
+    add("r15_raw_length_mismatch", "R15", "RAW LUMF with raw_length = stored_length + 1",
+        lambda: B("P2", ents=lambda es: es[find(es, b"LUMF")].update(raw_length=len(es[find(es, b"LUMF")]["stored"]) + 1)))
+    add("r15_stored_length_zero", "R15", "ZSTD LUMF with stored_length 0 (empty stored bytes)",
+        lambda: B("P2Z", ents=ent_set(b"LUMF", stored=b"")))
+    add("r15_zstd_over_bound", "R15", "ZSTD CHRM of raw_length 36 with stored_length 1061 > 36+0+1024",
+        lambda: B("P2Z", ents=lambda es: es[find(es, b"CHRM", 0)].update(
+            stored=es[find(es, b"CHRM", 0)]["stored"] + bytes(1061 - len(es[find(es, b"CHRM", 0)]["stored"])))))
+    add("r16_offset_plus_64", "R16", "CHRM placed 64 bytes later than prescribed (offsets, file_size consistent)",
+        lambda: B("P2", ents=ent_set(b"CHRM", gap=64)))
+    add("r16_first_chunk_unaligned", "R16", "first chunk right after the index at 224 instead of 256",
+        lambda: B("P2", first_offset=224))
+    add("r16_no_padding", "R16", "CHRM directly after LUMF without padding (unaligned offset)",
+        lambda: B("P2", ents=ent_set(b"LUMF", no_pad_after=True)))
+    add("r17_missing_chrm", "R17", "PTM_2D without CHRM", lambda: B("P2", ents=ent_del(b"CHRM")))
+    add("r17_missing_lumf", "R17", "PTM_2D without LUMF", lambda: B("P2", ents=ent_del(b"LUMF")))
+    add("r17_missing_lght", "R17", "PTM_2D without LGHT", lambda: B("P2", ents=ent_del(b"LGHT")))
+    add("r17_missing_cams", "R17", "PTM_2D without CAMS", lambda: B("P2", ents=ent_del(b"CAMS")))
+    add("r17_missing_topo", "R17", "LIGHT_FIELD without TOPO", lambda: B("LFN", ents=ent_del(b"TOPO")))
+    add("r17_missing_dpth", "R17", "LIGHT_FIELD, camera 2 without DPTH", lambda: B("LFN", ents=ent_del(b"DPTH", 2)))
+    add("r17_missing_lumb", "R17", "LIGHT_FIELD with HAS_BACK, camera 1 without LUMB",
+        lambda: B("LF", ents=ent_del(b"LUMB", 1)))
+    add("r17_missing_camera_group", "R17", "LIGHT_FIELD, no chunks at all for the last camera",
+        lambda: B("LFN", ents=lambda es: [e for e in es if e["camera"] != 2]))
+    add("r18_bytes_after_last_chunk", "R18", "5 bytes after the last chunk, counted in file_size",
+        lambda: B("P2", trailing=b"\x00\x00\x00\x00\x00"))
+    add("r18_last_chunk_past_end", "R18", "last chunk (ZSTD CHRM) stored_length 8 more than the file holds",
+        lambda: B("P2Z", ents=lambda es: es[-1].update(stored_length=len(es[-1]["stored"]) + 8)))
+    add("r19_cams_crc", "R19", "CAMS index crc wrong (index_crc recomputed)",
+        lambda: B("P2", ents=lambda es: es[0].update(crc=crc32c(es[0]["stored"]) ^ 1)))
+    add("r19_lght_data", "R19", "one LGHT data byte changed, its crc left", lambda: B("P2", post=flip_chunk_byte(b"LGHT", GLOBAL, 9)))
+    add("r19_topo_data", "R19", "one TOPO data byte changed, its crc left", lambda: B("LFN", post=flip_chunk_byte(b"TOPO", GLOBAL, 4)))
+    add("r19_meta_data", "R19", "one META key byte changed, its crc left", lambda: B("P2M", post=flip_chunk_byte(b"META", GLOBAL, 12)))
+    add("r19_global_ancillary_crc", "R19", "global ancillary 'xtra' with a wrong crc (R19 reading)",
+        lambda: B("P2", mut=lambda m: m.update(ganc=[(b"xtra", b"ancillary", 0, 0)]),
+                  ents=lambda es: es[find(es, b"xtra")].update(crc=crc32c(b"ancillary") ^ 0x100)))
+    add("r20_cams_extra_record", "R20", "CAMS with 2 records (288 bytes) in a one-camera file",
+        lambda: B("P2", mut=lambda m: m.update(cams_raw=pack_cam(m["cams"][0]) * 2)))
+    add("r20_cams_short", "R20", "CAMS of 143 bytes", lambda: B("P2", mut=lambda m: m.update(cams_raw=pack_cam(m["cams"][0])[:143])))
+
+    def lfc(ci, **f):
+        return cam_set(ci, **f)
+    add("r21_width_0", "R21", "width 0", lambda: B("P2", mut=cam_set(0, width=0)))
+    add("r21_width_9000", "R21", "width 9000", lambda: B("P2", mut=cam_set(0, width=9000)))
+    add("r21_height_8193", "R21", "height 8193 (LIGHT_FIELD camera 1)", lambda: B("LFN", mut=lfc(1, height=8193)))
+    add("r21_ptm2d_parabolic", "R21", "PTM_2D camera with projection PARABOLIC", lambda: B("P2", mut=cam_set(0, projection=1)))
+    add("r21_lf_planar", "R21", "LIGHT_FIELD camera 2 with projection PLANAR", lambda: B("LFN", mut=lfc(2, projection=0)))
+    add("r21_projection_2", "R21", "LIGHT_FIELD camera 0 with projection 2", lambda: B("LFN", mut=lfc(0, projection=2)))
+    add("r21_extent_0", "R21", "LIGHT_FIELD extent_q16 0", lambda: B("LFN", mut=lfc(1, extent=0)))
+    add("r21_extent_65537", "R21", "LIGHT_FIELD extent_q16 65537", lambda: B("LFN", mut=lfc(0, extent=65537)))
+    add("r21_ptm2d_extent", "R21", "PTM_2D extent_q16 65535", lambda: B("P2", mut=cam_set(0, extent=65535)))
+
+    def lfframe(ci, fn):
+        return lambda m: fn(m["cams"][ci])
+
+    def stretch(c):   # |x|^2 = 2^60 (1 + 2^-10)^2: off by ~2^51 > 2^50
+        c["ax"] = [v + (v >> 10) for v in c["ax"]]
+
+    def skew(c):      # y tilted towards x by 2^-9: x.y ~ 2^51 > 2^50
+        c["ay"] = [a + (b >> 9) for a, b in zip(c["ay"], c["ax"])]
+
+    def lefthanded(c):
+        c["ax"] = [-v for v in c["ax"]]
+    add("r21_axis_not_unit", "R21", "camera 1 axis_x 2^-10 too long (|x.x-2^60| > 2^50)",
+        lambda: B("LFN", mut=lfframe(1, stretch)))
+    add("r21_axes_not_orthogonal", "R21", "camera 2 axis_y tilted towards axis_x (|x.y| > 2^50)",
+        lambda: B("LFN", mut=lfframe(2, skew)))
+    add("r21_left_handed", "R21", "camera 0 axis_x negated: orthonormal but det < 0",
+        lambda: B("LFN", mut=lfframe(0, lefthanded)))
+    add("r21_zero_axis", "R21", "camera 2 axis_z all zero", lambda: B("LFN", mut=lfc(2, az=[0, 0, 0])))
+    add("r21_ptm2d_frame_rotated", "R21", "PTM_2D frame a 90-degree rotation about z (orthonormal, not identity)",
+        lambda: B("P2", mut=cam_set(0, ax=[0, Q30, 0], ay=[-Q30, 0, 0])))
+    add("r21_ptm2d_position", "R21", "PTM_2D position (0,0,1)", lambda: B("P2", mut=cam_set(0, pos=[0, 0, 1])))
+    add("r21_ptm2d_depth_range", "R21", "PTM_2D depth_far_q16 65536", lambda: B("P2", mut=cam_set(0, far=65536)))
+    add("r21_near_equals_far", "R21", "LIGHT_FIELD depth_near = depth_far",
+        lambda: B("LFN", mut=lambda m: m["cams"][1].update(near=m["cams"][1]["far"])))
+    add("r21_near_negative", "R21", "LIGHT_FIELD depth_near_q16 -1", lambda: B("LFN", mut=lfc(2, near=-1)))
+
+    def setk(key, k, v, ci=0):
+        def fn(m):
+            m["cams"][ci][key][k] = v
+        return fn
+    add("r21_scale_zero", "R21", "front_scale_q24[3] = 0", lambda: B("P2", mut=setk("fs", 3, 0)))
+    add("r21_scale_over_c5", "R21", "front scale 524289 with bias -1: 524289*256 > 2^27",
+        lambda: B("P2", mut=seq(setk("fs", 0, 524289), setk("fb", 0, -1))))
+    add("r21_scale_over_c5_bias_min", "R21", "front scale 4065 with bias -32768: 4065*33023 > 2^27",
+        lambda: B("P2", mut=seq(setk("fs", 5, 4065), setk("fb", 5, -32768))))
+    add("r21_back_scale_zero", "R21", "HAS_BACK set, camera 2 back_scale_q24[1] = 0", lambda: B("LF", mut=setk("bs", 1, 0, 2)))
+    add("r21_back_scale_over_c5", "R21", "HAS_BACK set, camera 2 back scale 262145 with bias 257",
+        lambda: B("LF", mut=seq(setk("bs", 4, 262145, 2), setk("bb", 4, 257, 2))))
+    add("r22_camera_reserved", "R22", "camera record reserved byte 10 = 1", lambda: B("P2", mut=cam_set(0, reserved=b"\0\1\0")))
+    add("r22_back_scale_without_back", "R22", "PTM_2D back_scale_q24[0] = 1 (reserved without HAS_BACK)",
+        lambda: B("P2", mut=setk("bs", 0, 1)))
+    add("r22_back_bias_without_back", "R22", "LIGHT_FIELD without HAS_BACK, camera 1 back_bias[5] = -1",
+        lambda: B("LFN", mut=setk("bb", 5, -1, 1)))
+
+    def lights(fn):
+        def mut(m):
+            fn(m)
+        return mut
+    add("r23_light_count_mismatch", "R23", "light_count 3 with 2 light records", lambda: B("P2", mut=lambda m: m.update(light_count=3)))
+    add("r23_lght_short", "R23", "LGHT of 4 bytes", lambda: B("P2", mut=lambda m: m.update(lght_raw=b"\0\0\0\0")))
+    add("r23_light_not_unit", "R23", "light (16392,0,0): |v|^2-2^28 = 262208 > 2^18",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1), (16392, 0, 0, 1)])))
+    add("r23_tau_16384", "R23", "LIGHT_FIELD tau_q14 16384", lambda: B("LFN", mut=lambda m: m.update(tau=16384)))
+    add("r23_tau_in_ptm2d", "R23", "PTM_2D tau_q14 1", lambda: B("P2", mut=lambda m: m.update(tau=1)))
+    add("r23_use_zero", "R23", "a light with use 0", lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 0)])))
+    add("r23_use_back_without_back", "R23", "PTM_2D light with use 3 (bit 1 without HAS_BACK)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 3)])))
+    add("r23_use_reserved_bit", "R23", "light use 0x05 (reserved bit 2)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 5)])), "PTLF_E_RESERVED")
+    add("r23_light_reserved_byte", "R23", "light record reserved byte = 1",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1, 1)])), "PTLF_E_RESERVED")
+    add("r23_lght_reserved", "R23", "LGHT reserved u16 = 1",
+        lambda: B("P2", mut=lambda m: m.update(lght_res=1)), "PTLF_E_RESERVED")
+
+    def tris(t, count=None):
+        def fn(m):
+            m["tris"] = t
+            if count is not None:
+                m["tri_count"] = count
+        return fn
+    TT = [(0, 1, 2), (0, 2, 1)]
+    add("r24_length_mismatch", "R24", "TOPO triangle_count 2 with 1 triangle",
+        lambda: B("LFN", mut=tris(TT[:1], 2)))
+    add("r24_triangle_count_0", "R24", "TOPO triangle_count 0 (raw_length 4)", lambda: B("LFN", mut=tris([])))
+    add("r24_triangle_count_7", "R24", "TOPO with 7 triangles for 3 cameras (> 2*camera_count)",
+        lambda: B("LFN", mut=tris(TT * 3 + [TT[0]])))
+    add("r24_camera_out_of_range", "R24", "triangle (0,1,3) with camera_count 3", lambda: B("LFN", mut=tris(TT[:1] + [(0, 1, 3)])))
+    add("r24_repeated_camera", "R24", "triangle (2,1,2)", lambda: B("LFN", mut=tris([(2, 1, 2)] + TT[1:])))
+    MB = [(b"author", b"x"), (b"units", b"mm"), (b"x-a", b"1"), (b"x-ab", b"2")]
+
+    def meta(raw):
+        return lambda m: m.update(meta_raw=raw)
+    add("r25_keys_unsorted", "R25", "META keys 'units' before 'author'",
+        lambda: B("P2M", mut=meta(meta_raw([MB[1], MB[0], MB[2], MB[3]]))))
+    add("r25_prefix_after", "R25", "META key 'x-ab' before its prefix 'x-a'",
+        lambda: B("P2M", mut=meta(meta_raw([MB[0], MB[1], MB[3], MB[2]]))))
+    add("r25_duplicate_key", "R25", "META key 'units' twice", lambda: B("P2M", mut=meta(meta_raw([MB[0], MB[1], MB[1]]))))
+    add("r25_key_space", "R25", "META key 'my key' (0x20)", lambda: B("P2M", mut=meta(meta_raw([MB[0], (b"my key", b"v")]))))
+    add("r25_key_0x7f", "R25", "META key with byte 0x7F", lambda: B("P2M", mut=meta(meta_raw([MB[0], (b"x\x7f", b"v")]))))
+    add("r25_key_length_0", "R25", "META entry with key_length 0", lambda: B("P2M", mut=meta(meta_raw([(b"", b"v"), MB[0]]))))
+    add("r25_entry_count_0", "R25", "META entry_count 0 (raw_length 4)", lambda: B("P2M", mut=meta(meta_raw([]))))
+    add("r25_count_too_big", "R25", "META entry_count 5 with 4 entries", lambda: B("P2M", mut=meta(meta_raw(MB, 5))))
+    add("r25_trailing_byte", "R25", "META with one byte after its last entry", lambda: B("P2M", mut=meta(meta_raw(MB) + b"\0")))
+    add("r25_value_overrun", "R25", "META last value_length 1 past raw_length",
+        lambda: B("P2M", mut=meta(meta_raw(MB)[:-1])))
+    add("r26_lumf_raw_length", "R26", "RAW LUMF of 18 bytes (6*2*1 + 6) for a 2x1 camera",
+        lambda: B("P2", mut=lambda m: m["cams"][0]["planes"].update({b"LUMF": m["cams"][0]["planes"][b"LUMF"] + bytes(6)})))
+    add("r26_dpth_short", "R26", "RAW DPTH of 2*w*h - 2 bytes (LIGHT_FIELD camera 2)",
+        lambda: B("LFN", mut=lambda m: m["cams"][2]["planes"].update({b"DPTH": m["cams"][2]["planes"][b"DPTH"][:-2]})))
+    add("r26_zstd_raw_length", "R26", "ZSTD CHRM whose raw_length field (and frame content size) is 37 for 36",
+        lambda: B("P2Z", mut=lambda m: m["cams"][0]["planes"].update({b"CHRM": m["cams"][0]["planes"][b"CHRM"] + b"\x05"})))
+    add("r27_lumf_data", "R27", "one LUMF data byte changed (RAW), its crc left",
+        lambda: B("P2", post=flip_chunk_byte(b"LUMF", 0, 5)))
+    add("r27_dpth_crc", "R27", "last camera's DPTH index crc wrong (index_crc recomputed)",
+        lambda: B("LFN", ents=lambda es: es[-1].update(crc=crc32c(es[-1]["stored"]) ^ 0x80000000)))
+    add("r27_zstd_data", "R27", "one byte of a ZSTD CHRM frame changed, its crc left",
+        lambda: B("P2Z", post=flip_chunk_byte(b"CHRM", 0, 6)))
+    add("r27_ancillary_crc", "R27", "per-camera ancillary 'xtra' with a wrong crc (decoded in phase D)",
+        lambda: B("P2", mut=lambda m: m["cams"][0].update(anc=[(b"xtra", b"ancillary", 0, 0)]),
+                  ents=lambda es: es[-1].update(crc=crc32c(b"ancillary") ^ 1)))
+    add("r28_no_content_size", "R28", "LUMF frame without Frame_Content_Size (zstd from a pipe)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["no_fcs"])))
+    add("r28_content_size_mismatch", "R28", "CHRM frame with Frame_Content_Size raw_length+1",
+        lambda: B("P2Z", mut=set_frame(b"CHRM", Z["fcs_mismatch"])))
+    add("r28_dictionary_id", "R28", "LUMF frame with Dictionary_ID 7",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["dictid"])))
+    add("r28_window_2_24", "R28", "LUMF non-single-segment frame, window 2^24",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", window_frame(0x70))))
+    add("r28_window_just_over", "R28", "LUMF non-single-segment frame, window 2^23 + 2^20",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", window_frame(0x69))))
+    add("r28_single_segment_over", "R28",
+        "PTM_2D 1183x1183: single-segment LUMF frame, window = content size 8396934 > 2^23",
+        gen_bigcam)
+    add("r28_trailing_garbage", "R28", "LUMF frame followed by 3 garbage bytes (inside stored_length)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["trailing"])))
+    add("r28_second_frame", "R28", "CHRM frame followed by a second complete frame",
+        lambda: B("P2Z", mut=set_frame(b"CHRM", Z["second"])))
+    add("r28_skippable_after", "R28", "LUMF frame followed by a skippable frame",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["skip_after"])))
+    add("r28_skippable_before", "R28", "skippable frame before the LUMF frame",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["skip_before"])))
+    add("r28_truncated_frame", "R28", "LUMF frame missing its last 2 bytes (frame ends past stored_length)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["truncated"])))
+    add("r29_literals_overrun", "R29", "CHRM compressed block whose raw literals claim 31 bytes, block holds 2",
+        lambda: B("P2Z", mut=set_frame(b"CHRM", lit_overrun)))
+    add("r29_decodes_short", "R29", "LUMF frame with content size raw_length whose blocks give raw_length-1 bytes",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", short_frame)))
+    add("r29_decodes_long", "R29", "LUMF frame with content size raw_length whose blocks give raw_length+1 bytes",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", long_frame)))
+    add("r30_pad_after_index", "R30", "padding byte between index and first chunk = 0x01",
+        lambda: B("P2", post=patch(230, b"\x01")))
+    add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk (LIGHT_FIELD) = 0x80",
+        lambda: (lambda d: patch(next(e["offset"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")) - 1, b"\x80")(d))(B("LFN")))
+    return V
+
+# ---------------------------------------------------------------------------
+# driver
+# ---------------------------------------------------------------------------
+
+def generate(outdir):
+    table = []
+    os.makedirs(os.path.join(outdir, "valid"), exist_ok=True)
+    os.makedirs(os.path.join(outdir, "invalid"), exist_ok=True)
+    for name, fn in VALID:
+        m, desc = fn()
+        data = build(m)
+        exp = expect_valid(name, m, data)
+        with open(os.path.join(outdir, "valid", name + ".ptlf"), "wb") as f:
+            f.write(data)
+        with open(os.path.join(outdir, "valid", name + ".expect"), "w") as f:
+            f.write(exp)
+        table.append(("valid/" + name, "valid", desc, len(data)))
+    names = set()
+    for name, rule, status, desc, mk in invalid_vectors():
+        assert name not in names, name
+        names.add(name)
+        data = mk()
+        stage = stage_of(rule)
+        try:
+            check_file(data)
+            raise AssertionError("%s: checker accepted an invalid vector" % name)
+        except Reject as r:
+            got = (r.rule, r.status, stage_of(r.rule) if r.rule.startswith("R") else "?")
+            assert got == (rule, status, stage), (name, got, (rule, status, stage), r.why)
+        with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
+            f.write(data)
+        with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
+            f.write("# %s: %s\nexpect invalid\nrule %s\nstatus %s\nstage %s\n" %
+                    (name, desc, rule, status, stage))
+        table.append(("invalid/" + name, "%s %s (%s)" % (rule, status, stage), desc, len(data)))
+    return table
+
+
+def tree_files(d):
+    out = {}
+    for sub in ("valid", "invalid"):
+        p = os.path.join(d, sub)
+        if os.path.isdir(p):
+            for n in sorted(os.listdir(p)):
+                with open(os.path.join(p, n), "rb") as f:
+                    out[sub + "/" + n] = f.read()
+    return out
+
+
+def selftest():
+    # spec section 12: the minimal example is 582 bytes with chunks at 256, 448, 512, 576
+    d = build(ptm2d_model(2, 1, 0x1001))
+    assert len(d) == 582
+    assert [e["offset"] for e in index_entries(d)] == [256, 448, 512, 576]
+    assert d[0x40:0x44] == b"CAMS" and struct.unpack_from("<I", d, 0x40)[0] == 0x534D4143
+    # rshr / rdiv semantics
+    assert rshr(-3, 1) == -1 and rshr(-1, 1) == 0 and rshr(3, 1) == 2 and rshr(-2, 2) == 0
+    assert rdiv(-3, 2) == -2 and rdiv(3, 2) == 2 and rdiv(-1, 3) == 0 and rdiv(5, 10) == 1
+    assert row_undelta(row_delta(bytes(range(12)), 4, 1), 4, 1) == bytes(range(12))
+    assert row_undelta(row_delta(bytes(range(16)), 2, 2), 2, 2) == bytes(range(16))
+
+
+def main(argv):
+    selftest()
+    if "--check" in argv:
+        tmp = tempfile.mkdtemp(prefix="ptlf-vectors-")
+        try:
+            generate(tmp)
+            a, b = tree_files(tmp), tree_files(HERE)
+            bad = sorted(set(a) ^ set(b)) + sorted(k for k in set(a) & set(b) if a[k] != b[k])
+            if bad:
+                for k in bad:
+                    print("differs: " + k, file=sys.stderr)
+                return 1
+            print("conformance vectors up to date (%d files), max relight |int-float| = %d LSB"
+                  % (len(a), MAXDIFF[0]))
+            return 0
+        finally:
+            shutil.rmtree(tmp)
+    table = generate(HERE) if "--table" not in argv else generate(tempfile.mkdtemp())
+    if "--table" in argv:
+        print("| vector | expect | what it exercises / which rule it breaks | bytes |")
+        print("|---|---|---|---:|")
+        for n, e, d, sz in table:
+            print("| `%s` | %s | %s | %d |" % (n, e, d.replace("|", "\\|"), sz))
+    # stale files from earlier runs
+    made = set()
+    for n, _, _, _ in table:
+        made.add(n + ".ptlf")
+        made.add(n + ".expect")
+    if "--table" not in argv:
+        for k in tree_files(HERE):
+            if k not in made:
+                os.remove(os.path.join(HERE, k))
+        total = sum(len(v) for v in tree_files(HERE).values())
+        print("wrote %d vectors (%d bytes), max relight |int-float| = %d LSB"
+              % (len(table), total, MAXDIFF[0]))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
