@@ -296,7 +296,7 @@ static ptlf_status check_index(ptlf_decoder *d)
         if (c.codec > PTLF_CODEC_ZSTD || c.filter > PTLF_FILTER_ROW_DELTA)
             return ptlf_fail(d, PTLF_E_CODEC, i);
         if (global && (c.filter != PTLF_FILTER_NONE ||
-                       (known && c.codec != PTLF_CODEC_RAW)))
+                       c.codec != PTLF_CODEC_RAW)) /* X2 */
             return ptlf_fail(d, PTLF_E_CODEC, i);
         /* R15: lengths */
         if (c.stored_length == 0 ||

@@ -52,17 +52,27 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     int i;
     if (!cam || !light || !s || tau_q14 >= 16384u)
         return PTLF_E_ARGUMENT;
-    for (i = 0; i < 3; i++)
+    int64_t L[3], mag = 0;
+    for (i = 0; i < 3; i++) {
         if (light[i] > lim || light[i] < -lim)
             return PTLF_E_ARGUMENT;
-    n = isqrt64((uint64_t)((int64_t)light[0] * light[0] +
-                           (int64_t)light[1] * light[1] +
-                           (int64_t)light[2] * light[2]));
-    if (n == 0)
+        L[i] = light[i];
+        if ((L[i] < 0 ? -L[i] : L[i]) > mag)
+            mag = L[i] < 0 ? -L[i] : L[i];
+    }
+    if (mag == 0)
         return PTLF_E_ARGUMENT;
-    lx = rdiv((int64_t)light[0] * 16384, n);
-    ly = rdiv((int64_t)light[1] * 16384, n);
-    lz = rdiv((int64_t)light[2] * 16384, n);
+    /* Scale up until the largest component is in (2^23, 2^24]: the result
+     * then does not depend on the caller's scale (spec §9.1). */
+    while (mag * 2 <= lim) {
+        mag *= 2;
+        for (i = 0; i < 3; i++)
+            L[i] *= 2;
+    }
+    n = isqrt64((uint64_t)(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]));
+    lx = rdiv(L[0] * 16384, n);
+    ly = rdiv(L[1] * 16384, n);
+    lz = rdiv(L[2] * 16384, n);
     m[0] = (int32_t)ptlf_rshr64((int64_t)lx * lx, 14);
     m[1] = (int32_t)ptlf_rshr64((int64_t)ly * ly, 14);
     m[2] = (int32_t)ptlf_rshr64((int64_t)lx * ly, 14);

@@ -97,8 +97,8 @@ ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
         } else {
             uint64_t left = c->stored_length - pos;
             size_t m = left < d->lim.io_block ? (size_t)left : d->lim.io_block;
-            if (m == 0)
-                return ptlf_fail(d, PTLF_E_ZSTD_DATA, c->index); /* cut */
+            if (m == 0) /* the frame goes on past stored_length */
+                return ptlf_fail(d, PTLF_E_ZSTD_FRAME, c->index); /* R28 */
             s = ptlf_read(d, c->offset + pos, d->ws, m);
             if (s != PTLF_OK)
                 return ptlf_fail(d, s, c->index);
@@ -128,8 +128,8 @@ ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
                 return ptlf_fail(d, PTLF_E_ZSTD_DATA, c->index);
             return PTLF_OK;
         }
-        if (d->mem && pos == c->stored_length)
-            return ptlf_fail(d, PTLF_E_ZSTD_DATA, c->index); /* cut short */
+        if (d->mem && pos == c->stored_length) /* frame cut short */
+            return ptlf_fail(d, PTLF_E_ZSTD_FRAME, c->index); /* R28 */
     }
 }
 
