@@ -265,6 +265,7 @@ typedef struct ptlf_relight_setup {
     int32_t wf[6], wb[6]; /* F_k and B_k of spec §9.3 */
     int32_t k;            /* -sum F_k*bf_k - sum B_k*bb_k */
     uint8_t use_front, use_back;
+    uint16_t alpha_q14;             /* back weight of the blend (Eq. 10) */
     int16_t lx_q14, ly_q14, lz_q14; /* the normalised light */
 } ptlf_relight_setup;
 
@@ -280,6 +281,35 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
                               size_t stride);
+
+/* ---- RTI viewer enhancement modes (informative, not bit-exact) ---- */
+
+typedef enum ptlf_mode {
+    PTLF_MODE_DEFAULT = 0,      /* spec §9, the same as ptlf_relight_rows */
+    PTLF_MODE_DIFFUSE_GAIN = 1, /* steepen the polynomial about its normal */
+    PTLF_MODE_SPECULAR = 2,     /* Blinn-Phong highlight from the normal */
+    PTLF_MODE_NORMALS = 3       /* the normal as colour, (n + 1) / 2 */
+} ptlf_mode;
+
+typedef struct ptlf_mode_params {
+    uint32_t mode;     /* ptlf_mode */
+    uint32_t gain_q8;  /* diffuse gain, 256..2560 (1.0..10.0); default 2.0 */
+    uint32_t kd_q14;   /* specular: diffuse weight, default 0.4 */
+    uint32_t ks_q14;   /* specular: specular weight, default 0.7 */
+    uint32_t exponent; /* specular exponent, 1..1000, default 75 */
+} ptlf_mode_params;
+
+void ptlf_mode_defaults(ptlf_mode_params *mp);
+
+/* Relight rows in a mode. The normal is that of the polynomial's maximum
+ * (RTIViewer's calculateNormal): per pixel one division and one square
+ * root, so these modes run several times slower than §9. */
+ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
+                                   const ptlf_camera *cam,
+                                   const ptlf_planes *p,
+                                   const ptlf_mode_params *mp, uint32_t row0,
+                                   uint32_t rows, ptlf_pixel_format fmt,
+                                   void *dst, size_t stride);
 
 /* A world direction (q16) into a camera's frame (q16): (w.x, w.y, w.z). */
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],

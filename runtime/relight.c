@@ -83,12 +83,15 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     weights(cam->scale_q24[1], m, wb);
     s->use_front = 1;
     s->use_back = 0;
+    s->alpha_q14 = 0;
     if (has_back && ((tau > 0 && lz < tau) || (tau == 0 && lz < 0))) {
         if ((tau > 0 && lz <= -tau) || tau == 0) {
             s->use_front = 0; /* back hemisphere alone */
             s->use_back = 1;
+            s->alpha_q14 = 16384;
         } else { /* blend band, spec Eq. 10 */
             int64_t alpha = ((int64_t)(tau - lz) * 16384 + tau) / (2 * tau);
+            s->alpha_q14 = (uint16_t)alpha;
             for (i = 0; i < 6; i++) {
                 wf[i] = ptlf_rshr64(wf[i] * (16384 - alpha), 14);
                 wb[i] = ptlf_rshr64(wb[i] * alpha, 14);

@@ -17,6 +17,7 @@ static void usage(FILE *f)
             "  verify FILE...         check every rule of the format\n"
             "  synth -o FILE [...]    build the built-in demo scene\n"
             "  import IN.ptm -o OUT   HP PTM into a PTM_2D container\n"
+            "  relight FILE --light X,Y,Z -o OUT.png   relight a camera\n"
             "  export IN [--camera N] -o OUT.ptm   a camera as HP PTM\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
@@ -46,6 +47,8 @@ int main(int argc, char **argv)
         return cmd_info(argc - 2, argv + 2);
     if (!strcmp(argv[1], "verify"))
         return cmd_verify(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "relight"))
+        return cmd_relight(argc - 2, argv + 2);
     if (!strcmp(argv[1], "import"))
         return cmd_import(argc - 2, argv + 2);
     if (!strcmp(argv[1], "export"))

@@ -1,0 +1,270 @@
+/*
+ * cmd_relight.c - `ptlf relight FILE --light x,y,z [--camera N]
+ * [--mode MODE] -o out.png` and `--light-sweep N`: one camera of a
+ * container (or the 2D PTM) relit by the runtime, as PNG.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "open_container.h"
+#include "png_out.h"
+
+static int parse_vec3(const char *s, double v[3])
+{
+    char *end;
+    int i;
+    for (i = 0; i < 3; i++) {
+        v[i] = strtod(s, &end);
+        if (end == s || !isfinite(v[i]))
+            return -1;
+        s = end;
+        if (i < 2) {
+            if (*s != ',')
+                return -1;
+            s++;
+        }
+    }
+    return *s ? -1 : 0;
+}
+
+/* A direction as the runtime's integer light: unit length times 2^24. */
+static int to_light(const double v[3], int32_t l[3])
+{
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    int i;
+    if (!(n > 1e-12))
+        return -1;
+    for (i = 0; i < 3; i++)
+        l[i] = (int32_t)lround(v[i] / n * 16777216.0);
+    return 0;
+}
+
+typedef struct relight_job {
+    ptlf_camera cam;
+    ptlf_planes planes;
+    ptlf_mode_params mode;
+    ptlf_info info;
+    int world;
+} relight_job;
+
+/* Relight into rgb (w*h*3); background pixels of a camera with depth get
+ * a neutral grey so the object stands out. */
+static int render(relight_job *j, const double light[3], uint8_t *rgb)
+{
+    ptlf_relight_setup s;
+    int32_t l[3], lc[3];
+    ptlf_status st;
+    size_t px = (size_t)j->cam.width * j->cam.height, i;
+    if (to_light(light, l) != 0)
+        return -1;
+    if (j->world) {
+        int32_t q16[3] = {l[0] >> 8, l[1] >> 8, l[2] >> 8};
+        ptlf_world_to_camera(&j->cam, q16, lc);
+    } else {
+        memcpy(lc, l, sizeof lc);
+    }
+    st = ptlf_relight_prepare(&j->cam, j->info.flags & PTLF_FLAG_HAS_BACK,
+                              j->info.tau_q14, lc, &s);
+    if (st == PTLF_OK)
+        st = ptlf_relight_rows_mode(&s, &j->cam, &j->planes, &j->mode, 0,
+                                    j->cam.height, PTLF_RGB888, rgb,
+                                    (size_t)j->cam.width * 3);
+    if (st != PTLF_OK) {
+        fprintf(stderr, "ptlf relight: %s\n", ptlf_status_message(st));
+        return -1;
+    }
+    if (j->planes.depth_le)
+        for (i = 0; i < px; i++)
+            if (j->planes.depth_le[2 * i] == 0xff &&
+                j->planes.depth_le[2 * i + 1] == 0xff)
+                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 40;
+    return 0;
+}
+
+static int usage(void)
+{
+    fprintf(stderr,
+            "usage: ptlf relight FILE (--light X,Y,Z | --light-sweep N) -o OUT.png\n"
+            "       [--camera N] [--world] [--mode default|diffuse-gain|specular|normals]\n"
+            "       [--gain G] [--kd KD] [--ks KS] [--exponent E]\n");
+    return 2;
+}
+
+int cmd_relight(int argc, char **argv)
+{
+    const char *path = NULL, *out = NULL;
+    double light[3] = {0, 0, 1};
+    int have_light = 0, rc = 1, i;
+    unsigned long camera = 0, sweep = 0;
+    relight_job j;
+    container c;
+    uint8_t *buf = NULL;
+    size_t need;
+    char err[512];
+    memset(&j, 0, sizeof j);
+    ptlf_mode_defaults(&j.mode);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        char *end = NULL;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage();
+            return 0;
+        } else if (!strcmp(a, "--world")) {
+            j.world = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (path)
+                return usage();
+            path = a;
+            continue;
+        }
+        if (!v) {
+            fprintf(stderr, "ptlf relight: %s needs a value\n", a);
+            return 2;
+        }
+        i++;
+        if (!strcmp(a, "-o"))
+            out = v;
+        else if (!strcmp(a, "--light")) {
+            if (parse_vec3(v, light) != 0 ||
+                sqrt(light[0] * light[0] + light[1] * light[1] +
+                     light[2] * light[2]) < 1e-9) {
+                fprintf(stderr, "ptlf relight: --light takes a non-zero "
+                                "X,Y,Z\n");
+                return 2;
+            }
+            have_light = 1;
+        } else if (!strcmp(a, "--light-sweep")) {
+            sweep = strtoul(v, &end, 10);
+            if (*end || sweep < 1 || sweep > 256) {
+                fprintf(stderr, "ptlf relight: --light-sweep takes 1..256\n");
+                return 2;
+            }
+        } else if (!strcmp(a, "--camera")) {
+            camera = strtoul(v, &end, 10);
+            if (*end) {
+                fprintf(stderr, "ptlf relight: --camera takes a number\n");
+                return 2;
+            }
+        } else if (!strcmp(a, "--mode")) {
+            if (!strcmp(v, "default"))
+                j.mode.mode = PTLF_MODE_DEFAULT;
+            else if (!strcmp(v, "diffuse-gain"))
+                j.mode.mode = PTLF_MODE_DIFFUSE_GAIN;
+            else if (!strcmp(v, "specular"))
+                j.mode.mode = PTLF_MODE_SPECULAR;
+            else if (!strcmp(v, "normals"))
+                j.mode.mode = PTLF_MODE_NORMALS;
+            else {
+                fprintf(stderr, "ptlf relight: unknown mode '%s'\n", v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--gain") || !strcmp(a, "--kd") ||
+                   !strcmp(a, "--ks") || !strcmp(a, "--exponent")) {
+            double x = strtod(v, &end);
+            if (*end || !isfinite(x)) {
+                fprintf(stderr, "ptlf relight: %s takes a number\n", a);
+                return 2;
+            }
+            if (!strcmp(a, "--gain") && x >= 1 && x <= 10)
+                j.mode.gain_q8 = (uint32_t)lround(x * 256);
+            else if (!strcmp(a, "--kd") && x >= 0 && x <= 1)
+                j.mode.kd_q14 = (uint32_t)lround(x * 16384);
+            else if (!strcmp(a, "--ks") && x >= 0 && x <= 1)
+                j.mode.ks_q14 = (uint32_t)lround(x * 16384);
+            else if (!strcmp(a, "--exponent") && x >= 1 && x <= 1000)
+                j.mode.exponent = (uint32_t)lround(x);
+            else {
+                fprintf(stderr, "ptlf relight: %s out of range (gain 1..10, "
+                                "kd and ks 0..1, exponent 1..1000)\n", a);
+                return 2;
+            }
+        } else {
+            fprintf(stderr, "ptlf relight: unknown option '%s'\n", a);
+            return 2;
+        }
+    }
+    if (!path || !out || (!have_light && !sweep))
+        return usage();
+    if (container_open(&c, path) != 0) {
+        container_close(&c);
+        return 1;
+    }
+    ptlf_get_info(&c.dec, &j.info);
+    if (camera >= j.info.camera_count) {
+        fprintf(stderr, "ptlf relight: %s has %u cameras; no camera %lu\n",
+                path, j.info.camera_count, camera);
+        goto done;
+    }
+    if (ptlf_get_camera(&c.dec, (uint32_t)camera, &j.cam) != PTLF_OK ||
+        ptlf_camera_buffer_size(&c.dec, (uint32_t)camera, &need) != PTLF_OK)
+        goto done;
+    buf = malloc(need ? need : 1);
+    if (!buf) {
+        fprintf(stderr, "ptlf relight: out of memory\n");
+        goto done;
+    }
+    {
+        ptlf_status st = ptlf_decode_camera(&c.dec, (uint32_t)camera,
+                                            &j.planes, buf, need, 0);
+        if (st != PTLF_OK) {
+            report_status(&c, "cannot decode", st);
+            goto done;
+        }
+    }
+    if (!sweep) {
+        uint8_t *rgb = malloc((size_t)j.cam.width * j.cam.height * 3);
+        if (!rgb || render(&j, light, rgb) != 0) {
+            free(rgb);
+            goto done;
+        }
+        if (png_write_rgb(out, rgb, j.cam.width, j.cam.height, err,
+                          sizeof err) != 0) {
+            fprintf(stderr, "ptlf relight: %s\n", err);
+            free(rgb);
+            goto done;
+        }
+        free(rgb);
+    } else {
+        /* N lights around the camera's axis at 35 degrees of elevation
+         * (for a light field: and then the back hemisphere too). */
+        size_t px3 = (size_t)j.cam.width * j.cam.height * 3;
+        uint8_t **tiles = calloc(sweep, sizeof *tiles), *sheet;
+        uint32_t k, sw, sh, cols = (uint32_t)ceil(sqrt((double)sweep));
+        int bad = !tiles;
+        for (k = 0; !bad && k < sweep; k++) {
+            double az = 2 * M_PI * k / (double)sweep, el = 35 * M_PI / 180;
+            double l[3];
+            if (j.info.flags & PTLF_FLAG_HAS_BACK)
+                el = (k % 2 ? -35.0 : 35.0) * M_PI / 180;
+            l[0] = cos(el) * cos(az);
+            l[1] = cos(el) * sin(az);
+            l[2] = sin(el);
+            tiles[k] = malloc(px3);
+            bad = !tiles[k] || render(&j, l, tiles[k]) != 0;
+        }
+        sheet = bad ? NULL
+                    : contact_sheet((const uint8_t *const *)tiles,
+                                    (uint32_t)sweep, j.cam.width,
+                                    j.cam.height, cols, 4, 255, &sw, &sh);
+        if (sheet && png_write_rgb(out, sheet, sw, sh, err, sizeof err) != 0) {
+            fprintf(stderr, "ptlf relight: %s\n", err);
+            bad = 1;
+        }
+        for (k = 0; tiles && k < sweep; k++)
+            free(tiles[k]);
+        free(tiles);
+        free(sheet);
+        if (bad || !sheet)
+            goto done;
+    }
+    rc = 0;
+done:
+    free(buf);
+    container_close(&c);
+    return rc;
+}
