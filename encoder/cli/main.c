@@ -18,6 +18,7 @@ static void usage(FILE *f)
             "  synth -o FILE [...]    build the built-in demo scene\n"
             "  import IN.ptm -o OUT   HP PTM into a PTM_2D container\n"
             "  relight FILE --light X,Y,Z -o OUT.png   relight a camera\n"
+            "  fit --lp CAPTURES.lp -o OUT.ptlf        PTM from photographs\n"
             "  export IN [--camera N] -o OUT.ptm   a camera as HP PTM\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
@@ -47,6 +48,8 @@ int main(int argc, char **argv)
         return cmd_info(argc - 2, argv + 2);
     if (!strcmp(argv[1], "verify"))
         return cmd_verify(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "fit"))
+        return cmd_fit(argc - 2, argv + 2);
     if (!strcmp(argv[1], "relight"))
         return cmd_relight(argc - 2, argv + 2);
     if (!strcmp(argv[1], "import"))

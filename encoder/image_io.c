@@ -1,0 +1,129 @@
+/*
+ * image_io.c - see image_io.h.
+ */
+#include "image_io.h"
+
+#include <errno.h>
+#include <png.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jpeglib.h>
+
+static int read_png(const char *path, uint64_t max_pixels, rgb_image *img,
+                    char *err, size_t cap)
+{
+    png_image im;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&im, path)) {
+        snprintf(err, cap, "%s: %s", path, im.message);
+        return -1;
+    }
+    if ((uint64_t)im.width * im.height > max_pixels) {
+        snprintf(err, cap, "%s: %ux%u is too large", path, im.width,
+                 im.height);
+        png_image_free(&im);
+        return -1;
+    }
+    im.format = PNG_FORMAT_RGB;
+    img->width = im.width;
+    img->height = im.height;
+    img->rgb = malloc(PNG_IMAGE_SIZE(im));
+    if (!img->rgb) {
+        snprintf(err, cap, "%s: out of memory", path);
+        png_image_free(&im);
+        return -1;
+    }
+    if (!png_image_finish_read(&im, NULL, img->rgb, 0, NULL)) {
+        snprintf(err, cap, "%s: %s", path, im.message);
+        image_free(img);
+        png_image_free(&im);
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct jerr {
+    struct jpeg_error_mgr mgr;
+    jmp_buf jump;
+} jerr;
+
+static void jpeg_fail(j_common_ptr ci) { longjmp(((jerr *)ci->err)->jump, 1); }
+
+static int read_jpeg(const char *path, FILE *f, uint64_t max_pixels,
+                     rgb_image *img, char *err, size_t cap)
+{
+    struct jpeg_decompress_struct ci;
+    jerr e;
+    char text[JMSG_LENGTH_MAX];
+    memset(&ci, 0, sizeof ci);
+    ci.err = jpeg_std_error(&e.mgr);
+    e.mgr.error_exit = jpeg_fail;
+    if (setjmp(e.jump)) {
+        (*ci.err->format_message)((j_common_ptr)&ci, text);
+        snprintf(err, cap, "%s: JPEG: %s", path, text);
+        jpeg_destroy_decompress(&ci);
+        image_free(img);
+        return -1;
+    }
+    jpeg_create_decompress(&ci);
+    jpeg_stdio_src(&ci, f);
+    jpeg_read_header(&ci, TRUE);
+    if ((uint64_t)ci.image_width * ci.image_height > max_pixels) {
+        snprintf(err, cap, "%s: %ux%u is too large", path, ci.image_width,
+                 ci.image_height);
+        jpeg_destroy_decompress(&ci);
+        return -1;
+    }
+    ci.out_color_space = JCS_RGB;
+    jpeg_start_decompress(&ci);
+    img->width = ci.output_width;
+    img->height = ci.output_height;
+    img->rgb = malloc((size_t)img->width * img->height * 3);
+    if (!img->rgb) {
+        snprintf(err, cap, "%s: out of memory", path);
+        jpeg_destroy_decompress(&ci);
+        return -1;
+    }
+    while (ci.output_scanline < ci.output_height) {
+        JSAMPROW row = img->rgb + (size_t)ci.output_scanline * img->width * 3;
+        jpeg_read_scanlines(&ci, &row, 1);
+    }
+    jpeg_finish_decompress(&ci);
+    jpeg_destroy_decompress(&ci);
+    return 0;
+}
+
+int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
+               char *err, size_t cap)
+{
+    unsigned char sig[8];
+    FILE *f = fopen(path, "rb");
+    int rc = -1;
+    memset(img, 0, sizeof *img);
+    if (!f) {
+        snprintf(err, cap, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    if (fread(sig, 1, sizeof sig, f) != sizeof sig) {
+        snprintf(err, cap, "%s: not a PNG or JPEG image (too short)", path);
+    } else if (!png_sig_cmp(sig, 0, sizeof sig)) {
+        rc = read_png(path, max_pixels, img, err, cap);
+    } else if (sig[0] == 0xFF && sig[1] == 0xD8) {
+        rewind(f);
+        rc = read_jpeg(path, f, max_pixels, img, err, cap);
+    } else {
+        snprintf(err, cap, "%s: not a PNG or JPEG image", path);
+    }
+    fclose(f);
+    return rc;
+}
+
+void image_free(rgb_image *img)
+{
+    free(img->rgb);
+    img->rgb = NULL;
+}
