@@ -16,7 +16,7 @@ B       := build
 PYTHON  ?= python3
 
 RT_WARN   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Werror
-RT_CFLAGS := $(RT_WARN) -O2 -fPIC -Iruntime
+RT_CFLAGS := $(RT_WARN) -O3 -fPIC -Iruntime
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -Iencoder/cli
 ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lm
 

@@ -115,13 +115,40 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     return PTLF_OK;
 }
 
-/* spec §9.4: luminance q24 -> q14 clamped at 0 -> byte per channel. */
-static inline uint32_t to_byte(int32_t l, uint32_t c)
+/* Pixels per block of the row loop: small enough for the stack (under
+ * 512 bytes of locals), large enough for the compiler to vectorise the
+ * fixed-length inner loops. */
+#define BLOCK 64
+
+/* acc[j] += w[k] * plane_k[j] for the six coefficient planes. */
+static void accumulate(int32_t *acc, const int32_t w[6], const uint8_t *c,
+                       size_t plane, uint32_t n)
 {
-    int32_t t = l + 512;
-    uint32_t y = t < 0 ? 0u : (uint32_t)t >> 10;
-    uint32_t v = (y * c + 8192u) >> 14;
-    return v > 255u ? 255u : v;
+    int k;
+    uint32_t j;
+    for (k = 0; k < 6; k++) {
+        const uint8_t *p = c + (size_t)k * plane;
+        int32_t wk = w[k];
+        if (n == BLOCK)
+            for (j = 0; j < BLOCK; j++)
+                acc[j] += wk * (int32_t)p[j];
+        else
+            for (j = 0; j < n; j++)
+                acc[j] += wk * (int32_t)p[j];
+    }
+}
+
+/* spec §9.4: out = min(255, rshr(max(0, rshr(L, 10)) * c, 14)). */
+static void to_bytes(const int32_t *acc, const uint8_t *ch, uint8_t *out,
+                     uint32_t n)
+{
+    uint32_t j;
+    for (j = 0; j < n; j++) {
+        int32_t t = acc[j] + 512;
+        uint32_t y = t < 0 ? 0u : (uint32_t)t >> 10;
+        uint32_t v = (y * ch[j] + 8192u) >> 14;
+        out[j] = (uint8_t)(v > 255u ? 255u : v);
+    }
 }
 
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
@@ -129,10 +156,11 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
                               size_t stride)
 {
-    size_t plane, base, bpp = fmt == PTLF_RGB565 ? 2u : 3u;
-    uint32_t r, i, w;
+    size_t plane, bpp = fmt == PTLF_RGB565 ? 2u : 3u;
+    uint32_t r, i0, j, w;
     if (!s || !p || !dst || !p->lum_front || !p->chroma ||
-        (s->use_back && !p->lum_back) || (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
+        (s->use_back && !p->lum_back) ||
+        (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
         return PTLF_E_ARGUMENT;
     if (row0 > p->height || rows > p->height - row0)
         return PTLF_E_ARGUMENT;
@@ -141,31 +169,36 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         return PTLF_E_BUFFER;
     plane = (size_t)w * p->height;
     for (r = 0; r < rows; r++) {
-        const uint8_t *f = p->lum_front, *b = p->lum_back, *c = p->chroma;
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
-        base = (size_t)(row0 + r) * w;
-        for (i = 0; i < w; i++) {
-            size_t q = base + i;
-            int32_t l = s->k;
-            uint32_t R, G, B;
+        size_t base = (size_t)(row0 + r) * w;
+        for (i0 = 0; i0 < w; i0 += BLOCK) {
+            int32_t acc[BLOCK];
+            uint8_t rgb[3][BLOCK];
+            uint32_t n = w - i0 < BLOCK ? w - i0 : BLOCK;
+            size_t q = base + i0;
+            int c;
+            for (j = 0; j < n; j++)
+                acc[j] = s->k;
             if (s->use_front)
-                l += s->wf[0] * f[q] + s->wf[1] * f[plane + q] +
-                     s->wf[2] * f[2 * plane + q] + s->wf[3] * f[3 * plane + q] +
-                     s->wf[4] * f[4 * plane + q] + s->wf[5] * f[5 * plane + q];
+                accumulate(acc, s->wf, p->lum_front + q, plane, n);
             if (s->use_back)
-                l += s->wb[0] * b[q] + s->wb[1] * b[plane + q] +
-                     s->wb[2] * b[2 * plane + q] + s->wb[3] * b[3 * plane + q] +
-                     s->wb[4] * b[4 * plane + q] + s->wb[5] * b[5 * plane + q];
-            R = to_byte(l, c[q]);
-            G = to_byte(l, c[plane + q]);
-            B = to_byte(l, c[2 * plane + q]);
+                accumulate(acc, s->wb, p->lum_back + q, plane, n);
+            for (c = 0; c < 3; c++)
+                to_bytes(acc, p->chroma + (size_t)c * plane + q, rgb[c], n);
             if (fmt == PTLF_RGB888) {
-                o[3 * i] = (uint8_t)R;
-                o[3 * i + 1] = (uint8_t)G;
-                o[3 * i + 2] = (uint8_t)B;
+                uint8_t *d = o + 3 * (size_t)i0;
+                for (j = 0; j < n; j++) {
+                    d[3 * j] = rgb[0][j];
+                    d[3 * j + 1] = rgb[1][j];
+                    d[3 * j + 2] = rgb[2][j];
+                }
             } else {
-                uint16_t v = (uint16_t)((R >> 3) << 11 | (G >> 2) << 5 | (B >> 3));
-                memcpy(o + 2 * i, &v, 2);
+                for (j = 0; j < n; j++) {
+                    uint16_t v = (uint16_t)((rgb[0][j] >> 3) << 11 |
+                                            (rgb[1][j] >> 2) << 5 |
+                                            (rgb[2][j] >> 3));
+                    memcpy(o + 2 * ((size_t)i0 + j), &v, 2);
+                }
             }
         }
     }

@@ -1,0 +1,42 @@
+# bench/bench.mk - `make bench`: speed and memory targets, measured side
+# by side in one run (the machines are shared and noisy), plus callgrind
+# instruction counts where a stable number is needed.
+#
+# The runtime is built twice: -O3 -march=native (what a deployment on this
+# machine would use) and -O3 for generic x86-64 (SSE2; also what valgrind
+# can run: it has no AVX-512).
+BENCH_CFLAGS := -std=c11 -O2 -Iruntime
+RT_BENCH_NATIVE := $(RT_SRC:runtime/%.c=$(B)/bench/native/%.o)
+RT_BENCH_GENERIC := $(RT_SRC:runtime/%.c=$(B)/bench/generic/%.o)
+
+$(B)/bench/native/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(RT_WARN) -O3 -march=native -Iruntime -c $< -o $@
+
+$(B)/bench/generic/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(RT_WARN) -O3 -Iruntime -c $< -o $@
+
+$(B)/bench/relight_bench_native: bench/relight_bench.c $(RT_BENCH_NATIVE)
+	$(CC) $(BENCH_CFLAGS) -o $@ $^ -lzstd
+
+$(B)/bench/relight_bench_generic: bench/relight_bench.c $(RT_BENCH_GENERIC)
+	$(CC) $(BENCH_CFLAGS) -o $@ $^ -lzstd
+
+.PHONY: bench bench-relight
+bench: bench-relight
+
+bench-relight: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
+	@echo "== relight, -O3 -march=native"
+	@$(B)/bench/relight_bench_native
+	@echo "== relight, -O3 generic x86-64"
+	@$(B)/bench/relight_bench_generic
+	@if command -v valgrind >/dev/null; then \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.relight \
+	    $(B)/bench/relight_bench_generic --callgrind 4 >/dev/null 2>$(B)/bench/callgrind.log || exit 1; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.relight0 \
+	    $(B)/bench/relight_bench_generic --callgrind 0 >/dev/null 2>$(B)/bench/callgrind0.log || exit 1; \
+	  t4=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.log); \
+	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind0.log); \
+	  echo "callgrind (generic build): $$(( (t4 - t0) / 4 )) instructions per 512x512 frame, $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 per pixel"; \
+	fi
