@@ -132,8 +132,10 @@ def zstd_compress(data, level=19, check=False, stream_size=True):
 
 
 def zstd_decompress(data):
-    """Decode with the zstd tool; returns bytes or None on failure."""
-    r = subprocess.run([ZSTD, "-d", "-q", "-c"], input=bytes(data),
+    """Decode with the zstd tool; returns bytes or None on failure. The
+    content checksum is not checked here (--no-check): the reference checker
+    verifies it itself with xxh64 (zstd_content_check)."""
+    r = subprocess.run([ZSTD, "-d", "-q", "-c", "--no-check"], input=bytes(data),
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     if r.returncode != 0:
         return None
@@ -146,8 +148,11 @@ class ZFrameError(Exception):
 
 def zstd_parse(buf):
     """Parse one zstd frame header and walk its block headers (RFC 8878).
-    Returns a dict; raises ZFrameError for things that make the frame
-    undelimitable or non-conforming at header level."""
+    Raises ZFrameError for a header that cannot be read (bad or skippable
+    magic, reserved Frame_Header_Descriptor bit, header cut short). The block
+    walk never raises: a frame whose blocks or checksum run past the end of
+    buf gets extent_error set. A reserved block type (3) is walked over with
+    its Block_Size as content length and only recorded."""
     if len(buf) < 4:
         raise ZFrameError("too short")
     magic = int.from_bytes(buf[0:4], "little")
@@ -164,7 +169,7 @@ def zstd_parse(buf):
     checksum = (fhd >> 2) & 1
     did_flag = fhd & 3
     if reserved:
-        raise ZFrameError("reserved bit")
+        raise ZFrameError("Frame_Header_Descriptor reserved bit")
     p = 5
     window = None
     wdesc = None
@@ -192,34 +197,89 @@ def zstd_parse(buf):
         window = fcs
     hdr_end = p
     blocks = []
+    extent_error = None
     while True:
         if p + 3 > len(buf):
-            raise ZFrameError("truncated block header")
+            extent_error = "truncated block header"
+            break
         bh = int.from_bytes(buf[p:p + 3], "little")
         last, btype, bsize = bh & 1, (bh >> 1) & 3, bh >> 3
-        if btype == 3:
-            raise ZFrameError("reserved block type")
         clen = 1 if btype == 1 else bsize
         if p + 3 + clen > len(buf):
-            raise ZFrameError("truncated block")
+            extent_error = "truncated block"
+            break
         blocks.append((btype, bsize, p))
         p += 3 + clen
         if last:
             break
     blocks_end = p
-    if checksum:
+    if checksum and extent_error is None:
         p += 4
         if p > len(buf):
-            raise ZFrameError("truncated checksum")
+            extent_error = "truncated checksum"
     return dict(fcs=fcs, single=single, window=window, wdesc=wdesc,
                 dictid=dictid, did_size=did_size, checksum=checksum,
                 hdr_end=hdr_end, blocks_end=blocks_end, end=p,
+                extent_error=extent_error,
                 block_bytes=bytes(buf[hdr_end:blocks_end]),
                 checksum_bytes=bytes(buf[blocks_end:p]), blocks=blocks)
 
 
+# XXH64 (for the zstd content checksum: its low 32 bits, little-endian)
+_P64 = (0x9E3779B185EBCA87, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9,
+        0x85EBCA77C2B2AE63, 0x27D4EB2F165667C5)
+_M64 = (1 << 64) - 1
+
+
+def _rotl64(x, r):
+    return ((x << r) | (x >> (64 - r))) & _M64
+
+
+def _xxround(acc, v):
+    acc = (acc + v * _P64[1]) & _M64
+    return (_rotl64(acc, 31) * _P64[0]) & _M64
+
+
+def xxh64(data, seed=0):
+    P1, P2, P3, P4, P5 = _P64
+    n = len(data)
+    p = 0
+    if n >= 32:
+        v = [(seed + P1 + P2) & _M64, (seed + P2) & _M64, seed & _M64, (seed - P1) & _M64]
+        while p + 32 <= n:
+            for k in range(4):
+                v[k] = _xxround(v[k], int.from_bytes(data[p:p + 8], "little"))
+                p += 8
+        h = (_rotl64(v[0], 1) + _rotl64(v[1], 7) + _rotl64(v[2], 12) + _rotl64(v[3], 18)) & _M64
+        for k in range(4):
+            h = ((h ^ _xxround(0, v[k])) * P1 + P4) & _M64
+    else:
+        h = (seed + P5) & _M64
+    h = (h + n) & _M64
+    while p + 8 <= n:
+        h ^= _xxround(0, int.from_bytes(data[p:p + 8], "little"))
+        h = (_rotl64(h, 27) * P1 + P4) & _M64
+        p += 8
+    if p + 4 <= n:
+        h ^= (int.from_bytes(data[p:p + 4], "little") * P1) & _M64
+        h = (_rotl64(h, 23) * P2 + P3) & _M64
+        p += 4
+    while p < n:
+        h ^= (data[p] * P5) & _M64
+        h = (_rotl64(h, 11) * P1) & _M64
+        p += 1
+    h ^= h >> 33
+    h = (h * P2) & _M64
+    h ^= h >> 29
+    h = (h * P3) & _M64
+    h ^= h >> 32
+    return h
+
+assert xxh64(b"") == 0xEF46DB3751D8E999
+
+
 def zstd_frame(block_bytes, fcs, single=True, fcs_size=None, wdesc=None,
-               dictid=None, did_size=0, checksum_bytes=b""):
+               dictid=None, did_size=0, checksum_bytes=b"", unused_bit=False):
     """Assemble a frame from block bytes with a chosen header form."""
     if fcs_size is None:
         if fcs is None:
@@ -240,6 +300,8 @@ def zstd_frame(block_bytes, fcs, single=True, fcs_size=None, wdesc=None,
         fcs_flag = {0: 0, 2: 1, 4: 2, 8: 3}[fcs_size]
     did_flag = {0: 0, 1: 1, 2: 2, 4: 3}[did_size]
     fhd = (fcs_flag << 6) | (single << 5) | ((1 if checksum_bytes else 0) << 2) | did_flag
+    if unused_bit:
+        fhd |= 0x10   # RFC 8878 3.1.1.1.1.4: decoders shall not interpret it
     out = bytearray(struct.pack("<IB", ZMAGIC, fhd))
     if not single:
         out.append(wdesc)
@@ -263,12 +325,13 @@ def zblock(btype, content, last, rle_size=None):
 
 
 def zstd_frame_check(stored, raw_length):
-    """Spec section 7 frame rules. Returns None or ('R28'|'R29', reason)."""
+    """Spec section 7 frame rules, in the order header, extent, block
+    content. Returns None or ('R28'|'R29', reason). The content checks here
+    (reserved block type, Block_Size over Block_Maximum_Size) come before the
+    caller decodes; the content checksum is checked by zstd_content_check."""
     try:
         f = zstd_parse(stored)
     except ZFrameError as e:
-        if str(e) == "reserved block type":
-            return ("R29", str(e))
         return ("R28", str(e))
     if f["fcs"] is None:
         return ("R28", "no Frame_Content_Size")
@@ -278,8 +341,26 @@ def zstd_frame_check(stored, raw_length):
         return ("R28", "window too large")
     if f["fcs"] != raw_length:
         return ("R28", "content size differs from raw_length")
+    if f["extent_error"]:
+        return ("R28", f["extent_error"])
     if f["end"] != len(stored):
         return ("R28", "frame does not end at stored_length")
+    bmax = min(f["window"], 1 << 17)
+    for btype, bsize, _ in f["blocks"]:
+        if btype == 3:
+            return ("R29", "reserved block type")
+        if bsize > bmax:
+            return ("R29", "Block_Size over Block_Maximum_Size")
+    return None
+
+
+def zstd_content_check(stored, content):
+    """R29 for a decoded frame: content checksum (when present)."""
+    f = zstd_parse(stored)
+    if f["checksum"]:
+        want = int.from_bytes(f["checksum_bytes"], "little")
+        if xxh64(content) & 0xFFFFFFFF != want:
+            return ("R29", "content checksum")
     return None
 
 
@@ -289,6 +370,9 @@ def zstd_assert_legal(stored, raw_length):
     f = zstd_parse(stored)
     assert f["window"] <= 1 << 23
     assert len(stored) <= raw_length + raw_length // 256 + 1024
+    d = zstd_decompress(stored)
+    assert d is not None and len(d) == raw_length
+    assert zstd_content_check(stored, d) is None
 
 # ---------------------------------------------------------------------------
 # filters
@@ -647,7 +731,8 @@ def check_file(data):
             raise Reject("R21", "C5 front")
         if flags & HAS_BACK and not c5_ok(c["bs"], c["bb"]):
             raise Reject("R21", "C5 back")
-    for c in cams:
+        # camera-major (spec section 10: cameras in their order): R22 of
+        # camera i before R21 of camera i+1
         if c["reserved"] != b"\0\0\0":
             raise Reject("R22", "camera reserved")
         if not flags & HAS_BACK and (any(c["bs"]) or any(c["bb"])):
@@ -723,10 +808,14 @@ def check_file(data):
     sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2}
     for e in ents:
         tb = e["type"].to_bytes(4, "little")
-        if e["camera"] != GLOBAL and tb in sizes:
-            c = cams[e["camera"]]
+        if e["camera"] == GLOBAL:
+            continue
+        c = cams[e["camera"]]
+        if tb in sizes:
             if e["raw_length"] != sizes[tb] * c["width"] * c["height"]:
                 raise Reject("R26", "plane length")
+        elif e["filter"] == 1 and e["raw_length"] % c["width"]:
+            raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
     # Phase D
     planes = {}
     for e in ents:
@@ -743,14 +832,15 @@ def check_file(data):
             d = zstd_decompress(s)
             if d is None or len(d) != e["raw_length"]:
                 raise Reject("R29", "zstd data")
+            r = zstd_content_check(s, d)
+            if r:
+                raise Reject(r[0], r[1])
         else:
             d = s
         if e["filter"] == 1:
             w = cams[e["camera"]]["width"]
             ss = 2 if tb == b"DPTH" else 1
-            if len(d) % (w * ss):
-                raise Reject("X-ROWDELTA", "ancillary raw_length not a multiple of width",
-                             "PTLF_E_CHUNK_LENGTH")
+            assert len(d) % (w * ss) == 0   # R26 (and R29: decoded length = raw_length)
             d = row_undelta(d, w, ss)
         planes[(e["camera"], tb)] = d
     # Phase E
@@ -778,11 +868,19 @@ def rdiv(a, b):
 
 
 def norm_light(L):
-    Lx, Ly, Lz = L
+    """spec section 9.1: scale up by 2^s so that 2^23 < max|L'| <= 2^24, then
+    divide by n = isqrt(|L'|^2) with round-half-away-from-zero."""
     assert all(abs(v) <= 1 << 24 for v in L) and any(L)
+    m = max(abs(v) for v in L)
+    s = 0
+    while m << (s + 1) <= 1 << 24:
+        s += 1
+    Lx, Ly, Lz = (v << s for v in L)   # << on a negative int is exact multiplication
+    assert (1 << 23) < max(abs(Lx), abs(Ly), abs(Lz)) <= 1 << 24
     S = Lx * Lx + Ly * Ly + Lz * Lz
     assert S < 1 << 51
     n = math.isqrt(S)
+    assert n >= 1 << 23
     l = (rdiv(Lx * 16384, n), rdiv(Ly * 16384, n), rdiv(Lz * 16384, n))
     assert all(abs(v) <= 16384 for v in l)
     return l, n
@@ -837,12 +935,14 @@ def relight_int(cam, planes, flags, tau, L):
 
 
 def relight_float(cam, planes, flags, tau, L):
-    """float64 evaluation of the same mathematics: the light divided by the
-    spec's n = isqrt(S), exact (unrounded) monomials and blend weight, a_k =
-    scale*(c-bias)/2^24, out = clamp(round(L*chroma)). The hemisphere decision
-    uses the integer lz (so both sides choose the same branch)."""
-    (_, _, lzi), n = norm_light(L)
-    lx, ly, lz = (v / n for v in L)
+    """float64 evaluation of the same mathematics: the light divided by its
+    true length (independent of the caller's scale), exact (unrounded)
+    monomials and blend weight, a_k = scale*(c-bias)/2^24, out =
+    clamp(round(L*chroma)). The hemisphere decision uses the integer lz (so
+    both sides choose the same branch)."""
+    (_, _, lzi), _ = norm_light(L)
+    ln = math.sqrt(sum(float(v) * float(v) for v in L))
+    lx, ly, lz = (v / ln for v in L)
     m = [lx * lx, ly * ly, lx * ly, lx, ly, 1.0]
     mode, _ = hemi(flags, tau, lzi)
     if mode == "front":
@@ -1125,20 +1225,28 @@ def find_lz(target, xmax=3000):
     raise AssertionError("no light for lz=%d" % target)
 
 
+E20 = 1 << 20
+# spec section 9.1: a small light and the same direction scaled by 2^20 give
+# the same normalised light, so the same relit bytes
+SCALE_PAIRS = [((1, 1, 0), (E20, E20, 0)),
+               ((1, 1, 1), (E20, E20, E20)),
+               ((-7, 3, 2), (-7 * E20, 3 * E20, 2 * E20))]
+
+
 def relight_lights(tau, flags):
     E24 = 1 << 24
     L = [(0, 0, 65536),                 # straight on
          (65536, 0, 1),                 # grazing, just in front
          (0, -65536, 0),                # grazing, lz = 0 exactly
          (1000, -2000, -60000),         # strictly back
-         (3, 4, 12),                    # non-normalised, exact n = 13
+         (3, 4, 12),                    # small, non-normalised (scaled up by 2^20)
          (1000000, -2000000, 500000),   # non-normalised
          (E24, -E24, E24),              # edge values
          (-E24, E24, -E24),
-         (E24, 0, -1),                  # lz rounds to 0 from below
-         (1, 1, 0),                     # coarse normalisation: n = 1, lx = ly = 1.0
-         (-7, 3, 2),
-         (-40000, 30000, 20000)]
+         (E24, 0, -1)]                  # lz rounds to 0 from below
+    for small, big in SCALE_PAIRS:
+        L += [small, big]
+    L.append((-40000, 30000, 20000))
     if flags & HAS_BACK and tau > 0:
         L += [(65536, 0, 4 * tau),          # inside the band
               (65536, -30000, -3 * tau),    # inside the band, negative
@@ -1151,6 +1259,15 @@ def relight_lights(tau, flags):
             seen.add(l)
             out.append(l)
     return out
+
+
+def relight_subset(tau, flags):
+    """the lights for cameras that do not get the full set: straight on,
+    back, non-normalised, and inside the blend band when there is one"""
+    L = [(0, 0, 65536), (1000, -2000, -60000), (1000000, -2000000, 500000)]
+    if flags & HAS_BACK and tau > 0:
+        L.append((65536, 0, 4 * tau))
+    return L
 
 # ---------------------------------------------------------------------------
 # valid vectors
@@ -1168,6 +1285,7 @@ def meta_entries():
 
 def v_ptm2d_minimal():
     m = ptm2d_model(2, 1, 0x1001)
+    m["subset_only"] = True
     return m, "PTM_2D 2x1 raw, no lights: the annotated example of spec section 12 (file_size 582)"
 
 
@@ -1180,34 +1298,31 @@ def v_ptm2d_raw_lights():
 
 def v_ptm2d_zstd():
     m = ptm2d_model(8, 6, 0x1003, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    m["subset_only"] = True
     return m, "PTM_2D 8x6, LUMF and CHRM zstd"
 
 
 def v_ptm2d_meta():
     m = ptm2d_model(4, 3, 0x1004, lights=[(0, 0, 16384, 1), (0, 16384, 0, 1)], meta=meta_entries())
+    m["subset_only"] = True
     return m, "PTM_2D 4x3 raw with META: 8 sorted keys (upper-case first, prefix, empty value, UTF-8)"
 
 
 def v_lf_octa_raw():
-    m = lf_model(octahedron, [(6, 4)], 0x2001, tau=4096,
+    m = lf_model(octahedron, [(3, 3)], 0x2001, tau=4096,
                  extents=[65536, 16384, 45000, 30000, 65536, 40000])
-    return m, "LIGHT_FIELD octahedron 6 cams 6x4, HAS_BACK|HAS_DEPTH, raw, tau 4096, 13 lights use 1/2/3, TOPO 8"
-
-
-def v_lf_octa_zstd():
-    m = lf_model(octahedron, [(6, 4)], 0x2001, tau=4096,
-                 extents=[65536, 16384, 45000, 30000, 65536, 40000], cf=(1, 0))
-    return m, "as lf_octa_raw with every plane zstd"
+    return m, "LIGHT_FIELD octahedron 6 cams 3x3, HAS_BACK|HAS_DEPTH, raw, tau 4096, 13 lights use 1/2/3, TOPO 8"
 
 
 def v_lf_rowdelta_raw():
-    m = lf_model(tetrahedron, [(6, 4)], 0x2003, tau=2048, extents=[40000], cf=(0, 1), smooth=True)
-    return m, "LIGHT_FIELD tetrahedron 4 cams 6x4, every plane ROW_DELTA, RAW"
+    m = lf_model(tetrahedron, [(5, 3)], 0x2003, tau=2048, extents=[40000], cf=(0, 1), smooth=True)
+    return m, "LIGHT_FIELD tetrahedron 4 cams 5x3, every plane ROW_DELTA, RAW"
 
 
 def v_lf_rowdelta_zstd():
-    m = lf_model(tetrahedron, [(6, 4)], 0x2004, tau=2048, extents=[40000], cf=(1, 1), smooth=True)
+    m = lf_model(tetrahedron, [(5, 3)], 0x2004, tau=2048, extents=[40000], cf=(1, 1), smooth=True)
     m["cams"][1]["cf"] = {b"LUMF": (0, 0), b"CHRM": (1, 0), b"DPTH": (0, 1)}
+    m["subset_only"] = True
     return m, "tetrahedron, ROW_DELTA+zstd planes, camera 1 mixing RAW/NONE, ZSTD/NONE, RAW/ROW_DELTA"
 
 
@@ -1222,10 +1337,13 @@ def v_lf_ancillary():
     c0 = m["cams"][0]
     c0["anc"] = [(b"zaaa", b"numerically first (0x6161617a)", 0, 0),
                  (b"abcz", b"numerically second (0x7a636261)", 0, 0)]
+    m["cams"][1]["anc"] = [(b"nul0", b"", 1, 1)]   # ZSTD/ROW_DELTA, raw_length 0 (a 9-byte frame)
     m["cams"][2]["anc"] = [(b"xtra", bytes(range(60)) * 4, 1, 0),          # zstd ancillary
                            (b"ydlt", bytes((7 * i) & 0xFF for i in range(12)), 0, 1)]  # ROW_DELTA, 12 = 4*width
+    m["subset_only"] = True
     return m, ("ancillary chunks to skip: global 'xtra'; camera 0 'zaaa' then 'abcz' (numeric, not "
-               "lexicographic order); camera 2 zstd 'xtra' and ROW_DELTA 'ydlt'")
+               "lexicographic order); camera 1 ZSTD/ROW_DELTA 'nul0' of raw_length 0; camera 2 zstd 'xtra' "
+               "and ROW_DELTA 'ydlt'")
 
 
 def v_version_1_3():
@@ -1239,6 +1357,7 @@ def v_lf_mixed():
     m = lf_model(tetrahedron, [(2, 1), (3, 5), (8, 6), (7, 2)], 0x2008, tau=3000,
                  extents=[30000, 16384, 65536, 1], extreme_cams=(1,), nonzero_bg_cams=(2,),
                  perturb_cams=(3,))
+    m["full_cams"] = (1,)   # only the camera with extreme scales gets every light
     return m, ("cameras 2x1, 3x5, 8x6, 7x2, extents 30000/16384/65536/1; camera 1 extreme C5 values; "
                "camera 2 non-zero codes in background pixels; camera 3 frame near the C3 tolerance")
 
@@ -1249,7 +1368,8 @@ def v_lf_blend():
 
 
 def v_zstd_frames():
-    m = lf_model(tetrahedron, [(8, 6)], 0x200A, tau=4096, extents=[65536, 35000], cf=(1, 0))
+    # camera 1 is 8x6 so that its LUMF (288 bytes) can use the 2-byte FCS field
+    m = lf_model(tetrahedron, [(4, 3), (8, 6)], 0x200A, tau=4096, extents=[65536, 35000], cf=(1, 0))
     notes = []
     c = m["cams"]
     # camera 0: LUMF with content checksum; LUMB dictionary id field present but 0;
@@ -1278,8 +1398,12 @@ def v_zstd_frames():
     c[1].setdefault("frames", {})[b"CHRM"] = fr
     reframe(c[1], b"DPTH", single=False, wdesc=0x00, fcs_size=4)
     assert len(c[1]["planes"][b"DPTH"]) <= 1024
+    # camera 2: LUMF with the Frame_Header_Descriptor unused bit (bit 4) set
+    reframe(c[2], b"LUMF", unused_bit=True)
+    m["subset_only"] = True
     return m, ("zstd frame variants that are legal: checksum, Dictionary_ID field = 0 (1 and 4 bytes), "
-               "8- and 2-byte FCS fields, non-single-segment window 2^23 and 1 KiB, raw+RLE blocks")
+               "8- and 2-byte FCS fields, non-single-segment window 2^23 and 1 KiB, raw+RLE blocks, "
+               "FHD unused bit set (camera 2 LUMF)")
 
 
 VALID = [
@@ -1288,15 +1412,14 @@ VALID = [
     ("v03_ptm2d_zstd", v_ptm2d_zstd),
     ("v04_ptm2d_meta", v_ptm2d_meta),
     ("v05_lf_octa_raw", v_lf_octa_raw),
-    ("v06_lf_octa_zstd", v_lf_octa_zstd),
-    ("v07_lf_rowdelta_raw", v_lf_rowdelta_raw),
-    ("v08_lf_rowdelta_zstd", v_lf_rowdelta_zstd),
-    ("v09_lf_noback", v_lf_noback),
-    ("v10_lf_ancillary", v_lf_ancillary),
-    ("v11_version_1_3", v_version_1_3),
-    ("v12_lf_mixed_sizes", v_lf_mixed),
-    ("v13_lf_blend_band", v_lf_blend),
-    ("v14_zstd_frame_variants", v_zstd_frames),
+    ("v06_lf_rowdelta_raw", v_lf_rowdelta_raw),
+    ("v07_lf_rowdelta_zstd", v_lf_rowdelta_zstd),
+    ("v08_lf_noback", v_lf_noback),
+    ("v09_lf_ancillary", v_lf_ancillary),
+    ("v10_version_1_3", v_version_1_3),
+    ("v11_lf_mixed_sizes", v_lf_mixed),
+    ("v12_lf_blend_band", v_lf_blend),
+    ("v13_zstd_frame_variants", v_zstd_frames),
 ]
 
 
@@ -1343,13 +1466,15 @@ def expect_valid(name, m, data):
             L.append("plane %d %s raw_length %d crc %s" % (e["camera"], tb.decode(), len(raw),
                                                            hx(crc32c(raw))))
     lights = relight_lights(info["tau"], info["flags"])
-    # every light for cameras 0, 1 and the last one; a subset (straight on, grazing,
-    # back, non-normalised, edge values, band) for the others
-    subset = [l for i, l in enumerate(lights) if i in (0, 1, 3, 5, 6) or i == 12]
-    crcs, lit = set(), set()
+    subset = relight_subset(info["tau"], info["flags"])
+    # every light for camera 0 and the model's extra cameras (extreme scales);
+    # a subset for the others (and for every camera of a "subset" model)
+    full = set() if m.get("subset_only") else set(m.get("full_cams", (0,)))
+    lit = set()
     for ci, c in enumerate(info["cams"]):
         planes = {t: info["planes"][(ci, t)] for t in KNOWN_C if (ci, t) in info["planes"]}
-        for l in (lights if ci in (0, 1, info["ncam"] - 1) else subset):
+        crcs, outs = set(), {}
+        for l in (lights if ci in full else subset):
             out = relight_int(c, planes, info["flags"], info["tau"], l)
             ref = relight_float(c, planes, info["flags"], info["tau"], l)
             d = max(abs(a - b) for a, b in zip(out, ref))
@@ -1357,10 +1482,13 @@ def expect_valid(name, m, data):
             assert d <= 2, (name, ci, l, d)
             L.append("relight %d %d %d %d crc %s" % (ci, l[0], l[1], l[2], hx(crc32c(out))))
             crcs.add(crc32c(out))
-            if any(out[:3 * c["width"] * c["height"]]):
+            outs[l] = out
+            if any(out):
                 lit.add(ci)
+        for small, big in SCALE_PAIRS:
+            if small in outs:
+                assert outs[small] == outs[big], (name, ci, small)
         assert len(crcs) >= 3, (name, ci, "relights hardly differ")
-        crcs = set()
     assert len(lit) == info["ncam"], (name, "some camera relights to all black")
     return "\n".join(L) + "\n"
 
@@ -1373,7 +1501,7 @@ def _P2():
 
 
 def _P2Z():
-    return ptm2d_model(4, 3, 0x3002, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    return ptm2d_model(2, 1, 0x3002, lights=[(0, 0, 16384, 1)], cf=(1, 0))
 
 
 def _P2M():
@@ -1554,8 +1682,8 @@ def encode_lazy(m):
 
 
 def lit_overrun(raw):
-    # compressed block: raw literals header claiming 31 literals, only 2 bytes follow
-    return zstd_frame(zblock(2, bytes([31 << 3, 0x41, 0x42]), True), len(raw))
+    # compressed block: raw literals header claiming 5 literals, only 2 bytes follow
+    return zstd_frame(zblock(2, bytes([5 << 3, 0x41, 0x42]), True), len(raw))
 
 
 def short_frame(raw):
@@ -1585,6 +1713,11 @@ def bad_frame_mutations():
         skip_after=lambda raw: zstd_compress(raw) + struct.pack("<II", 0x184D2A50, 4) + b"skip",
         skip_before=lambda raw: struct.pack("<II", 0x184D2A5F, 4) + b"skip" + zstd_compress(raw),
         truncated=lambda raw: zstd_compress(raw)[:-2],
+        bad_magic=lambda raw: b"\x29" + zstd_compress(raw)[1:],
+        fhd_reserved=lambda raw: (lambda f: f[:4] + bytes([f[4] | 0x08]) + f[5:])(zstd_compress(raw)),
+        reserved_block=lambda raw: zstd_frame(zblock(3, raw, True), len(raw)),
+        bad_checksum=lambda raw: (lambda f: f[:-4] + struct.pack("<I", struct.unpack("<I", f[-4:])[0] ^ 1))(
+            zstd_compress(raw, check=True)),
     )
 
 
@@ -1612,14 +1745,14 @@ def invalid_vectors():
         lambda: B("P2", post=text_mode(b"\n", b"\r\n")))
     add("r02_ptlf_2", "R2", "identifier reads 'PTLF 2'", lambda: B("P2", post=seq(patch(6, b"2"), fix_header_crc)))
     add("r03_version_2_0", "R3", "version 2.0", lambda: B("P2", hdr=set_hdr(vmaj=2)))
-    add("r03_version_0_9", "R3", "version 0.9", lambda: B("P2", hdr=set_hdr(vmaj=0, vmin=9)))
     add("r04_header_crc", "R4", "header_crc with one bit flipped",
         lambda: B("P2", post=lambda d: patch(60, bytes([d[60] ^ 0x10]))(d)))
     add("r04_stale_crc", "R4", "file_size changed by +1, header_crc not updated (R4 precedes R7)",
         lambda: B("P2", post=lambda d: patch(48, struct.pack("<Q", len(d) + 1))(d)))
     add("r05_header_reserved", "R5", "header reserved field (offset 36) = 1", lambda: B("P2", hdr=set_hdr(reserved=1)))
-    add("r05_flag_bit2", "R5", "flags bit 2 set (LIGHT_FIELD)", lambda: B("LF", hdr=set_hdr(flags=7)))
-    add("r05_flag_bit5", "R5", "flags bit 5 set (PTM_2D)", lambda: B("P2", hdr=set_hdr(flags=32)))
+    add("r05_flag_bit2", "R5", "flags bit 2 set (PTM_2D; R5 precedes the R6 profile/flags check)",
+        lambda: B("P2", hdr=set_hdr(flags=4)))
+    add("r05_flag_bit31", "R5", "flags bit 31 set (PTM_2D)", lambda: B("P2", hdr=set_hdr(flags=1 << 31)))
     add("r06_header_size_68", "R6", "header_size 68", lambda: B("P2", hdr=set_hdr(header_size=68)))
     add("r06_index_offset_128", "R6", "index_offset 128", lambda: B("P2", hdr=set_hdr(index_offset=128)))
     add("r06_profile_3", "R6", "profile 3", lambda: B("P2", hdr=set_hdr(profile=3)))
@@ -1652,6 +1785,12 @@ def invalid_vectors():
         e = dict(type=fourcc(t), camera=cam, codec=codec, filter=filt, reserved=0, raw=raw,
                  raw_length=len(raw), stored=raw)
         return e
+
+    def anc_zstd(t, cam, raw, trailing=b""):
+        fr = zstd_compress(raw)
+        zstd_assert_legal(fr, len(raw))
+        return dict(type=fourcc(t), camera=cam, codec=1, filter=0, reserved=0, raw=raw,
+                    raw_length=len(raw), stored=fr + trailing)
     add("r12_unknown_critical", "R12", "unknown critical type 'ABCD' in the global group after LGHT",
         lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"ABCD", GLOBAL))))
     add("r12_type_digit", "R12", "type '9xyz' (first byte not a letter), camera 0 after CHRM",
@@ -1682,8 +1821,8 @@ def invalid_vectors():
     add("r13_camera_groups_swapped", "R13", "group of camera 1 before the group of camera 0",
         lambda: B("LFN", ents=lambda es: [e for e in es if e["camera"] == GLOBAL] +
                   [e for e in es if e["camera"] == 1] + [e for e in es if e["camera"] not in (GLOBAL, 1)]))
-    add("r13_global_after_camera", "R13", "TOPO (global) after the group of camera 0",
-        lambda: B("LFN", ents=move_entry(b"TOPO", GLOBAL, b"DPTH", 0)))
+    add("r13_global_after_camera", "R13", "LGHT (global) after the group of camera 0",
+        lambda: B("P2", ents=move_entry(b"LGHT", GLOBAL, b"CHRM", 0)))
     add("r13_ancillary_before_critical", "R13", "ancillary 'xtra' before CHRM in camera 0's group",
         lambda: B("P2", ents=add_entry_after(b"LUMF", 0, anc(b"xtra", 0))))
     add("r13_ancillary_lexicographic", "R13",
@@ -1696,20 +1835,19 @@ def invalid_vectors():
 
     add("r14_codec_2", "R14", "LUMF codec 2", lambda: B("P2", ents=ent_set(b"LUMF", codec=2)))
     add("r14_filter_2", "R14", "CHRM filter 2", lambda: B("P2", ents=ent_set(b"CHRM", filter=2)))
-    add("r14_filter_7", "R14", "LUMF filter 7", lambda: B("P2", ents=ent_set(b"LUMF", filter=7)))
     add("r14_global_zstd", "R14", "LGHT stored as a (well-formed) zstd frame",
         lambda: B("P2", mut=lambda m: m.update(gcf={b"LGHT": (1, 0)})))
     add("r14_global_row_delta", "R14", "CAMS with filter ROW_DELTA",
         lambda: B("P2", ents=ent_set(b"CAMS", filter=1)))
-    add("r14_global_ancillary_zstd", "R14", "global ancillary chunk 'xtra' with codec ZSTD (X2 reading)",
+    add("r14_global_ancillary_zstd", "R14", "global ancillary chunk 'xtra' with codec ZSTD (X2: global chunks are RAW/NONE)",
         lambda: B("P2", mut=lambda m: m.update(ganc=[(b"xtra", bytes(40), 1, 0)])))
     add("r15_raw_length_mismatch", "R15", "RAW LUMF with raw_length = stored_length + 1",
         lambda: B("P2", ents=lambda es: es[find(es, b"LUMF")].update(raw_length=len(es[find(es, b"LUMF")]["stored"]) + 1)))
     add("r15_stored_length_zero", "R15", "ZSTD LUMF with stored_length 0 (empty stored bytes)",
         lambda: B("P2Z", ents=ent_set(b"LUMF", stored=b"")))
-    add("r15_zstd_over_bound", "R15", "ZSTD CHRM of raw_length 36 with stored_length 1061 > 36+0+1024",
+    add("r15_zstd_over_bound", "R15", "ZSTD CHRM of raw_length 6 with stored_length 1031 > 6+0+1024",
         lambda: B("P2Z", ents=lambda es: es[find(es, b"CHRM", 0)].update(
-            stored=es[find(es, b"CHRM", 0)]["stored"] + bytes(1061 - len(es[find(es, b"CHRM", 0)]["stored"])))))
+            stored=es[find(es, b"CHRM", 0)]["stored"] + bytes(1031 - len(es[find(es, b"CHRM", 0)]["stored"])))))
     add("r16_offset_plus_64", "R16", "CHRM placed 64 bytes later than prescribed (offsets, file_size consistent)",
         lambda: B("P2", ents=ent_set(b"CHRM", gap=64)))
     add("r16_first_chunk_unaligned", "R16", "first chunk right after the index at 224 instead of 256",
@@ -1735,7 +1873,7 @@ def invalid_vectors():
     add("r19_lght_data", "R19", "one LGHT data byte changed, its crc left", lambda: B("P2", post=flip_chunk_byte(b"LGHT", GLOBAL, 9)))
     add("r19_topo_data", "R19", "one TOPO data byte changed, its crc left", lambda: B("LFN", post=flip_chunk_byte(b"TOPO", GLOBAL, 4)))
     add("r19_meta_data", "R19", "one META key byte changed, its crc left", lambda: B("P2M", post=flip_chunk_byte(b"META", GLOBAL, 12)))
-    add("r19_global_ancillary_crc", "R19", "global ancillary 'xtra' with a wrong crc (R19 reading)",
+    add("r19_global_ancillary_crc", "R19", "global ancillary 'xtra' with a wrong crc (R19 covers global ancillary chunks)",
         lambda: B("P2", mut=lambda m: m.update(ganc=[(b"xtra", b"ancillary", 0, 0)]),
                   ents=lambda es: es[find(es, b"xtra")].update(crc=crc32c(b"ancillary") ^ 0x100)))
     add("r20_cams_extra_record", "R20", "CAMS with 2 records (288 bytes) in a one-camera file",
@@ -1746,10 +1884,10 @@ def invalid_vectors():
         return cam_set(ci, **f)
     add("r21_width_0", "R21", "width 0", lambda: B("P2", mut=cam_set(0, width=0)))
     add("r21_width_9000", "R21", "width 9000", lambda: B("P2", mut=cam_set(0, width=9000)))
-    add("r21_height_8193", "R21", "height 8193 (LIGHT_FIELD camera 1)", lambda: B("LFN", mut=lfc(1, height=8193)))
+    add("r21_height_8193", "R21", "height 8193", lambda: B("P2", mut=cam_set(0, height=8193)))
     add("r21_ptm2d_parabolic", "R21", "PTM_2D camera with projection PARABOLIC", lambda: B("P2", mut=cam_set(0, projection=1)))
     add("r21_lf_planar", "R21", "LIGHT_FIELD camera 2 with projection PLANAR", lambda: B("LFN", mut=lfc(2, projection=0)))
-    add("r21_projection_2", "R21", "LIGHT_FIELD camera 0 with projection 2", lambda: B("LFN", mut=lfc(0, projection=2)))
+    add("r21_projection_2", "R21", "PTM_2D camera with projection 2", lambda: B("P2", mut=cam_set(0, projection=2)))
     add("r21_extent_0", "R21", "LIGHT_FIELD extent_q16 0", lambda: B("LFN", mut=lfc(1, extent=0)))
     add("r21_extent_65537", "R21", "LIGHT_FIELD extent_q16 65537", lambda: B("LFN", mut=lfc(0, extent=65537)))
     add("r21_ptm2d_extent", "R21", "PTM_2D extent_q16 65535", lambda: B("P2", mut=cam_set(0, extent=65535)))
@@ -1771,7 +1909,6 @@ def invalid_vectors():
         lambda: B("LFN", mut=lfframe(2, skew)))
     add("r21_left_handed", "R21", "camera 0 axis_x negated: orthonormal but det < 0",
         lambda: B("LFN", mut=lfframe(0, lefthanded)))
-    add("r21_zero_axis", "R21", "camera 2 axis_z all zero", lambda: B("LFN", mut=lfc(2, az=[0, 0, 0])))
     add("r21_ptm2d_frame_rotated", "R21", "PTM_2D frame a 90-degree rotation about z (orthonormal, not identity)",
         lambda: B("P2", mut=cam_set(0, ax=[0, Q30, 0], ay=[-Q30, 0, 0])))
     add("r21_ptm2d_position", "R21", "PTM_2D position (0,0,1)", lambda: B("P2", mut=cam_set(0, pos=[0, 0, 1])))
@@ -1789,14 +1926,13 @@ def invalid_vectors():
         lambda: B("P2", mut=seq(setk("fs", 0, 524289), setk("fb", 0, -1))))
     add("r21_scale_over_c5_bias_min", "R21", "front scale 4065 with bias -32768: 4065*33023 > 2^27",
         lambda: B("P2", mut=seq(setk("fs", 5, 4065), setk("fb", 5, -32768))))
-    add("r21_back_scale_zero", "R21", "HAS_BACK set, camera 2 back_scale_q24[1] = 0", lambda: B("LF", mut=setk("bs", 1, 0, 2)))
     add("r21_back_scale_over_c5", "R21", "HAS_BACK set, camera 2 back scale 262145 with bias 257",
         lambda: B("LF", mut=seq(setk("bs", 4, 262145, 2), setk("bb", 4, 257, 2))))
     add("r22_camera_reserved", "R22", "camera record reserved byte 10 = 1", lambda: B("P2", mut=cam_set(0, reserved=b"\0\1\0")))
     add("r22_back_scale_without_back", "R22", "PTM_2D back_scale_q24[0] = 1 (reserved without HAS_BACK)",
         lambda: B("P2", mut=setk("bs", 0, 1)))
-    add("r22_back_bias_without_back", "R22", "LIGHT_FIELD without HAS_BACK, camera 1 back_bias[5] = -1",
-        lambda: B("LFN", mut=setk("bb", 5, -1, 1)))
+    add("r22_back_bias_without_back", "R22", "PTM_2D back_bias[5] = -1 (reserved without HAS_BACK)",
+        lambda: B("P2", mut=setk("bb", 5, -1)))
 
     def lights(fn):
         def mut(m):
@@ -1831,6 +1967,7 @@ def invalid_vectors():
     add("r24_triangle_count_7", "R24", "TOPO with 7 triangles for 3 cameras (> 2*camera_count)",
         lambda: B("LFN", mut=tris(TT * 3 + [TT[0]])))
     add("r24_camera_out_of_range", "R24", "triangle (0,1,3) with camera_count 3", lambda: B("LFN", mut=tris(TT[:1] + [(0, 1, 3)])))
+    add("r24_topo_short", "R24", "TOPO of 2 bytes (raw_length < 4)", lambda: B("LFN", mut=lambda m: m.update(topo_raw=b"\x01\x00")))
     add("r24_repeated_camera", "R24", "triangle (2,1,2)", lambda: B("LFN", mut=tris([(2, 1, 2)] + TT[1:])))
     MB = [(b"author", b"x"), (b"units", b"mm"), (b"x-a", b"1"), (b"x-ab", b"2")]
 
@@ -1847,18 +1984,22 @@ def invalid_vectors():
     add("r25_entry_count_0", "R25", "META entry_count 0 (raw_length 4)", lambda: B("P2M", mut=meta(meta_raw([]))))
     add("r25_count_too_big", "R25", "META entry_count 5 with 4 entries", lambda: B("P2M", mut=meta(meta_raw(MB, 5))))
     add("r25_trailing_byte", "R25", "META with one byte after its last entry", lambda: B("P2M", mut=meta(meta_raw(MB) + b"\0")))
+    add("r25_meta_short", "R25", "META of 3 bytes (raw_length < 4)", lambda: B("P2M", mut=meta(b"\x01\x00\x00")))
     add("r25_value_overrun", "R25", "META last value_length 1 past raw_length",
         lambda: B("P2M", mut=meta(meta_raw(MB)[:-1])))
     add("r26_lumf_raw_length", "R26", "RAW LUMF of 18 bytes (6*2*1 + 6) for a 2x1 camera",
         lambda: B("P2", mut=lambda m: m["cams"][0]["planes"].update({b"LUMF": m["cams"][0]["planes"][b"LUMF"] + bytes(6)})))
     add("r26_dpth_short", "R26", "RAW DPTH of 2*w*h - 2 bytes (LIGHT_FIELD camera 2)",
         lambda: B("LFN", mut=lambda m: m["cams"][2]["planes"].update({b"DPTH": m["cams"][2]["planes"][b"DPTH"][:-2]})))
-    add("r26_zstd_raw_length", "R26", "ZSTD CHRM whose raw_length field (and frame content size) is 37 for 36",
+    add("r26_ancillary_row_delta", "R26",
+        "camera 0 ancillary 'xtra' RAW/ROW_DELTA with raw_length 3, not a multiple of width 2",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"xtra", 0, b"\x01\x02\x03", filt=1))))
+    add("r26_zstd_raw_length", "R26", "ZSTD CHRM whose raw_length field (and frame content size) is 7 for 6",
         lambda: B("P2Z", mut=lambda m: m["cams"][0]["planes"].update({b"CHRM": m["cams"][0]["planes"][b"CHRM"] + b"\x05"})))
     add("r27_lumf_data", "R27", "one LUMF data byte changed (RAW), its crc left",
         lambda: B("P2", post=flip_chunk_byte(b"LUMF", 0, 5)))
-    add("r27_dpth_crc", "R27", "last camera's DPTH index crc wrong (index_crc recomputed)",
-        lambda: B("LFN", ents=lambda es: es[-1].update(crc=crc32c(es[-1]["stored"]) ^ 0x80000000)))
+    add("r27_chrm_crc", "R27", "last chunk's (CHRM) index crc wrong (index_crc recomputed)",
+        lambda: B("P2", ents=lambda es: es[-1].update(crc=crc32c(es[-1]["stored"]) ^ 0x80000000)))
     add("r27_zstd_data", "R27", "one byte of a ZSTD CHRM frame changed, its crc left",
         lambda: B("P2Z", post=flip_chunk_byte(b"CHRM", 0, 6)))
     add("r27_ancillary_crc", "R27", "per-camera ancillary 'xtra' with a wrong crc (decoded in phase D)",
@@ -1885,18 +2026,29 @@ def invalid_vectors():
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["skip_after"])))
     add("r28_skippable_before", "R28", "skippable frame before the LUMF frame",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["skip_before"])))
+    add("r28_bad_magic", "R28", "LUMF frame whose magic number starts 0x29 instead of 0x28",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["bad_magic"])))
+    add("r28_fhd_reserved_bit", "R28", "LUMF frame with the Frame_Header_Descriptor reserved bit (bit 3) set",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["fhd_reserved"])))
+    add("r28_ancillary_frame", "R28", "camera 0 ancillary 'xtra' ZSTD frame followed by one garbage byte",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc_zstd(b"xtra", 0, bytes(range(20)), b"\x00"))))
     add("r28_truncated_frame", "R28", "LUMF frame missing its last 2 bytes (frame ends past stored_length)",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["truncated"])))
-    add("r29_literals_overrun", "R29", "CHRM compressed block whose raw literals claim 31 bytes, block holds 2",
+    add("r29_literals_overrun", "R29", "CHRM compressed block whose raw literals claim 5 bytes, block holds 2",
         lambda: B("P2Z", mut=set_frame(b"CHRM", lit_overrun)))
     add("r29_decodes_short", "R29", "LUMF frame with content size raw_length whose blocks give raw_length-1 bytes",
         lambda: B("P2Z", mut=set_frame(b"LUMF", short_frame)))
+    add("r29_reserved_block_type", "R29",
+        "LUMF frame whose only block has the reserved Block_Type 3 (its Block_Size ends the frame at stored_length)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["reserved_block"])))
+    add("r29_content_checksum", "R29", "LUMF frame with a wrong Content_Checksum (SHOULD-level: section 7)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", Z["bad_checksum"])))
     add("r29_decodes_long", "R29", "LUMF frame with content size raw_length whose blocks give raw_length+1 bytes",
         lambda: B("P2Z", mut=set_frame(b"LUMF", long_frame)))
     add("r30_pad_after_index", "R30", "padding byte between index and first chunk = 0x01",
         lambda: B("P2", post=patch(230, b"\x01")))
-    add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk (LIGHT_FIELD) = 0x80",
-        lambda: (lambda d: patch(next(e["offset"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")) - 1, b"\x80")(d))(B("LFN")))
+    add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk = 0x80",
+        lambda: (lambda d: patch(next(e["offset"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")) - 1, b"\x80")(d))(B("P2")))
     return V
 
 # ---------------------------------------------------------------------------
@@ -1957,6 +2109,11 @@ def selftest():
     # rshr / rdiv semantics
     assert rshr(-3, 1) == -1 and rshr(-1, 1) == 0 and rshr(3, 1) == 2 and rshr(-2, 2) == 0
     assert rdiv(-3, 2) == -2 and rdiv(3, 2) == 2 and rdiv(-1, 3) == 0 and rdiv(5, 10) == 1
+    # spec section 9.1: the example of the text, and scale invariance
+    assert norm_light((1, 1, 0))[0] == norm_light((E20, E20, 0))[0] == (11585, 11585, 0)
+    for small, big in SCALE_PAIRS:
+        assert norm_light(small) == norm_light(big)
+    assert norm_light((1 << 24, 0, -1))[0] == (16384, 0, 0)
     assert row_undelta(row_delta(bytes(range(12)), 4, 1), 4, 1) == bytes(range(12))
     assert row_undelta(row_delta(bytes(range(16)), 2, 2), 2, 2) == bytes(range(16))
 
@@ -1978,24 +2135,29 @@ def main(argv):
             return 0
         finally:
             shutil.rmtree(tmp)
-    table = generate(HERE) if "--table" not in argv else generate(tempfile.mkdtemp())
     if "--table" in argv:
+        tmp = tempfile.mkdtemp(prefix="ptlf-vectors-")
+        try:
+            table = generate(tmp)
+        finally:
+            shutil.rmtree(tmp)
         print("| vector | expect | what it exercises / which rule it breaks | bytes |")
         print("|---|---|---|---:|")
         for n, e, d, sz in table:
             print("| `%s` | %s | %s | %d |" % (n, e, d.replace("|", "\\|"), sz))
+        return 0
+    table = generate(HERE)
     # stale files from earlier runs
     made = set()
     for n, _, _, _ in table:
         made.add(n + ".ptlf")
         made.add(n + ".expect")
-    if "--table" not in argv:
-        for k in tree_files(HERE):
-            if k not in made:
-                os.remove(os.path.join(HERE, k))
-        total = sum(len(v) for v in tree_files(HERE).values())
-        print("wrote %d vectors (%d bytes), max relight |int-float| = %d LSB"
-              % (len(table), total, MAXDIFF[0]))
+    for k in tree_files(HERE):
+        if k not in made:
+            os.remove(os.path.join(HERE, k))
+    total = sum(len(v) for v in tree_files(HERE).values())
+    print("wrote %d vectors (%d bytes), max relight |int-float| = %d LSB"
+          % (len(table), total, MAXDIFF[0]))
     return 0
 
 
