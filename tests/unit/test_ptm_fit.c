@@ -2,6 +2,10 @@
  * test_ptm_fit.c - the SVD fit of ptm_fit.c: luminances rendered from
  * known polynomials are recovered, for one light set and for front/back
  * hemisphere sets; degenerate light sets are refused with a message.
+ * End to end (synth_run, the writer, the runtime): relighting a camera of
+ * the built-in scene with an acquisition light matches the float PTM
+ * model closely and the float rendering as well as a PTM can; depth
+ * codes put the surface where it is.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +19,8 @@
 
 #include "icosphere.h"
 #include "ptm_fit.h"
+#include "scene_builtin.h"
+#include "test_support.h"
 
 static uint64_t rng = 0x9E3779B97F4A7C15ull;
 static double urand(void)
@@ -199,13 +205,245 @@ static void test_refuse_degenerate(void **st)
     icosphere_free(&s);
 }
 
+/* ---- End to end on the built-in scene ---- */
+
+static synth_config e2e_cfg;
+static synth_rig e2e_rig;
+static uint8_t *e2e_data;
+static size_t e2e_size;
+static ts_decoder e2e_dec;
+
+static int e2e_setup(void **st)
+{
+    char err[512], path[128];
+    synth_stats s;
+    (void)st;
+    synth_config_default(&e2e_cfg);
+    e2e_cfg.size = 48;
+    e2e_cfg.threads = 2;
+    ts_temp_path(path, sizeof path, "synth");
+    if (synth_run(&e2e_cfg, path, &s, err, sizeof err) != 0) {
+        fprintf(stderr, "synth_run: %s\n", err);
+        return -1;
+    }
+    e2e_data = ts_read_file(path, &e2e_size);
+    unlink(path);
+    if (!e2e_data || e2e_size != s.file_size)
+        return -1;
+    if (ts_open(&e2e_dec, e2e_data, e2e_size) != PTLF_OK)
+        return -1;
+    if (synth_rig_init(&e2e_rig, &e2e_cfg, err, sizeof err) != 0)
+        return -1;
+    printf("synth 12x42 at 48: %zu bytes, fit RMS %.2f luminance bytes "
+           "(%.2f before quantisation)\n",
+           e2e_size, s.rms_quant, s.rms_fit);
+    return 0;
+}
+
+static int e2e_teardown(void **st)
+{
+    (void)st;
+    ts_close(&e2e_dec);
+    free(e2e_data);
+    synth_rig_free(&e2e_rig);
+    return 0;
+}
+
+static double psnr(double se, double n)
+{
+    return se == 0 ? 99.0 : 10 * log10(255.0 * 255.0 * n / se);
+}
+
+/* Relight every camera for every acquisition light with the runtime and
+ * compare on foreground pixels (a) with the float PTM model (fit before
+ * quantisation, colour = L * chroma), which checks quantisation, the
+ * writer and the runtime: > 40 dB; (b) with the float rendering, which
+ * measures how well a biquadratic PTM captures the scene: > 27 dB over
+ * all images, > 22 dB for the worst single image. */
+static void test_relight_psnr(void **st)
+{
+    const synth_rig *r = &e2e_rig;
+    uint32_t w = r->size, c, l, i, j;
+    size_t px = (size_t)w * w, bs;
+    uint32_t nl = r->light_count;
+    uint8_t *out = malloc(3 * px), *mask = malloc(px);
+    double *lum = malloc(nl * sizeof *lum);
+    double (*coef)[12] = malloc(px * sizeof *coef);
+    uint8_t (*chroma)[3] = malloc(px * sizeof *chroma);
+    double (*ref)[3] = malloc(px * nl * sizeof *ref); /* pixel-major */
+    double se_model = 0, se_ref = 0, n_all = 0, worst_ref = 99, worst_model = 99;
+    (void)st;
+    assert_non_null(out);
+    assert_non_null(ref);
+    for (c = 0; c < r->camera_count; c++) {
+        ptlf_camera cam;
+        ptlf_planes pl;
+        uint8_t *buf;
+        assert_int_equal(ptlf_get_camera(&e2e_dec.d, c, &cam), PTLF_OK);
+        assert_int_equal(ptlf_camera_buffer_size(&e2e_dec.d, c, &bs), PTLF_OK);
+        buf = malloc(bs);
+        assert_int_equal(ptlf_decode_camera(&e2e_dec.d, c, &pl, buf, bs, 0),
+                         PTLF_OK);
+        for (j = 0; j < w; j++)
+            for (i = 0; i < w; i++) {
+                size_t q = (size_t)j * w + i;
+                double t;
+                int fg = synth_fit_pixel(r, c, i, j, lum, coef[q], coef[q] + 6,
+                                         chroma[q], &t);
+                mask[q] = (uint8_t)fg;
+                assert_int_equal(synth_render_lights(r, c, i, j,
+                                                     (const double(*)[3])r->light,
+                                                     nl, ref + q * nl), fg);
+                if (fg) {
+                    int k;
+                    for (k = 0; k < 3; k++)
+                        assert_int_equal(pl.chroma[k * px + q], chroma[q][k]);
+                }
+            }
+        for (l = 0; l < nl; l++) {
+            int32_t L[3] = {r->lght[l].dir_q14[0], r->lght[l].dir_q14[1],
+                            r->lght[l].dir_q14[2]};
+            ptlf_relight_setup rs;
+            double sm = 0, sr = 0, n = 0;
+            assert_int_equal(ptlf_relight_prepare(&cam, 1, r->tau_q14, L, &rs),
+                             PTLF_OK);
+            assert_int_equal(ptlf_relight_rows(&rs, &pl, 0, w, PTLF_RGB888, out,
+                                               3 * (size_t)w), PTLF_OK);
+            for (i = 0; i < px; i++) {
+                double lm;
+                int k;
+                if (!mask[i])
+                    continue;
+                lm = synth_model_lum(r, r->light[l][0], r->light[l][1],
+                                     r->light[l][2], coef[i], coef[i] + 6);
+                for (k = 0; k < 3; k++) {
+                    double v = floor(lm * chroma[i][k] + 0.5), d;
+                    double rv = floor(ref[i * nl + l][k] * 255 + 0.5);
+                    v = v > 255 ? 255 : v;
+                    rv = rv < 0 ? 0 : (rv > 255 ? 255 : rv);
+                    d = out[3 * i + k] - v;
+                    sm += d * d;
+                    d = out[3 * i + k] - rv;
+                    sr += d * d;
+                    n++;
+                }
+            }
+            se_model += sm;
+            se_ref += sr;
+            n_all += n;
+            worst_model = fmin(worst_model, psnr(sm, n));
+            worst_ref = fmin(worst_ref, psnr(sr, n));
+        }
+        free(buf);
+    }
+    printf("relight vs float PTM model: %.2f dB (worst image %.2f dB)\n",
+           psnr(se_model, n_all), worst_model);
+    printf("relight vs float rendering: %.2f dB (worst image %.2f dB), "
+           "%u cameras x %u lights\n",
+           psnr(se_ref, n_all), worst_ref, r->camera_count, r->light_count);
+    assert_true(psnr(se_model, n_all) > 40);
+    assert_true(worst_model > 35);
+    assert_true(psnr(se_ref, n_all) > 27);
+    assert_true(worst_ref > 22);
+    free(out);
+    free(ref);
+    free(mask);
+    free(lum);
+    free(coef);
+    free(chroma);
+}
+
+/* The container's globals are the rig's, and every depth code puts its
+ * point on the object's surface (spec §8.3): |X| = R + h(X/|X|). */
+static void test_synth_geometry(void **st)
+{
+    const synth_rig *r = &e2e_rig;
+    ptlf_info in;
+    uint32_t c, l, i, j, w = r->size;
+    size_t px = (size_t)w * w, bs;
+    double worst = 0;
+    (void)st;
+    assert_int_equal(ptlf_get_info(&e2e_dec.d, &in), PTLF_OK);
+    assert_int_equal(in.camera_count, 12);
+    assert_int_equal(in.light_count, 42);
+    assert_int_equal(in.triangle_count, 20);
+    assert_int_equal(in.flags, PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH);
+    assert_int_equal(in.tau_q14, r->tau_q14);
+    for (l = 0; l < in.light_count; l++) {
+        int16_t d[3];
+        uint8_t use;
+        assert_int_equal(ptlf_get_light(&e2e_dec.d, l, d, &use), PTLF_OK);
+        assert_memory_equal(d, r->lght[l].dir_q14, sizeof d);
+        assert_int_equal(use, r->fit.use[l]);
+    }
+    for (c = 0; c < in.camera_count; c++) {
+        ptlf_camera cam;
+        ptlf_planes pl;
+        uint8_t *buf;
+        double near, far, ctr[3], ax[3][3];
+        int k;
+        assert_int_equal(ptlf_get_camera(&e2e_dec.d, c, &cam), PTLF_OK);
+        near = cam.depth_near_q16 / 65536.0;
+        far = cam.depth_far_q16 / 65536.0;
+        for (k = 0; k < 3; k++) {
+            int a;
+            ctr[k] = cam.position_q16[k] / 65536.0;
+            for (a = 0; a < 3; a++)
+                ax[a][k] = cam.axis_q30[a][k] / 1073741824.0;
+        }
+        assert_int_equal(ptlf_camera_buffer_size(&e2e_dec.d, c, &bs), PTLF_OK);
+        buf = malloc(bs);
+        assert_int_equal(ptlf_decode_camera(&e2e_dec.d, c, &pl, buf, bs, 0),
+                         PTLF_OK);
+        for (j = 0; j < w; j++)
+            for (i = 0; i < w; i++) {
+                size_t q = (size_t)j * w + i;
+                unsigned code = pl.depth_le[2 * q] | pl.depth_le[2 * q + 1] << 8;
+                double s = 2.0 * (i + 0.5) / w - 1, tt = 1 - 2.0 * (j + 0.5) / w;
+                double e = cam.extent_q16 / 65536.0, u = e * s, v = e * tt;
+                double r2 = u * u + v * v, dc[3], X[3], rad, n[3], t;
+                double rgb[3];
+                int fg = synth_render_pixel(r, c, i, j, r->light[0], rgb);
+                assert_int_equal(code == PTLF_DEPTH_NONE, !fg);
+                if (!fg) {
+                    for (k = 0; k < 6; k++)
+                        assert_int_equal(pl.lum_front[k * px + q], 0);
+                    continue;
+                }
+                assert_true(r2 < 1);
+                dc[0] = 2 * u / (1 + r2);
+                dc[1] = 2 * v / (1 + r2);
+                dc[2] = -(1 - r2) / (1 + r2);
+                t = near + (far - near) * code / 65534.0;
+                for (k = 0; k < 3; k++)
+                    X[k] = ctr[k] + t * (dc[0] * ax[0][k] + dc[1] * ax[1][k] +
+                                         dc[2] * ax[2][k]);
+                rad = sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]);
+                for (k = 0; k < 3; k++)
+                    n[k] = X[k] / rad;
+                worst = fmax(worst, fabs(rad - SCENE_RADIUS - scene_height(n, NULL)));
+            }
+        free(buf);
+    }
+    printf("depth: largest |surface residual| %.2e world units\n", worst);
+    /* depth step (far-near)/65534 ~ 2.4e-5, times the surface slope */
+    assert_true(worst < 1e-4);
+}
+
 int main(void)
 {
+    const struct CMUnitTest e2e[] = {
+        cmocka_unit_test(test_synth_geometry),
+        cmocka_unit_test(test_relight_psnr),
+    };
+    int rc;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recover_single),
         cmocka_unit_test(test_recover_hemispheres),
         cmocka_unit_test(test_seam_sharing),
         cmocka_unit_test(test_refuse_degenerate),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    rc = cmocka_run_group_tests(tests, NULL, NULL);
+    return rc | cmocka_run_group_tests_name("synth end to end", e2e, e2e_setup,
+                                            e2e_teardown);
 }
