@@ -12,13 +12,13 @@
  * intensity 1: Lambert (kd 0.85) plus Blinn-Phong (ks 0.25, exponent 32,
  * white, times N.L), times a self-shadowing factor from the relief's horizon: at
  * every surface point the horizon elevation is measured by marching the
- * true displaced surface along 8 azimuths up to 0.15 world units; a light
+ * true displaced surface along 8 azimuths up to 0.14 world units; a light
  * below the (interpolated) horizon is shadowed, with a soft edge 0.08 wide
  * in sine of elevation.
  *
  * Modelled: exact ray-surface intersection of the displaced sphere (ray
  * march then bisection, no mesh), exact normals of the displaced surface,
- * attached shadows, relief self-shadowing within 0.15 units (which on a
+ * attached shadows, relief self-shadowing within 0.14 units (which on a
  * convex sphere is all the cast shadowing there is beyond the curvature),
  * depth. Not modelled: inter-reflections, ambient light, sub-surface
  * scattering, anti-aliasing (one ray through each pixel centre), and
@@ -110,8 +110,8 @@ typedef struct synth_rig {
     double extent;              /* e of spec §8.2, as stored (q16) */
     double near, far;           /* depth bracket, as stored (q16) */
     ptm_hemi_fit fit;
-    double (*ray)[3];           /* per pixel camera-frame view ray; NULL-like zero for r^2 >= 1 */
-    uint8_t *ray_ok;
+    double (*ray)[3];           /* per pixel camera-frame view ray (spec §8.2) */
+    uint8_t *ray_ok;            /* 0 where r^2 >= 1: always background */
 } synth_rig;
 
 /* Deterministic right-handed camera frame for a camera at unit direction
