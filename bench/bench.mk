@@ -40,3 +40,14 @@ bench-relight: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
 	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind0.log); \
 	  echo "callgrind (generic build): $$(( (t4 - t0) / 4 )) instructions per 512x512 frame, $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 per pixel"; \
 	fi
+
+# Novel views against the analytic ground truth, and their speed.
+$(B)/bench/view_quality: bench/view_quality.c $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_quality.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
+
+.PHONY: bench-view
+bench: bench-view
+bench-view: $(B)/bench/view_quality
+	@echo "== novel views (runtime -O3 -march=native)"
+	@$(B)/bench/view_quality --views 20 --size 128 --out 256

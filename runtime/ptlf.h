@@ -315,6 +315,69 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
                           int32_t cam_q16[3]);
 
+/* ---- Novel views (paper §5.2) ---- */
+
+/* A view: eye, look-at target and up vector in world coordinates (q16,
+ * |component| < 2^22, i.e. 64 units), the light as a world direction
+ * (towards the light, any length, |component| <= 2^24), the vertical field
+ * of view as tan(fov/2) in q16 (656 .. 6553600, i.e. 0.01 .. 100), the
+ * image size, and the colour of pixels that see no object. The eye must be
+ * outside the camera sphere (PTLF_E_UNSUPPORTED otherwise). */
+typedef struct ptlf_view {
+    int32_t eye_q16[3], target_q16[3], up_q16[3];
+    int32_t light_q16[3];
+    uint32_t tan_half_fov_q16;
+    uint32_t width, height;
+    uint8_t background[3];
+} ptlf_view;
+
+/* The renderer: a plain struct with private fields. It keeps `slots`
+ * cameras resident (least recently used first out); a view needs the three
+ * cameras of a camera-sphere triangle at a time, so slots >= 3. A renderer
+ * is used by one thread at a time; threads rendering strips of the same
+ * frame each use their own renderer and workspace over the same decoder. */
+typedef struct ptlf_renderer {
+    ptlf_decoder *dec;
+    void *cams, *tris, *slots;
+    size_t slot_buffer;
+    uint32_t slot_count, in_place_only, camera_count, triangle_count;
+    uint32_t has_back, state, frame, clock, last_tri;
+    uint16_t tau_q14;
+    int32_t sphere_q16, object_q16;
+    int32_t eye[3], fwd[3], right[3], up[3], light_q16[3];
+    uint8_t background[3];
+    uint32_t width, height, tan_q16;
+    int prev_hit;
+    int64_t prev_t;
+    /* statistics: camera loads, background pixels, pixels found by
+     * refinement and by marching */
+    uint32_t loads, misses, refined, marched;
+    ptlf_status sticky;
+} ptlf_renderer;
+
+/* Workspace bytes for a renderer: camera geometry and triangles for
+ * lim->max_cameras, and `slots` resident cameras. in_place_only: the file
+ * is memory-opened with raw planes used in place, so slots need no plane
+ * buffers (the tiny-RAM configuration); compressed planes are then refused
+ * with PTLF_E_UNSUPPORTED. 0 when the arguments are invalid. */
+size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
+                                  uint32_t in_place_only);
+
+/* Bind a renderer to an open LIGHT_FIELD decoder (PTLF_E_UNSUPPORTED for
+ * files without depth or topology). The workspace must be 64-byte
+ * aligned. */
+ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
+                             size_t ws_size, uint32_t slots,
+                             uint32_t in_place_only);
+
+/* Set the view and light for the following ptlf_render_rows calls. */
+ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v);
+
+/* Render rows row0 .. row0+rows-1 of the view into dst (stride bytes
+ * between rows). Not bit-exact across implementations (spec §8.3). */
+ptlf_status ptlf_render_rows(ptlf_renderer *r, uint32_t row0, uint32_t rows,
+                             ptlf_pixel_format fmt, void *dst, size_t stride);
+
 /* CRC-32C (spec §2) of len bytes, continuing from crc (start with 0). */
 uint32_t ptlf_crc32c(uint32_t crc, const void *data, size_t len);
 

@@ -97,6 +97,31 @@ ptlf_status ptlf_check_open(const ptlf_decoder *d);
 /* Parse a 144-byte camera record (no validation). */
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam);
 
+/* Spec §9.4 for one pixel q of a camera's planes: out[0..2] = R, G, B.
+ * The block loop of relight.c computes the same arithmetic for many
+ * pixels at once; the renderer samples single pixels. */
+static inline void ptlf_relight_pixel(const ptlf_relight_setup *s,
+                                      const ptlf_planes *p, size_t q,
+                                      uint32_t out[3])
+{
+    size_t plane = (size_t)p->width * p->height;
+    int32_t l = s->k, t;
+    uint32_t y;
+    int k;
+    if (s->use_front)
+        for (k = 0; k < 6; k++)
+            l += s->wf[k] * (int32_t)p->lum_front[(size_t)k * plane + q];
+    if (s->use_back)
+        for (k = 0; k < 6; k++)
+            l += s->wb[k] * (int32_t)p->lum_back[(size_t)k * plane + q];
+    t = l + 512;
+    y = t < 0 ? 0u : (uint32_t)t >> 10;
+    for (k = 0; k < 3; k++) {
+        uint32_t v = (y * p->chroma[(size_t)k * plane + q] + 8192u) >> 14;
+        out[k] = v > 255u ? 255u : v;
+    }
+}
+
 /* Zstd glue (zstd_glue.c): workspace bytes for zstd, 0 when compiled out. */
 size_t ptlf_zstd_workspace_size(void);
 /* Check the frame header rules (R28) from the first bytes of the frame. */

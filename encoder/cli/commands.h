@@ -13,5 +13,6 @@ int cmd_import(int argc, char **argv);
 int cmd_export(int argc, char **argv);
 int cmd_relight(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
+int cmd_view(int argc, char **argv);
 
 #endif

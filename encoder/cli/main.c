@@ -19,6 +19,7 @@ static void usage(FILE *f)
             "  import IN.ptm -o OUT   HP PTM into a PTM_2D container\n"
             "  relight FILE --light X,Y,Z -o OUT.png   relight a camera\n"
             "  fit --lp CAPTURES.lp -o OUT.ptlf        PTM from photographs\n"
+            "  view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png   a novel view\n"
             "  export IN [--camera N] -o OUT.ptm   a camera as HP PTM\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
@@ -48,6 +49,8 @@ int main(int argc, char **argv)
         return cmd_info(argc - 2, argv + 2);
     if (!strcmp(argv[1], "verify"))
         return cmd_verify(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "view"))
+        return cmd_view(argc - 2, argv + 2);
     if (!strcmp(argv[1], "fit"))
         return cmd_fit(argc - 2, argv + 2);
     if (!strcmp(argv[1], "relight"))

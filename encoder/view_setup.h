@@ -1,0 +1,27 @@
+/*
+ * view_setup.h - views in real numbers (tools, tests, benchmarks) and
+ * their conversion to the runtime's integer ptlf_view.
+ */
+#ifndef PTLF_VIEW_SETUP_H
+#define PTLF_VIEW_SETUP_H
+
+#include <stddef.h>
+#include "ptlf.h"
+
+typedef struct view_params {
+    double eye[3], target[3], up[3], light[3];
+    double fov_deg;
+    uint32_t width, height;
+    uint8_t background[3];
+} view_params;
+
+/* eye (0, 0.4, 3.2) looking at the origin, light (0.4, 0.6, 0.7), 40
+ * degrees, 256x256, dark grey background. */
+void view_params_default(view_params *v);
+/* Rotate p about the y axis by angle (radians) into out. */
+void view_rotate_y(const double p[3], double angle, double out[3]);
+/* 0, or -1 with a message (coordinates out of the runtime's range). */
+int view_to_runtime(const view_params *in, ptlf_view *out, char *err,
+                    size_t cap);
+
+#endif

@@ -1,0 +1,859 @@
+/*
+ * render.c - novel views of a spherical PTM light field (paper §5.2,
+ * Eq. 9-10), integer only, into caller strips.
+ *
+ * Per pixel:
+ *  1. the view ray; the camera-sphere triangle it enters through (the
+ *     front faces of the camera sphere, as the paper rasterises them) and
+ *     its barycentric weights: the three cameras and Eq. 9's w_i;
+ *  2. the surface point: iterative refinement with the triangle's main
+ *     camera (project the ray point into the camera, read its depth,
+ *     rebuild the surface point, project it back onto the ray), started
+ *     from the neighbouring pixel's hit when there is one; when that does
+ *     not converge, ray marching through the object's bounding sphere
+ *     until every camera's depth map agrees the ray is at or behind the
+ *     surface, then bisection;
+ *  3. visibility: a camera whose depth map shows something clearly nearer
+ *     than the surface point sees an occluder and is dropped, the weights
+ *     renormalised;
+ *  4. each remaining camera relit at the point (bilinear over its four
+ *     nearest pixels, each by the normative per-pixel arithmetic of spec
+ *     §9 with the light in that camera's frame), blended by the weights.
+ *
+ * Formats: world coordinates q16 in int32 (|x| < 2^22), directions q30,
+ * image coordinates q8 (pixel centres at integers), weights q14.
+ */
+#include "ptlf_internal.h"
+
+#define COORD_LIMIT ((int32_t)1 << 22) /* 64 world units */
+#define MARCH_STEPS 40
+#define BISECT_STEPS 10
+#define REFINE_STEPS 6
+#define NO_SURFACE INT64_MAX
+
+/* Per-camera geometry, decoded once at init. */
+typedef struct rcam {
+    int32_t pos[3];   /* q16 */
+    int32_t ax[3][3]; /* q30 */
+    uint32_t w, h, extent_q16;
+    int32_t near_q16, span_q16; /* depth: near + span * code / 65534 */
+    int64_t kx, ky;    /* image q8 per unit parabolic coordinate: W/(2e) */
+    int64_t u_max;     /* largest |u| (q30) inside the image: e * sqrt(2) */
+    int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
+} rcam;
+
+/* A camera-sphere triangle for Moller-Trumbore: vertex a, edges. */
+typedef struct rtri {
+    int32_t a[3], e1[3], e2[3]; /* q16 */
+    uint16_t cam[3];
+    uint16_t pad;
+} rtri;
+
+/* A resident camera: its planes, and the light prepared for its frame. */
+typedef struct rslot {
+    uint32_t camera; /* PTLF_GLOBAL when empty */
+    uint32_t stamp;  /* last use, for least-recently-used eviction */
+    uint32_t frame;  /* view the setup belongs to */
+    uint32_t pad;
+    ptlf_planes planes;
+    ptlf_relight_setup setup;
+    ptlf_camera cam;
+    uint8_t *buf;
+} rslot;
+
+static size_t a64(size_t x) { return (x + 63u) & ~(size_t)63u; }
+
+static size_t slot_buffer_size(const ptlf_limits *lim)
+{
+    size_t px = (size_t)lim->max_width * lim->max_height;
+    return a64(6 * px) * 2 + a64(3 * px) + a64(2 * px);
+}
+
+size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
+                                  uint32_t in_place_only)
+{
+    size_t n;
+    if (!lim || slots < 3 || slots > 4096 || lim->max_cameras < 3 ||
+        lim->max_cameras > PTLF_MAX_CAMERAS || lim->max_width < 1 ||
+        lim->max_width > PTLF_MAX_DIMENSION || lim->max_height < 1 ||
+        lim->max_height > PTLF_MAX_DIMENSION)
+        return 0;
+    n = a64(sizeof(rcam) * lim->max_cameras) +
+        a64(sizeof(rtri) * 2u * lim->max_cameras) +
+        a64(sizeof(rslot) * slots);
+    if (!in_place_only) {
+        size_t b = slot_buffer_size(lim);
+        if (b > ((size_t)-1 - n) / slots)
+            return 0; /* does not fit this address space */
+        n += b * slots;
+    }
+    return n;
+}
+
+static int64_t dot3_64(const int64_t a[3], const int64_t b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* 2^30 / sqrt(i / 16) for i = 16 .. 63, the midpoints of [1, 4) in
+ * sixteenths: the start of the Newton iteration in fast_sqrt. */
+static const uint32_t rsqrt_q30[48] = {
+    1057347856, 1026693558, 998559613, 972618566, 948599586, 926276469,
+    905458609,  885984104,  867714429, 850530263, 834328203, 819018128,
+    804521086,  790767575,  777696137, 765252196, 753387102, 742057327,
+    731223792,  720851298,  710908045, 701365222, 692196655, 683378504,
+    674889000,  666708225,  658817909, 651201261, 643842818, 636728315,
+    629844563,  623179354,  616721362, 610460069, 604385689, 598489102,
+    592761802,  587195840,  581783781, 576518662, 571393950, 566403514,
+    561541591,  556802759,  552181909, 547674226, 543275165, 538980433};
+
+/* sqrt(v) for v < 2^62 to a relative 2^-28, with multiplications only:
+ * the geometry's hot path takes a square root per camera projection, and
+ * an exact bit-by-bit root or a division-based Newton step costs several
+ * times more. (The normative relight of §9 uses the exact isqrt.) */
+static uint64_t fast_sqrt(uint64_t v)
+{
+    uint64_t x = v, y, s;
+    int k = 0, i;
+    if (v == 0)
+        return 0;
+    while (x >= ((uint64_t)1 << 40)) {
+        x >>= 10;
+        k += 5;
+    }
+    while (x >= ((uint64_t)1 << 32)) {
+        x >>= 2;
+        k++;
+    }
+    while (x < ((uint64_t)1 << 20)) {
+        x <<= 10;
+        k -= 5;
+    }
+    while (x < ((uint64_t)1 << 30)) {
+        x <<= 2;
+        k--;
+    }
+    /* x / 2^30 is in [1, 4); y approximates 2^30 / sqrt(x / 2^30). */
+    y = rsqrt_q30[(x >> 26) - 16];
+    for (i = 0; i < 3; i++) {
+        uint64_t y2 = (y * y) >> 30;
+        uint64_t xy2 = (x * y2) >> 30;
+        y = (y * (((uint64_t)3 << 30) - xy2)) >> 31;
+    }
+    s = (x * y) >> 30; /* 2^30 sqrt(x / 2^30) = 2^15 sqrt(x) */
+    return k >= 15 ? s << (k - 15) : s >> (15 - k);
+}
+
+static uint64_t isqrt_u64(uint64_t v)
+{
+    uint64_t r = 0, bit = (uint64_t)1 << 62;
+    while (bit > v)
+        bit >>= 2;
+    while (bit) {
+        if (v >= r + bit) {
+            v -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return r;
+}
+
+/* Unit vector (q30) of v; 0 when v is zero. */
+static int normalise_q30(const int64_t v[3], int32_t out[3])
+{
+    int64_t m = 0, w[3];
+    uint64_t n;
+    int i, sh = 0;
+    for (i = 0; i < 3; i++)
+        if ((v[i] < 0 ? -v[i] : v[i]) > m)
+            m = v[i] < 0 ? -v[i] : v[i];
+    if (m == 0)
+        return 0;
+    while ((m >> sh) > ((int64_t)1 << 29))
+        sh++;
+    for (i = 0; i < 3; i++)
+        w[i] = ptlf_asr64(v[i], (unsigned)sh);
+    while (m < ((int64_t)1 << 28) && sh == 0) { /* scale small vectors up */
+        m <<= 1;
+        for (i = 0; i < 3; i++)
+            w[i] *= 2;
+    }
+    n = fast_sqrt((uint64_t)dot3_64(w, w));
+    if (n == 0)
+        return 0;
+    {
+        int64_t inv = ((int64_t)1 << 60) / (int64_t)n; /* n >= 2^28 */
+        for (i = 0; i < 3; i++) {
+            int64_t c = ptlf_asr64(w[i] * inv, 30);
+            out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
+                               : c < -(1 << 30) ? -(1 << 30) : c);
+        }
+    }
+    return 1;
+}
+
+static void cross_64(const int64_t a[3], const int64_t b[3], int64_t o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
+                             size_t ws_size, uint32_t slots,
+                             uint32_t in_place_only)
+{
+    ptlf_info in;
+    size_t need, off = 0;
+    uint8_t *w = (uint8_t *)ws;
+    rcam *cams;
+    rtri *tris;
+    rslot *sl;
+    uint32_t i, k;
+    int64_t radius = 0;
+    int32_t min_near = INT32_MAX;
+    ptlf_status s;
+    if (!r)
+        return PTLF_E_ARGUMENT;
+    memset(r, 0, sizeof *r);
+    s = ptlf_get_info(d, &in);
+    if (s != PTLF_OK)
+        return s;
+    if (in.profile != PTLF_PROFILE_LIGHT_FIELD || in.triangle_count == 0 ||
+        !(in.flags & PTLF_FLAG_HAS_DEPTH))
+        return PTLF_E_UNSUPPORTED; /* no depth or topology: no novel views */
+    need = ptlf_render_workspace_size(&d->lim, slots, in_place_only);
+    if (need == 0)
+        return PTLF_E_ARGUMENT;
+    if (!ws || ws_size < need || ((uintptr_t)ws & 63u) != 0)
+        return PTLF_E_WORKSPACE;
+    cams = (rcam *)(void *)w;
+    off = a64(sizeof(rcam) * d->lim.max_cameras);
+    tris = (rtri *)(void *)(w + off);
+    off += a64(sizeof(rtri) * 2u * d->lim.max_cameras);
+    sl = (rslot *)(void *)(w + off);
+    off += a64(sizeof(rslot) * slots);
+    for (i = 0; i < in.camera_count; i++) {
+        ptlf_camera c;
+        int64_t len;
+        s = ptlf_get_camera(d, i, &c);
+        if (s != PTLF_OK)
+            return s;
+        for (k = 0; k < 3; k++) {
+            if (c.position_q16[k] >= COORD_LIMIT ||
+                c.position_q16[k] <= -COORD_LIMIT)
+                return PTLF_E_LIMIT; /* camera sphere beyond 64 units */
+            cams[i].pos[k] = c.position_q16[k];
+            cams[i].ax[0][k] = c.axis_q30[0][k];
+            cams[i].ax[1][k] = c.axis_q30[1][k];
+            cams[i].ax[2][k] = c.axis_q30[2][k];
+        }
+        cams[i].w = c.width;
+        cams[i].h = c.height;
+        cams[i].extent_q16 = c.extent_q16;
+        cams[i].near_q16 = c.depth_near_q16;
+        cams[i].span_q16 = c.depth_far_q16 - c.depth_near_q16;
+        cams[i].kx = ((int64_t)c.width << 23) / c.extent_q16;
+        cams[i].ky = ((int64_t)c.height << 23) / c.extent_q16;
+        cams[i].u_max = (int64_t)c.extent_q16 * 23170; /* e sqrt 2, q30 */
+        cams[i].depth_k = ((int64_t)cams[i].span_q16 << 24) / 65534;
+        len = (int64_t)isqrt_u64((uint64_t)((int64_t)c.position_q16[0] *
+                                                c.position_q16[0] +
+                                            (int64_t)c.position_q16[1] *
+                                                c.position_q16[1] +
+                                            (int64_t)c.position_q16[2] *
+                                                c.position_q16[2]));
+        if (len > radius)
+            radius = len;
+        if (c.depth_near_q16 < min_near)
+            min_near = c.depth_near_q16;
+    }
+    for (i = 0; i < in.triangle_count; i++) {
+        uint16_t t[3];
+        s = ptlf_get_triangle(d, i, t);
+        if (s != PTLF_OK)
+            return s;
+        for (k = 0; k < 3; k++) {
+            tris[i].cam[k] = t[k];
+            tris[i].a[k] = cams[t[0]].pos[k];
+            tris[i].e1[k] = cams[t[1]].pos[k] - cams[t[0]].pos[k];
+            tris[i].e2[k] = cams[t[2]].pos[k] - cams[t[0]].pos[k];
+        }
+    }
+    for (i = 0; i < slots; i++) {
+        memset(&sl[i], 0, sizeof sl[i]);
+        sl[i].camera = PTLF_GLOBAL;
+        sl[i].buf = in_place_only
+                        ? 0
+                        : w + off + (size_t)i * slot_buffer_size(&d->lim);
+    }
+    r->dec = d;
+    r->cams = cams;
+    r->tris = tris;
+    r->slots = sl;
+    r->slot_count = slots;
+    r->in_place_only = in_place_only;
+    r->slot_buffer = in_place_only ? 0 : slot_buffer_size(&d->lim);
+    r->camera_count = in.camera_count;
+    r->triangle_count = in.triangle_count;
+    r->has_back = in.flags & PTLF_FLAG_HAS_BACK;
+    r->tau_q14 = in.tau_q14;
+    r->sphere_q16 = (int32_t)radius;
+    /* The object lies inside every camera's near distance. */
+    r->object_q16 = (int32_t)(radius - (min_near > 0 ? min_near : 0));
+    if (r->object_q16 <= 0)
+        r->object_q16 = (int32_t)radius;
+    r->state = PTLF_STATE_OPEN;
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
+{
+    int64_t f[3], up[3], rt[3], u[3], e2 = 0;
+    int32_t fn[3], rn[3], un[3];
+    int k;
+    if (!r || r->state != PTLF_STATE_OPEN || !v)
+        return PTLF_E_ARGUMENT;
+    if (v->width < 1 || v->width > PTLF_MAX_DIMENSION || v->height < 1 ||
+        v->height > PTLF_MAX_DIMENSION || v->tan_half_fov_q16 < 656 ||
+        v->tan_half_fov_q16 > 6553600)
+        return PTLF_E_ARGUMENT;
+    for (k = 0; k < 3; k++) {
+        if (v->eye_q16[k] >= COORD_LIMIT || v->eye_q16[k] <= -COORD_LIMIT ||
+            v->target_q16[k] >= COORD_LIMIT ||
+            v->target_q16[k] <= -COORD_LIMIT || v->up_q16[k] >= COORD_LIMIT ||
+            v->up_q16[k] <= -COORD_LIMIT || v->light_q16[k] > (1 << 24) ||
+            v->light_q16[k] < -(1 << 24))
+            return PTLF_E_ARGUMENT;
+        f[k] = (int64_t)v->target_q16[k] - v->eye_q16[k];
+        up[k] = v->up_q16[k];
+        e2 += (int64_t)v->eye_q16[k] * v->eye_q16[k];
+    }
+    /* The eye must be outside the camera sphere: inside, the rays leave
+     * through back faces and the cameras see the wrong side. */
+    if (e2 <= (int64_t)r->sphere_q16 * r->sphere_q16)
+        return PTLF_E_UNSUPPORTED;
+    if (!normalise_q30(f, fn))
+        return PTLF_E_ARGUMENT; /* eye == target */
+    for (k = 0; k < 3; k++)
+        f[k] = fn[k];
+    cross_64(f, up, rt);
+    if (!normalise_q30(rt, rn))
+        return PTLF_E_ARGUMENT; /* up parallel to the view direction or 0 */
+    for (k = 0; k < 3; k++)
+        rt[k] = rn[k];
+    cross_64(rt, f, u);
+    if (!normalise_q30(u, un))
+        return PTLF_E_ARGUMENT;
+    {
+        int32_t lw[3];
+        int64_t lv[3] = {v->light_q16[0], v->light_q16[1], v->light_q16[2]};
+        if (!normalise_q30(lv, lw))
+            return PTLF_E_ARGUMENT; /* zero light */
+        for (k = 0; k < 3; k++)
+            r->light_q16[k] = lw[k] >> 14;
+    }
+    for (k = 0; k < 3; k++) {
+        r->eye[k] = v->eye_q16[k];
+        r->fwd[k] = fn[k];
+        r->right[k] = rn[k];
+        r->up[k] = un[k];
+        r->background[k] = v->background[k];
+    }
+    r->width = v->width;
+    r->height = v->height;
+    r->tan_q16 = v->tan_half_fov_q16;
+    r->frame++;
+    r->last_tri = 0;
+    return PTLF_OK;
+}
+
+/* Resident camera c, loading it into the least recently used slot. */
+static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
+{
+    rslot *sl = (rslot *)r->slots, *victim = 0;
+    uint32_t i;
+    ptlf_status s;
+    r->clock++;
+    for (i = 0; i < r->slot_count; i++) {
+        if (sl[i].camera == c) {
+            victim = &sl[i];
+            break;
+        }
+        if (!victim || sl[i].stamp < victim->stamp)
+            victim = &sl[i];
+    }
+    if (victim->camera != c) {
+        victim->camera = PTLF_GLOBAL;
+        s = ptlf_get_camera(r->dec, c, &victim->cam);
+        if (s == PTLF_OK)
+            s = ptlf_decode_camera(r->dec, c, &victim->planes, victim->buf,
+                                   r->slot_buffer, PTLF_DECODE_NO_CRC);
+        if (s == PTLF_E_BUFFER && r->in_place_only)
+            s = PTLF_E_UNSUPPORTED; /* compressed planes need buffers */
+        if (s != PTLF_OK)
+            return s;
+        victim->camera = c;
+        victim->frame = 0;
+        r->loads++;
+    }
+    if (victim->frame != r->frame) {
+        int32_t lc[3];
+        ptlf_world_to_camera(&victim->cam, r->light_q16, lc);
+        if (lc[0] == 0 && lc[1] == 0 && lc[2] == 0)
+            lc[2] = 1;
+        s = ptlf_relight_prepare(&victim->cam, r->has_back, r->tau_q14, lc,
+                                 &victim->setup);
+        if (s != PTLF_OK)
+            return s;
+        victim->frame = r->frame;
+    }
+    victim->stamp = r->clock;
+    *out = victim;
+    return PTLF_OK;
+}
+
+/* Point x (q16) in camera c: image position (q8) and distance (q16).
+ * Returns 0 when x is not in front of the camera's image. */
+static int project(const rcam *c, const int64_t x[3], int64_t *px,
+                   int64_t *py, int64_t *dist)
+{
+    int64_t v[3], vc[3], den, r, inv, u, w;
+    int k;
+    for (k = 0; k < 3; k++)
+        v[k] = x[k] - c->pos[k];
+    for (k = 0; k < 3; k++)
+        vc[k] = ptlf_asr64(c->ax[k][0] * v[0] + c->ax[k][1] * v[1] +
+                               c->ax[k][2] * v[2],
+                           30);
+    r = (int64_t)fast_sqrt((uint64_t)(vc[0] * vc[0] + vc[1] * vc[1] +
+                                      vc[2] * vc[2]));
+    den = r - vc[2]; /* r (1 - cos) with the camera looking along -z */
+    if (r < 64 || den * 4 < r)
+        return 0;
+    /* u = vx / (r - vz) in q30, through one reciprocal: |vx| <= r, so
+     * vx * inv stays below 2^55. */
+    inv = ((int64_t)1 << 52) / den;
+    u = ptlf_asr64(vc[0] * inv, 22);
+    w = ptlf_asr64(vc[1] * inv, 22);
+    if (u > c->u_max || u < -c->u_max || w > c->u_max || w < -c->u_max)
+        return 0;
+    /* i = u W / (2e) + W/2 - 1/2, rows running down. */
+    *px = ptlf_asr64(u * c->kx, 30) + ((int64_t)c->w << 7) - 128;
+    *py = -ptlf_asr64(w * c->ky, 30) + ((int64_t)c->h << 7) - 128;
+    *dist = r;
+    return *px > -128 && *py > -128 && *px < ((int64_t)c->w << 8) - 128 &&
+           *py < ((int64_t)c->h << 8) - 128;
+}
+
+static uint32_t depth_at(const ptlf_planes *p, int64_t x, int64_t y)
+{
+    size_t q = (size_t)y * p->width + (size_t)x;
+    return (uint32_t)p->depth_le[2 * q] | (uint32_t)p->depth_le[2 * q + 1] << 8;
+}
+
+/* Bilinear depth (q16 distance) at image position (q8), background
+ * samples left out; NO_SURFACE when all four are background. */
+static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
+                            int64_t py)
+{
+    int64_t x0, y0, fx, fy, acc = 0, wsum = 0;
+    int dx, dy;
+    if (px < 0)
+        px = 0;
+    if (py < 0)
+        py = 0;
+    x0 = px >> 8;
+    y0 = py >> 8;
+    fx = px & 255;
+    fy = py & 255;
+    for (dy = 0; dy < 2; dy++)
+        for (dx = 0; dx < 2; dx++) {
+            int64_t xs = x0 + dx, ys = y0 + dy;
+            int64_t wgt = (dx ? fx : 256 - fx) * (dy ? fy : 256 - fy);
+            uint32_t code;
+            if (xs >= (int64_t)c->w)
+                xs = c->w - 1;
+            if (ys >= (int64_t)c->h)
+                ys = c->h - 1;
+            code = depth_at(p, xs, ys);
+            if (code == PTLF_DEPTH_NONE || wgt == 0)
+                continue;
+            acc += wgt * code;
+            wsum += wgt;
+        }
+    if (wsum == 0)
+        return NO_SURFACE;
+    /* near + span * code / 65534: the weights sum to 2^16 unless a sample
+     * was background (at silhouettes only) */
+    acc = wsum == 65536 ? acc >> 8 : (acc << 8) / wsum; /* code, q8 */
+    return c->near_q16 + ptlf_asr64(acc * c->depth_k, 32);
+}
+
+/* Signed distance of x behind camera c's depth surface (q16): < 0 in free
+ * space before the surface, > 0 behind it; NO_SURFACE past the silhouette. */
+static int64_t behind(const rcam *c, const ptlf_planes *p, const int64_t x[3],
+                      int64_t *px, int64_t *py)
+{
+    int64_t d, t;
+    if (!project(c, x, px, py, &d))
+        return NO_SURFACE;
+    t = sample_depth(c, p, *px, *py);
+    return t == NO_SURFACE ? NO_SURFACE : d - t;
+}
+
+static void ray_point(const ptlf_renderer *r, const int32_t dir[3], int64_t t,
+                      int64_t x[3])
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        x[k] = r->eye[k] + ptlf_asr64(t * dir[k], 30);
+}
+
+/* The triangle the ray enters through, with q14 barycentric weights. */
+static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
+                         uint32_t *tri, int32_t w[3])
+{
+    const rtri *tr = (const rtri *)r->tris;
+    uint32_t n = r->triangle_count, i, k, best = PTLF_GLOBAL;
+    int64_t best_t = INT64_MAX;
+    int32_t bw[3] = {0, 0, 0};
+    for (k = 0; k < n; k++) {
+        /* Coherent rays: try the previous pixel's triangle first. */
+        int64_t d[3], e1[3], e2[3], p[3], tv[3], q[3], det, uu, vv, tt;
+        int m;
+        i = k == 0 ? r->last_tri : (k <= r->last_tri ? k - 1 : k);
+        if (i >= n)
+            continue;
+        for (m = 0; m < 3; m++) {
+            d[m] = dir[m] >> 14; /* q16 */
+            e1[m] = tr[i].e1[m];
+            e2[m] = tr[i].e2[m];
+            tv[m] = (int64_t)r->eye[m] - tr[i].a[m];
+        }
+        cross_64(d, e2, p);
+        det = dot3_64(e1, p); /* q48 */
+        if (det <= 0)
+            continue; /* back face, or edge-on */
+        uu = dot3_64(tv, p);
+        if (uu < 0 || uu > det)
+            continue;
+        cross_64(tv, e1, q);
+        vv = dot3_64(d, q);
+        if (vv < 0 || uu + vv > det)
+            continue;
+        tt = dot3_64(e2, q); /* t * det */
+        if (tt <= 0)
+            continue;
+        {
+            /* Barycentrics in q14: shift so that the products fit. */
+            int sh = 0;
+            while ((det >> sh) > ((int64_t)1 << 40))
+                sh++;
+            det >>= sh;
+            uu >>= sh;
+            vv >>= sh;
+            if (det == 0)
+                continue;
+            bw[1] = (int32_t)(uu * 16384 / det);
+            bw[2] = (int32_t)(vv * 16384 / det);
+            bw[0] = 16384 - bw[1] - bw[2];
+            best = i;
+            best_t = tt;
+        }
+        break; /* the camera sphere is convex: the first front face hit */
+    }
+    (void)best_t;
+    if (best == PTLF_GLOBAL)
+        return 0;
+    r->last_tri = best;
+    *tri = best;
+    w[0] = bw[0];
+    w[1] = bw[1];
+    w[2] = bw[2];
+    return 1;
+}
+
+/* Bilinear relight of camera slot s at image position (q8), background
+ * pixels left out. Returns the colour weight sum (0: all background). */
+static int32_t relight_at(const rslot *s, const rcam *c, int64_t px,
+                          int64_t py, uint32_t rgb[3])
+{
+    int64_t x0, y0, fx, fy;
+    uint32_t acc[3] = {0, 0, 0}, wsum = 0;
+    int dx, dy, k;
+    if (px < 0)
+        px = 0;
+    if (py < 0)
+        py = 0;
+    x0 = px >> 8;
+    y0 = py >> 8;
+    fx = px & 255;
+    fy = py & 255;
+    for (dy = 0; dy < 2; dy++)
+        for (dx = 0; dx < 2; dx++) {
+            int64_t xs = x0 + dx, ys = y0 + dy;
+            uint32_t wgt = (uint32_t)((dx ? fx : 256 - fx) * (dy ? fy : 256 - fy));
+            uint32_t o[3];
+            size_t q;
+            if (xs >= (int64_t)c->w)
+                xs = c->w - 1;
+            if (ys >= (int64_t)c->h)
+                ys = c->h - 1;
+            if (wgt == 0 || depth_at(&s->planes, xs, ys) == PTLF_DEPTH_NONE)
+                continue;
+            q = (size_t)ys * c->w + (size_t)xs;
+            ptlf_relight_pixel(&s->setup, &s->planes, q, o);
+            for (k = 0; k < 3; k++)
+                acc[k] += wgt * o[k];
+            wsum += wgt;
+        }
+    if (wsum == 0)
+        return 0;
+    for (k = 0; k < 3; k++)
+        rgb[k] = (acc[k] + wsum / 2) / wsum;
+    return (int32_t)wsum;
+}
+
+/* One pixel: returns 1 and its colour, or 0 for background. */
+static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
+                               uint8_t out[3], int *hit)
+{
+    const rcam *cams = (const rcam *)r->cams;
+    const rtri *tr = (const rtri *)r->tris;
+    int64_t d64[3], sx, sy, t_in, t_out, b, cc, disc, t = 0;
+    int32_t dir[3], w[3];
+    uint32_t tri, k;
+    rslot *sl[3];
+    int main_cam = 0, found = 0, m;
+    ptlf_status s;
+    *hit = 0;
+    /* View ray through the pixel centre (q30 direction). */
+    sx = ((int64_t)(2 * x + 1) - (int64_t)r->width) * r->tan_q16 /
+         (int64_t)r->height; /* q16, aspect folded in */
+    sy = ((int64_t)r->height - (int64_t)(2 * y + 1)) * r->tan_q16 /
+         (int64_t)r->height;
+    for (k = 0; k < 3; k++)
+        d64[k] = ptlf_asr64(((int64_t)r->fwd[k] << 16) + sx * r->right[k] +
+                                sy * r->up[k],
+                            16);
+    if (!normalise_q30(d64, dir))
+        return PTLF_OK;
+    /* Chord through the object's bounding sphere (q16 distances). */
+    b = 0;
+    cc = 0;
+    for (k = 0; k < 3; k++) {
+        b += ptlf_asr64((int64_t)r->eye[k] * dir[k], 30);
+        cc += (int64_t)r->eye[k] * r->eye[k];
+    }
+    cc -= (int64_t)r->object_q16 * r->object_q16;
+    disc = b * b - cc;
+    if (disc <= 0)
+        return PTLF_OK;
+    disc = (int64_t)isqrt_u64((uint64_t)disc);
+    t_in = -b - disc;
+    t_out = -b + disc;
+    if (t_out <= 0)
+        return PTLF_OK;
+    if (t_in < 0)
+        t_in = 0;
+    if (!find_triangle(r, dir, &tri, w))
+        return PTLF_OK;
+    for (m = 0; m < 3; m++) {
+        s = get_slot(r, tr[tri].cam[m], &sl[m]);
+        if (s != PTLF_OK)
+            return s;
+        if (w[m] > w[main_cam])
+            main_cam = m;
+    }
+    /* Iterative refinement with the main camera, from the neighbour's
+     * hit when there is one. */
+    {
+        const rcam *c = &cams[tr[tri].cam[main_cam]];
+        int64_t tt = (r->prev_hit && r->prev_t > t_in && r->prev_t < t_out)
+                         ? r->prev_t
+                         : t_in;
+        int it;
+        for (it = 0; it < REFINE_STEPS; it++) {
+            int64_t xp[3], px, py, dist, depth, sp[3], nt = 0;
+            ray_point(r, dir, tt, xp);
+            if (!project(c, xp, &px, &py, &dist))
+                break;
+            depth = sample_depth(c, &sl[main_cam]->planes, px, py);
+            if (depth == NO_SURFACE)
+                break;
+            /* Surface point on the camera ray through xp, back onto the
+             * view ray: nt = (S - E) . dir. */
+            for (k = 0; k < 3; k++) {
+                sp[k] = c->pos[k] + (xp[k] - c->pos[k]) * depth / dist;
+                nt += ptlf_asr64((sp[k] - r->eye[k]) * dir[k], 30);
+            }
+            if (nt < t_in || nt > t_out)
+                break;
+            if ((nt > tt ? nt - tt : tt - nt) < 16) { /* 1/4096 unit */
+                found = 1;
+                tt = nt;
+                break;
+            }
+            tt = nt;
+        }
+        if (found) {
+            /* Converged: accept only if no camera of the triangle sees
+             * the point in free space clearly before its surface (the
+             * refinement may converge onto a surface hidden from the
+             * eye by a nearer one). */
+            int64_t xp[3], px, py;
+            ray_point(r, dir, tt, xp);
+            for (m = 0; m < 3 && found; m++) {
+                int64_t f = behind(&cams[tr[tri].cam[m]], &sl[m]->planes, xp,
+                                   &px, &py);
+                if (f == NO_SURFACE && m == main_cam)
+                    found = 0;
+            }
+            t = tt;
+        }
+    }
+    if (!found) {
+        /* Ray march with the main camera: the first sample it puts at or
+         * behind its surface, refined by bisection; then the other two
+         * cameras must not see that point clearly in free space (which
+         * happens when the main camera's view of it is blocked by a
+         * nearer part of the object), else the march goes on. */
+        const rcam *c = &cams[tr[tri].cam[main_cam]];
+        int64_t step = (t_out - t_in) / MARCH_STEPS, prev = t_in, tt;
+        int64_t tol = r->object_q16 / 32 + 64;
+        int i;
+        if (step < 1)
+            step = 1;
+        for (i = 0; i <= MARCH_STEPS && !found; i++) {
+            int64_t xp[3], px, py, f;
+            tt = t_in + step * i;
+            ray_point(r, dir, tt, xp);
+            f = behind(c, &sl[main_cam]->planes, xp, &px, &py);
+            if (f != NO_SURFACE && f >= 0) {
+                int64_t lo = prev, hi = tt;
+                int j, ok = 1;
+                for (j = 0; j < BISECT_STEPS && i > 0; j++) {
+                    int64_t mid = (lo + hi) / 2, fm;
+                    ray_point(r, dir, mid, xp);
+                    fm = behind(c, &sl[main_cam]->planes, xp, &px, &py);
+                    if (fm != NO_SURFACE && fm >= 0)
+                        hi = mid;
+                    else
+                        lo = mid;
+                }
+                ray_point(r, dir, hi, xp);
+                for (m = 0; m < 3 && ok; m++) {
+                    int64_t fo;
+                    if (m == main_cam)
+                        continue;
+                    fo = behind(&cams[tr[tri].cam[m]], &sl[m]->planes, xp,
+                                &px, &py);
+                    if (fo != NO_SURFACE && fo < -tol)
+                        ok = 0;
+                }
+                if (ok) {
+                    t = hi;
+                    found = 2;
+                    r->marched++;
+                }
+            }
+            prev = tt;
+        }
+    }
+    if (found == 1)
+        r->refined++;
+    r->prev_hit = found;
+    r->prev_t = t;
+    if (!found)
+        return PTLF_OK;
+    /* Visibility, then Eq. 9 over the cameras that see the point. */
+    {
+        int64_t xp[3], tol = r->object_q16 / 32 + 64;
+        uint32_t acc[3] = {0, 0, 0}, wsum = 0;
+        int32_t best_f_cam = -1;
+        int64_t best_f = INT64_MAX;
+        uint32_t rgb_best[3] = {0, 0, 0};
+        ray_point(r, dir, t, xp);
+        for (m = 0; m < 3; m++) {
+            const rcam *c = &cams[tr[tri].cam[m]];
+            int64_t px, py, f = behind(c, &sl[m]->planes, xp, &px, &py);
+            uint32_t rgb[3];
+            int64_t af;
+            if (f == NO_SURFACE)
+                continue;
+            af = f < 0 ? -f : f;
+            if (!relight_at(sl[m], c, px, py, rgb))
+                continue;
+            if (af < best_f) {
+                best_f = af;
+                best_f_cam = m;
+                memcpy(rgb_best, rgb, sizeof rgb);
+            }
+            if (f > tol || w[m] <= 0)
+                continue; /* an occluder in front of the point */
+            for (k = 0; k < 3; k++)
+                acc[k] += (uint32_t)w[m] * rgb[k];
+            wsum += (uint32_t)w[m];
+        }
+        if (wsum == 0) {
+            if (best_f_cam < 0)
+                return PTLF_OK;
+            for (k = 0; k < 3; k++)
+                out[k] = (uint8_t)rgb_best[k];
+        } else {
+            for (k = 0; k < 3; k++)
+                out[k] = (uint8_t)((acc[k] + wsum / 2) / wsum);
+        }
+        *hit = 1;
+    }
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_render_rows(ptlf_renderer *r, uint32_t row0, uint32_t rows,
+                             ptlf_pixel_format fmt, void *dst, size_t stride)
+{
+    size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
+    uint32_t y, x;
+    if (!r || r->state != PTLF_STATE_OPEN || r->frame == 0 || !dst ||
+        (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
+        return PTLF_E_ARGUMENT;
+    if (r->sticky != PTLF_OK)
+        return r->sticky;
+    if (row0 > r->height || rows > r->height - row0)
+        return PTLF_E_ARGUMENT;
+    if (stride < (size_t)r->width * bpp)
+        return PTLF_E_BUFFER;
+    for (y = 0; y < rows; y++) {
+        uint8_t *o = (uint8_t *)dst + (size_t)y * stride;
+        r->prev_hit = 0;
+        for (x = 0; x < r->width; x++) {
+            uint8_t rgb[3];
+            int hit;
+            ptlf_status s = shade_pixel(r, x, row0 + y, rgb, &hit);
+            if (s != PTLF_OK) {
+                r->sticky = s;
+                return s;
+            }
+            if (!hit) {
+                rgb[0] = r->background[0];
+                rgb[1] = r->background[1];
+                rgb[2] = r->background[2];
+                r->misses++;
+            }
+            if (fmt == PTLF_RGB888) {
+                o[3 * x] = rgb[0];
+                o[3 * x + 1] = rgb[1];
+                o[3 * x + 2] = rgb[2];
+            } else {
+                uint16_t v = (uint16_t)((rgb[0] >> 3) << 11 |
+                                        (rgb[1] >> 2) << 5 | (rgb[2] >> 3));
+                memcpy(o + 2 * x, &v, 2);
+            }
+        }
+    }
+    return PTLF_OK;
+}
