@@ -12,11 +12,11 @@ no() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 
 # expect CODE CMD...: run, compare the exit code
 expect() {
-    want=$1
+    code_want=$1
     shift
     "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok; else no "'$*' exited $got, expected $want: $(head -c 300 "$T/err")"; fi
+    code_got=$?
+    if [ "$code_got" -eq "$code_want" ]; then ok; else no "'$*' exited $code_got, expected $code_want: $(head -c 300 "$T/err")"; fi
 }
 
 V=tests/conformance/valid
@@ -48,9 +48,9 @@ for f in "$V"/*.ptlf; do
 done
 for f in "$I"/*.ptlf; do
     [ -e "$f" ] || { no "no invalid vectors in $I"; break; }
-    want=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
+    status=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
     expect 1 "$PTLF" verify "$f"
-    grep -q "$want" "$T/err" && ok || no "verify $f: message lacks $want: $(cat "$T/err")"
+    grep -q "$status" "$T/err" && ok || no "verify $f: message lacks $status: $(cat "$T/err")"
 done
 
 # Every single-byte change of a valid file is reported by verify.
