@@ -5,6 +5,7 @@
 #                      and tests/crashers/ (part of `make test`)
 #   make fuzz          libFuzzer campaign: FUZZ_SECONDS (600), FUZZ_JOBS (1)
 #   make fuzz-smoke    the same for 60 s (CI)
+#   make fuzz-merge    shrink fuzz/corpus-work to the inputs that add coverage
 #   make fuzz-afl      AFL++ build, when afl-clang-fast exists
 #
 # The runtime is compiled from its sources ($(RT_SRC)) for every variant,
@@ -66,7 +67,7 @@ $(FUZZ_LIBFUZZER): $(FUZZ_DEPS)
 
 comma := ,
 
-.PHONY: fuzz fuzz-replay fuzz-smoke fuzz-build fuzz-afl fuzz-seed
+.PHONY: fuzz fuzz-replay fuzz-smoke fuzz-build fuzz-afl fuzz-seed fuzz-merge
 fuzz-build: $(FUZZ_REPLAY_GCC) $(FUZZ_REPLAY_CLANG) $(FUZZ_LIBFUZZER)
 
 fuzz-replay: $(FUZZ_REPLAY_GCC) $(FUZZ_REPLAY_CLANG)
@@ -115,6 +116,13 @@ fuzz: $(FUZZ_LIBFUZZER) fuzz-seed
 	if grep -qE '^==[0-9]+==ERROR|runtime error:|==ptlf-fuzz== FAILURE|deadly signal' $(B)/fuzz.log; then \
 	    echo "fuzz: a failure is in the log"; exit 1; \
 	fi
+
+fuzz-merge: $(FUZZ_LIBFUZZER)
+	@rm -rf $(FUZZ_DIR)/corpus-merge && mkdir -p $(FUZZ_DIR)/corpus-merge
+	@$(FUZZ_ENV) $(FUZZ_LIBFUZZER) -merge=1 -max_len=$(FUZZ_MAX_LEN) \
+	    $(FUZZ_DIR)/corpus-merge fuzz/corpus-work 2>&1 | grep -E 'MERGE-OUTER: [0-9]+ new files' || true
+	@rm -rf fuzz/corpus-work && mv $(FUZZ_DIR)/corpus-merge fuzz/corpus-work
+	@echo "fuzz-merge: corpus-work holds $$(ls fuzz/corpus-work | wc -l) inputs"
 
 fuzz-smoke:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=60

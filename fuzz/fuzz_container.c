@@ -385,7 +385,13 @@ static void oracle_index(const ctx *c)
 {
     const ptlf_info *in = &c->info;
     uint64_t expect = align64(64u + 40u * (uint64_t)in->chunk_count);
-    uint64_t prev = 0, end = 0, i;
+    uint64_t prev = 0, end = 0, i, group = 0;
+    unsigned seen = 0, need_g, need_c;
+    int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD;
+    /* R17: bit k = known type of rank k in the group. */
+    need_g = 1u | 2u | (lf ? 4u : 0u);
+    need_c = 1u | 4u | ((in->flags & PTLF_FLAG_HAS_BACK) ? 2u : 0u) |
+             ((in->flags & PTLF_FLAG_HAS_DEPTH) ? 8u : 0u);
     FZ_ASSERT(in->file_size == c->size, "file_size %llu of a %zu-byte file",
               (unsigned long long)in->file_size, c->size);
     FZ_ASSERT(in->version_major == 1, "version %u", in->version_major);
@@ -449,10 +455,33 @@ static void oracle_index(const ctx *c)
                       (unsigned long long)i, (unsigned long long)raw,
                       (unsigned long long)w);
         }
+        /* R12: forbidden by the profile or the flags. */
+        FZ_ASSERT(!(type == PTLF_CHUNK_TOPO && !lf) &&
+                      !(type == PTLF_CHUNK_LUMB &&
+                        !(in->flags & PTLF_FLAG_HAS_BACK)) &&
+                      !(type == PTLF_CHUNK_DPTH &&
+                        !(in->flags & PTLF_FLAG_HAS_DEPTH)),
+                  "entry %llu: type %08x forbidden by profile/flags accepted",
+                  (unsigned long long)i, type);
+        /* R17: every group complete, none skipped. */
+        if ((key >> 34) != group) {
+            FZ_ASSERT((key >> 34) == group + 1u &&
+                          (seen & (group ? need_c : need_g)) ==
+                              (group ? need_c : need_g),
+                      "group %llu incomplete (seen %x) or skipped",
+                      (unsigned long long)group, seen);
+            group = key >> 34;
+            seen = 0;
+        }
+        if (type_rank(type, global) < 4)
+            seen |= 1u << type_rank(type, global);
         prev = key;
         end = off + stored;
         expect = align64(end);
     }
+    FZ_ASSERT(group == in->camera_count && (seen & need_c) == need_c,
+              "last group %llu of %u cameras incomplete (seen %x)",
+              (unsigned long long)group, in->camera_count, seen);
     FZ_ASSERT(end == c->size, "last chunk ends at %llu of %zu",
               (unsigned long long)end, c->size);
     FZ_ASSERT(in->profile != PTLF_PROFILE_PTM_2D || in->triangle_count == 0,
@@ -481,7 +510,6 @@ static void check_accessors(ctx *c)
     oracle_index(c);
     {
         ptlf_chunk ch;
-        const uint8_t *ptr;
         size_t sz;
         ptlf_planes pl;
         int16_t dir[3];
@@ -509,7 +537,6 @@ static void check_accessors(ctx *c)
                       ptlf_decode_camera(&c->dr, c->info.camera_count, &pl, b,
                                          sizeof b, 0) == PTLF_E_ARGUMENT,
                   "NULL or out-of-range arguments");
-        (void)ptr;
     }
 
     n = in->camera_count < CAP_CAMERAS ? in->camera_count : CAP_CAMERAS;
