@@ -18,13 +18,13 @@ PYTHON  ?= python3
 RT_WARN   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Werror
 RT_CFLAGS := $(RT_WARN) -O3 -fPIC -Iruntime
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -Iencoder/cli
-ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lm
+ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lm -ldraco -lOSMesa -lstdc++ -lpthread
 
 RT_SRC  := $(sort $(wildcard runtime/*.c))
 RT_HDR  := $(wildcard runtime/*.h)
 RT_OBJ  := $(RT_SRC:%.c=$(B)/%.o)
 ENC_SRC := $(sort $(wildcard encoder/*.c))
-ENC_OBJ := $(ENC_SRC:%.c=$(B)/%.o)
+ENC_OBJ := $(ENC_SRC:%.c=$(B)/%.o) $(patsubst %.cc,$(B)/%.o,$(sort $(wildcard encoder/*.cc)))
 CLI_SRC := $(sort $(wildcard encoder/cli/*.c))
 CLI_OBJ := $(CLI_SRC:%.c=$(B)/%.o)
 ENC_HDR := $(wildcard encoder/*.h encoder/cli/*.h)
@@ -43,6 +43,10 @@ $(B)/encoder/%.o: encoder/%.c $(RT_HDR) $(ENC_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(ENC_CFLAGS) -c $< -o $@
 
+$(B)/encoder/%.o: encoder/%.cc $(RT_HDR) $(ENC_HDR)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -c $< -o $@
+
 $(B)/libptlf.a: $(RT_OBJ)
 	rm -f $@ && ar rcs $@ $^
 
@@ -57,7 +61,9 @@ $(B)/ptlf: $(CLI_OBJ) $(B)/libptlf_encoder.a $(B)/libptlf.a
 
 include tests/tests.mk
 -include fuzz/fuzz.mk
+-include fuzz/targets.mk
 -include bench/bench.mk
+-include bench/acquire.mk
 
 demo: deps all
 	@sh tools/demo.sh
