@@ -637,7 +637,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     sy = ((int64_t)r->height - (int64_t)(2 * y + 1)) * r->tan_q16 /
          (int64_t)r->height;
     for (k = 0; k < 3; k++)
-        d64[k] = ptlf_asr64(((int64_t)r->fwd[k] << 16) + sx * r->right[k] +
+        d64[k] = ptlf_asr64((int64_t)r->fwd[k] * 65536 + sx * r->right[k] +
                                 sy * r->up[k],
                             16);
     if (!normalise_q30(d64, dir))

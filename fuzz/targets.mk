@@ -1,0 +1,72 @@
+# fuzz/targets.mk - the fuzz targets beyond the container harness
+# (fuzz/fuzz.mk): the novel-view renderer, HP .ptm import, .lp files.
+# Each builds as a replay program under ASan+UBSan with gcc and clang (run
+# by `make test` through fuzz-replay) and as a libFuzzer binary (run by
+# fuzz-smoke for FUZZ_TARGET_SECONDS each, and by `make fuzz-targets`).
+
+FUZZ_TARGET_SECONDS ?= 60
+FUZZ_XSAN := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
+FUZZ_XFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Iruntime -Iencoder -Ifuzz
+FUZZ_PARSER_SRC := encoder/hp_ptm.c encoder/ptm_convert.c encoder/quantize.c \
+                   encoder/atomic_file.c encoder/writer.c
+FUZZ_XDEPS := $(RT_SRC) $(wildcard runtime/*.h) fuzz/fuzz_common.c fuzz/fuzz_common.h \
+              fuzz/targets.mk $(FUZZ_PARSER_SRC)
+
+# $(1) compiler, $(2) output, $(3) sanitizer/fuzzer flags, $(4) harness
+# source, $(5) defines, $(6) extra sources
+define fuzz_xbuild
+	@mkdir -p $(dir $(2))
+	$(1) $(FUZZ_XFLAGS) $(3) $(5) -o $(2) $(4) fuzz/fuzz_common.c $(6) $(RT_SRC) \
+	    -lzstd -ljpeg -lm
+endef
+
+FUZZ_X := render ptm lp
+fuzz_x_src_render := fuzz/fuzz_render.c
+fuzz_x_src_ptm := fuzz/fuzz_parsers.c
+fuzz_x_src_lp := fuzz/fuzz_parsers.c
+fuzz_x_def_ptm := -DFUZZ_PARSER_PTM
+fuzz_x_def_lp := -DFUZZ_PARSER_LP
+fuzz_x_extra_ptm := $(FUZZ_PARSER_SRC)
+fuzz_x_extra_lp := encoder/lp_file.c
+fuzz_x_seeds_render := $(wildcard tests/conformance/valid tests/crashers/render)
+fuzz_x_seeds_ptm := $(wildcard fuzz/corpus-ptm tests/crashers/ptm)
+fuzz_x_seeds_lp := $(wildcard fuzz/corpus-lp tests/crashers/lp)
+
+$(FUZZ_DIR)/gcc/replay-%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/replay_main.c encoder/lp_file.c
+	$(call fuzz_xbuild,$(CC),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+
+$(FUZZ_DIR)/clang/replay-%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/replay_main.c encoder/lp_file.c
+	$(call fuzz_xbuild,$(CLANG),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+
+$(FUZZ_DIR)/libfuzzer/fuzz_%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c encoder/lp_file.c
+	$(call fuzz_xbuild,$(CLANG),$@,-fsanitize=fuzzer$(comma)address$(comma)undefined -fno-sanitize-recover=all -g -O1,$(fuzz_x_src_$*),$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+
+.PHONY: fuzz-replay-targets fuzz-targets
+fuzz-replay: fuzz-replay-targets
+fuzz-replay-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/gcc/replay-$(t) $(FUZZ_DIR)/clang/replay-$(t))
+	@set -e; for t in $(FUZZ_X); do for c in gcc clang; do \
+	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; esac; \
+	    echo "== fuzz-replay $$t ($$c) over: $$s"; \
+	    $(FUZZ_ENV) $(FUZZ_DIR)/$$c/replay-$$t $$s; \
+	done; done
+
+# A campaign per target; findings go to $(B)/fuzz-artifacts/<target>/.
+fuzz-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/libfuzzer/fuzz_$(t))
+	@set -e; for t in $(FUZZ_X); do \
+	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; esac; \
+	    mkdir -p fuzz/corpus-work-$$t $(B)/fuzz-artifacts/$$t; \
+	    for d in $$s; do cp -n $$d/* fuzz/corpus-work-$$t/ 2>/dev/null || true; done; \
+	    echo "== fuzz $$t: $(FUZZ_TARGET_SECONDS) s"; \
+	    $(FUZZ_ENV) $(FUZZ_DIR)/libfuzzer/fuzz_$$t -max_len=65536 \
+	        -max_total_time=$(FUZZ_TARGET_SECONDS) -print_final_stats=1 -timeout=10 \
+	        -rss_limit_mb=2048 -artifact_prefix=$(B)/fuzz-artifacts/$$t/ \
+	        fuzz/corpus-work-$$t > $(B)/fuzz-$$t.log 2>&1 || true; \
+	    grep -E '^#[0-9]+.*(DONE|cov:)' $(B)/fuzz-$$t.log | tail -n 1 || true; \
+	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(B)/fuzz-$$t.log || true; \
+	    if ls $(B)/fuzz-artifacts/$$t/* >/dev/null 2>&1 || \
+	       grep -qE '^==[0-9]+==ERROR|runtime error:|==ptlf-fuzz== FAILURE|deadly signal' $(B)/fuzz-$$t.log; then \
+	        echo "fuzz $$t: FINDINGS (see $(B)/fuzz-$$t.log, $(B)/fuzz-artifacts/$$t/)"; exit 1; \
+	    fi; \
+	done
+
+fuzz-smoke: fuzz-targets
