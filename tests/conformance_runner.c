@@ -8,6 +8,10 @@
  *
  * Each vector is run twice: opened from memory and through a read
  * callback with a small staging block.
+ *
+ * Built with -DPTLF_NO_ZSTD (the cross targets have no zstd), a vector
+ * with a ZSTD chunk whose run stops at PTLF_E_UNSUPPORTED is skipped and
+ * counted, not failed.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
@@ -17,7 +21,7 @@
 
 #include "ptlf.h"
 
-static int failures, checks;
+static int failures, checks, skipped;
 
 static void fail(const char *vec, const char *mode, const char *fmt,
                  const char *a, unsigned long long x, unsigned long long y)
@@ -46,6 +50,39 @@ static uint8_t *read_all(const char *path, size_t *n)
     }
     fclose(f);
     return b;
+}
+
+#ifdef PTLF_NO_ZSTD
+/* Whether the file's index (read raw, as far as it lies in the file) has a
+ * chunk with codec ZSTD: such vectors cannot be checked without zstd. */
+static int has_zstd_chunk(const uint8_t *p, size_t n)
+{
+    uint32_t count, i;
+    if (n < PTLF_HEADER_SIZE)
+        return 0;
+    count = (uint32_t)p[32] | (uint32_t)p[33] << 8 | (uint32_t)p[34] << 16 |
+            (uint32_t)p[35] << 24;
+    for (i = 0; i < count && PTLF_HEADER_SIZE +
+                                 (uint64_t)(i + 1) * PTLF_INDEX_ENTRY_SIZE <= n;
+         i++)
+        if (p[PTLF_HEADER_SIZE + (size_t)i * PTLF_INDEX_ENTRY_SIZE + 8] ==
+            PTLF_CODEC_ZSTD)
+            return 1;
+    return 0;
+}
+#endif
+
+/* A run that needs zstd in a build without it. */
+static int skip_no_zstd(ptlf_status s, const uint8_t *data, size_t size)
+{
+#ifdef PTLF_NO_ZSTD
+    return s == PTLF_E_UNSUPPORTED && has_zstd_chunk(data, size);
+#else
+    (void)s;
+    (void)data;
+    (void)size;
+    return 0;
+#endif
 }
 
 typedef struct src {
@@ -91,20 +128,25 @@ static unsigned long long num(const char *s)
     return strtoull(s, NULL, 0);
 }
 
-static void check_valid(const char *vec, const char *mode, ptlf_decoder *d,
-                        FILE *ex)
+/* Returns 1 when the vector was skipped (it needs zstd). */
+static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
+                       FILE *ex, const uint8_t *data, size_t size)
 {
     char line[1024];
     ptlf_info in;
     ptlf_status s = ptlf_verify(d);
+    if (skip_no_zstd(s, data, size))
+        return 1;
     if (s != PTLF_OK) {
         fail(vec, mode, "verify: %s", ptlf_status_name(s), 0, 0);
-        return;
+        return 0;
     }
     s = decode_all(d);
+    if (skip_no_zstd(s, data, size))
+        return 1;
     if (s != PTLF_OK) {
         fail(vec, mode, "decode: %s", ptlf_status_name(s), 0, 0);
-        return;
+        return 0;
     }
     ptlf_get_info(d, &in);
     rewind(ex);
@@ -226,6 +268,7 @@ static void check_valid(const char *vec, const char *mode, ptlf_decoder *d,
             free(rgb);
         }
     }
+    return 0;
 }
 
 static void run_vector(const char *dir, const char *name)
@@ -235,7 +278,7 @@ static void run_vector(const char *dir, const char *name)
     size_t size = 0;
     uint8_t *data;
     FILE *ex;
-    int mode;
+    int mode, skip = 0;
     snprintf(path, sizeof path, "%s/%s", dir, name);
     snprintf(expath, sizeof expath, "%.*s.expect",
              (int)(strlen(path) - strlen(".ptlf")), path);
@@ -283,8 +326,8 @@ static void run_vector(const char *dir, const char *name)
             checks++;
             if (s != PTLF_OK)
                 fail(name, mname, "open: %s", ptlf_status_name(s), 0, 0);
-            else
-                check_valid(name, mname, &d, ex);
+            else if (check_valid(name, mname, &d, ex, data, size))
+                skip = 1;
         } else {
             if (s == PTLF_OK) {
                 stage = "decode";
@@ -293,6 +336,11 @@ static void run_vector(const char *dir, const char *name)
             if (s == PTLF_OK) {
                 stage = "verify";
                 s = ptlf_verify(&d);
+            }
+            if (skip_no_zstd(s, data, size)) {
+                skip = 1;
+                free(ws);
+                continue;
             }
             checks++;
             if (s == PTLF_OK)
@@ -307,6 +355,10 @@ static void run_vector(const char *dir, const char *name)
             }
         }
         free(ws);
+    }
+    if (skip) {
+        skipped++;
+        printf("SKIP %s (needs zstd)\n", name);
     }
     free(data);
     fclose(ex);
@@ -347,6 +399,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "conformance: too few vectors\n");
         failures++;
     }
-    printf("%d passed, %d failed\n", checks - failures, failures);
+    if (skipped)
+        printf("%d passed, %d failed, %d skipped\n", checks - failures,
+               failures, skipped);
+    else
+        printf("%d passed, %d failed\n", checks - failures, failures);
     return failures ? 1 : 0;
 }
