@@ -107,16 +107,12 @@ static const uint32_t rsqrt_q30[48] = {
     592761802,  587195840,  581783781, 576518662, 571393950, 566403514,
     561541591,  556802759,  552181909, 547674226, 543275165, 538980433};
 
-/* sqrt(v) for v < 2^62 to a relative 2^-28, with multiplications only:
- * the geometry's hot path takes a square root per camera projection, and
- * an exact bit-by-bit root or a division-based Newton step costs several
- * times more. (The normative relight of §9 uses the exact isqrt.) */
-static uint64_t fast_sqrt(uint64_t v)
+/* v = x 4^k with x in [2^30, 2^32); returns y ~ 2^45 / sqrt(x) (q30 of
+ * 1 / sqrt(x / 2^30)) by table and Newton steps, multiplications only. */
+static uint64_t rsqrt_norm(uint64_t v, uint64_t *xo, int *ko)
 {
-    uint64_t x = v, y, s;
+    uint64_t x = v, y;
     int k = 0, i;
-    if (v == 0)
-        return 0;
     while (x >= ((uint64_t)1 << 40)) {
         x >>= 10;
         k += 5;
@@ -133,13 +129,28 @@ static uint64_t fast_sqrt(uint64_t v)
         x <<= 2;
         k--;
     }
-    /* x / 2^30 is in [1, 4); y approximates 2^30 / sqrt(x / 2^30). */
     y = rsqrt_q30[(x >> 26) - 16];
     for (i = 0; i < 3; i++) {
         uint64_t y2 = (y * y) >> 30;
         uint64_t xy2 = (x * y2) >> 30;
         y = (y * (((uint64_t)3 << 30) - xy2)) >> 31;
     }
+    *xo = x;
+    *ko = k;
+    return y;
+}
+
+/* sqrt(v) for 0 < v < 2^62 to a relative 2^-28: the geometry's hot path
+ * takes a square root per camera projection, and an exact bit-by-bit root
+ * or a division-based Newton step costs several times more. (The
+ * normative relight of §9 uses the exact isqrt.) */
+static uint64_t fast_sqrt(uint64_t v)
+{
+    uint64_t x, y, s;
+    int k;
+    if (v == 0)
+        return 0;
+    y = rsqrt_norm(v, &x, &k);
     s = (x * y) >> 30; /* 2^30 sqrt(x / 2^30) = 2^15 sqrt(x) */
     return k >= 15 ? s << (k - 15) : s >> (15 - k);
 }
@@ -181,13 +192,19 @@ static int normalise_q30(const int64_t v[3], int32_t out[3])
         for (i = 0; i < 3; i++)
             w[i] *= 2;
     }
-    n = fast_sqrt((uint64_t)dot3_64(w, w));
-    if (n == 0)
-        return 0;
     {
-        int64_t inv = ((int64_t)1 << 60) / (int64_t)n; /* n >= 2^28 */
+        /* w / |w| = w * y >> (15 + k) with y ~ 2^45 / sqrt(x): no
+         * division. |w| < 2^30, so dot < 2^62 and k is about 14. */
+        uint64_t x, y;
+        int k;
+        n = (uint64_t)dot3_64(w, w);
+        if (n == 0)
+            return 0;
+        y = rsqrt_norm(n, &x, &k);
         for (i = 0; i < 3; i++) {
-            int64_t c = ptlf_asr64(w[i] * inv, 30);
+            int64_t c = 15 + k >= 0
+                            ? ptlf_asr64(w[i] * (int64_t)y, (unsigned)(15 + k))
+                            : w[i] * (int64_t)y * ((int64_t)1 << (-15 - k));
             out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
                                : c < -(1 << 30) ? -(1 << 30) : c);
         }
@@ -700,21 +717,11 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
             }
             tt = nt;
         }
-        if (found) {
-            /* Converged: accept only if no camera of the triangle sees
-             * the point in free space clearly before its surface (the
-             * refinement may converge onto a surface hidden from the
-             * eye by a nearer one). */
-            int64_t xp[3], px, py;
-            ray_point(r, dir, tt, xp);
-            for (m = 0; m < 3 && found; m++) {
-                int64_t f = behind(&cams[tr[tri].cam[m]], &sl[m]->planes, xp,
-                                   &px, &py);
-                if (f == NO_SURFACE && m == main_cam)
-                    found = 0;
-            }
+        /* Converged: the main camera saw a surface at the last step, and
+         * the visibility test below drops the cameras that see an
+         * occluder in front of it. */
+        if (found)
             t = tt;
-        }
     }
     if (!found) {
         /* Ray march with the main camera: the first sample it puts at or
