@@ -64,6 +64,7 @@ include tests/tests.mk
 -include fuzz/targets.mk
 -include bench/bench.mk
 -include bench/acquire.mk
+-include cross/cross.mk
 
 demo: deps all
 	@sh tools/demo.sh

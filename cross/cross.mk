@@ -1,0 +1,223 @@
+# cross/cross.mk - the runtime on constrained devices (issue 6), included
+# by the top Makefile.
+#
+#   make cross              runtime/*.c for Cortex-M4, Cortex-M0, aarch64
+#                           (-mgeneral-regs-only), arm32 and big-endian
+#                           powerpc; .text/.data/.bss per feature and per
+#                           target, and the Cortex-M4/M0 --gc-sections links
+#                           (tools/cross_sizes.sh)
+#   make stack-report       worst-case stack of every public entry point on
+#                           Cortex-M4 (tools/stack_report.sh)
+#   make ram-report         RAM of typical configurations (tools/ram_report.c,
+#                           run on the host and as Cortex-M4 code)
+#   make test-bigendian     conformance suite and runtime checks under
+#                           qemu-ppc, compared with the host bit for bit
+#   make examples-cortex-m4 examples/embedded_view for Cortex-M4 (newlib
+#                           nano + nosys, and a build run under qemu-arm)
+#   make examples-host      the same example for this machine, run
+#   make test-cross         all of the above with their targets checked;
+#                           part of `make test` when the tools are there
+#
+# No zstd on these targets: the runtime is built with -DPTLF_NO_ZSTD.
+
+CROSS_B := $(B)/cross
+CROSS_RT_FLAGS := $(RT_WARN) -DPTLF_NO_ZSTD -ffunction-sections -fdata-sections -fstack-usage -Iruntime
+CROSS_TARGETS := cortex-m4 cortex-m0 aarch64 arm32 ppc
+
+XCC_cortex-m4 := arm-none-eabi-gcc
+XFL_cortex-m4 := -mcpu=cortex-m4 -mthumb -mfloat-abi=soft -Os
+XCC_cortex-m0 := arm-none-eabi-gcc
+XFL_cortex-m0 := -mcpu=cortex-m0 -mthumb -Os
+# The Linux targets without PIE (whose GOT would count as .data) and
+# without unwind tables (.eh_frame would count as .text), as a bare-metal
+# build of them would be.
+XLINUX := -fno-pie -fno-asynchronous-unwind-tables
+XCC_aarch64 := aarch64-linux-gnu-gcc
+XFL_aarch64 := -mgeneral-regs-only -Os $(XLINUX)
+XCC_arm32 := arm-linux-gnueabihf-gcc
+XFL_arm32 := -Os $(XLINUX)
+XCC_ppc := powerpc-linux-gnu-gcc
+XFL_ppc := -Os $(XLINUX)
+
+# The programs that run under qemu-user: Linux targets, linked static.
+QEMU_arm32 := qemu-arm
+QEMU_ppc := qemu-ppc
+QEMU_aarch64 := qemu-aarch64
+# Cortex-M4 code runs under qemu-arm in Thumb state on its A-profile core
+# (user mode has no M-profile exception model); I/O by semihosting.
+QEMU_M4 := qemu-arm -cpu max
+
+CROSS_TOOLS := arm-none-eabi-gcc aarch64-linux-gnu-gcc arm-linux-gnueabihf-gcc powerpc-linux-gnu-gcc qemu-ppc qemu-arm
+CROSS_HOST_FLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O1 -g -Iruntime
+
+# Runtime objects per target: $(CROSS_B)/<target>/rt/<file>.o, with .su
+# (stack per function) and .ci (call graph) files beside them.
+define cross_target
+$(CROSS_B)/$(1)/rt/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $$(dir $$@)
+	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_RT_FLAGS) -fcallgraph-info=su -c $$< -o $$@
+CROSS_RT_$(1) := $(RT_SRC:runtime/%.c=$(CROSS_B)/$(1)/rt/%.o)
+CROSS_ALL_RT += $$(CROSS_RT_$(1))
+endef
+$(foreach t,$(CROSS_TARGETS),$(eval $(call cross_target,$(t))))
+
+# Bare-metal links with --gc-sections against libgcc only: what a device
+# carries, and which helpers (64-bit division, soft float) get pulled in.
+# full: every public function; viewer: decode + relight + render as
+# examples/embedded_view.c uses them.
+define cross_link
+$(CROSS_B)/$(1)/link_$(2).elf: cross/link_main.c $$(CROSS_RT_$(1))
+	$(XCC_$(1)) $(XFL_$(1)) -std=c99 -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(3) -Iruntime \
+	    -nostartfiles -nostdlib -Wl,--gc-sections -Wl,--entry=_start -Wl,-Map=$$(@:.elf=.map) \
+	    -o $$@ cross/link_main.c $$(CROSS_RT_$(1)) -lgcc
+CROSS_LINKS += $(CROSS_B)/$(1)/link_$(2).elf
+endef
+$(eval $(call cross_link,cortex-m4,full,))
+$(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER))
+$(eval $(call cross_link,cortex-m0,full,))
+$(eval $(call cross_link,cortex-m0,viewer,-DLINK_VIEWER))
+
+.PHONY: cross cross-build stack-report ram-report test-bigendian test-cross \
+        examples-cortex-m4 examples-host cross-check-tools
+
+cross-build: $(CROSS_ALL_RT) $(CROSS_LINKS)
+
+cross: deps
+	@$(MAKE) --no-print-directory cross-build
+	@sh tools/cross_sizes.sh $(CROSS_B)
+
+stack-report: $(CROSS_RT_cortex-m4) $(CROSS_B)/cortex-m4/link_full.elf
+	@sh tools/stack_report.sh $(CROSS_B)/cortex-m4
+
+# ---- test programs for the Linux cross targets (static, no zstd) ----
+
+# 64-bit file offsets: a 32-bit guest's readdir fails (EOVERFLOW) on the
+# host's 64-bit directory cookies otherwise.
+define cross_prog
+$(CROSS_B)/$(1)/conformance_runner: tests/conformance_runner.c $$(CROSS_RT_$(1))
+	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$^
+$(CROSS_B)/$(1)/runtime_check: cross/runtime_check.c $$(CROSS_RT_$(1))
+	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$^
+endef
+$(foreach t,ppc arm32 aarch64,$(eval $(call cross_prog,$(t))))
+
+# Host references, without zstd like the cross builds: the conformance
+# runner, and the runtime checks whose output the targets must reproduce.
+$(CROSS_B)/host/conformance_runner_nozstd: tests/conformance_runner.c $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CROSS_HOST_FLAGS) -DPTLF_NO_ZSTD -o $@ tests/conformance_runner.c $(RT_SRC)
+$(CROSS_B)/host/runtime_check: cross/runtime_check.c $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CROSS_HOST_FLAGS) -O2 -DPTLF_NO_ZSTD -o $@ cross/runtime_check.c $(RT_SRC)
+
+# A small light field without zstd for the runtime checks and the example
+# (made at build time, never committed).
+$(CROSS_B)/lf12x32.ptlf: $(B)/ptlf
+	@mkdir -p $(dir $@)
+	$(B)/ptlf synth --cameras 12 --lights 12 --size 32 --zstd 0 -q -o $@
+
+# Runtime checks: every output of the runtime (records, planes through
+# both open paths, relight in both formats and all modes, novel views) as
+# checksums, printed by the host and by each emulated target; they must
+# be the same bytes. Then the conformance suite on each target.
+CROSS_CHECK_FILES = $(CROSS_B)/lf12x32.ptlf $(sort $(wildcard tests/conformance/valid/*.ptlf))
+
+define cross_qemu_test
+test-qemu-$(1): $(CROSS_B)/$(1)/conformance_runner $(CROSS_B)/$(1)/runtime_check $(CROSS_B)/host/runtime_check $(CROSS_B)/lf12x32.ptlf
+	$(CROSS_B)/host/runtime_check $(CROSS_CHECK_FILES) > $(CROSS_B)/host/runtime_check.out
+	$(QEMU_$(1)) $(CROSS_B)/$(1)/runtime_check $(CROSS_CHECK_FILES) > $(CROSS_B)/$(1)/runtime_check.out
+	@if cmp -s $(CROSS_B)/host/runtime_check.out $(CROSS_B)/$(1)/runtime_check.out; then \
+	  echo "runtime checks on $(1): $$$$(grep -c . $(CROSS_B)/$(1)/runtime_check.out) lines bit-identical to the host"; \
+	else \
+	  diff $(CROSS_B)/host/runtime_check.out $(CROSS_B)/$(1)/runtime_check.out | head -20; \
+	  echo "FAIL: runtime checks on $(1) differ from the host"; exit 1; fi
+	$(QEMU_$(1)) $(CROSS_B)/$(1)/conformance_runner tests/conformance
+.PHONY: test-qemu-$(1)
+endef
+$(foreach t,ppc arm32,$(eval $(call cross_qemu_test,$(t))))
+
+test-bigendian: test-qemu-ppc
+
+test-conformance-nozstd: $(CROSS_B)/host/conformance_runner_nozstd
+	$(CROSS_B)/host/conformance_runner_nozstd tests/conformance
+.PHONY: test-conformance-nozstd
+
+# ---- RAM report: the same program on the host and as Cortex-M4 code ----
+
+M4_RUN_FLAGS := $(XFL_cortex-m4) -std=c99 -Wall -Wextra -Werror -ffunction-sections -fdata-sections \
+    -DBOARD_QEMU_USER -Iruntime -Iexamples -nostartfiles --specs=nano.specs -Wl,--gc-sections
+
+$(CROSS_B)/host/ram_report: tools/ram_report.c examples/board.h examples/board_host.c $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CROSS_HOST_FLAGS) -Iexamples -o $@ tools/ram_report.c examples/board_host.c $(B)/libptlf.a -lzstd
+$(CROSS_B)/cortex-m4/ram_report.elf: tools/ram_report.c examples/board.h examples/board_cortex_m.c $(CROSS_RT_cortex-m4)
+	$(XCC_cortex-m4) $(M4_RUN_FLAGS) -o $@ tools/ram_report.c examples/board_cortex_m.c $(CROSS_RT_cortex-m4) -lc -lgcc
+
+ram-report: $(CROSS_B)/host/ram_report $(CROSS_B)/cortex-m4/ram_report.elf $(CROSS_RT_cortex-m4)
+	@stack=$$(sh tools/stack_report.sh --viewer $(CROSS_B)/cortex-m4); \
+	echo "== host (x86-64: 64-bit pointers, zstd built in)"; \
+	$(CROSS_B)/host/ram_report $$stack; \
+	echo "== Cortex-M4 (run under qemu-arm; stack: static worst case of the viewer path)"; \
+	$(QEMU_M4) $(CROSS_B)/cortex-m4/ram_report.elf $$stack
+
+# ---- examples/embedded_view ----
+
+EX_SRC := examples/embedded_view.c
+EX_HDR := examples/board.h $(CROSS_B)/gen/lightfield.h
+
+$(CROSS_B)/gen/lightfield.c $(CROSS_B)/gen/lightfield.h: $(CROSS_B)/lf12x32.ptlf examples/gen_lightfield.sh
+	@mkdir -p $(CROSS_B)/gen
+	sh examples/gen_lightfield.sh $(CROSS_B)/lf12x32.ptlf $(CROSS_B)/gen/lightfield
+
+$(CROSS_B)/examples/embedded_view_host: $(EX_SRC) examples/board_host.c $(CROSS_B)/gen/lightfield.c $(EX_HDR) $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CROSS_HOST_FLAGS) -I$(CROSS_B)/gen -Iexamples -o $@ $(EX_SRC) examples/board_host.c $(CROSS_B)/gen/lightfield.c $(B)/libptlf.a -lzstd
+
+# The device link: newlib nano with the nosys stubs, as a board package
+# would link it (its startup and linker script would replace crt0's).
+$(CROSS_B)/examples/embedded_view_m4.elf: $(EX_SRC) examples/board_cortex_m.c $(CROSS_B)/gen/lightfield.c $(EX_HDR) $(CROSS_RT_cortex-m4)
+	@mkdir -p $(dir $@)
+	$(XCC_cortex-m4) $(XFL_cortex-m4) -std=c99 -Wall -Wextra -Werror -ffunction-sections -fdata-sections \
+	    -I$(CROSS_B)/gen -Iruntime -Iexamples --specs=nano.specs --specs=nosys.specs -Wl,--gc-sections \
+	    -Wl,-Map=$(@:.elf=.map) -o $@ $(EX_SRC) examples/board_cortex_m.c $(CROSS_B)/gen/lightfield.c $(CROSS_RT_cortex-m4)
+
+# The same Cortex-M4 code with a start-up for qemu-arm user mode.
+$(CROSS_B)/examples/embedded_view_m4_qemu.elf: $(EX_SRC) examples/board_cortex_m.c $(CROSS_B)/gen/lightfield.c $(EX_HDR) $(CROSS_RT_cortex-m4)
+	@mkdir -p $(dir $@)
+	$(XCC_cortex-m4) $(M4_RUN_FLAGS) -I$(CROSS_B)/gen -o $@ $(EX_SRC) examples/board_cortex_m.c $(CROSS_B)/gen/lightfield.c $(CROSS_RT_cortex-m4) -lc -lgcc
+
+examples-cortex-m4: $(CROSS_B)/examples/embedded_view_m4.elf $(CROSS_B)/examples/embedded_view_m4_qemu.elf
+	@arm-none-eabi-size $^
+
+examples-host: $(CROSS_B)/examples/embedded_view_host
+	$(CROSS_B)/examples/embedded_view_host
+
+# The example's frames on Cortex-M4 code must match the host's.
+test-examples: $(CROSS_B)/examples/embedded_view_host $(CROSS_B)/examples/embedded_view_m4.elf $(CROSS_B)/examples/embedded_view_m4_qemu.elf
+	$(CROSS_B)/examples/embedded_view_host > $(CROSS_B)/examples/host.out
+	$(QEMU_M4) $(CROSS_B)/examples/embedded_view_m4_qemu.elf > $(CROSS_B)/examples/m4.out
+	@cat $(CROSS_B)/examples/m4.out
+	@if [ "$$(grep '^frame' $(CROSS_B)/examples/host.out)" = "$$(grep '^frame' $(CROSS_B)/examples/m4.out)" ] && \
+	    grep -q '^frame' $(CROSS_B)/examples/host.out; then \
+	  echo "examples: Cortex-M4 frames identical to the host's"; \
+	else echo "FAIL: example frames differ between host and Cortex-M4"; exit 1; fi
+.PHONY: test-examples
+
+cross-check-tools:
+	@for t in $(CROSS_TOOLS); do command -v $$t >/dev/null 2>&1 || { echo "missing $$t"; exit 1; }; done
+
+# Everything, with the targets checked; skipped (with a note) on machines
+# without the cross toolchains and qemu (tools/deps.sh installs them).
+test-cross:
+	@if $(MAKE) --no-print-directory -s cross-check-tools >/dev/null 2>&1; then \
+	  $(MAKE) --no-print-directory test-cross-run; \
+	else echo "test-cross: SKIPPED ($$($(MAKE) --no-print-directory -s cross-check-tools))"; fi
+
+test-cross-run: cross-build test-conformance-nozstd
+	sh tools/cross_sizes.sh --check $(CROSS_B)
+	sh tools/stack_report.sh --check $(CROSS_B)/cortex-m4
+	@$(MAKE) --no-print-directory ram-report > $(CROSS_B)/ram_report.out; cat $(CROSS_B)/ram_report.out
+	@grep -q '^check: RAM' $(CROSS_B)/ram_report.out && ! grep -q '^FAIL' $(CROSS_B)/ram_report.out
+	@$(MAKE) --no-print-directory test-qemu-ppc test-qemu-arm32 test-examples
+	@echo "test-cross: passed"
+.PHONY: test-cross-run
