@@ -102,3 +102,14 @@ uint8_t *contact_sheet(const uint8_t *const *tiles, uint32_t n, uint32_t tw,
     }
     return img;
 }
+
+uint32_t contact_sheet_columns(uint32_t n)
+{
+    uint32_t c, r = 1;
+    while (r * r < n)
+        r++;
+    for (c = r; c <= 2 * r && c <= n; c++)
+        if (n % c == 0)
+            return c;
+    return r ? r : 1;
+}

@@ -18,4 +18,8 @@ uint8_t *contact_sheet(const uint8_t *const *tiles, uint32_t n, uint32_t tw,
                        uint32_t th, uint32_t cols, uint32_t gap, uint8_t bg,
                        uint32_t *width, uint32_t *height);
 
+/* Columns for a sheet of n tiles: the smallest divisor of n from sqrt(n)
+ * up to 2 sqrt(n) (no empty slots), else ceil(sqrt(n)). */
+uint32_t contact_sheet_columns(uint32_t n);
+
 #endif

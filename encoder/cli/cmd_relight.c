@@ -234,7 +234,7 @@ int cmd_relight(int argc, char **argv)
          * (for a light field: and then the back hemisphere too). */
         size_t px3 = (size_t)j.cam.width * j.cam.height * 3;
         uint8_t **tiles = calloc(sweep, sizeof *tiles), *sheet;
-        uint32_t k, sw, sh, cols = (uint32_t)ceil(sqrt((double)sweep));
+        uint32_t k, sw, sh, cols = contact_sheet_columns((uint32_t)sweep);
         int bad = !tiles;
         for (k = 0; !bad && k < sweep; k++) {
             double az = 2 * M_PI * k / (double)sweep, el = 35 * M_PI / 180;

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "open_container.h"
+#include "gif_out.h"
 #include "png_out.h"
 #include "view_setup.h"
 
@@ -45,7 +46,7 @@ static int usage(void)
             "usage: ptlf view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png\n"
             "       [--target X,Y,Z] [--up X,Y,Z] [--fov DEG] [--size WxH]\n"
             "       [--turntable N | --light-orbit N]  (OUT gets -NNN.png frames and a\n"
-            "       contact sheet OUT)  [--slots N]\n");
+            "       contact sheet OUT)  [--gif ANIM.gif] [--slots N]\n");
     return 2;
 }
 
@@ -59,7 +60,7 @@ static void frame_name(const char *out, unsigned k, char *buf, size_t cap)
 
 int cmd_view(int argc, char **argv)
 {
-    const char *path = NULL, *out = NULL;
+    const char *path = NULL, *out = NULL, *gif = NULL;
     view_params vp;
     unsigned long turn = 0, orbit = 0, slots = 6;
     int i, rc = 1;
@@ -89,6 +90,8 @@ int cmd_view(int argc, char **argv)
         i++;
         if (!strcmp(a, "-o"))
             out = v;
+        else if (!strcmp(a, "--gif"))
+            gif = v;
         else if (!strcmp(a, "--eye") || !strcmp(a, "--light") ||
                  !strcmp(a, "--target") || !strcmp(a, "--up")) {
             double t[3];
@@ -235,7 +238,7 @@ int cmd_view(int argc, char **argv)
             if (frames > 1)
                 sheet = contact_sheet((const uint8_t *const *)tiles, frames,
                                       vp.width, vp.height,
-                                      (uint32_t)ceil(sqrt((double)frames)), 4,
+                                      contact_sheet_columns(frames), 4,
                                       255, &sw, &sh);
             if (!sheet ||
                 png_write_rgb(out, sheet, sw, sh, err, sizeof err) != 0) {
@@ -244,6 +247,13 @@ int cmd_view(int argc, char **argv)
             }
             if (frames > 1)
                 free(sheet);
+            if (!bad && gif &&
+                gif_write_animation(gif, (const uint8_t *const *)tiles, frames,
+                                    vp.width, vp.height, 8, err,
+                                    sizeof err) != 0) {
+                fprintf(stderr, "ptlf view: %s\n", err);
+                bad = 1;
+            }
             if (!bad)
                 fprintf(stderr,
                         "ptlf view: %u frame(s) %ux%u, %.1f ms per frame "
