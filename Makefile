@@ -18,7 +18,7 @@ PYTHON  ?= python3
 RT_WARN   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Werror
 RT_CFLAGS := $(RT_WARN) -O3 -fPIC -Iruntime
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -Iencoder/cli
-ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lm -ldraco -lOSMesa -lstdc++ -lpthread
+ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++ -lpthread
 
 RT_SRC  := $(sort $(wildcard runtime/*.c))
 RT_HDR  := $(wildcard runtime/*.h)
@@ -66,7 +66,7 @@ include tests/tests.mk
 -include bench/acquire.mk
 -include cross/cross.mk
 
-demo: deps all
+demo: deps all $(B)/bench/view_quality
 	@sh tools/demo.sh
 
 install: $(B)/libptlf.a $(B)/libptlf.so $(B)/ptlf
