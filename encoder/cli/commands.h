@@ -14,5 +14,7 @@ int cmd_export(int argc, char **argv);
 int cmd_relight(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_view(int argc, char **argv);
+int cmd_render_mesh(int argc, char **argv);
+int cmd_encode(int argc, char **argv);
 
 #endif

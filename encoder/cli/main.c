@@ -21,6 +21,9 @@ static void usage(FILE *f)
             "  fit --lp CAPTURES.lp -o OUT.ptlf        PTM from photographs\n"
             "  view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png   a novel view\n"
             "  export IN [--camera N] -o OUT.ptm   a camera as HP PTM\n"
+            "  encode [MESH] -o OUT.ptlf [...]   light field of a PTM-textured mesh\n"
+            "  render-mesh MESH --eye X,Y,Z --light X,Y,Z -o OUT.png\n"
+            "                         3D PTM render of a textured mesh\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
             "  ptlf --version         versions of the tool and the format\n"
@@ -59,6 +62,10 @@ int main(int argc, char **argv)
         return cmd_import(argc - 2, argv + 2);
     if (!strcmp(argv[1], "export"))
         return cmd_export(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "encode"))
+        return cmd_encode(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "render-mesh"))
+        return cmd_render_mesh(argc - 2, argv + 2);
     if (!strcmp(argv[1], "synth"))
         return cmd_synth(argc - 2, argv + 2);
     fprintf(stderr, "ptlf: unknown command '%s'\n", argv[1]);

@@ -1,0 +1,610 @@
+/*
+ * acquire.c - see acquire.h.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "acquire.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "gl_context.h"
+#include "quantize.h"
+
+#define LUMA(r, g, b) (0.299 * (r) + 0.587 * (g) + 0.114 * (b))
+#define MAX_THREADS 64
+
+static void msg(char *err, size_t cap, const char *fmt, ...)
+{
+    va_list ap;
+    if (!err || !cap)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(err, cap, fmt, ap);
+    va_end(ap);
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+void acquire_config_default(acquire_config *c)
+{
+    memset(c, 0, sizeof *c);
+    c->cameras = 12;
+    c->lights = 42;
+    c->size = 256;
+    c->zstd_level = 3;
+    c->threads = 1;
+    c->camera_radius = ACQ_CAMERA_RADIUS;
+    c->tau = ACQ_TAU;
+    c->seam_margin = PTM_FIT_SEAM_MARGIN;
+    gl_ptm_options_default(&c->gl);
+    c->gl.shadow_size = 0;
+}
+
+/* ---- Rig ---- */
+
+void acq_rig_free(acq_rig *r)
+{
+    icosphere_free(&r->cam_sphere);
+    free(r->cams);
+    free(r->frame);
+    free(r->light);
+    free(r->lght);
+    ptm_hemi_free(&r->fit);
+    memset(r, 0, sizeof *r);
+}
+
+int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
+                 char *err, size_t cap)
+{
+    int lc = icosphere_level_for_count(c->cameras);
+    uint32_t i, n;
+    char sub[512];
+    double (*in)[3] = NULL;
+    icosphere ls;
+    memset(r, 0, sizeof *r);
+    memset(&ls, 0, sizeof ls);
+    if (lc < 0 || lc > 3) {
+        msg(err, cap, "%u cameras: must be 12, 42, 162 or 642 (icosphere "
+                      "levels 0..3)", c->cameras);
+        return -1;
+    }
+    if (c->size < 8 || c->size > 4096) {
+        msg(err, cap, "image size %u: must be 8 .. 4096", c->size);
+        return -1;
+    }
+    if (!(object_radius > 0) || !(c->camera_radius > object_radius * 1.05)) {
+        msg(err, cap, "camera radius %g must exceed the object's radius %g",
+            c->camera_radius, object_radius);
+        return -1;
+    }
+    if (!(c->tau >= 0 && c->tau < 1) || !(c->seam_margin >= 0 && c->seam_margin < 1)) {
+        msg(err, cap, "tau and seam margin must be in [0, 1)");
+        return -1;
+    }
+    if (c->light_list) {
+        n = c->light_list_count;
+        in = (double(*)[3])c->light_list;
+        if (n < 1 || n > 65536) {
+            msg(err, cap, "%u lights: must be 1 .. 65536", n);
+            return -1;
+        }
+    } else {
+        int ll = icosphere_level_for_count(c->lights);
+        if (ll < 0 || ll > 2) {
+            msg(err, cap, "%u lights: must be 12, 42 or 162 (icosphere "
+                          "levels 0..2), or a list (--lights-file)", c->lights);
+            return -1;
+        }
+        if (icosphere_build(ll, &ls) != 0) {
+            msg(err, cap, "out of memory");
+            return -1;
+        }
+        n = ls.vertex_count;
+        in = ls.v;
+    }
+    if (icosphere_build(lc, &r->cam_sphere) != 0) {
+        icosphere_free(&ls);
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    r->camera_count = r->cam_sphere.vertex_count;
+    r->light_count = n;
+    r->size = c->size;
+    r->radius = c->camera_radius;
+    r->object_radius = object_radius;
+    r->cams = calloc(r->camera_count, sizeof *r->cams);
+    r->frame = calloc(r->camera_count, sizeof *r->frame);
+    r->light = calloc(n, sizeof *r->light);
+    r->lght = calloc(n, sizeof *r->lght);
+    if (!r->cams || !r->frame || !r->light || !r->lght) {
+        icosphere_free(&ls);
+        msg(err, cap, "out of memory");
+        goto fail;
+    }
+    if (rig_lights_q14((const double(*)[3])in, n, r->lght, r->light) != 0) {
+        icosphere_free(&ls);
+        msg(err, cap, "a light direction is zero");
+        goto fail;
+    }
+    icosphere_free(&ls);
+    if (ptm_hemi_init(&r->fit, (const double(*)[3])r->light, n, c->seam_margin,
+                      sub, sizeof sub) != 0) {
+        uint32_t nf = 0, nb = 0;
+        for (i = 0; i < n; i++) {
+            nf += r->light[i][2] >= -c->seam_margin;
+            nb += r->light[i][2] <= c->seam_margin;
+        }
+        msg(err, cap, "too few lights per hemisphere: %u lights, %u in the "
+                      "front fit and %u in the back fit (|lz| < %.2f counts "
+                      "for both); each needs at least 6 well-spread lights: "
+                      "%s", n, nf, nb, c->seam_margin, sub);
+        goto fail;
+    }
+    for (i = 0; i < n; i++)
+        r->lght[i].use = r->fit.use[i];
+    r->tau_q14 = (uint16_t)lround(c->tau * 16384);
+    r->tau = r->tau_q14 / 16384.0;
+    r->extent = rig_extent(object_radius, r->radius, RIG_FILL);
+    rig_depth_bracket(object_radius, r->radius, &r->near, &r->far);
+    for (i = 0; i < r->camera_count; i++)
+        rig_camera_record(&r->cams[i], r->cam_sphere.v[i], r->radius, r->extent,
+                          r->size, r->near, r->far, r->frame[i]);
+    return 0;
+fail:
+    acq_rig_free(r);
+    return -1;
+}
+
+void acq_rig_view(const acq_rig *r, uint32_t c, gl_view *v)
+{
+    int a, k;
+    memset(v, 0, sizeof *v);
+    v->projection = GL_VIEW_PARABOLIC;
+    for (a = 0; a < 3; a++) {
+        v->centre[a] = r->frame[c][0][a];
+        for (k = 0; k < 3; k++)
+            v->axis[k][a] = r->frame[c][1 + k][a];
+    }
+    v->extent = r->extent;
+    v->near = r->near;
+    v->far = r->far;
+    v->width = v->height = r->size;
+}
+
+void acq_rig_light_world(const acq_rig *r, uint32_t c, uint32_t i,
+                         double w[3])
+{
+    rig_to_world((const double(*)[3])r->frame[c], r->light[i], w);
+}
+
+double acq_model_lum(double tau, double lx, double ly, double lz,
+                     const double cf[6], const double cb[6])
+{
+    double f = ptm_eval(cf, lx, ly), b = ptm_eval(cb, lx, ly), a;
+    if (lz >= tau && (tau > 0 || lz >= 0))
+        a = 0;
+    else if ((tau > 0 && lz <= -tau) || (tau == 0 && lz < 0))
+        a = 1;
+    else
+        a = (tau - lz) / (2 * tau);
+    f = (1 - a) * f + a * b;
+    return f > 0 ? f : 0;
+}
+
+/* ---- Per-camera CPU work ---- */
+
+typedef struct cam_work {
+    const acq_rig *r;
+    int pass;
+    uint32_t nthreads;
+    const float *dist, *chroma, *lum; /* from the renderer */
+    const uint8_t *ray_ok;
+    quant_range (*range)[12];         /* per thread */
+    quant_param qp[12];
+    uint8_t *lumf, *lumb, *chrm;
+    uint16_t *depth;
+    double err_fit[MAX_THREADS], err_q[MAX_THREADS];
+    uint64_t fg[MAX_THREADS];
+    int oom;
+} cam_work;
+
+typedef struct worker {
+    cam_work *w;
+    uint32_t tid;
+} worker;
+
+static void *fit_rows(void *arg)
+{
+    worker *wk = arg;
+    cam_work *w = wk->w;
+    const acq_rig *r = w->r;
+    uint32_t n = r->light_count, size = r->size, row, i, l;
+    size_t px = (size_t)size * size;
+    double *lum = malloc(n * sizeof *lum), ef = 0, eq = 0;
+    uint64_t fg = 0;
+    int k;
+    if (!lum) {
+        w->oom = 1;
+        return NULL;
+    }
+    for (k = 0; k < 12; k++)
+        quant_range_init(&w->range[wk->tid][k]);
+    for (row = wk->tid; row < size; row += w->nthreads)
+        for (i = 0; i < size; i++) {
+            size_t q = (size_t)row * size + i;
+            double c[3], m, ych, f, cf[6], cb[6];
+            uint8_t ch[3];
+            if (!(w->dist[q] > 0) || !w->ray_ok[q]) {
+                if (w->pass == 2) {
+                    for (k = 0; k < 6; k++) {
+                        w->lumf[k * px + q] = 0;
+                        w->lumb[k * px + q] = 0;
+                    }
+                    for (k = 0; k < 3; k++)
+                        w->chrm[k * px + q] = 0;
+                    w->depth[q] = PTLF_DEPTH_NONE;
+                }
+                continue;
+            }
+            fg++;
+            for (k = 0; k < 3; k++)
+                c[k] = w->chroma[k * px + q];
+            m = fmax(c[0], fmax(c[1], c[2]));
+            for (k = 0; k < 3; k++) {
+                double b = m > 0 ? floor(255 * c[k] / m + 0.5) : 0;
+                ch[k] = (uint8_t)(b < 0 ? 0 : (b > 255 ? 255 : b));
+            }
+            /* colour = L * C = L' * chroma bytes / 255 (spec §9.4) */
+            ych = LUMA(ch[0], ch[1], ch[2]) / 255.0;
+            f = ych > 0 ? LUMA(c[0], c[1], c[2]) / ych : 0;
+            for (l = 0; l < n; l++)
+                lum[l] = w->lum[l * px + q] * f;
+            ptm_hemi_apply(&r->fit, lum, cf, cb);
+            if (w->pass == 1) {
+                for (k = 0; k < 6; k++) {
+                    quant_range_add(&w->range[wk->tid][k], cf[k]);
+                    quant_range_add(&w->range[wk->tid][6 + k], cb[k]);
+                }
+                continue;
+            }
+            {
+                double qf[6], qb[6];
+                for (k = 0; k < 6; k++) {
+                    uint8_t a = quant_encode(cf[k], w->qp[k]);
+                    uint8_t b = quant_encode(cb[k], w->qp[6 + k]);
+                    w->lumf[k * px + q] = a;
+                    w->lumb[k * px + q] = b;
+                    qf[k] = quant_decode(a, w->qp[k]);
+                    qb[k] = quant_decode(b, w->qp[6 + k]);
+                }
+                for (k = 0; k < 3; k++)
+                    w->chrm[k * px + q] = ch[k];
+                w->depth[q] = rig_depth_code(w->dist[q], r->near, r->far);
+                for (l = 0; l < n; l++) {
+                    const double *d = r->light[l];
+                    double a = acq_model_lum(r->tau, d[0], d[1], d[2], cf, cb) - lum[l];
+                    double b = acq_model_lum(r->tau, d[0], d[1], d[2], qf, qb) - lum[l];
+                    ef += a * a;
+                    eq += b * b;
+                }
+            }
+        }
+    w->err_fit[wk->tid] = ef;
+    w->err_q[wk->tid] = eq;
+    w->fg[wk->tid] = fg;
+    free(lum);
+    return NULL;
+}
+
+static void run_rows(cam_work *w)
+{
+    worker wk[MAX_THREADS];
+    pthread_t th[MAX_THREADS];
+    int started[MAX_THREADS] = {0};
+    uint32_t t;
+    for (t = 0; t < w->nthreads; t++) {
+        wk[t].w = w;
+        wk[t].tid = t;
+    }
+    for (t = 1; t < w->nthreads; t++)
+        started[t] = pthread_create(&th[t], NULL, fit_rows, &wk[t]) == 0;
+    fit_rows(&wk[0]);
+    for (t = 1; t < w->nthreads; t++) {
+        if (started[t])
+            pthread_join(th[t], NULL);
+        else
+            fit_rows(&wk[t]);
+    }
+}
+
+/* Render camera c: geometry and all lights. */
+static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
+                         double (*lw)[3], float *dist, float *chroma,
+                         float *lum, char *err, size_t cap)
+{
+    gl_view v;
+    uint32_t i;
+    acq_rig_view(r, c, &v);
+    for (i = 0; i < r->light_count; i++)
+        acq_rig_light_world(r, c, i, lw[i]);
+    if (gl_ptm_set_view(g, &v, err, cap) != 0 ||
+        gl_ptm_read_geometry(g, dist, chroma, NULL, err, cap) != 0 ||
+        gl_ptm_luminance(g, (const double(*)[3])lw, r->light_count, lum, err,
+                         cap) != 0)
+        return -1;
+    return 0;
+}
+
+static int check_destination(const char *path, char *err, size_t cap)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    size_t len;
+    if (!slash) {
+        strcpy(dir, ".");
+    } else {
+        len = (size_t)(slash - path);
+        if (len == 0)
+            len = 1;
+        if (len >= sizeof dir) {
+            msg(err, cap, "%s: path too long", path);
+            return -1;
+        }
+        memcpy(dir, path, len);
+        dir[len] = 0;
+    }
+    if (access(dir, W_OK) != 0) {
+        msg(err, cap, "%s: cannot write into %s: %s", path, dir,
+            strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
+                const char *path, acquire_stats *st, char *err, size_t cap)
+{
+    acq_rig r;
+    gl_context ctx;
+    gl_ptm *g = NULL;
+    gl_ptm_options go;
+    cam_work w;
+    ptlfw_writer *wr = NULL;
+    ptlfw_desc desc;
+    ptlfw_options wopt;
+    ptlfw_meta meta[6];
+    char acq[2048], norm[256];
+    float *dist = NULL, *chroma = NULL, *lum = NULL;
+    uint8_t *ray_ok = NULL;
+    double (*lw)[3] = NULL, t0 = now(), t, sum_f = 0, sum_q = 0, rad = 0;
+    uint32_t c, k, size, i, j, nmeta;
+    size_t px;
+    int rc = -1, have_ctx = 0, pass;
+    memset(st, 0, sizeof *st);
+    memset(&w, 0, sizeof w);
+    if (cfg->threads < 1 || cfg->threads > MAX_THREADS) {
+        msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads, MAX_THREADS);
+        return -1;
+    }
+    if (cfg->zstd_level < 0 || cfg->zstd_level > 22) {
+        msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", cfg->zstd_level);
+        return -1;
+    }
+    for (i = 0; i < m->vertex_count; i++)
+        rad = fmax(rad, sqrt((double)m->pos[i][0] * m->pos[i][0] +
+                             (double)m->pos[i][1] * m->pos[i][1] +
+                             (double)m->pos[i][2] * m->pos[i][2]));
+    if (acq_rig_init(&r, cfg, rad * 1.0001 + 1e-6, err, cap) != 0)
+        return -1;
+    if (check_destination(path, err, cap) != 0)
+        goto out;
+    size = r.size;
+    px = (size_t)size * size;
+    w.r = &r;
+    w.nthreads = (uint32_t)cfg->threads;
+    if (w.nthreads > size)
+        w.nthreads = size;
+    dist = malloc(px * sizeof *dist);
+    chroma = malloc(3 * px * sizeof *chroma);
+    lum = malloc((size_t)r.light_count * px * sizeof *lum);
+    ray_ok = malloc(px);
+    lw = malloc(r.light_count * sizeof *lw);
+    w.range = malloc(w.nthreads * sizeof *w.range);
+    w.lumf = malloc(6 * px);
+    w.lumb = malloc(6 * px);
+    w.chrm = malloc(3 * px);
+    w.depth = malloc(px * sizeof *w.depth);
+    if (!dist || !chroma || !lum || !ray_ok || !lw || !w.range || !w.lumf ||
+        !w.lumb || !w.chrm || !w.depth) {
+        msg(err, cap, "out of memory (%ux%u, %u lights)", size, size,
+            r.light_count);
+        goto out;
+    }
+    for (j = 0; j < size; j++)
+        for (i = 0; i < size; i++) {
+            double d[3];
+            ray_ok[(size_t)j * size + i] =
+                (uint8_t)rig_parabolic_ray(r.extent, size, size, i, j, d);
+        }
+    w.dist = dist;
+    w.chroma = chroma;
+    w.lum = lum;
+    w.ray_ok = ray_ok;
+
+    if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
+        goto out;
+    have_ctx = 1;
+    go = cfg->gl;
+    if (!go.shadow_size)
+        go.shadow_size = size < 256 ? 256 : (size > 2048 ? 2048 : size);
+    g = gl_ptm_create(m, mat, &go, err, cap);
+    if (!g)
+        goto out;
+    st->t_setup = now() - t0;
+
+    for (pass = 1; pass <= 2; pass++) {
+        if (pass == 2) {
+            /* The writer: global chunks now, cameras as they come. */
+            snprintf(norm, sizeof norm,
+                     "p_normalised = (p_file - (%.9g, %.9g, %.9g)) * %.9g",
+                     m->centre[0], m->centre[1], m->centre[2], m->scale);
+            snprintf(acq, sizeof acq,
+                     "ptlf encode: %u cameras (icosphere level %d) at radius "
+                     "%.3f looking at the origin; %u directional lights per "
+                     "camera (camera frame); %ux%u parabolic images, extent "
+                     "%.5f; depth bracket %.5f..%.5f; 3D PTM renderer (OpenGL "
+                     "4.5 llvmpipe, %u-threaded): per-pixel tangent frames, "
+                     "specular correction %s (n %.0f), shadow maps %s (%u); "
+                     "front/back PTMs by SVD pseudo-inverse, seam margin "
+                     "%.2f, tau %.3f; per-camera plane quantisation; UVs %s, "
+                     "texture scale %g",
+                     r.camera_count, r.cam_sphere.level, r.radius, r.light_count,
+                     size, size, r.extent, r.near, r.far, cfg->threads,
+                     go.specular ? "on" : "off", go.exponent,
+                     go.shadows ? "on" : "off", go.shadow_size,
+                     cfg->seam_margin, r.tau, m->uv_mode, go.uv_scale);
+            nmeta = 0;
+            meta[nmeta].key = "producer";
+            meta[nmeta++].value = (const uint8_t *)"ptlf encode";
+            meta[nmeta].key = "object";
+            meta[nmeta++].value =
+                (const uint8_t *)(cfg->object ? cfg->object : "builtin-torus");
+            meta[nmeta].key = "units";
+            meta[nmeta++].value = (const uint8_t *)"normalised (see x-mesh-transform)";
+            meta[nmeta].key = "acquisition";
+            meta[nmeta++].value = (const uint8_t *)acq;
+            meta[nmeta].key = "x-mesh-transform";
+            meta[nmeta++].value = (const uint8_t *)norm;
+            if (cfg->source) {
+                meta[nmeta].key = "source";
+                meta[nmeta++].value = (const uint8_t *)cfg->source;
+            }
+            for (k = 0; k < nmeta; k++)
+                meta[k].value_len = strlen((const char *)meta[k].value);
+            memset(&desc, 0, sizeof desc);
+            desc.profile = PTLF_PROFILE_LIGHT_FIELD;
+            desc.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
+            desc.camera_count = r.camera_count;
+            desc.cameras = r.cams;
+            desc.tau_q14 = r.tau_q14;
+            desc.light_count = r.light_count;
+            desc.lights = r.lght;
+            desc.triangle_count = r.cam_sphere.triangle_count;
+            desc.triangles = (const uint16_t(*)[3])r.cam_sphere.tri;
+            desc.meta_count = nmeta;
+            desc.meta = meta;
+            memset(&wopt, 0, sizeof wopt);
+            wopt.zstd_level = cfg->zstd_level;
+            wopt.filter = PTLFW_FILTER_AUTO;
+            t = now();
+            wr = ptlfw_open(path, &desc, &wopt, err, cap);
+            st->t_writer += now() - t;
+            if (!wr)
+                goto out;
+        }
+        for (c = 0; c < r.camera_count; c++) {
+            t = now();
+            if (render_camera(g, &r, c, lw, dist, chroma, lum, err, cap) != 0)
+                goto out;
+            st->t_render += now() - t;
+            t = now();
+            w.pass = pass;
+            if (pass == 2)
+                for (k = 0; k < 12; k++) {
+                    w.qp[k].scale_q24 = r.cams[c].scale_q24[k / 6][k % 6];
+                    w.qp[k].bias = r.cams[c].bias[k / 6][k % 6];
+                }
+            run_rows(&w);
+            if (w.oom) {
+                msg(err, cap, "out of memory");
+                goto out;
+            }
+            if (pass == 1) {
+                st->t_fit += now() - t;
+                t = now();
+                for (k = 0; k < 12; k++) {
+                    quant_range all;
+                    quant_param q;
+                    uint32_t th;
+                    quant_range_init(&all);
+                    for (th = 0; th < w.nthreads; th++)
+                        quant_range_merge(&all, &w.range[th][k]);
+                    st->clamped_planes +=
+                        (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
+                    r.cams[c].scale_q24[k / 6][k % 6] = q.scale_q24;
+                    r.cams[c].bias[k / 6][k % 6] = q.bias;
+                }
+                st->t_quant += now() - t;
+            } else {
+                uint32_t th;
+                /* fit, quantisation and error sums ran together: book
+                 * them as fit (pass 2's share of quantisation is small) */
+                st->t_fit += now() - t;
+                for (th = 0; th < w.nthreads; th++) {
+                    sum_f += w.err_fit[th];
+                    sum_q += w.err_q[th];
+                    st->foreground += w.fg[th];
+                }
+                t = now();
+                if (ptlfw_add_camera(wr, w.lumf, w.lumb, w.chrm, w.depth, err,
+                                     cap) != 0) {
+                    st->t_writer += now() - t;
+                    goto out;
+                }
+                st->t_writer += now() - t;
+                st->raw_bytes += 17 * px;
+            }
+            if (cfg->progress)
+                cfg->progress(cfg->user, pass, c + 1, r.camera_count);
+        }
+    }
+    st->file_size = ptlfw_bytes_written(wr);
+    t = now();
+    rc = ptlfw_finish(wr, err, cap);
+    st->t_finish = now() - t;
+    wr = NULL;
+    if (rc != 0)
+        goto out;
+    st->cameras = r.camera_count;
+    st->lights = r.light_count;
+    st->size = size;
+    st->pixels = (uint64_t)r.camera_count * px;
+    if (st->foreground) {
+        double cnt = (double)st->foreground * r.light_count;
+        st->rms_fit = sqrt(sum_f / cnt) * 255;
+        st->rms_quant = sqrt(sum_q / cnt) * 255;
+    }
+    st->seconds = now() - t0;
+    rc = 0;
+out:
+    if (wr)
+        ptlfw_abort(wr);
+    if (g)
+        gl_ptm_destroy(g);
+    if (have_ctx)
+        gl_context_free(&ctx);
+    free(dist);
+    free(chroma);
+    free(lum);
+    free(ray_ok);
+    free(lw);
+    free(w.range);
+    free(w.lumf);
+    free(w.lumb);
+    free(w.chrm);
+    free(w.depth);
+    acq_rig_free(&r);
+    return rc;
+}

@@ -1,0 +1,293 @@
+/*
+ * cmd_encode.c - `ptlf encode`: acquire a PTM-textured mesh as a spherical
+ * PTM light field (acquire.h) and write it.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "acquire.h"
+#include "commands.h"
+#include "render_mesh.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ptlf encode [MESH] [--ptm TEX] [options] -o OBJECT.ptlf\n"
+            "\n"
+            "Render MESH (.drc, .obj, .ply; default or `builtin`: the built-in\n"
+            "torus) textured with a 2D PTM from cameras on an icosphere around\n"
+            "it (paper §5.1) under lights all around (§5.3), fit front and\n"
+            "back PTMs per pixel and write the light field.\n"
+            "\n"
+            "  -o, --output FILE   destination (written atomically)\n"
+            "  --ptm TEX           .ptm or PTM_2D .ptlf (default: built-in brick relief)\n"
+            "  --cameras N         12, 42, 162 or 642 (default 42)\n"
+            "  --lights N          12, 42 or 162 lights per camera (default 42)\n"
+            "  --lights-file F     camera-frame light directions, one 'x y z' per line\n"
+            "  --size N            image width and height, 8..4096 (default 512)\n"
+            "  --uv MODE           generate UVs: spherical, cylindrical, box\n"
+            "  --force-uv          generate UVs even if the mesh has some\n"
+            "  --flip-v            v = 1 - v (glTF-origin UVs, e.g. car.drc)\n"
+            "  --ptm-scale S       texture repeats per UV unit (default 1)\n"
+            "  --no-shadows        no macro self-shadowing\n"
+            "  --shadow-size N     shadow map size (default: the image size)\n"
+            "  --no-specular       no view-dependent specular correction\n"
+            "  --exponent N        its exponent (default 32)\n"
+            "  --texture-size N    size of the built-in texture (default 256)\n"
+            "  --zstd LEVEL        0 (raw planes) .. 22 (default 3)\n"
+            "  --threads N         1..64 (default: the online CPUs, at most 8)\n"
+            "  -q, --quiet         no progress on stderr\n");
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi,
+                     double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !(v >= lo && v <= hi)) {
+        fprintf(stderr, "ptlf encode: %s '%s': expected a number %g..%g\n", opt,
+                s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+typedef struct progress_state {
+    int tty;
+    int last_pass;
+    double t0;
+    uint32_t cameras;
+} progress_state;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* A bar over both passes (2 * cameras steps) with an ETA, on a terminal
+ * only; otherwise one line per pass. */
+static void progress(void *user, int pass, uint32_t cam, uint32_t n)
+{
+    progress_state *p = user;
+    if (p->tty) {
+        uint32_t done = (uint32_t)(pass - 1) * n + cam, total = 2 * n, k;
+        double el = now() - p->t0, eta = done ? el * (total - done) / done : 0;
+        char bar[41];
+        uint32_t fill = done * 40 / total;
+        for (k = 0; k < 40; k++)
+            bar[k] = k < fill ? '#' : '.';
+        bar[40] = 0;
+        fprintf(stderr, "\rptlf encode: [%s] pass %d/2 camera %u/%u  %.0fs, "
+                        "ETA %.0fs ", bar, pass, cam, n, el, eta);
+        if (done == total)
+            fputc('\n', stderr);
+        fflush(stderr);
+    } else if (pass != p->last_pass) {
+        fprintf(stderr, "ptlf encode: pass %d/2 (%s), %u cameras\n", pass,
+                pass == 1 ? "render, fit, coefficient ranges"
+                          : "render, fit, quantise, write", n);
+    }
+    p->last_pass = pass;
+}
+
+int cmd_encode(int argc, char **argv)
+{
+    acquire_config cfg;
+    acquire_stats st;
+    scene_source src;
+    progress_state ps;
+    mesh m;
+    material mat;
+    const char *out = NULL, *lights_file = NULL;
+    double (*ldir)[3] = NULL, v;
+    char err[2048], source[1400];
+    int i, quiet = 0, rc;
+    long ncpu;
+    acquire_config_default(&cfg);
+    scene_source_default(&src);
+    cfg.cameras = 42;
+    cfg.size = 512;
+    ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    cfg.threads = ncpu < 1 ? 1 : (ncpu > 8 ? 8 : (int)ncpu);
+    memset(&ps, 0, sizeof ps);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+            quiet = 1;
+            continue;
+        }
+        if (!strcmp(a, "--no-shadows")) {
+            cfg.gl.shadows = 0;
+            continue;
+        }
+        if (!strcmp(a, "--no-specular")) {
+            cfg.gl.specular = 0;
+            continue;
+        }
+        if (!strcmp(a, "--force-uv")) {
+            src.prep.force_uv = 1;
+            continue;
+        }
+        if (!strcmp(a, "--flip-v")) {
+            src.prep.flip_v = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (src.mesh_path) {
+                fprintf(stderr, "ptlf encode: more than one mesh ('%s', '%s')\n",
+                        src.mesh_path, a);
+                return 2;
+            }
+            src.mesh_path = a;
+            continue;
+        }
+        if (strcmp(a, "-o") && strcmp(a, "--output") && strcmp(a, "--ptm") &&
+            strcmp(a, "--cameras") && strcmp(a, "--lights") &&
+            strcmp(a, "--lights-file") && strcmp(a, "--size") &&
+            strcmp(a, "--uv") && strcmp(a, "--ptm-scale") &&
+            strcmp(a, "--shadow-size") && strcmp(a, "--exponent") &&
+            strcmp(a, "--texture-size") && strcmp(a, "--zstd") &&
+            strcmp(a, "--threads")) {
+            fprintf(stderr, "ptlf encode: unknown option '%s'\n", a);
+            usage(stderr);
+            return 2;
+        }
+        if (!val) {
+            fprintf(stderr, "ptlf encode: %s needs a value\n", a);
+            return 2;
+        }
+        i++;
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            out = val;
+        } else if (!strcmp(a, "--ptm")) {
+            src.ptm_path = val;
+        } else if (!strcmp(a, "--lights-file")) {
+            lights_file = val;
+        } else if (!strcmp(a, "--uv")) {
+            int mode = mesh_uv_mode_parse(val);
+            if (mode < 0 || mode == MESH_UV_FILE) {
+                fprintf(stderr, "ptlf encode: --uv '%s': expected spherical, "
+                                "cylindrical or box\n", val);
+                return 2;
+            }
+            src.prep.uv = (mesh_uv_mode)mode;
+        } else {
+            if (parse_num(a, val, -1e9, 1e9, &v))
+                return 2;
+            if (!strcmp(a, "--cameras")) {
+                if (v != 12 && v != 42 && v != 162 && v != 642) {
+                    fprintf(stderr, "ptlf encode: --cameras %s: must be 12, "
+                                    "42, 162 or 642 (icosphere levels 0..3)\n",
+                            val);
+                    return 2;
+                }
+                cfg.cameras = (uint32_t)v;
+            } else if (!strcmp(a, "--lights")) {
+                if (v != 12 && v != 42 && v != 162) {
+                    fprintf(stderr, "ptlf encode: --lights %s: must be 12, 42 "
+                                    "or 162 (or use --lights-file)\n", val);
+                    return 2;
+                }
+                cfg.lights = (uint32_t)v;
+            } else if (!strcmp(a, "--size")) {
+                if (parse_num(a, val, 8, 4096, &v) || v != floor(v))
+                    return 2;
+                cfg.size = (uint32_t)v;
+            } else if (!strcmp(a, "--ptm-scale")) {
+                if (parse_num(a, val, 1e-3, 1e3, &cfg.gl.uv_scale))
+                    return 2;
+            } else if (!strcmp(a, "--shadow-size")) {
+                if (parse_num(a, val, 16, 8192, &v))
+                    return 2;
+                cfg.gl.shadow_size = (uint32_t)v;
+            } else if (!strcmp(a, "--exponent")) {
+                if (parse_num(a, val, 1, 1000, &cfg.gl.exponent))
+                    return 2;
+            } else if (!strcmp(a, "--texture-size")) {
+                if (parse_num(a, val, 16, 2048, &v))
+                    return 2;
+                src.builtin_texture_size = (uint32_t)v;
+            } else if (!strcmp(a, "--zstd")) {
+                if (parse_num(a, val, 0, 22, &v))
+                    return 2;
+                cfg.zstd_level = (int)v;
+            } else {
+                if (parse_num(a, val, 1, 64, &v))
+                    return 2;
+                cfg.threads = (int)v;
+            }
+        }
+    }
+    if (!out) {
+        fprintf(stderr, "ptlf encode: no output file (-o FILE)\n");
+        usage(stderr);
+        return 2;
+    }
+    if (lights_file) {
+        int n = rig_read_lights_file(lights_file, &ldir, err, sizeof err);
+        if (n < 0) {
+            fprintf(stderr, "ptlf encode: %s\n", err);
+            return 1;
+        }
+        cfg.light_list = (const double(*)[3])ldir;
+        cfg.light_list_count = (uint32_t)n;
+    }
+    if (scene_load(&src, &m, &mat, err, sizeof err) != 0) {
+        fprintf(stderr, "ptlf encode: %s\n", err);
+        free(ldir);
+        return 1;
+    }
+    snprintf(source, sizeof source, "mesh %s (%u vertices, %u triangles, UVs %s); texture %s",
+             src.mesh_path ? src.mesh_path : "builtin torus", m.vertex_count,
+             m.triangle_count, m.uv_mode, mat.source);
+    cfg.object = src.mesh_path ? src.mesh_path : "builtin-torus";
+    cfg.source = source;
+    if (!quiet) {
+        ps.tty = isatty(2);
+        ps.t0 = now();
+        cfg.progress = progress;
+        cfg.user = &ps;
+        fprintf(stderr, "ptlf encode: %u cameras x %u lights, %ux%u, %u "
+                        "triangles, zstd %d, %d thread%s -> %s\n",
+                cfg.cameras, cfg.light_list ? cfg.light_list_count : cfg.lights,
+                cfg.size, cfg.size, m.triangle_count, cfg.zstd_level,
+                cfg.threads, cfg.threads == 1 ? "" : "s", out);
+    }
+    rc = acquire_run(&m, &mat, &cfg, out, &st, err, sizeof err);
+    mesh_free(&m);
+    material_free(&mat);
+    free(ldir);
+    if (rc != 0) {
+        if (ps.tty)
+            fputc('\n', stderr);
+        fprintf(stderr, "ptlf encode: %s\n", err);
+        return 1;
+    }
+    if (!quiet)
+        fprintf(stderr,
+                "ptlf encode: %s: %llu bytes (%.2f bytes per camera-pixel), "
+                "%.1f s (render %.1f, fit %.1f, quantise %.2f, write %.1f); "
+                "fit rms %.2f, after quantisation %.2f (luminance bytes)%s\n",
+                out, (unsigned long long)st.file_size,
+                (double)st.file_size / (double)st.pixels, st.seconds,
+                st.t_render, st.t_fit, st.t_quant, st.t_writer + st.t_finish,
+                st.rms_fit, st.rms_quant,
+                st.clamped_planes ? "; some coefficient planes clamped" : "");
+    return 0;
+}

@@ -1,0 +1,265 @@
+/*
+ * cmd_render_mesh.c - `ptlf render-mesh`: the 3D PTM renderer (paper §4)
+ * on any view and light, the ground truth novel views are measured
+ * against (render_mesh.h).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "commands.h"
+#include "png_out.h"
+#include "render_mesh.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: ptlf render-mesh MESH [--ptm TEX] --eye X,Y,Z --light X,Y,Z\n"
+            "                        [options] -o OUT.png\n"
+            "\n"
+            "Render MESH (.drc, .obj, .ply; `builtin` for the built-in torus)\n"
+            "textured with a 2D PTM, with a perspective camera, one white\n"
+            "directional light, macro self-shadowing and the specular\n"
+            "correction of the paper (§4.2). Coordinates are those of the\n"
+            "normalised mesh: bounding-box centre at the origin, farthest\n"
+            "vertex at distance 1.\n"
+            "\n"
+            "  --ptm TEX           .ptm or PTM_2D .ptlf (default: built-in brick relief)\n"
+            "  --eye X,Y,Z         camera centre (default 0,0,3)\n"
+            "  --target X,Y,Z      look-at point (default 0,0,0)\n"
+            "  --up X,Y,Z          up vector (default 0,1,0)\n"
+            "  --fov DEG           vertical field of view (default 40)\n"
+            "  --light X,Y,Z       direction towards the light (default 1,1,1)\n"
+            "  --size WxH | N      image size (default 512x512)\n"
+            "  --uv MODE           generate UVs: spherical, cylindrical, box\n"
+            "                      (needed for meshes without UVs)\n"
+            "  --force-uv          generate UVs even if the mesh has some\n"
+            "  --flip-v            v = 1 - v (glTF-origin UVs, e.g. car.drc)\n"
+            "  --ptm-scale S       texture repeats per UV unit (default 1)\n"
+            "  --no-shadows        no shadow maps\n"
+            "  --shadow-size N     shadow map size (default 2048)\n"
+            "  --no-specular       no view-dependent specular correction\n"
+            "  --exponent N        specular exponent of the correction (default 32)\n"
+            "  --texture-size N    size of the built-in texture (default 256)\n"
+            "  --threads N         llvmpipe threads (default: all CPUs)\n"
+            "  -o, --output FILE   PNG to write (atomically)\n");
+}
+
+static int parse_vec(const char *opt, const char *s, double v[3])
+{
+    char *end;
+    const char *p = s;
+    int i;
+    for (i = 0; i < 3; i++) {
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (errno || end == p || !isfinite(v[i]))
+            goto bad;
+        p = end;
+        if (i < 2) {
+            if (*p != ',')
+                goto bad;
+            p++;
+        }
+    }
+    if (*p)
+        goto bad;
+    return 0;
+bad:
+    fprintf(stderr, "ptlf render-mesh: %s '%s': expected X,Y,Z\n", opt, s);
+    return -1;
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi,
+                     double *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !(v >= lo && v <= hi)) {
+        fprintf(stderr, "ptlf render-mesh: %s '%s': expected a number %g..%g\n",
+                opt, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_size(const char *s, uint32_t *w, uint32_t *h)
+{
+    unsigned long a, b;
+    char *end;
+    errno = 0;
+    a = strtoul(s, &end, 10);
+    if (errno || end == s)
+        goto bad;
+    if (*end == 'x' || *end == 'X') {
+        const char *p = end + 1;
+        b = strtoul(p, &end, 10);
+        if (errno || end == p || *end)
+            goto bad;
+    } else if (*end) {
+        goto bad;
+    } else {
+        b = a;
+    }
+    if (a < 1 || b < 1 || a > 8192 || b > 8192)
+        goto bad;
+    *w = (uint32_t)a;
+    *h = (uint32_t)b;
+    return 0;
+bad:
+    fprintf(stderr, "ptlf render-mesh: --size '%s': expected WxH or N, "
+                    "1..8192\n", s);
+    return -1;
+}
+
+int cmd_render_mesh(int argc, char **argv)
+{
+    render_mesh_params p;
+    scene_source src;
+    mesh m;
+    material mat;
+    const char *out = NULL;
+    uint8_t *rgb;
+    char err[2048];
+    int i, rc;
+    double v;
+    render_mesh_defaults(&p);
+    scene_source_default(&src);
+    for (i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!strcmp(a, "--no-shadows")) {
+            p.gl.shadows = 0;
+            continue;
+        }
+        if (!strcmp(a, "--no-specular")) {
+            p.gl.specular = 0;
+            continue;
+        }
+        if (!strcmp(a, "--force-uv")) {
+            src.prep.force_uv = 1;
+            continue;
+        }
+        if (!strcmp(a, "--flip-v")) {
+            src.prep.flip_v = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (src.mesh_path) {
+                fprintf(stderr, "ptlf render-mesh: more than one mesh ('%s', "
+                                "'%s')\n", src.mesh_path, a);
+                return 2;
+            }
+            src.mesh_path = a;
+            continue;
+        }
+        if (strcmp(a, "-o") && strcmp(a, "--output") && strcmp(a, "--ptm") &&
+            strcmp(a, "--eye") && strcmp(a, "--target") && strcmp(a, "--up") &&
+            strcmp(a, "--fov") && strcmp(a, "--light") && strcmp(a, "--size") &&
+            strcmp(a, "--uv") && strcmp(a, "--ptm-scale") &&
+            strcmp(a, "--shadow-size") && strcmp(a, "--exponent") &&
+            strcmp(a, "--texture-size") && strcmp(a, "--threads")) {
+            fprintf(stderr, "ptlf render-mesh: unknown option '%s'\n", a);
+            usage(stderr);
+            return 2;
+        }
+        if (!val) {
+            fprintf(stderr, "ptlf render-mesh: %s needs a value\n", a);
+            return 2;
+        }
+        i++;
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            out = val;
+        } else if (!strcmp(a, "--ptm")) {
+            src.ptm_path = val;
+        } else if (!strcmp(a, "--eye")) {
+            if (parse_vec(a, val, p.eye))
+                return 2;
+        } else if (!strcmp(a, "--target")) {
+            if (parse_vec(a, val, p.target))
+                return 2;
+        } else if (!strcmp(a, "--up")) {
+            if (parse_vec(a, val, p.up))
+                return 2;
+        } else if (!strcmp(a, "--light")) {
+            if (parse_vec(a, val, p.light))
+                return 2;
+        } else if (!strcmp(a, "--fov")) {
+            if (parse_num(a, val, 0.01, 179, &p.fov_deg))
+                return 2;
+        } else if (!strcmp(a, "--size")) {
+            if (parse_size(val, &p.width, &p.height))
+                return 2;
+        } else if (!strcmp(a, "--uv")) {
+            int mode = mesh_uv_mode_parse(val);
+            if (mode < 0) {
+                fprintf(stderr, "ptlf render-mesh: --uv '%s': expected "
+                                "spherical, cylindrical or box\n", val);
+                return 2;
+            }
+            src.prep.uv = (mesh_uv_mode)mode;
+        } else if (!strcmp(a, "--ptm-scale")) {
+            if (parse_num(a, val, 1e-3, 1e3, &p.gl.uv_scale))
+                return 2;
+        } else if (!strcmp(a, "--shadow-size")) {
+            if (parse_num(a, val, 16, 8192, &v))
+                return 2;
+            p.gl.shadow_size = (uint32_t)v;
+        } else if (!strcmp(a, "--exponent")) {
+            if (parse_num(a, val, 1, 1000, &p.gl.exponent))
+                return 2;
+        } else if (!strcmp(a, "--texture-size")) {
+            if (parse_num(a, val, 16, 2048, &v))
+                return 2;
+            src.builtin_texture_size = (uint32_t)v;
+        } else {
+            if (parse_num(a, val, 1, 64, &v))
+                return 2;
+            p.threads = (int)v;
+        }
+    }
+    if (!src.mesh_path) {
+        fprintf(stderr, "ptlf render-mesh: no mesh given (a file, or "
+                        "`builtin`)\n");
+        usage(stderr);
+        return 2;
+    }
+    if (!out) {
+        fprintf(stderr, "ptlf render-mesh: no output file (-o OUT.png)\n");
+        return 2;
+    }
+    if (!(p.light[0] || p.light[1] || p.light[2])) {
+        fprintf(stderr, "ptlf render-mesh: --light must not be 0,0,0\n");
+        return 2;
+    }
+    if (scene_load(&src, &m, &mat, err, sizeof err) != 0) {
+        fprintf(stderr, "ptlf render-mesh: %s\n", err);
+        return 1;
+    }
+    rgb = malloc((size_t)p.width * p.height * 3);
+    if (!rgb) {
+        fprintf(stderr, "ptlf render-mesh: out of memory\n");
+        mesh_free(&m);
+        material_free(&mat);
+        return 1;
+    }
+    rc = render_mesh(&m, &mat, &p, rgb, NULL, err, sizeof err);
+    if (rc == 0)
+        rc = png_write_rgb(out, rgb, p.width, p.height, err, sizeof err);
+    if (rc != 0)
+        fprintf(stderr, "ptlf render-mesh: %s\n", err);
+    free(rgb);
+    mesh_free(&m);
+    material_free(&mat);
+    return rc ? 1 : 0;
+}
