@@ -155,7 +155,7 @@ $(CROSS_B)/cortex-m4/ram_report.elf: tools/ram_report.c examples/board.h example
 
 ram-report: $(CROSS_B)/host/ram_report $(CROSS_B)/cortex-m4/ram_report.elf $(CROSS_RT_cortex-m4)
 	@stack=$$(sh tools/stack_report.sh --viewer $(CROSS_B)/cortex-m4); \
-	echo "== host (x86-64: 64-bit pointers, zstd built in)"; \
+	echo "== host (x86-64: 64-bit pointers, zstd built in; stack column: the Cortex-M4 figure)"; \
 	$(CROSS_B)/host/ram_report $$stack; \
 	echo "== Cortex-M4 (run under qemu-arm; stack: static worst case of the viewer path)"; \
 	$(QEMU_M4) $(CROSS_B)/cortex-m4/ram_report.elf $$stack

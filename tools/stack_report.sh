@@ -14,9 +14,11 @@
 #
 # Worst case = the deepest path, frames summed; recursion and dynamic
 # (unbounded) frames are reported as failures. The target is 1 KB per entry
-# point (--check fails the script above it). --viewer prints only the worst
-# case over the entry points a memory-mapped viewer calls (open_memory,
-# get_info, render_init, render_set_view, render_rows), for ram_report.
+# point (--check fails the script above it). --viewer prints only two
+# numbers, for ram_report: the worst case over the entry points a
+# memory-mapped viewer calls (open_memory, get_info, render_init,
+# render_set_view, render_rows), and over those of a relighter (open_memory,
+# get_camera, decode_camera, relight_prepare, relight_rows).
 set -eu
 mode=table
 case "${1:-}" in --check) mode=check; shift ;; --viewer) mode=viewer; shift ;; esac
@@ -132,11 +134,12 @@ def worst(t, stack=()):
 hdr = open("runtime/ptlf.h").read()
 entries = re.findall(r"^(?:const char \*|void |size_t |uint32_t |ptlf_status )\s*(ptlf_\w+)\(", hdr, re.M)
 viewer = ["ptlf_open_memory", "ptlf_get_info", "ptlf_render_init", "ptlf_render_set_view", "ptlf_render_rows"]
+relighter = ["ptlf_open_memory", "ptlf_get_camera", "ptlf_decode_camera", "ptlf_relight_prepare", "ptlf_relight_rows"]
 
 res = {e: worst(e) for e in entries if e in frame or e in edges}
 missing = [e for e in entries if e not in res]
 if mode == "viewer":
-    print(max(res[e][0] for e in viewer))
+    print(max(res[e][0] for e in viewer), max(res[e][0] for e in relighter))
     sys.exit(0)
 
 print("worst-case stack per entry point, Cortex-M4 -Os (frames from -fstack-usage, calls from -fcallgraph-info)")
