@@ -22,7 +22,9 @@ $(B)/tests/conformance_runner: tests/conformance_runner.c $(B)/libptlf.a
 test: deps
 	@$(MAKE) --no-print-directory test-build
 	@$(MAKE) --no-print-directory test-vectors test-unit test-conformance test-cli test-runtime-promises
+	@$(MAKE) --no-print-directory test-corruption test-msan test-crash-safety
 	@$(MAKE) --no-print-directory fuzz-replay
+	@$(MAKE) --no-print-directory test-cross
 	@echo "make test: all test groups passed"
 
 test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner
@@ -42,3 +44,32 @@ test-cli: $(B)/ptlf
 
 test-runtime-promises:
 	sh tests/runtime_promises.sh
+
+# Every truncation and every bit flip of every valid vector, under
+# ASan+UBSan; the conformance runner and the same sweep under MSan (clang;
+# zstd compiled out, since libzstd is not instrumented).
+SAN_FLAGS := -std=c11 -D_DEFAULT_SOURCE -O1 -g -Iruntime
+$(B)/san/corruption_test: tests/corruption_test.c $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN_FLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -o $@ tests/corruption_test.c $(RT_SRC) -lzstd
+$(B)/msan/conformance_runner: tests/conformance_runner.c $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) $(SAN_FLAGS) -fsanitize=memory -fno-omit-frame-pointer -DPTLF_NO_ZSTD -o $@ tests/conformance_runner.c $(RT_SRC)
+$(B)/msan/corruption_test: tests/corruption_test.c $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) $(SAN_FLAGS) -fsanitize=memory -fno-omit-frame-pointer -DPTLF_NO_ZSTD -o $@ tests/corruption_test.c $(RT_SRC)
+
+.PHONY: test-corruption test-msan test-crash-safety test-valgrind
+test-corruption: $(B)/san/corruption_test
+	$(B)/san/corruption_test tests/conformance/valid
+
+test-msan: $(B)/msan/conformance_runner $(B)/msan/corruption_test
+	$(B)/msan/conformance_runner tests/conformance
+	$(B)/msan/corruption_test tests/conformance/valid
+
+test-crash-safety: $(B)/ptlf
+	PTLF_SHARED=../shared sh tests/crash_safety.sh $(B)/ptlf
+
+# valgrind memcheck of the tool's paths (about a minute; CI runs it).
+test-valgrind: $(B)/ptlf
+	sh tests/valgrind_cli.sh $(B)/ptlf
