@@ -122,9 +122,12 @@ $(CROSS_B)/lf12x32.ptlf: $(B)/ptlf
 # be the same bytes. Then the conformance suite on each target.
 CROSS_CHECK_FILES = $(CROSS_B)/lf12x32.ptlf $(sort $(wildcard tests/conformance/valid/*.ptlf))
 
+$(CROSS_B)/host/runtime_check.out: $(CROSS_B)/host/runtime_check $(CROSS_B)/lf12x32.ptlf $(CROSS_CHECK_FILES)
+	$(CROSS_B)/host/runtime_check $(CROSS_CHECK_FILES) > $@.tmp
+	mv $@.tmp $@
+
 define cross_qemu_test
-test-qemu-$(1): $(CROSS_B)/$(1)/conformance_runner $(CROSS_B)/$(1)/runtime_check $(CROSS_B)/host/runtime_check $(CROSS_B)/lf12x32.ptlf
-	$(CROSS_B)/host/runtime_check $(CROSS_CHECK_FILES) > $(CROSS_B)/host/runtime_check.out
+test-qemu-$(1): $(CROSS_B)/$(1)/conformance_runner $(CROSS_B)/$(1)/runtime_check $(CROSS_B)/host/runtime_check.out
 	$(QEMU_$(1)) $(CROSS_B)/$(1)/runtime_check $(CROSS_CHECK_FILES) > $(CROSS_B)/$(1)/runtime_check.out
 	@if cmp -s $(CROSS_B)/host/runtime_check.out $(CROSS_B)/$(1)/runtime_check.out; then \
 	  echo "runtime checks on $(1): $$$$(grep -c . $(CROSS_B)/$(1)/runtime_check.out) lines bit-identical to the host"; \
