@@ -168,9 +168,11 @@ ram-report: $(CROSS_B)/host/ram_report $(CROSS_B)/cortex-m4/ram_report.elf $(CRO
 EX_SRC := examples/embedded_view.c
 EX_HDR := examples/board.h $(CROSS_B)/gen/lightfield.h
 
-$(CROSS_B)/gen/lightfield.c $(CROSS_B)/gen/lightfield.h: $(CROSS_B)/lf12x32.ptlf examples/gen_lightfield.sh
+# One rule makes both files (written .c last): the header follows the .c.
+$(CROSS_B)/gen/lightfield.c: $(CROSS_B)/lf12x32.ptlf examples/gen_lightfield.sh
 	@mkdir -p $(CROSS_B)/gen
 	sh examples/gen_lightfield.sh $(CROSS_B)/lf12x32.ptlf $(CROSS_B)/gen/lightfield
+$(CROSS_B)/gen/lightfield.h: $(CROSS_B)/gen/lightfield.c ;
 
 $(CROSS_B)/examples/embedded_view_host: $(EX_SRC) examples/board_host.c $(CROSS_B)/gen/lightfield.c $(EX_HDR) $(B)/libptlf.a
 	@mkdir -p $(dir $@)

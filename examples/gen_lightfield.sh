@@ -24,5 +24,5 @@ size=$(wc -c < "$in" | tr -d ' ')
     echo "extern const uint8_t lightfield_ptlf[${size}];"
     echo "#endif"
 } > "$out.h.tmp"
-mv "$out.c.tmp" "$out.c"
 mv "$out.h.tmp" "$out.h"
+mv "$out.c.tmp" "$out.c"
