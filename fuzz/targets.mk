@@ -50,22 +50,22 @@ fuzz-replay-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/gcc/replay-$(t) $(FUZZ_DI
 	    $(FUZZ_ENV) $(FUZZ_DIR)/$$c/replay-$$t $$s; \
 	done; done
 
-# A campaign per target; findings go to $(B)/fuzz-artifacts/<target>/.
+# A campaign per target; findings go to $(B)/fuzz-artifacts-<target>/.
 fuzz-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/libfuzzer/fuzz_$(t))
 	@set -e; for t in $(FUZZ_X); do \
 	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; esac; \
-	    mkdir -p fuzz/corpus-work-$$t $(B)/fuzz-artifacts/$$t; \
+	    mkdir -p fuzz/corpus-work-$$t $(B)/fuzz-artifacts-$$t; \
 	    for d in $$s; do cp -n $$d/* fuzz/corpus-work-$$t/ 2>/dev/null || true; done; \
 	    echo "== fuzz $$t: $(FUZZ_TARGET_SECONDS) s"; \
 	    $(FUZZ_ENV) $(FUZZ_DIR)/libfuzzer/fuzz_$$t -max_len=65536 \
 	        -max_total_time=$(FUZZ_TARGET_SECONDS) -print_final_stats=1 -timeout=10 \
-	        -rss_limit_mb=2048 -artifact_prefix=$(B)/fuzz-artifacts/$$t/ \
+	        -rss_limit_mb=2048 -artifact_prefix=$(B)/fuzz-artifacts-$$t/ \
 	        fuzz/corpus-work-$$t > $(B)/fuzz-$$t.log 2>&1 || true; \
 	    grep -E '^#[0-9]+.*(DONE|cov:)' $(B)/fuzz-$$t.log | tail -n 1 || true; \
 	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(B)/fuzz-$$t.log || true; \
-	    if ls $(B)/fuzz-artifacts/$$t/* >/dev/null 2>&1 || \
+	    if ls $(B)/fuzz-artifacts-$$t/* >/dev/null 2>&1 || \
 	       grep -qE '^==[0-9]+==ERROR|runtime error:|==ptlf-fuzz== FAILURE|deadly signal' $(B)/fuzz-$$t.log; then \
-	        echo "fuzz $$t: FINDINGS (see $(B)/fuzz-$$t.log, $(B)/fuzz-artifacts/$$t/)"; exit 1; \
+	        echo "fuzz $$t: FINDINGS (see $(B)/fuzz-$$t.log, $(B)/fuzz-artifacts-$$t/)"; exit 1; \
 	    fi; \
 	done
 
