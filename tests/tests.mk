@@ -22,7 +22,7 @@ $(B)/tests/conformance_runner: tests/conformance_runner.c $(B)/libptlf.a
 test: deps
 	@$(MAKE) --no-print-directory test-build
 	@$(MAKE) --no-print-directory test-vectors test-unit test-conformance test-cli test-runtime-promises
-	@$(MAKE) --no-print-directory test-corruption test-msan test-crash-safety
+	@$(MAKE) --no-print-directory test-corruption test-msan test-crash-safety test-install
 	@$(MAKE) --no-print-directory fuzz-replay
 	@$(MAKE) --no-print-directory test-cross
 	@echo "make test: all test groups passed"
@@ -73,3 +73,6 @@ test-crash-safety: $(B)/ptlf
 # valgrind memcheck of the tool's paths (about a minute; CI runs it).
 test-valgrind: $(B)/ptlf
 	sh tests/valgrind_cli.sh $(B)/ptlf
+
+test-install: all
+	sh tests/install_test.sh
