@@ -347,6 +347,7 @@ typedef struct ptlf_renderer {
     int32_t eye[3], fwd[3], right[3], up[3], light_q16[3];
     uint8_t background[3];
     uint32_t width, height, tan_q16;
+    int64_t pixel_step_q32; /* tan(fov/2) / height */
     int prev_hit;
     int64_t prev_t;
     /* statistics: camera loads, background pixels, pixels found by

@@ -383,6 +383,7 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
     r->width = v->width;
     r->height = v->height;
     r->tan_q16 = v->tan_half_fov_q16;
+    r->pixel_step_q32 = ((int64_t)v->tan_half_fov_q16 << 16) / v->height;
     r->frame++;
     r->last_tri = 0;
     return PTLF_OK;
@@ -575,8 +576,12 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
             vv >>= sh;
             if (det == 0)
                 continue;
-            bw[1] = (int32_t)(uu * 16384 / det);
-            bw[2] = (int32_t)(vv * 16384 / det);
+            {
+                /* one reciprocal; uu, vv <= det <= 2^40 */
+                int64_t inv = ((int64_t)16384 << 40) / det;
+                bw[1] = (int32_t)((uu * inv) >> 40);
+                bw[2] = (int32_t)((vv * inv) >> 40);
+            }
             bw[0] = 16384 - bw[1] - bw[2];
             best = i;
             best_t = tt;
@@ -649,10 +654,13 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     ptlf_status s;
     *hit = 0;
     /* View ray through the pixel centre (q30 direction). */
-    sx = ((int64_t)(2 * x + 1) - (int64_t)r->width) * r->tan_q16 /
-         (int64_t)r->height; /* q16, aspect folded in */
-    sy = ((int64_t)r->height - (int64_t)(2 * y + 1)) * r->tan_q16 /
-         (int64_t)r->height;
+    /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32 */
+    sx = ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
+                        r->pixel_step_q32,
+                    16); /* q16, aspect folded in */
+    sy = ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
+                        r->pixel_step_q32,
+                    16);
     for (k = 0; k < 3; k++)
         d64[k] = ptlf_asr64((int64_t)r->fwd[k] * 65536 + sx * r->right[k] +
                                 sy * r->up[k],
@@ -704,9 +712,14 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
                 break;
             /* Surface point on the camera ray through xp, back onto the
              * view ray: nt = (S - E) . dir. */
-            for (k = 0; k < 3; k++) {
-                sp[k] = c->pos[k] + (xp[k] - c->pos[k]) * depth / dist;
-                nt += ptlf_asr64((sp[k] - r->eye[k]) * dir[k], 30);
+            {
+                /* depth / dist in q30, one division per step */
+                int64_t ratio = (depth << 30) / dist;
+                for (k = 0; k < 3; k++) {
+                    sp[k] = c->pos[k] +
+                            ptlf_asr64((xp[k] - c->pos[k]) * ratio, 30);
+                    nt += ptlf_asr64((sp[k] - r->eye[k]) * dir[k], 30);
+                }
             }
             if (nt < t_in || nt > t_out)
                 break;
