@@ -17,6 +17,8 @@
 #include "gl_context.h"
 #include "quantize.h"
 
+#include <zstd.h>
+
 #define LUMA(r, g, b) (0.299 * (r) + 0.587 * (g) + 0.114 * (b))
 #define MAX_THREADS 64
 
@@ -205,12 +207,18 @@ double acq_model_lum(double tau, double lx, double ly, double lz,
 
 /* ---- Per-camera CPU work ---- */
 
+/* Phase 1 (fit): per pixel the chromaticity bytes, depth code, the twelve
+ * coefficients (float planes) and their ranges; background pixels get
+ * their final bytes here. Phase 2 (quantise): codes of the coefficients
+ * with the camera's parameters, and the error sums. */
 typedef struct cam_work {
     const acq_rig *r;
-    int pass;
+    int phase;
     uint32_t nthreads;
     const float *dist, *chroma, *lum; /* from the renderer */
     const uint8_t *ray_ok;
+    float *coef;                      /* 12 planes: front a0..a5, back a0..a5 */
+    float *factor;                    /* luminance scale of the chroma bytes */
     quant_range (*range)[12];         /* per thread */
     quant_param qp[12];
     uint8_t *lumf, *lumb, *chrm;
@@ -225,29 +233,92 @@ typedef struct worker {
     uint32_t tid;
 } worker;
 
-static void *fit_rows(void *arg)
+static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
+                      double *ef)
+{
+    const acq_rig *r = w->r;
+    size_t px = (size_t)r->size * r->size;
+    uint32_t n = r->light_count, l;
+    double c[3], m, ych, f, cf[6], cb[6];
+    uint8_t ch[3];
+    int k;
+    for (k = 0; k < 3; k++)
+        c[k] = w->chroma[k * px + q];
+    m = fmax(c[0], fmax(c[1], c[2]));
+    for (k = 0; k < 3; k++) {
+        double b = m > 0 ? floor(255 * c[k] / m + 0.5) : 0;
+        ch[k] = (uint8_t)(b < 0 ? 0 : (b > 255 ? 255 : b));
+        w->chrm[k * px + q] = ch[k];
+    }
+    w->depth[q] = rig_depth_code(w->dist[q], r->near, r->far);
+    /* colour = L * C = L' * chroma bytes / 255 (spec §9.4) */
+    ych = LUMA(ch[0], ch[1], ch[2]) / 255.0;
+    f = ych > 0 ? LUMA(c[0], c[1], c[2]) / ych : 0;
+    w->factor[q] = (float)f;
+    for (l = 0; l < n; l++)
+        lum[l] = w->lum[l * px + q] * (double)w->factor[q];
+    ptm_hemi_apply(&r->fit, lum, cf, cb);
+    for (k = 0; k < 6; k++) {
+        float a = (float)cf[k], b = (float)cb[k];
+        w->coef[k * px + q] = a;
+        w->coef[(6 + k) * px + q] = b;
+        quant_range_add(&w->range[tid][k], a);
+        quant_range_add(&w->range[tid][6 + k], b);
+    }
+    for (l = 0; l < n; l++) {
+        const double *d = r->light[l];
+        double e = acq_model_lum(r->tau, d[0], d[1], d[2], cf, cb) - lum[l];
+        *ef += e * e;
+    }
+}
+
+static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq)
+{
+    const acq_rig *r = w->r;
+    size_t px = (size_t)r->size * r->size;
+    uint32_t n = r->light_count, l;
+    double qf[6], qb[6];
+    int k;
+    for (k = 0; k < 6; k++) {
+        uint8_t a = quant_encode(w->coef[k * px + q], w->qp[k]);
+        uint8_t b = quant_encode(w->coef[(6 + k) * px + q], w->qp[6 + k]);
+        w->lumf[k * px + q] = a;
+        w->lumb[k * px + q] = b;
+        qf[k] = quant_decode(a, w->qp[k]);
+        qb[k] = quant_decode(b, w->qp[6 + k]);
+    }
+    for (l = 0; l < n; l++) {
+        const double *d = r->light[l];
+        double e = acq_model_lum(r->tau, d[0], d[1], d[2], qf, qb) -
+                   w->lum[l * px + q] * (double)w->factor[q];
+        *eq += e * e;
+    }
+    (void)lum;
+}
+
+static void *work_rows(void *arg)
 {
     worker *wk = arg;
     cam_work *w = wk->w;
     const acq_rig *r = w->r;
-    uint32_t n = r->light_count, size = r->size, row, i, l;
+    uint32_t size = r->size, row, i;
     size_t px = (size_t)size * size;
-    double *lum = malloc(n * sizeof *lum), ef = 0, eq = 0;
+    double *lum = malloc(r->light_count * sizeof *lum), e = 0;
     uint64_t fg = 0;
     int k;
     if (!lum) {
         w->oom = 1;
         return NULL;
     }
-    for (k = 0; k < 12; k++)
-        quant_range_init(&w->range[wk->tid][k]);
+    if (w->phase == 1)
+        for (k = 0; k < 12; k++)
+            quant_range_init(&w->range[wk->tid][k]);
     for (row = wk->tid; row < size; row += w->nthreads)
         for (i = 0; i < size; i++) {
             size_t q = (size_t)row * size + i;
-            double c[3], m, ych, f, cf[6], cb[6];
-            uint8_t ch[3];
             if (!(w->dist[q] > 0) || !w->ray_ok[q]) {
-                if (w->pass == 2) {
+                /* background: depth sentinel, zeros elsewhere (spec §6.5) */
+                if (w->phase == 1) {
                     for (k = 0; k < 6; k++) {
                         w->lumf[k * px + q] = 0;
                         w->lumb[k * px + q] = 0;
@@ -259,73 +330,40 @@ static void *fit_rows(void *arg)
                 continue;
             }
             fg++;
-            for (k = 0; k < 3; k++)
-                c[k] = w->chroma[k * px + q];
-            m = fmax(c[0], fmax(c[1], c[2]));
-            for (k = 0; k < 3; k++) {
-                double b = m > 0 ? floor(255 * c[k] / m + 0.5) : 0;
-                ch[k] = (uint8_t)(b < 0 ? 0 : (b > 255 ? 255 : b));
-            }
-            /* colour = L * C = L' * chroma bytes / 255 (spec §9.4) */
-            ych = LUMA(ch[0], ch[1], ch[2]) / 255.0;
-            f = ych > 0 ? LUMA(c[0], c[1], c[2]) / ych : 0;
-            for (l = 0; l < n; l++)
-                lum[l] = w->lum[l * px + q] * f;
-            ptm_hemi_apply(&r->fit, lum, cf, cb);
-            if (w->pass == 1) {
-                for (k = 0; k < 6; k++) {
-                    quant_range_add(&w->range[wk->tid][k], cf[k]);
-                    quant_range_add(&w->range[wk->tid][6 + k], cb[k]);
-                }
-                continue;
-            }
-            {
-                double qf[6], qb[6];
-                for (k = 0; k < 6; k++) {
-                    uint8_t a = quant_encode(cf[k], w->qp[k]);
-                    uint8_t b = quant_encode(cb[k], w->qp[6 + k]);
-                    w->lumf[k * px + q] = a;
-                    w->lumb[k * px + q] = b;
-                    qf[k] = quant_decode(a, w->qp[k]);
-                    qb[k] = quant_decode(b, w->qp[6 + k]);
-                }
-                for (k = 0; k < 3; k++)
-                    w->chrm[k * px + q] = ch[k];
-                w->depth[q] = rig_depth_code(w->dist[q], r->near, r->far);
-                for (l = 0; l < n; l++) {
-                    const double *d = r->light[l];
-                    double a = acq_model_lum(r->tau, d[0], d[1], d[2], cf, cb) - lum[l];
-                    double b = acq_model_lum(r->tau, d[0], d[1], d[2], qf, qb) - lum[l];
-                    ef += a * a;
-                    eq += b * b;
-                }
-            }
+            if (w->phase == 1)
+                fit_pixel(w, q, lum, wk->tid, &e);
+            else
+                quantise_pixel(w, q, lum, &e);
         }
-    w->err_fit[wk->tid] = ef;
-    w->err_q[wk->tid] = eq;
-    w->fg[wk->tid] = fg;
+    if (w->phase == 1) {
+        w->err_fit[wk->tid] = e;
+        w->fg[wk->tid] = fg;
+    } else {
+        w->err_q[wk->tid] = e;
+    }
     free(lum);
     return NULL;
 }
 
-static void run_rows(cam_work *w)
+static void run_rows(cam_work *w, int phase)
 {
     worker wk[MAX_THREADS];
     pthread_t th[MAX_THREADS];
     int started[MAX_THREADS] = {0};
     uint32_t t;
+    w->phase = phase;
     for (t = 0; t < w->nthreads; t++) {
         wk[t].w = w;
         wk[t].tid = t;
     }
     for (t = 1; t < w->nthreads; t++)
-        started[t] = pthread_create(&th[t], NULL, fit_rows, &wk[t]) == 0;
-    fit_rows(&wk[0]);
+        started[t] = pthread_create(&th[t], NULL, work_rows, &wk[t]) == 0;
+    work_rows(&wk[0]);
     for (t = 1; t < w->nthreads; t++) {
         if (started[t])
             pthread_join(th[t], NULL);
         else
-            fit_rows(&wk[t]);
+            work_rows(&wk[t]);
     }
 }
 
@@ -347,18 +385,18 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
     return 0;
 }
 
-static int check_destination(const char *path, char *err, size_t cap)
+static int check_destination(const char *path, char *dir, size_t dcap,
+                             char *err, size_t cap)
 {
-    char dir[4096];
     const char *slash = strrchr(path, '/');
     size_t len;
     if (!slash) {
-        strcpy(dir, ".");
+        snprintf(dir, dcap, ".");
     } else {
         len = (size_t)(slash - path);
         if (len == 0)
             len = 1;
-        if (len >= sizeof dir) {
+        if (len >= dcap) {
             msg(err, cap, "%s: path too long", path);
             return -1;
         }
@@ -373,6 +411,133 @@ static int check_destination(const char *path, char *err, size_t cap)
     return 0;
 }
 
+/* ---- The spool: finished cameras, zstd level 1, in an unlinked file
+ * beside the destination. ---- */
+
+typedef struct spool {
+    int fd;
+    uint64_t end;
+    uint64_t (*at)[2]; /* per camera offset, compressed size */
+    ZSTD_CCtx *cc;
+    ZSTD_DCtx *dc;
+    uint8_t *buf;
+    size_t buf_cap;
+} spool;
+
+static int spool_open(spool *s, const char *dir, uint32_t cameras,
+                      size_t raw, char *err, size_t cap)
+{
+    char path[4200];
+    memset(s, 0, sizeof *s);
+    s->fd = -1;
+    snprintf(path, sizeof path, "%s/.ptlf-spool-XXXXXX", dir);
+    s->fd = mkstemp(path);
+    if (s->fd < 0) {
+        msg(err, cap, "cannot create a temporary file in %s: %s", dir,
+            strerror(errno));
+        return -1;
+    }
+    unlink(path); /* nothing stays behind, whatever happens */
+    s->at = calloc(cameras, sizeof *s->at);
+    s->cc = ZSTD_createCCtx();
+    s->dc = ZSTD_createDCtx();
+    s->buf_cap = ZSTD_compressBound(raw);
+    s->buf = malloc(s->buf_cap);
+    if (!s->at || !s->cc || !s->dc || !s->buf) {
+        msg(err, cap, "out of memory (spool)");
+        return -1;
+    }
+    return 0;
+}
+
+static void spool_close(spool *s)
+{
+    if (s->fd >= 0)
+        close(s->fd);
+    free(s->at);
+    ZSTD_freeCCtx(s->cc);
+    ZSTD_freeDCtx(s->dc);
+    free(s->buf);
+    memset(s, 0, sizeof *s);
+    s->fd = -1;
+}
+
+static int spool_put(spool *s, uint32_t c, const uint8_t *raw, size_t len,
+                     char *err, size_t cap)
+{
+    size_t z = ZSTD_compressCCtx(s->cc, s->buf, s->buf_cap, raw, len, 1), done = 0;
+    if (ZSTD_isError(z)) {
+        msg(err, cap, "spool compression failed");
+        return -1;
+    }
+    while (done < z) {
+        ssize_t k = pwrite(s->fd, s->buf + done, z - done,
+                           (off_t)(s->end + done));
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0) {
+            msg(err, cap, "writing the temporary spool failed: %s",
+                k < 0 ? strerror(errno) : "short write");
+            return -1;
+        }
+        done += (size_t)k;
+    }
+    s->at[c][0] = s->end;
+    s->at[c][1] = z;
+    s->end += z;
+    return 0;
+}
+
+static int spool_get(spool *s, uint32_t c, uint8_t *raw, size_t len, char *err,
+                     size_t cap)
+{
+    size_t z = (size_t)s->at[c][1], done = 0, d;
+    while (done < z) {
+        ssize_t k = pread(s->fd, s->buf + done, z - done,
+                          (off_t)(s->at[c][0] + done));
+        if (k < 0 && errno == EINTR)
+            continue;
+        if (k <= 0) {
+            msg(err, cap, "reading the temporary spool failed: %s",
+                k < 0 ? strerror(errno) : "short read");
+            return -1;
+        }
+        done += (size_t)k;
+    }
+    d = ZSTD_decompressDCtx(s->dc, raw, len, s->buf, z);
+    if (ZSTD_isError(d) || d != len) {
+        msg(err, cap, "the temporary spool is corrupt");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- The acquisition ---- */
+
+static void choose_params(cam_work *w, ptlf_camera *cam, uint32_t *clamped)
+{
+    uint32_t k, th;
+    for (k = 0; k < 12; k++) {
+        quant_range all;
+        quant_param q;
+        quant_range_init(&all);
+        for (th = 0; th < w->nthreads; th++)
+            quant_range_merge(&all, &w->range[th][k]);
+        *clamped += (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
+        cam->scale_q24[k / 6][k % 6] = q.scale_q24;
+        cam->bias[k / 6][k % 6] = q.bias;
+    }
+}
+
+static void use_params(cam_work *w, const ptlf_camera *cam)
+{
+    int k;
+    for (k = 0; k < 12; k++) {
+        w->qp[k].scale_q24 = cam->scale_q24[k / 6][k % 6];
+        w->qp[k].bias = cam->bias[k / 6][k % 6];
+    }
+}
+
 int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 const char *path, acquire_stats *st, char *err, size_t cap)
 {
@@ -381,19 +546,22 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     gl_ptm *g = NULL;
     gl_ptm_options go;
     cam_work w;
+    spool sp;
     ptlfw_writer *wr = NULL;
     ptlfw_desc desc;
     ptlfw_options wopt;
     ptlfw_meta meta[6];
-    char acq[2048], norm[256];
+    char acq[2048], norm[256], dir[4096];
     float *dist = NULL, *chroma = NULL, *lum = NULL;
-    uint8_t *ray_ok = NULL;
+    uint8_t *ray_ok = NULL, *planes = NULL;
     double (*lw)[3] = NULL, t0 = now(), t, sum_f = 0, sum_q = 0, rad = 0;
-    uint32_t c, k, size, i, j, nmeta;
-    size_t px;
+    uint32_t c, k, size, i, j, nmeta, th;
+    size_t px, rec; /* pixels; bytes of a camera's planes in memory */
     int rc = -1, have_ctx = 0, pass;
     memset(st, 0, sizeof *st);
     memset(&w, 0, sizeof w);
+    memset(&sp, 0, sizeof sp);
+    sp.fd = -1;
     if (cfg->threads < 1 || cfg->threads > MAX_THREADS) {
         msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads, MAX_THREADS);
         return -1;
@@ -408,7 +576,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                              (double)m->pos[i][2] * m->pos[i][2]));
     if (acq_rig_init(&r, cfg, rad * 1.0001 + 1e-6, err, cap) != 0)
         return -1;
-    if (check_destination(path, err, cap) != 0)
+    if (check_destination(path, dir, sizeof dir, err, cap) != 0)
         goto out;
     size = r.size;
     px = (size_t)size * size;
@@ -422,16 +590,21 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     ray_ok = malloc(px);
     lw = malloc(r.light_count * sizeof *lw);
     w.range = malloc(w.nthreads * sizeof *w.range);
-    w.lumf = malloc(6 * px);
-    w.lumb = malloc(6 * px);
-    w.chrm = malloc(3 * px);
-    w.depth = malloc(px * sizeof *w.depth);
-    if (!dist || !chroma || !lum || !ray_ok || !lw || !w.range || !w.lumf ||
-        !w.lumb || !w.chrm || !w.depth) {
+    w.coef = malloc(12 * px * sizeof *w.coef);
+    w.factor = malloc(px * sizeof *w.factor);
+    rec = ((15 * px + 1) & ~(size_t)1) + 2 * px; /* depth 2-aligned */
+    planes = malloc(rec);
+    if (!dist || !chroma || !lum || !ray_ok || !lw || !w.range || !w.coef ||
+        !w.factor || !planes) {
         msg(err, cap, "out of memory (%ux%u, %u lights)", size, size,
             r.light_count);
         goto out;
     }
+    /* the four planes of a camera, back to back (the spool's record) */
+    w.lumf = planes;
+    w.lumb = planes + 6 * px;
+    w.chrm = planes + 12 * px;
+    w.depth = (uint16_t *)(void *)(planes + ((15 * px + 1) & ~(size_t)1));
     for (j = 0; j < size; j++)
         for (i = 0; i < size; i++) {
             double d[3];
@@ -442,6 +615,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     w.chroma = chroma;
     w.lum = lum;
     w.ray_ok = ray_ok;
+    if (!cfg->two_pass && spool_open(&sp, dir, r.camera_count, rec, err, cap))
+        goto out;
 
     if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
         goto out;
@@ -515,47 +690,53 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 goto out;
         }
         for (c = 0; c < r.camera_count; c++) {
-            t = now();
-            if (render_camera(g, &r, c, lw, dist, chroma, lum, err, cap) != 0)
-                goto out;
-            st->t_render += now() - t;
-            t = now();
-            w.pass = pass;
-            if (pass == 2)
-                for (k = 0; k < 12; k++) {
-                    w.qp[k].scale_q24 = r.cams[c].scale_q24[k / 6][k % 6];
-                    w.qp[k].bias = r.cams[c].bias[k / 6][k % 6];
+            int render = pass == 1 || cfg->two_pass;
+            if (render) {
+                t = now();
+                if (render_camera(g, &r, c, lw, dist, chroma, lum, err, cap) != 0)
+                    goto out;
+                st->t_render += now() - t;
+                t = now();
+                run_rows(&w, 1);
+                if (w.oom) {
+                    msg(err, cap, "out of memory");
+                    goto out;
                 }
-            run_rows(&w);
-            if (w.oom) {
-                msg(err, cap, "out of memory");
-                goto out;
+                st->t_fit += now() - t;
             }
             if (pass == 1) {
-                st->t_fit += now() - t;
                 t = now();
-                for (k = 0; k < 12; k++) {
-                    quant_range all;
-                    quant_param q;
-                    uint32_t th;
-                    quant_range_init(&all);
-                    for (th = 0; th < w.nthreads; th++)
-                        quant_range_merge(&all, &w.range[th][k]);
-                    st->clamped_planes +=
-                        (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
-                    r.cams[c].scale_q24[k / 6][k % 6] = q.scale_q24;
-                    r.cams[c].bias[k / 6][k % 6] = q.bias;
-                }
+                choose_params(&w, &r.cams[c], &st->clamped_planes);
                 st->t_quant += now() - t;
-            } else {
-                uint32_t th;
-                /* fit, quantisation and error sums ran together: book
-                 * them as fit (pass 2's share of quantisation is small) */
-                st->t_fit += now() - t;
                 for (th = 0; th < w.nthreads; th++) {
                     sum_f += w.err_fit[th];
-                    sum_q += w.err_q[th];
                     st->foreground += w.fg[th];
+                }
+            }
+            if ((pass == 1 && !cfg->two_pass) || (pass == 2 && cfg->two_pass)) {
+                t = now();
+                use_params(&w, &r.cams[c]);
+                run_rows(&w, 2);
+                if (w.oom) {
+                    msg(err, cap, "out of memory");
+                    goto out;
+                }
+                for (th = 0; th < w.nthreads; th++)
+                    sum_q += w.err_q[th];
+                st->t_quant += now() - t;
+            }
+            if (pass == 1 && !cfg->two_pass) {
+                t = now();
+                if (spool_put(&sp, c, planes, rec, err, cap) != 0)
+                    goto out;
+                st->t_spool += now() - t;
+            }
+            if (pass == 2) {
+                if (!cfg->two_pass) {
+                    t = now();
+                    if (spool_get(&sp, c, planes, rec, err, cap) != 0)
+                        goto out;
+                    st->t_spool += now() - t;
                 }
                 t = now();
                 if (ptlfw_add_camera(wr, w.lumf, w.lumb, w.chrm, w.depth, err,
@@ -581,6 +762,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     st->lights = r.light_count;
     st->size = size;
     st->pixels = (uint64_t)r.camera_count * px;
+    st->spool_bytes = sp.end;
     if (st->foreground) {
         double cnt = (double)st->foreground * r.light_count;
         st->rms_fit = sqrt(sum_f / cnt) * 255;
@@ -595,16 +777,16 @@ out:
         gl_ptm_destroy(g);
     if (have_ctx)
         gl_context_free(&ctx);
+    spool_close(&sp);
     free(dist);
     free(chroma);
     free(lum);
     free(ray_ok);
     free(lw);
     free(w.range);
-    free(w.lumf);
-    free(w.lumb);
-    free(w.chrm);
-    free(w.depth);
+    free(w.coef);
+    free(w.factor);
+    free(planes);
     acq_rig_free(&r);
     return rc;
 }

@@ -18,13 +18,21 @@
  * Background: depth 0xFFFF, every other byte 0.
  *
  * Quantisation is per camera and plane, from the camera's own coefficient
- * range (quant_choose: the smallest scale that holds the whole range).
- * The writer needs every camera record, scales included, before the first
- * plane, and planes are streamed, so the acquisition runs twice: pass 1
- * renders and fits every camera and keeps only the twelve ranges, pass 2
- * renders and fits again (llvmpipe is deterministic: the same values),
- * quantises and hands each camera to the writer (zstd, ROW_DELTA chosen
- * per plane) at once. Memory is that of one camera whatever the count.
+ * range (quant_choose: the smallest scale that holds the whole range), so
+ * a camera's bytes are final as soon as it is fitted. The writer, though,
+ * needs every camera record, scales included, before the first plane.
+ * Two ways to reconcile, with byte-identical results:
+ *   - default: each finished camera's four planes go at once, zstd level
+ *     1, into a spool, an unlinked temporary file beside the destination
+ *     (about the size of the result; nothing stays behind on any exit);
+ *     after the last camera the writer streams them from there (zstd at
+ *     the chosen level, ROW_DELTA chosen per plane). One render per
+ *     camera.
+ *   - two_pass: pass 1 renders and fits every camera and keeps only its
+ *     twelve ranges; pass 2 renders and fits again (llvmpipe is
+ *     deterministic: the same values), quantises and hands each camera to
+ *     the writer at once. No temporary file, twice the rendering.
+ * Memory is that of one camera whatever the count, in both.
  */
 #ifndef PTLF_ACQUIRE_H
 #define PTLF_ACQUIRE_H
@@ -49,6 +57,7 @@ typedef struct acquire_config {
     uint32_t size;     /* image width = height, 8 .. 4096 */
     int zstd_level;    /* 0 raw .. 22 (default 3) */
     int threads;       /* CPU fit threads and llvmpipe threads (>= 1) */
+    int two_pass;      /* 1: render every camera twice, no spool (below) */
     double camera_radius;
     double tau, seam_margin;
     gl_ptm_options gl; /* shadow_size 0: the image size (256 .. 2048) */
@@ -72,8 +81,10 @@ typedef struct acquire_stats {
     uint32_t clamped_planes;
     /* seconds: GL (render), CPU fit, quantisation (+ depth codes),
      * writer (zstd + pwrite), finish (header, fsync, rename) */
-    double t_render, t_fit, t_quant, t_writer, t_finish, t_setup, seconds;
+    double t_render, t_fit, t_quant, t_spool, t_writer, t_finish, t_setup,
+        seconds;
     uint64_t raw_bytes;        /* bytes of planes handed to the writer */
+    uint64_t spool_bytes;      /* largest size of the temporary spool */
 } acquire_stats;
 
 /* The rig of a configuration, for the acquisition and for tests that

@@ -407,7 +407,7 @@ int mesh_builtin_scene(mesh *m, char *err, size_t cap)
 {
     const double a = 30 * PI / 180, c = cos(a), s = sin(a);
     uint32_t i;
-    if (mesh_builtin_torus(m, 128, 64, 0.45, 6, 2, err, cap) != 0)
+    if (mesh_builtin_torus(m, 128, 64, 0.45, 4, 2, err, cap) != 0)
         return -1;
     for (i = 0; i < m->vertex_count; i++) { /* rotate about x */
         float *p = m->pos[i], *n = m->nrm[i];

@@ -22,10 +22,13 @@ struct gl_ptm {
     GLuint prog_persp, prog_para, prog_light[9], prog_shadow;
     GLuint tex[4];
     GLuint shadow_tex, shadow_fbo;
+    uint32_t atlas_cols, atlas_rows; /* shadow atlas tiles, 0: none yet */
+    uint32_t batch;                  /* lights per lighting pass */
     GLuint gfbo, gtex[GBUF], gdepth;
     GLuint lfbo, ltex[8];
     uint32_t w, h;  /* size of the G-buffer and light targets */
     int have_view;
+    int spec_on;    /* the correction is on and some texel has ks > 0 */
     gl_view view;
     double radius;  /* of the mesh about the origin */
     float *readbuf; /* 4 * w * h */
@@ -274,7 +277,7 @@ static const char *fs_geom =
 static const char *vs_full =
     "void main() {\n"
     "  vec2 p = vec2((gl_VertexID & 1) * 4 - 1, (gl_VertexID & 2) * 2 - 1);\n"
-    "  gl_Position = vec4(p, 0.0, 1.0);\n"
+    "  gl_Position = vec4(p, 1.0, 1.0);\n"
     "}\n";
 
 /* The lighting pass. llvmpipe runs both sides of every branch, so the
@@ -286,8 +289,8 @@ static const char *fs_light_common =
     "uniform int u_nl;\n"
     "uniform vec3 u_light[32];\n"
     "uniform mat4 u_smat[32];\n"
-    "uniform sampler2DArrayShadow u_shadow;\n"
-    "uniform int u_shadows, u_spec;\n"
+    "uniform sampler2DShadow u_shadow;\n"
+
     "uniform float u_exp, u_fade, u_offset, u_bias;\n"
     "uniform vec3 u_cam_pos;\n"
     "vec3 P, N, T, B, V, PN; float A[6]; float RKS;\n"
@@ -303,12 +306,14 @@ static const char *fs_light_common =
     "  if (l.z <= 0.0) return 0.0;\n"
     "  float L = A[0] * l.x * l.x + A[1] * l.y * l.y + A[2] * l.x * l.y\n"
     "          + A[3] * l.x + A[4] * l.y + A[5];\n"
-    "  if (u_spec != 0) L += spec(l, V) - spec(l, vec3(0.0, 0.0, 1.0));\n"
+    "#if SPEC\n"
+    "  L += spec(l, V) - spec(l, vec3(0.0, 0.0, 1.0));\n"
+    "#endif\n"
     "  L = max(L, 0.0) * clamp(l.z / u_fade, 0.0, 1.0);\n"
-    "  if (u_shadows != 0) {\n"
-    "    vec4 sp = u_smat[i] * vec4(P + N * u_offset, 1.0);\n"
-    "    L *= texture(u_shadow, vec4(sp.xy, float(i), sp.z - u_bias));\n"
-    "  }\n"
+    "#if SHADOWS\n"
+    "  vec4 sp = u_smat[i] * vec4(P + N * u_offset, 1.0);\n"
+    "  L *= texture(u_shadow, vec3(sp.xy, sp.z - u_bias));\n"
+    "#endif\n"
     "  return L;\n"
     "}\n"
     "vec3 CHROMA;\n"
@@ -330,11 +335,12 @@ static const char *fs_light_common =
     "}\n";
 
 /* Fragment source of lighting variant k into buf. */
-static void light_source(int k, char *buf, size_t cap)
+static void light_source(int k, int shadows, int spec, char *buf, size_t cap)
 {
     size_t n = 0;
     int i;
-    n += (size_t)snprintf(buf + n, cap - n, "%s", fs_light_common);
+    n += (size_t)snprintf(buf + n, cap - n, "#define SHADOWS %d\n#define SPEC %d\n%s",
+                          shadows, spec, fs_light_common);
     if (k == 0) {
         snprintf(buf + n, cap - n,
                  "layout(location = 0) out vec4 o0;\n"
@@ -451,6 +457,12 @@ static int upload_material(gl_ptm *r, const material *mat, char *err,
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
     }
+    {
+        double mx = 0;
+        for (size_t i = 0; i < px; i++)
+            mx = fmax(mx, spec[3 * px + i]);
+        r->spec_on = r->opt.specular && mx > 1e-6;
+    }
     if (spec != mat->spec)
         free(spec);
     free(buf);
@@ -551,23 +563,14 @@ gl_ptm *gl_ptm_create(const mesh *m, const material *mat,
         gl_ptm_destroy(r);
         return NULL;
     }
-    /* Shadow maps: one layer per light of a batch. */
-    glGenTextures(1, &r->shadow_tex);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, r->shadow_tex);
-    glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, GL_DEPTH_COMPONENT32F,
-                   (GLsizei)r->opt.shadow_size, (GLsizei)r->opt.shadow_size,
-                   r->opt.shadows ? GL_PTM_BATCH : 1);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_BORDER);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_BORDER);
+    /* Shadow maps live in one atlas of tiles (see ensure_atlas). */
     {
-        const float one[4] = {1, 1, 1, 1};
-        glTexParameterfv(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_BORDER_COLOR, one);
+        uint32_t fit = 16384 / r->opt.shadow_size;
+        r->batch = fit * fit < GL_PTM_BATCH ? fit * fit : GL_PTM_BATCH;
+        r->batch &= ~3u;
+        if (!r->batch)
+            r->batch = 1;
     }
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_MODE,
-                    GL_COMPARE_REF_TO_TEXTURE);
-    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
     glGenFramebuffers(1, &r->shadow_fbo);
     if (gl_check("setup", err, cap) != 0) {
         gl_ptm_destroy(r);
@@ -666,6 +669,11 @@ static int make_targets(gl_ptm *r, uint32_t w, uint32_t h, char *err,
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + (GLenum)i,
                                GL_TEXTURE_2D, r->ltex[i], 0);
     }
+    /* The G-buffer's depth: the lighting pass runs only where a surface
+     * was drawn (early depth test), since llvmpipe would otherwise shade
+     * every background pixel too. */
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
+                              GL_RENDERBUFFER, r->gdepth);
     glDrawBuffers(8, bufs);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         msg(err, cap, "light framebuffer incomplete");
@@ -842,7 +850,51 @@ static void shadow_matrix(const gl_ptm *r, const double l[3], float tex[16],
     tex[12] = tex[13] = tex[14] = 0.5f;
 }
 
-/* Shadow maps for n <= GL_PTM_BATCH lights and the lighting pass. */
+/* A depth atlas with room for n shadow maps: cols x rows tiles of
+ * shadow_size, at most 16384 texels a side. One framebuffer and one clear
+ * for a whole batch let llvmpipe bin all the maps' draws as one scene;
+ * a layered texture, re-attached per light, was about 3x slower. */
+static int ensure_atlas(gl_ptm *r, uint32_t n, char *err, size_t cap)
+{
+    uint32_t S = r->opt.shadow_size, cols, rows;
+    cols = n < 8 ? n : 8;
+    if (cols * S > 16384)
+        cols = 16384 / S;
+    rows = (n + cols - 1) / cols;
+    if (r->atlas_cols && r->atlas_cols * r->atlas_rows >= n)
+        return 0;
+    if (rows * S > 16384) {
+        msg(err, cap, "internal: shadow atlas too large");
+        return -1;
+    }
+    if (r->shadow_tex)
+        glDeleteTextures(1, &r->shadow_tex);
+    glGenTextures(1, &r->shadow_tex);
+    glBindTexture(GL_TEXTURE_2D, r->shadow_tex);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT32F, (GLsizei)(cols * S),
+                   (GLsizei)(rows * S));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE,
+                    GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    glBindFramebuffer(GL_FRAMEBUFFER, r->shadow_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D,
+                           r->shadow_tex, 0);
+    glDrawBuffer(GL_NONE);
+    glReadBuffer(GL_NONE);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        msg(err, cap, "shadow framebuffer incomplete");
+        return -1;
+    }
+    r->atlas_cols = cols;
+    r->atlas_rows = rows;
+    return gl_check("shadow atlas", err, cap);
+}
+
+/* Shadow maps for n <= r->batch lights and the lighting pass. */
 static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
                       int colour, char *err, size_t cap)
 {
@@ -854,7 +906,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
     GLuint p;
     if (!r->prog_light[variant]) {
         char src[16384], sub[2048];
-        light_source(variant, src, sizeof src);
+        light_source(variant, r->opt.shadows, r->spec_on, src, sizeof src);
         r->prog_light[variant] =
             gl_program(hdr, vs_full, NULL, NULL, NULL, src, sub, sizeof sub);
         if (!r->prog_light[variant]) {
@@ -863,44 +915,52 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         }
     }
     p = r->prog_light[variant];
+    if (r->opt.shadows) {
+        if (ensure_atlas(r, n, err, cap) != 0)
+            return -1;
+        glBindFramebuffer(GL_FRAMEBUFFER, r->shadow_fbo);
+        glDisable(GL_SCISSOR_TEST);
+        glClearDepth(1.0);
+        glClear(GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(2.0f, 4.0f);
+        glUseProgram(r->prog_shadow);
+        glBindVertexArray(r->vao);
+    }
     for (i = 0; i < n; i++) {
         float ndc[16];
         double l[3] = {light[i][0], light[i][1], light[i][2]};
+        uint32_t tx = r->opt.shadows ? i % r->atlas_cols : 0,
+                 ty = r->opt.shadows ? i / r->atlas_cols : 0;
         norm3(l);
         shadow_matrix(r, l, smat[i], ndc);
+        if (r->opt.shadows) {
+            /* texture coordinates of tile (tx, ty) of the atlas */
+            double sx = 1.0 / r->atlas_cols, sy = 1.0 / r->atlas_rows;
+            int k;
+            for (k = 0; k < 4; k++) {
+                smat[i][k * 4 + 0] = (float)(smat[i][k * 4 + 0] * sx);
+                smat[i][k * 4 + 1] = (float)(smat[i][k * 4 + 1] * sy);
+            }
+            smat[i][12] += (float)(tx * sx);
+            smat[i][13] += (float)(ty * sy);
+        }
         lv[i][0] = (float)l[0];
         lv[i][1] = (float)l[1];
         lv[i][2] = (float)l[2];
         if (r->opt.shadows) {
-            glUseProgram(r->prog_shadow);
             glUniformMatrix4fv(glGetUniformLocation(r->prog_shadow, "u_mvp"), 1,
                                GL_FALSE, ndc);
-            glBindFramebuffer(GL_FRAMEBUFFER, r->shadow_fbo);
-            glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT,
-                                      r->shadow_tex, 0, (GLint)i);
-            glDrawBuffer(GL_NONE);
-            glReadBuffer(GL_NONE);
-            if (glCheckFramebufferStatus(GL_FRAMEBUFFER) !=
-                GL_FRAMEBUFFER_COMPLETE) {
-                msg(err, cap, "shadow framebuffer incomplete");
-                return -1;
-            }
-            glViewport(0, 0, (GLsizei)r->opt.shadow_size,
-                       (GLsizei)r->opt.shadow_size);
-            glClearDepth(1.0);
-            glClear(GL_DEPTH_BUFFER_BIT);
-            glEnable(GL_DEPTH_TEST);
-            glDepthFunc(GL_LESS);
-            glEnable(GL_POLYGON_OFFSET_FILL);
-            glPolygonOffset(2.0f, 4.0f);
-            glBindVertexArray(r->vao);
+            glViewport((GLint)(tx * r->opt.shadow_size),
+                       (GLint)(ty * r->opt.shadow_size),
+                       (GLsizei)r->opt.shadow_size, (GLsizei)r->opt.shadow_size);
             glDrawElements(GL_TRIANGLES, r->index_count, GL_UNSIGNED_INT, 0);
-            glDisable(GL_POLYGON_OFFSET_FILL);
-            /* llvmpipe queues scenes; switching the depth layer without
-             * waiting made a batch of maps about 3x slower */
-            glFinish();
         }
     }
+    if (r->opt.shadows)
+        glDisable(GL_POLYGON_OFFSET_FILL);
     if (getenv("PTLF_GL_PROFILE")) {
         glFinish();
         fprintf(stderr, "shadow maps %u: %.3f\n", n, now() - tprof);
@@ -911,8 +971,6 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
     glUniform3fv(glGetUniformLocation(p, "u_light"), (GLsizei)n, &lv[0][0]);
     glUniformMatrix4fv(glGetUniformLocation(p, "u_smat"), (GLsizei)n, GL_FALSE,
                        &smat[0][0]);
-    glUniform1i(glGetUniformLocation(p, "u_shadows"), r->opt.shadows);
-    glUniform1i(glGetUniformLocation(p, "u_spec"), r->opt.specular);
     glUniform1f(glGetUniformLocation(p, "u_exp"), (float)r->opt.exponent);
     glUniform1f(glGetUniformLocation(p, "u_fade"), (float)r->opt.horizon_fade);
     glUniform1f(glGetUniformLocation(p, "u_offset"), (float)(1.5 * texel));
@@ -926,7 +984,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         glUniform1i(glGetUniformLocation(p, name), (GLint)i);
     }
     glActiveTexture(GL_TEXTURE0 + GBUF);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, r->shadow_tex);
+    glBindTexture(GL_TEXTURE_2D, r->shadow_tex);
     glUniform1i(glGetUniformLocation(p, "u_shadow"), GBUF);
     glBindFramebuffer(GL_FRAMEBUFFER, r->lfbo);
     {
@@ -937,9 +995,20 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         glDrawBuffers(variant ? variant : 1, bufs);
     }
     glViewport(0, 0, (GLsizei)r->w, (GLsizei)r->h);
-    glDisable(GL_DEPTH_TEST);
+    {
+        static const float zero[4] = {0, 0, 0, 0};
+        for (i = 0; i < (uint32_t)(variant ? variant : 1); i++)
+            glClearBufferfv(GL_COLOR, (GLint)i, zero);
+    }
+    /* the full-screen triangle lies at depth 1: it passes only where the
+     * geometry pass stored a nearer surface */
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_GREATER);
+    glDepthMask(GL_FALSE);
     glBindVertexArray(r->empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
     glBindVertexArray(0);
     if (getenv("PTLF_GL_PROFILE")) {
         glFinish();
@@ -959,8 +1028,8 @@ int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
         return -1;
     }
     px = (size_t)r->w * r->h;
-    for (b = 0; b < n; b += GL_PTM_BATCH) {
-        uint32_t m = n - b < GL_PTM_BATCH ? n - b : GL_PTM_BATCH;
+    for (b = 0; b < n; b += r->batch) {
+        uint32_t m = n - b < r->batch ? n - b : r->batch;
         if (light_pass(r, light + b, m, 0, err, cap) != 0)
             return -1;
         for (i = 0; i < (m + 3) / 4; i++) {

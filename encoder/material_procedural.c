@@ -6,8 +6,10 @@
  * The sample (one tile, 1 x 1 units, periodic): four courses of bricks 0.5
  * x 0.25 in running bond, mortar joints 0.03 wide, a bevel 0.035 wide to
  * the brick face at height 0.025, each brick tilted and raised a little
- * and coloured by a hash of its place, plus a faint periodic roughness.
- * Its normals come from central differences of the height field.
+ * and coloured by a hash of its place. (An earlier version added a faint
+ * high-frequency roughness: it made the light field's planes a third
+ * larger for detail no camera resolves.) Normals come from central
+ * differences of the height field.
  *
  * The capture: 49 directional lights on the upper hemisphere (rings at
  * elevations 15, 30, 45, 60, 75 degrees with 12, 12, 10, 8, 6 lights, and
@@ -95,10 +97,6 @@ static double relief(double x, double y, double albedo[3])
         h = s * (RELIEF + lift + tx * (xx - 0.5) / BRICKS +
                  ty * (yy - 0.5) / COURSES);
     }
-    /* faint periodic roughness (integer frequencies keep the tile seamless) */
-    h += 0.0012 * sin(2 * PI * (17 * x + 5 * y) + 0.7) +
-         0.0009 * sin(2 * PI * (-7 * x + 19 * y) + 2.1) +
-         0.0006 * sin(2 * PI * (29 * x + 23 * y) + 4.0);
     if (albedo) {
         static const double mortar[3] = {0.62, 0.60, 0.56};
         double v = unit_hash(r, c, 4), base[3];

@@ -100,7 +100,7 @@ int mesh_builtin_torus(mesh *m, uint32_t seg, uint32_t sides, double tube,
  * quads (2 n^2 triangles), uv = ((x+1)/2, (y+1)/2). */
 int mesh_builtin_quad(mesh *m, uint32_t n, char *err, size_t cap);
 /* The object `ptlf encode` uses without a mesh file, prepared: a torus
- * (128 x 64 quads, tube 0.45, the texture 6 x 2 times around) tilted 30
+ * (128 x 64 quads, tube 0.45, the texture 4 x 2 times around) tilted 30
  * degrees about x, so it shades and shadows itself from every side. */
 int mesh_builtin_scene(mesh *m, char *err, size_t cap);
 

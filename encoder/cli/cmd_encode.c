@@ -40,7 +40,10 @@ static void usage(FILE *f)
             "  --no-specular       no view-dependent specular correction\n"
             "  --exponent N        its exponent (default 32)\n"
             "  --texture-size N    size of the built-in texture (default 256)\n"
-            "  --zstd LEVEL        0 (raw planes) .. 22 (default 3)\n"
+            "  --zstd LEVEL        0 (raw planes) .. 22 (default 6)\n"
+            "  --two-pass          render every camera twice instead of keeping\n"
+            "                      finished cameras in a temporary spool file\n"
+            "                      (same bytes, no temporary file, slower)\n"
             "  --threads N         1..64 (default: the online CPUs, at most 8)\n"
             "  -q, --quiet         no progress on stderr\n");
 }
@@ -62,7 +65,7 @@ static int parse_num(const char *opt, const char *s, double lo, double hi,
 }
 
 typedef struct progress_state {
-    int tty;
+    int tty, two_pass;
     int last_pass;
     double t0;
     uint32_t cameras;
@@ -95,8 +98,10 @@ static void progress(void *user, int pass, uint32_t cam, uint32_t n)
         fflush(stderr);
     } else if (pass != p->last_pass) {
         fprintf(stderr, "ptlf encode: pass %d/2 (%s), %u cameras\n", pass,
-                pass == 1 ? "render, fit, coefficient ranges"
-                          : "render, fit, quantise, write", n);
+                pass == 1 ? (p->two_pass ? "render, fit, coefficient ranges"
+                                         : "render, fit, quantise, spool")
+                          : (p->two_pass ? "render, fit, quantise, write"
+                                         : "compress, write"), n);
     }
     p->last_pass = pass;
 }
@@ -118,6 +123,7 @@ int cmd_encode(int argc, char **argv)
     scene_source_default(&src);
     cfg.cameras = 42;
     cfg.size = 512;
+    cfg.zstd_level = 6; /* 5% smaller than 3 for about 1 s per 30 cameras */
     ncpu = sysconf(_SC_NPROCESSORS_ONLN);
     cfg.threads = ncpu < 1 ? 1 : (ncpu > 8 ? 8 : (int)ncpu);
     memset(&ps, 0, sizeof ps);
@@ -134,6 +140,10 @@ int cmd_encode(int argc, char **argv)
         }
         if (!strcmp(a, "--no-shadows")) {
             cfg.gl.shadows = 0;
+            continue;
+        }
+        if (!strcmp(a, "--two-pass")) {
+            cfg.two_pass = 1;
             continue;
         }
         if (!strcmp(a, "--no-specular")) {
@@ -260,6 +270,7 @@ int cmd_encode(int argc, char **argv)
     cfg.source = source;
     if (!quiet) {
         ps.tty = isatty(2);
+        ps.two_pass = cfg.two_pass;
         ps.t0 = now();
         cfg.progress = progress;
         cfg.user = &ps;
