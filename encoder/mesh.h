@@ -50,8 +50,12 @@ typedef struct mesh {
 } mesh;
 
 /* Read a mesh with draco. Returns 0, or -1 with a message (missing file,
- * not a mesh, no triangles). Positions only are required. */
+ * not a mesh, no triangles). Positions only are required. draco runs in a
+ * child process (mesh_isolated.c): libdraco 1.5.5 reads out of bounds on
+ * some malformed files, and a crash there must be an error message here. */
 int mesh_read_draco(const char *path, mesh *m, char *err, size_t cap);
+/* The same in this process (mesh_draco.cc), for the child. */
+int mesh_read_draco_direct(const char *path, mesh *m, char *err, size_t cap);
 
 typedef enum mesh_uv_mode {
     MESH_UV_FILE = 0,       /* use the file's UVs; error when there are none */

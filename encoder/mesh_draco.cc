@@ -98,7 +98,7 @@ static int convert(const draco::Mesh &dm, mesh *m, const char *path, char *err,
     return 0;
 }
 
-extern "C" int mesh_read_draco(const char *path, mesh *m, char *err,
+extern "C" int mesh_read_draco_direct(const char *path, mesh *m, char *err,
                                size_t cap)
 {
     std::memset(m, 0, sizeof *m);

@@ -20,7 +20,7 @@ define fuzz_xbuild
 	    -lzstd -ljpeg -lm
 endef
 
-FUZZ_X := render ptm lp
+FUZZ_X := render ptm lp mesh
 fuzz_x_src_render := fuzz/fuzz_render.c
 fuzz_x_src_ptm := fuzz/fuzz_parsers.c
 fuzz_x_src_lp := fuzz/fuzz_parsers.c
@@ -31,21 +31,36 @@ fuzz_x_extra_lp := encoder/lp_file.c
 fuzz_x_seeds_render := $(wildcard tests/conformance/valid tests/crashers/render)
 fuzz_x_seeds_ptm := $(wildcard fuzz/corpus-ptm tests/crashers/ptm)
 fuzz_x_seeds_lp := $(wildcard fuzz/corpus-lp tests/crashers/lp)
+fuzz_x_src_mesh := fuzz/fuzz_mesh.c
+fuzz_x_extra_mesh = encoder/acquire_mesh.c encoder/mesh_uv.c encoder/mesh_obj_check.c encoder/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
+fuzz_x_seeds_mesh := $(wildcard fuzz/corpus-mesh tests/crashers/mesh)
 
-$(FUZZ_DIR)/gcc/replay-%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/replay_main.c encoder/lp_file.c
-	$(call fuzz_xbuild,$(CC),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+# The draco shim is C++: compiled with the matching C++ compiler and the
+# same sanitizers, linked with draco and the C++ runtime.
+$(FUZZ_DIR)/gcc/mesh_draco.o: encoder/mesh_draco.cc encoder/mesh.h
+	@mkdir -p $(dir $@)
+	g++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -Iencoder -c $< -o $@
+$(FUZZ_DIR)/clang/mesh_draco.o $(FUZZ_DIR)/libfuzzer/mesh_draco.o: encoder/mesh_draco.cc encoder/mesh.h
+	@mkdir -p $(dir $@)
+	clang++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -Iencoder -c $< -o $@
 
-$(FUZZ_DIR)/clang/replay-%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/replay_main.c encoder/lp_file.c
-	$(call fuzz_xbuild,$(CLANG),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+FUZZ_XSRCS := fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/fuzz_mesh.c encoder/lp_file.c encoder/acquire_mesh.c encoder/mesh_uv.c encoder/mesh_obj_check.c encoder/mesh_isolated.c
+FUZZ_MESH_LIBS = $(if $(filter mesh,$*),-ldraco -lstdc++)
 
-$(FUZZ_DIR)/libfuzzer/fuzz_%: $(FUZZ_XDEPS) fuzz/fuzz_render.c fuzz/fuzz_parsers.c encoder/lp_file.c
-	$(call fuzz_xbuild,$(CLANG),$@,-fsanitize=fuzzer$(comma)address$(comma)undefined -fno-sanitize-recover=all -g -O1,$(fuzz_x_src_$*),$(fuzz_x_def_$*),$(fuzz_x_extra_$*))
+$(FUZZ_DIR)/gcc/replay-%: $(FUZZ_XDEPS) $(FUZZ_XSRCS) fuzz/replay_main.c $(FUZZ_DIR)/gcc/mesh_draco.o
+	$(call fuzz_xbuild,$(CC),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(call fuzz_x_extra_$*,gcc) $(FUZZ_MESH_LIBS))
+
+$(FUZZ_DIR)/clang/replay-%: $(FUZZ_XDEPS) $(FUZZ_XSRCS) fuzz/replay_main.c $(FUZZ_DIR)/clang/mesh_draco.o
+	$(call fuzz_xbuild,$(CLANG),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(call fuzz_x_extra_$*,clang) $(FUZZ_MESH_LIBS))
+
+$(FUZZ_DIR)/libfuzzer/fuzz_%: $(FUZZ_XDEPS) $(FUZZ_XSRCS) $(FUZZ_DIR)/libfuzzer/mesh_draco.o
+	$(call fuzz_xbuild,$(CLANG),$@,-fsanitize=fuzzer$(comma)address$(comma)undefined -fno-sanitize-recover=all -g -O1,$(fuzz_x_src_$*),$(fuzz_x_def_$*),$(call fuzz_x_extra_$*,libfuzzer) $(FUZZ_MESH_LIBS))
 
 .PHONY: fuzz-replay-targets fuzz-targets
 fuzz-replay: fuzz-replay-targets
 fuzz-replay-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/gcc/replay-$(t) $(FUZZ_DIR)/clang/replay-$(t))
 	@set -e; for t in $(FUZZ_X); do for c in gcc clang; do \
-	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; esac; \
+	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; mesh) s="$(fuzz_x_seeds_mesh)";; esac; \
 	    echo "== fuzz-replay $$t ($$c) over: $$s"; \
 	    $(FUZZ_ENV) $(FUZZ_DIR)/$$c/replay-$$t $$s; \
 	done; done
@@ -53,7 +68,7 @@ fuzz-replay-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/gcc/replay-$(t) $(FUZZ_DI
 # A campaign per target; findings go to $(B)/fuzz-artifacts-<target>/.
 fuzz-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/libfuzzer/fuzz_$(t))
 	@set -e; for t in $(FUZZ_X); do \
-	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; esac; \
+	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; mesh) s="$(fuzz_x_seeds_mesh)";; esac; \
 	    mkdir -p fuzz/corpus-work-$$t $(B)/fuzz-artifacts-$$t; \
 	    for d in $$s; do cp -n $$d/* fuzz/corpus-work-$$t/ 2>/dev/null || true; done; \
 	    echo "== fuzz $$t: $(FUZZ_TARGET_SECONDS) s"; \
