@@ -13,6 +13,14 @@
 #include <arm_acle.h>
 #endif
 
+#if defined(PTLF_CRC_SMALL) || defined(__OPTIMIZE_SIZE__)
+/* Size-optimised builds (-Os, or PTLF_CRC_SMALL): a 64-byte table of
+ * nibbles instead of 1 KiB of bytes, two lookups per byte. */
+static const uint32_t crc_nibble[16] = {
+    0x00000000u, 0x105ec76fu, 0x20bd8edeu, 0x30e349b1u, 0x417b1dbcu, 0x5125dad3u, 0x61c69362u, 0x7198540du,
+    0x82f63b78u, 0x92a8fc17u, 0xa24bb5a6u, 0xb21572c9u, 0xc38d26c4u, 0xd3d3e1abu, 0xe330a81au, 0xf36e6f75u};
+#define PTLF_CRC_NIBBLES 1
+#else
 /* Reflected polynomial 0x82F63B78; entry i is the CRC of byte i. */
 static const uint32_t crc_table[256] = {
     0x00000000u, 0xf26b8303u, 0xe13b70f7u, 0x1350f3f4u, 0xc79a971fu, 0x35f1141cu,
@@ -59,6 +67,7 @@ static const uint32_t crc_table[256] = {
     0xd5cf889du, 0x27a40b9eu, 0x79b737bau, 0x8bdcb4b9u, 0x988c474du, 0x6ae7c44eu,
     0xbe2da0a5u, 0x4c4623a6u, 0x5f16d052u, 0xad7d5351u,
 };
+#endif
 
 uint32_t ptlf_crc32c(uint32_t crc, const void *data, size_t len)
 {
@@ -86,7 +95,15 @@ uint32_t ptlf_crc32c(uint32_t crc, const void *data, size_t len)
         len -= 8;
     }
 #endif
+#ifdef PTLF_CRC_NIBBLES
+    while (len--) {
+        crc ^= *p++;
+        crc = crc_nibble[crc & 15u] ^ (crc >> 4);
+        crc = crc_nibble[crc & 15u] ^ (crc >> 4);
+    }
+#else
     while (len--)
         crc = crc_table[(crc ^ *p++) & 0xffu] ^ (crc >> 8);
+#endif
     return ~crc;
 }
