@@ -51,3 +51,16 @@ bench: bench-view
 bench-view: $(B)/bench/view_quality
 	@echo "== novel views (runtime -O3 -march=native)"
 	@$(B)/bench/view_quality --views 20 --size 128 --out 256
+
+$(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
+	$(CC) -std=c11 -O2 -Iencoder -Iruntime -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
+
+# Novel views of acquired meshes against OSMesa renders of the meshes.
+MESHES ?= ../shared/data/meshes
+.PHONY: bench-mesh-views
+bench: bench-mesh-views
+bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
+	@sh bench/mesh_view_quality.sh builtin "" "12 42"
+	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
+	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42"; \
+	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi

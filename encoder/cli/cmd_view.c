@@ -45,6 +45,7 @@ static int usage(void)
     fprintf(stderr,
             "usage: ptlf view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png\n"
             "       [--target X,Y,Z] [--up X,Y,Z] [--fov DEG] [--size WxH]\n"
+            "       [--background R,G,B]\n"
             "       [--turntable N | --light-orbit N]  (OUT gets -NNN.png frames and a\n"
             "       contact sheet OUT)  [--gif ANIM.gif] [--slots N]\n");
     return 2;
@@ -104,6 +105,16 @@ int cmd_view(int argc, char **argv)
                    : !strcmp(a, "--target") ? vp.target
                                             : vp.up,
                    t, sizeof t);
+        } else if (!strcmp(a, "--background")) {
+            unsigned r, g, b;
+            if (sscanf(v, "%u,%u,%u", &r, &g, &b) != 3 || r > 255 || g > 255 ||
+                b > 255) {
+                fprintf(stderr, "ptlf view: --background takes R,G,B (0..255)\n");
+                return 2;
+            }
+            vp.background[0] = (uint8_t)r;
+            vp.background[1] = (uint8_t)g;
+            vp.background[2] = (uint8_t)b;
         } else if (!strcmp(a, "--fov")) {
             vp.fov_deg = strtod(v, &end);
             if (*end || !(vp.fov_deg > 0.5 && vp.fov_deg < 179)) {
