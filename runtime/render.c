@@ -503,8 +503,17 @@ static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
             acc += wgt * code;
             wsum += wgt;
         }
-    if (wsum == 0)
-        return NO_SURFACE;
+    /* The silhouette is where the nearest sample is background: leaving
+     * background samples out of the blend must not grow the object. */
+    {
+        int64_t xn = x0 + (fx >= 128), yn = y0 + (fy >= 128);
+        if (xn >= (int64_t)c->w)
+            xn = c->w - 1;
+        if (yn >= (int64_t)c->h)
+            yn = c->h - 1;
+        if (wsum == 0 || depth_at(p, xn, yn) == PTLF_DEPTH_NONE)
+            return NO_SURFACE;
+    }
     /* near + span * code / 65534: the weights sum to 2^16 unless a sample
      * was background (at silhouettes only) */
     acc = wsum == 65536 ? acc >> 8 : (acc << 8) / wsum; /* code, q8 */

@@ -146,10 +146,16 @@ static inline int ref_taps(const ref_cam *c, double px, double py, int xs[4],
 
 static inline int ref_depth(const ref_cam *c, double px, double py, double *t)
 {
-    int xs[4], ys[4], n, k;
+    int xs[4], ys[4], n, k, xn, yn;
     double wt[4], acc = 0, ws = 0;
     n = ref_taps(c, px, py, xs, ys, wt);
-    if (!n)
+    xn = (int)floor(fmax(px, 0) + 0.5);
+    yn = (int)floor(fmax(py, 0) + 0.5);
+    if (xn > (int)c->w - 1)
+        xn = (int)c->w - 1;
+    if (yn > (int)c->h - 1)
+        yn = (int)c->h - 1;
+    if (!n || ref_code(c, xn, yn) == 0xFFFF) /* silhouette: nearest sample */
         return 0;
     for (k = 0; k < n; k++) {
         acc += wt[k] * ref_code(c, xs[k], ys[k]);
