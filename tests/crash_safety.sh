@@ -39,7 +39,21 @@ for delay in 0.05 0.2 0.4 0.7 1.0 1.3 1.7 2.2 3.0; do
 done
 rm -f "$T"/dest.ptlf.tmp.*
 
-# 2. The same for import of a real PTM, when the data is there.
+# 2. The same for the OSMesa acquisition of the built-in mesh.
+if "$PTLF" encode --help >/dev/null 2>&1; then
+    for delay in 0.1 0.5 1.0 1.8 2.8; do
+        cp "$T/old.ptlf" "$T/dest.ptlf"
+        MESA_SHADER_CACHE_DISABLE=true "$PTLF" encode builtin --cameras 12 --lights 12 --size 96 -q -o "$T/dest.ptlf" 2>/dev/null &
+        pid=$!
+        sleep "$delay"
+        kill -9 "$pid" 2>/dev/null
+        wait "$pid" 2>/dev/null
+        check_dest "encode killed after ${delay}s"
+    done
+    rm -f "$T"/dest.ptlf.tmp.*
+fi
+
+# 3. The same for import of a real PTM, when the data is there.
 PTM=${PTLF_SHARED:-../shared}/data/ptm/Athenian_Tetradrachma_Obv.ptm
 if [ -r "$PTM" ]; then
     for delay in 0.05 0.3 0.6 0.9 1.2; do
@@ -56,7 +70,7 @@ else
     echo "crash_safety: skipped import kills: $PTM is absent"
 fi
 
-# 3. A file size limit: a clear error, exit 1, old file kept, no temporary.
+# 4. A file size limit: a clear error, exit 1, old file kept, no temporary.
 cp "$T/old.ptlf" "$T/dest.ptlf"
 ( ulimit -f 64; "$PTLF" synth --cameras 42 --size 64 -q --zstd 0 -o "$T/dest.ptlf" ) 2>"$T/err"
 rc=$?
@@ -65,7 +79,7 @@ grep -qi "too large\|space" "$T/err" && ok || no "size limit: message '$(cat "$T
 cmp -s "$T/old.ptlf" "$T/dest.ptlf" && ok || no "size limit: destination changed"
 ls "$T" | grep -q '\.tmp\.' && no "size limit: temporary file left" || ok
 
-# 4. A full file system (a 256 KiB tmpfs), where mounting is allowed.
+# 5. A full file system (a 256 KiB tmpfs), where mounting is allowed.
 mkdir -p "$T/small"
 if mount -t tmpfs -o size=256k tmpfs "$T/small" 2>/dev/null; then
     cp "$T/old.ptlf" "$T/small/dest.ptlf"
