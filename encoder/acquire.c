@@ -148,10 +148,14 @@ int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
             nf += r->light[i][2] >= -c->seam_margin;
             nb += r->light[i][2] <= c->seam_margin;
         }
-        msg(err, cap, "too few lights per hemisphere: %u lights, %u in the "
-                      "front fit and %u in the back fit (|lz| < %.2f counts "
-                      "for both); each needs at least 6 well-spread lights: "
-                      "%s", n, nf, nb, c->seam_margin, sub);
+        if (nf < 6 || nb < 6)
+            msg(err, cap, "too few lights per hemisphere: %u lights, %u in "
+                          "the front fit and %u in the back fit (lights with "
+                          "|lz| < %.2f count for both); each fit needs at "
+                          "least 6 well-spread lights", n, nf, nb,
+                c->seam_margin);
+        else
+            msg(err, cap, "%u lights (%u front, %u back): %s", n, nf, nb, sub);
         goto fail;
     }
     for (i = 0; i < n; i++)
@@ -640,13 +644,13 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                      "%.3f looking at the origin; %u directional lights per "
                      "camera (camera frame); %ux%u parabolic images, extent "
                      "%.5f; depth bracket %.5f..%.5f; 3D PTM renderer (OpenGL "
-                     "4.5 llvmpipe, %u-threaded): per-pixel tangent frames, "
+                     "4.5 llvmpipe): per-pixel tangent frames, "
                      "specular correction %s (n %.0f), shadow maps %s (%u); "
                      "front/back PTMs by SVD pseudo-inverse, seam margin "
                      "%.2f, tau %.3f; per-camera plane quantisation; UVs %s, "
                      "texture scale %g",
                      r.camera_count, r.cam_sphere.level, r.radius, r.light_count,
-                     size, size, r.extent, r.near, r.far, cfg->threads,
+                     size, size, r.extent, r.near, r.far,
                      go.specular ? "on" : "off", go.exponent,
                      go.shadows ? "on" : "off", go.shadow_size,
                      cfg->seam_margin, r.tau, m->uv_mode, go.uv_scale);

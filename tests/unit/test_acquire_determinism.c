@@ -1,0 +1,101 @@
+/*
+ * test_acquire_determinism.c - the same input gives the same bytes:
+ * acquisitions in separate processes (llvmpipe reads its thread count once
+ * per process), with the same and with different thread counts (1, 2,
+ * also for the CPU fit), and the --two-pass mode against the default
+ * spool mode.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "test_acquire_support.h"
+
+/* Acquire in a child process; returns its exit status. */
+static int acquire_child(const char *path, int threads, int two_pass)
+{
+    pid_t pid = fork();
+    int status = 0;
+    if (pid == 0) {
+        mesh m;
+        material mat;
+        acquire_config cfg;
+        acquire_stats st;
+        char err[2048];
+        unsetenv("LP_NUM_THREADS");
+        ta_env();
+        if (mesh_builtin_scene(&m, err, sizeof err) ||
+            material_procedural(64, &mat, err, sizeof err))
+            _exit(3);
+        acquire_config_default(&cfg);
+        cfg.cameras = 12;
+        cfg.lights = 12;
+        cfg.size = 64;
+        cfg.threads = threads;
+        cfg.two_pass = two_pass;
+        if (acquire_run(&m, &mat, &cfg, path, &st, err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            _exit(1);
+        }
+        _exit(0);
+    }
+    if (pid < 0)
+        return -1;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int same_file(const char *a, const char *b)
+{
+    size_t na, nb;
+    uint8_t *x = ts_read_file(a, &na), *y = ts_read_file(b, &nb);
+    int same = x && y && na == nb && !memcmp(x, y, na);
+    free(x);
+    free(y);
+    return same;
+}
+
+static void test_same_bytes(void **state)
+{
+    char a[256], b[256], c[256], d[256];
+    int same13;
+    (void)state;
+    ts_temp_path(a, sizeof a, "det-a");
+    ts_temp_path(b, sizeof b, "det-b");
+    ts_temp_path(c, sizeof c, "det-c");
+    ts_temp_path(d, sizeof d, "det-d");
+    assert_int_equal(acquire_child(a, 2, 0), 0);
+    assert_int_equal(acquire_child(b, 2, 0), 0);
+    assert_int_equal(acquire_child(c, 1, 0), 0);
+    assert_int_equal(acquire_child(d, 2, 1), 0);
+    assert_true(same_file(a, b)); /* same thread count: same bytes */
+    assert_true(same_file(a, d)); /* two-pass: same bytes as the spool */
+    same13 = same_file(a, c);
+    printf("  2 threads twice: identical; --two-pass: identical; 1 thread vs "
+           "2 threads: %s\n", same13 ? "identical" : "different");
+    /* llvmpipe's per-pixel work does not depend on how its tiles are
+     * shared out, and the CPU fit is per pixel, so on Mesa 22.3 the bytes
+     * do not depend on --threads either (the metadata leaves the thread
+     * count out for this reason) */
+    assert_true(same13);
+    unlink(a);
+    unlink(b);
+    unlink(c);
+    unlink(d);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_same_bytes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
