@@ -67,8 +67,7 @@ static int parse_num(const char *opt, const char *s, double lo, double hi,
 typedef struct progress_state {
     int tty, two_pass;
     int last_pass;
-    double t0;
-    uint32_t cameras;
+    double t0, t_pass, pass1;
 } progress_state;
 
 static double now(void)
@@ -78,22 +77,40 @@ static double now(void)
     return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-/* A bar over both passes (2 * cameras steps) with an ETA, on a terminal
- * only; otherwise one line per pass. */
+/* A bar over both passes with an ETA, on a terminal only; otherwise one
+ * line per pass. Pass 1 carries the rendering; with the spool pass 2 only
+ * compresses and writes (about a tenth of the time), with --two-pass it
+ * renders again (as long as pass 1). */
 static void progress(void *user, int pass, uint32_t cam, uint32_t n)
 {
     progress_state *p = user;
+    double t = now();
+    if (pass != p->last_pass) {
+        /* pass 1 counts its setup (context, shaders) as camera 1's */
+        p->t_pass = pass == 1 ? p->t0 : t;
+        if (pass == 2)
+            p->pass1 = t - p->t0;
+    }
     if (p->tty) {
-        uint32_t done = (uint32_t)(pass - 1) * n + cam, total = 2 * n, k;
-        double el = now() - p->t0, eta = done ? el * (total - done) / done : 0;
+        double share2 = p->two_pass ? 1.0 : 0.12; /* pass 2 / pass 1 time */
+        double f1 = 1 / (1 + share2), done, el = t - p->t0, rate, eta;
         char bar[41];
-        uint32_t fill = done * 40 / total;
+        uint32_t fill, k;
+        rate = (t - p->t_pass) / cam; /* seconds per camera in this pass */
+        if (pass == 1) {
+            done = f1 * cam / n;
+            eta = rate * (n - cam) + share2 * rate * n;
+        } else {
+            done = f1 + (1 - f1) * cam / n;
+            eta = rate * (n - cam);
+        }
+        fill = (uint32_t)(done * 40 + 0.5);
         for (k = 0; k < 40; k++)
             bar[k] = k < fill ? '#' : '.';
         bar[40] = 0;
         fprintf(stderr, "\rptlf encode: [%s] pass %d/2 camera %u/%u  %.0fs, "
                         "ETA %.0fs ", bar, pass, cam, n, el, eta);
-        if (done == total)
+        if (pass == 2 && cam == n)
             fputc('\n', stderr);
         fflush(stderr);
     } else if (pass != p->last_pass) {
