@@ -6,6 +6,7 @@
 #include "material.h"
 
 #include <errno.h>
+#include <pthread.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -184,6 +185,55 @@ static void find_lmax(const double a[6], double l[3], double *lmax)
     *lmax = best;
 }
 
+/* What Eq. 8's ratio L_rot / L_max is for a purely diffuse texel. The
+ * paper takes n.l_rot = cos 60 = 1/2, true of the cosine itself; but a
+ * biquadratic fitted to a cosine over a dome of lights follows it only
+ * roughly, and gives about 0.4 instead, which Eq. 8 would read as 20%
+ * specular in every diffuse texture. So the ratio of a Lambertian PTM
+ * fitted over the 49-light dome of material_procedural.c (normal up) is
+ * the reference: kd = (L_rot / L_max) / ratio, clamped to [0, 1]. */
+static pthread_once_t ratio_once = PTHREAD_ONCE_INIT;
+static double lambert_ratio_value = 0.5;
+
+static void lambert_ratio_init(void)
+{
+    static const int count[5] = {12, 12, 10, 8, 6};
+    double dir[49][3], lum[49], a[6], lr = 0;
+    ptm_fit fit;
+    uint32_t n = 0;
+    int r, i;
+    for (r = 0; r < 5; r++) {
+        double el = (15.0 + 15.0 * r) * PI / 180;
+        for (i = 0; i < count[r]; i++) {
+            double az = 2 * PI * (i + 0.5 * (r & 1)) / count[r];
+            dir[n][0] = cos(el) * cos(az);
+            dir[n][1] = cos(el) * sin(az);
+            dir[n][2] = sin(el);
+            lum[n] = dir[n][2];
+            n++;
+        }
+    }
+    dir[n][0] = dir[n][1] = 0;
+    dir[n][2] = 1;
+    lum[n++] = 1;
+    if (ptm_fit_init(&fit, (const double(*)[3])dir, n, NULL, NULL, 0) != 0)
+        return;
+    ptm_fit_apply(&fit, lum, a);
+    for (i = 0; i < 4; i++) /* l_max is the zenith; 60 degrees off it */
+        lr += ptm_eval(a, 0.86602540378443865 * cos(PI / 2 * i),
+                       0.86602540378443865 * sin(PI / 2 * i));
+    lr /= 4;
+    if (lr > 0 && ptm_eval(a, 0, 0) > 0)
+        lambert_ratio_value = lr / ptm_eval(a, 0, 0);
+    ptm_fit_free(&fit);
+}
+
+double material_lambert_ratio(void)
+{
+    pthread_once(&ratio_once, lambert_ratio_init);
+    return lambert_ratio_value;
+}
+
 /* d/dtheta of the model at the light l_max, as a function of beta. */
 static double stationarity(double beta, double alpha, double kd, double ks,
                            double n)
@@ -241,7 +291,7 @@ void material_specular_texel(const double a[6], double n_exp, double nrm[3],
         kd = 1;
     } else {
         lrot /= cnt;
-        kd = fmin(1, fmax(0, 2 * lrot / lmax));
+        kd = fmin(1, fmax(0, lrot / lmax / material_lambert_ratio()));
     }
     ks = 1 - kd;
     theta = acos(fmin(1, fmax(-1, l[2]))); /* angle l_max .. v_acq */

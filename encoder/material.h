@@ -16,9 +16,14 @@
  *      point of the polynomial) when that is a maximum inside the unit
  *      disk, else the best point of a polar grid over the disk;
  *   2. kd and ks from Eq. 8: L_rot is the mean luminance with l_max turned
- *      by 60 degrees towards four azimuths, kd = 2 L_rot / L_max (Eq. 8
- *      with n.l_rot = 1/2; the paper's text prints L_rot / (2 L_max),
- *      which would give a purely diffuse texel kd = 1/4), ks = 1 - kd;
+ *      by 60 degrees towards four azimuths, and kd = (L_rot / L_max) /
+ *      ratio, ks = 1 - kd, where ratio is what L_rot / L_max is for a
+ *      purely diffuse texel. Eq. 8 takes n.l_rot = cos 60 = 1/2, i.e.
+ *      ratio = 1/2 (its text prints kd = L_rot / (2 L_max), which would
+ *      even make a diffuse texel kd = 1/4); but a biquadratic fitted to a
+ *      cosine gives about 0.4, so every diffuse texture would come out 20%
+ *      specular. ratio is therefore measured on a Lambertian PTM fitted
+ *      over the built-in texture's 49-light dome (material_lambert_ratio);
  *   3. the normal by bisection on beta in [0, alpha], alpha the angle
  *      between l_max and the halfway vector of l_max and the acquisition
  *      view (0, 0, 1): beta is the root of dL/dtheta of the model
@@ -68,6 +73,9 @@ int material_estimate_specular(material *m, double exponent, char *err,
  * frame normal n[3] and rho*ks out; kd/ks also reported when non-NULL. */
 void material_specular_texel(const double a[6], double exponent, double n[3],
                              double *rho_ks, double *kd_out, double *ks_out);
+
+/* The diffuse reference ratio of step 2 above (about 0.4). */
+double material_lambert_ratio(void);
 
 /* The material as a ptm2d (8-bit planes, per-plane quantisation), e.g. to
  * save the built-in texture as a PTM_2D container. */

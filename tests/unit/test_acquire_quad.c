@@ -28,58 +28,7 @@
 #include "test_acquire_support.h"
 
 #define SIZE 96
-#define TEX 32
 #define PI 3.14159265358979323846
-
-/* The known texture: smooth coefficients and colours, 8-bit exact. */
-static void make_texture(material *out)
-{
-    material raw;
-    ptm2d p;
-    char err[256];
-    uint32_t x, y;
-    size_t px = TEX * TEX;
-    memset(&raw, 0, sizeof raw);
-    raw.width = raw.height = TEX;
-    raw.coef = malloc(6 * px * sizeof(float));
-    raw.chroma = malloc(3 * px * sizeof(float));
-    for (y = 0; y < TEX; y++)
-        for (x = 0; x < TEX; x++) {
-            double u = (x + 0.5) / TEX, v = (y + 0.5) / TEX;
-            size_t q = (size_t)y * TEX + x;
-            raw.coef[0 * px + q] = (float)(-0.30 + 0.10 * sin(2 * PI * u));
-            raw.coef[1 * px + q] = (float)(-0.25 + 0.10 * cos(2 * PI * v));
-            raw.coef[2 * px + q] = (float)(0.08 * sin(2 * PI * (u + v)));
-            raw.coef[3 * px + q] = (float)(0.15 * cos(2 * PI * u));
-            raw.coef[4 * px + q] = (float)(0.12 * sin(2 * PI * v));
-            raw.coef[5 * px + q] = (float)(0.75 + 0.10 * sin(2 * PI * u * v));
-            raw.chroma[0 * px + q] = (float)(0.9 - 0.3 * u);
-            raw.chroma[1 * px + q] = (float)(0.4 + 0.5 * v);
-            raw.chroma[2 * px + q] = (float)(0.3 + 0.3 * u * v);
-        }
-    assert_int_equal(material_to_ptm2d(&raw, &p, err, sizeof err), 0);
-    assert_int_equal(material_from_ptm2d(&p, out, err, sizeof err), 0);
-    ptm2d_free(&p);
-    material_free(&raw);
-}
-
-/* Bilinear sample of plane k (rows top first) at (u, v), v up, repeat:
- * what GL_LINEAR does at level 0. */
-static double sample(const float *plane, double u, double v)
-{
-    double fx = u * TEX - 0.5, fy = v * TEX - 0.5, ax, ay, r = 0;
-    long x0 = (long)floor(fx), y0 = (long)floor(fy);
-    int i, j;
-    ax = fx - x0;
-    ay = fy - y0;
-    for (j = 0; j < 2; j++)
-        for (i = 0; i < 2; i++) {
-            long x = ((x0 + i) % TEX + TEX) % TEX, y = ((y0 + j) % TEX + TEX) % TEX;
-            double w = (i ? ax : 1 - ax) * (j ? ay : 1 - ay);
-            r += w * plane[(size_t)(TEX - 1 - y) * TEX + (size_t)x];
-        }
-    return r;
-}
 
 static void test_quad_reproduces_ptm(void **state)
 {
@@ -99,7 +48,7 @@ static void test_quad_reproduces_ptm(void **state)
     int k;
     (void)state;
     ta_env();
-    make_texture(&mat);
+    ta_known_texture(&mat);
     /* the quad, normalised (half size 1/sqrt 2), turned into camera 0's
      * frame: x -> axis x, y -> axis y, normal -> axis z */
     assert_int_equal(mesh_builtin_quad(&m, 8, err, sizeof err), 0);
@@ -180,7 +129,7 @@ static void test_quad_reproduces_ptm(void **state)
                 double cc[3], mx, yb = 0, yc = 0;
                 static const double wl[3] = {0.299, 0.587, 0.114};
                 for (k = 0; k < 3; k++)
-                    cc[k] = sample(mat.chroma + (size_t)k * TEX * TEX, u, v);
+                    cc[k] = ta_sample(mat.chroma + (size_t)k * TEX * TEX, u, v);
                 mx = fmax(cc[0], fmax(cc[1], cc[2]));
                 for (k = 0; k < 3; k++) {
                     yb += wl[k] * floor(255 * cc[k] / mx + 0.5) / 255;
@@ -189,7 +138,7 @@ static void test_quad_reproduces_ptm(void **state)
                 fscale = yc / yb;
             }
             for (k = 0; k < 6; k++) {
-                double want_a = fscale * sample(mat.coef + (size_t)k * TEX * TEX, u, v);
+                double want_a = fscale * ta_sample(mat.coef + (size_t)k * TEX * TEX, u, v);
                 double got = qstep[k] * (f.pl.lum_front[(size_t)k * px + q] -
                                          f.cam.bias[0][k]);
                 double da = fabs(got - want_a);
@@ -254,11 +203,11 @@ static void test_quad_reproduces_ptm(void **state)
                     u = (x / h + 1) / 2;
                     v = (y / h + 1) / 2;
                     for (k = 0; k < 6; k++)
-                        a[k] = sample(mat.coef + (size_t)k * TEX * TEX, u, v);
+                        a[k] = ta_sample(mat.coef + (size_t)k * TEX * TEX, u, v);
                     lum = fmax(0, ptm_eval(a, lx, ly));
                     for (k = 0; k < 3; k++) {
                         double cc = floor(255 * lum *
-                                              sample(mat.chroma + (size_t)k * TEX * TEX, u, v) +
+                                              ta_sample(mat.chroma + (size_t)k * TEX * TEX, u, v) +
                                           0.5);
                         want[3 * q + k] = (uint8_t)(cc > 255 ? 255 : cc);
                     }

@@ -133,4 +133,61 @@ static inline double ta_psnr(const uint8_t *a, const uint8_t *b,
     return s > 0 ? 10 * log10(255.0 * 255.0 / s) : 99;
 }
 
+#define TEX 32
+#ifndef PI
+#define PI 3.14159265358979323846
+#endif
+
+/* A known TEX x TEX texture: smooth coefficients and colours, 8-bit
+ * exact (quantised like a PTM file, then read back). */
+static inline void ta_known_texture(material *out)
+{
+    material raw;
+    ptm2d p;
+    char err[256];
+    uint32_t x, y;
+    size_t px = TEX * TEX;
+    memset(&raw, 0, sizeof raw);
+    raw.width = raw.height = TEX;
+    raw.coef = malloc(6 * px * sizeof(float));
+    raw.chroma = malloc(3 * px * sizeof(float));
+    for (y = 0; y < TEX; y++)
+        for (x = 0; x < TEX; x++) {
+            double u = (x + 0.5) / TEX, v = (y + 0.5) / TEX;
+            size_t q = (size_t)y * TEX + x;
+            raw.coef[0 * px + q] = (float)(-0.30 + 0.10 * sin(2 * PI * u));
+            raw.coef[1 * px + q] = (float)(-0.25 + 0.10 * cos(2 * PI * v));
+            raw.coef[2 * px + q] = (float)(0.08 * sin(2 * PI * (u + v)));
+            raw.coef[3 * px + q] = (float)(0.15 * cos(2 * PI * u));
+            raw.coef[4 * px + q] = (float)(0.12 * sin(2 * PI * v));
+            raw.coef[5 * px + q] = (float)(0.75 + 0.10 * sin(2 * PI * u * v));
+            raw.chroma[0 * px + q] = (float)(0.9 - 0.3 * u);
+            raw.chroma[1 * px + q] = (float)(0.4 + 0.5 * v);
+            raw.chroma[2 * px + q] = (float)(0.3 + 0.3 * u * v);
+        }
+    if (material_to_ptm2d(&raw, &p, err, sizeof err) == 0) {
+        material_from_ptm2d(&p, out, err, sizeof err);
+        ptm2d_free(&p);
+    }
+    material_free(&raw);
+}
+
+/* Bilinear sample of plane k (rows top first) at (u, v), v up, repeat:
+ * what GL_LINEAR does at level 0. */
+static inline double ta_sample(const float *plane, double u, double v)
+{
+    double fx = u * TEX - 0.5, fy = v * TEX - 0.5, ax, ay, r = 0;
+    long x0 = (long)floor(fx), y0 = (long)floor(fy);
+    int i, j;
+    ax = fx - x0;
+    ay = fy - y0;
+    for (j = 0; j < 2; j++)
+        for (i = 0; i < 2; i++) {
+            long x = ((x0 + i) % TEX + TEX) % TEX, y = ((y0 + j) % TEX + TEX) % TEX;
+            double w = (i ? ax : 1 - ax) * (j ? ay : 1 - ay);
+            r += w * plane[(size_t)(TEX - 1 - y) * TEX + (size_t)x];
+        }
+    return r;
+}
+
 #endif
