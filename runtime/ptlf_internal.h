@@ -62,6 +62,24 @@ static inline int ptlf_bytecmp(const uint8_t *a, const uint8_t *b, size_t n)
     return 0;
 }
 
+/* Largest r with r*r <= v (spec §9.1), bit by bit: exact for any v. */
+static inline uint64_t ptlf_isqrt64(uint64_t v)
+{
+    uint64_t r = 0, bit = (uint64_t)1 << 62;
+    while (bit > v)
+        bit >>= 2;
+    while (bit) {
+        if (v >= r + bit) {
+            v -= r + bit;
+            r = (r >> 1) + bit;
+        } else {
+            r >>= 1;
+        }
+        bit >>= 2;
+    }
+    return r;
+}
+
 static inline uint64_t ptlf_align64(uint64_t x)
 {
     return (x + 63u) & ~(uint64_t)63u;

@@ -8,23 +8,6 @@
  */
 #include "ptlf_internal.h"
 
-/* Largest r with r*r <= v (spec §9.1), bit by bit: exact for any v. */
-static uint64_t isqrt64(uint64_t v)
-{
-    uint64_t r = 0, bit = (uint64_t)1 << 62;
-    while (bit > v)
-        bit >>= 2;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return r;
-}
 
 /* rdiv of spec §9.1: round half away from zero, b > 0. */
 static int32_t rdiv(int64_t a, uint64_t b)
@@ -69,7 +52,7 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
         for (i = 0; i < 3; i++)
             L[i] *= 2;
     }
-    n = isqrt64((uint64_t)(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]));
+    n = ptlf_isqrt64((uint64_t)(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]));
     lx = rdiv(L[0] * 16384, n);
     ly = rdiv(L[1] * 16384, n);
     lz = rdiv(L[2] * 16384, n);

@@ -21,22 +21,6 @@ static const int16_t circle_q14[32][2] = {
     {0, -16384},     {3196, -16069},  {6270, -15137},  {9102, -13623},
     {11585, -11585}, {13623, -9102},  {15137, -6270},  {16069, -3196}};
 
-static uint32_t isqrt32(uint32_t v)
-{
-    uint32_t r = 0, bit = 1u << 30;
-    while (bit > v)
-        bit >>= 2;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return r;
-}
 
 /* Luminance (q24) of coefficients a at (x, y) in q14. */
 static int64_t eval_q24(const int64_t a[6], int32_t x, int32_t y)
@@ -66,8 +50,8 @@ static void max_direction(const int64_t a[6], int32_t n[3])
                 if (r2 <= ((int64_t)1 << 28)) {
                     n[0] = (int32_t)u;
                     n[1] = (int32_t)v;
-                    n[2] = (int32_t)isqrt32(
-                        (uint32_t)(((int64_t)1 << 28) - r2));
+                    n[2] = (int32_t)ptlf_isqrt64(
+                        (uint64_t)(((int64_t)1 << 28) - r2));
                     return;
                 }
             }
@@ -143,7 +127,7 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
     if (mp->mode == PTLF_MODE_SPECULAR) {
         /* Half vector between the light and the viewer (0, 0, 1). */
         int64_t hx = s->lx_q14, hy = s->ly_q14, hz = (int64_t)s->lz_q14 + 16384;
-        uint32_t len = isqrt32((uint32_t)(hx * hx + hy * hy + hz * hz));
+        uint32_t len = (uint32_t)ptlf_isqrt64((uint64_t)(hx * hx + hy * hy + hz * hz));
         if (len == 0)
             len = 1;
         h[0] = (int32_t)(hx * 16384 / len);

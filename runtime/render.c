@@ -155,22 +155,6 @@ static uint64_t fast_sqrt(uint64_t v)
     return k >= 15 ? s << (k - 15) : s >> (15 - k);
 }
 
-static uint64_t isqrt_u64(uint64_t v)
-{
-    uint64_t r = 0, bit = (uint64_t)1 << 62;
-    while (bit > v)
-        bit >>= 2;
-    while (bit) {
-        if (v >= r + bit) {
-            v -= r + bit;
-            r = (r >> 1) + bit;
-        } else {
-            r >>= 1;
-        }
-        bit >>= 2;
-    }
-    return r;
-}
 
 /* Unit vector (q30) of v; 0 when v is zero. */
 static int normalise_q30(const int64_t v[3], int32_t out[3])
@@ -277,7 +261,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         cams[i].ky = ((int64_t)c.height << 23) / c.extent_q16;
         cams[i].u_max = (int64_t)c.extent_q16 * 23170; /* e sqrt 2, q30 */
         cams[i].depth_k = ((int64_t)cams[i].span_q16 << 24) / 65534;
-        len = (int64_t)isqrt_u64((uint64_t)((int64_t)c.position_q16[0] *
+        len = (int64_t)ptlf_isqrt64((uint64_t)((int64_t)c.position_q16[0] *
                                                 c.position_q16[0] +
                                             (int64_t)c.position_q16[1] *
                                                 c.position_q16[1] +
@@ -687,7 +671,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     disc = b * b - cc;
     if (disc <= 0)
         return PTLF_OK;
-    disc = (int64_t)isqrt_u64((uint64_t)disc);
+    disc = (int64_t)ptlf_isqrt64((uint64_t)disc);
     t_in = -b - disc;
     t_out = -b + disc;
     if (t_out <= 0)

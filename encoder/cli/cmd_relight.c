@@ -8,27 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "open_container.h"
 #include "png_out.h"
 
-static int parse_vec3(const char *s, double v[3])
-{
-    char *end;
-    int i;
-    for (i = 0; i < 3; i++) {
-        v[i] = strtod(s, &end);
-        if (end == s || !isfinite(v[i]))
-            return -1;
-        s = end;
-        if (i < 2) {
-            if (*s != ',')
-                return -1;
-            s++;
-        }
-    }
-    return *s ? -1 : 0;
-}
 
 /* A direction as the runtime's integer light: unit length times 2^24. */
 static int to_light(const double v[3], int32_t l[3])

@@ -9,29 +9,13 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "open_container.h"
 #include "gif_out.h"
 #include "png_out.h"
 #include "view_setup.h"
 
-static int parse3(const char *s, double v[3])
-{
-    char *end;
-    int i;
-    for (i = 0; i < 3; i++) {
-        v[i] = strtod(s, &end);
-        if (end == s || !isfinite(v[i]))
-            return -1;
-        s = end;
-        if (i < 2) {
-            if (*s != ',')
-                return -1;
-            s++;
-        }
-    }
-    return *s ? -1 : 0;
-}
 
 static double now(void)
 {
@@ -96,7 +80,7 @@ int cmd_view(int argc, char **argv)
         else if (!strcmp(a, "--eye") || !strcmp(a, "--light") ||
                  !strcmp(a, "--target") || !strcmp(a, "--up")) {
             double t[3];
-            if (parse3(v, t) != 0) {
+            if (parse_vec3(v, t) != 0) {
                 fprintf(stderr, "ptlf view: %s takes X,Y,Z\n", a);
                 return 2;
             }
