@@ -61,7 +61,7 @@ void gl_ptm_options_default(gl_ptm_options *o)
     o->exponent = 32;
     o->uv_scale = 1;
     o->horizon_fade = 0.05;
-    o->tess_tolerance = 0.1;
+    o->tess_tolerance = 0.02;
 }
 
 static void norm3(double v[3])
@@ -182,13 +182,21 @@ static const char *tcs_para =
     "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; } ci[];\n"
     "out V { vec3 pc; vec3 n; vec2 uv; vec4 t; } co[];\n"
     "uniform float u_tess_tol;\n"
-    /* Chord error of an edge: how far the image of its 3D midpoint is from
-     * the midpoint of its image; splitting into k parts divides it by k^2.
+    /* Chord error of an edge: how far the image of a 3D point of the edge
+     * is from the chord of its image. Splitting into k parts divides it by
+     * about k^2 where the curvature is even; it is not (an edge passing
+     * near the view axis bends most at one end), so the two halves are
+     * measured too and each asks for 2 ceil(sqrt(err / tol)) parts.
      * Symmetric in (a, b), so both triangles of an edge agree. */
-    "float level(vec3 a, vec3 b) {\n"
+    "float dev(vec3 a, vec3 b) {\n"
     "  vec4 pa = project(a), pb = project(b), pm = project(0.5 * (a + b));\n"
-    "  vec2 e = (pm.xy - 0.5 * (pa.xy + pb.xy)) * 0.5 * u_size;\n"
-    "  return clamp(ceil(sqrt(length(e) / u_tess_tol)), 1.0, 64.0);\n"
+    "  return length((pm.xy - 0.5 * (pa.xy + pb.xy)) * 0.5 * u_size);\n"
+    "}\n"
+    "float level(vec3 a, vec3 b) {\n"
+    "  vec3 m = 0.5 * (a + b);\n"
+    "  float whole = ceil(sqrt(dev(a, b) / u_tess_tol));\n"
+    "  float halves = 2.0 * ceil(sqrt(max(dev(a, m), dev(m, b)) / u_tess_tol));\n"
+    "  return clamp(max(whole, whole > 1.0 ? halves : 1.0), 1.0, 64.0);\n"
     "}\n"
     "void main() {\n"
     "  co[gl_InvocationID].pc = ci[gl_InvocationID].pc;\n"
@@ -545,7 +553,7 @@ gl_ptm *gl_ptm_create(const mesh *m, const material *mat,
     if (!(r->opt.horizon_fade > 0))
         r->opt.horizon_fade = 1e-6;
     if (!(r->opt.tess_tolerance > 0))
-        r->opt.tess_tolerance = 0.1;
+        r->opt.tess_tolerance = 0.02;
     r->prog_persp = gl_program(hdr, vs_geom, NULL, NULL, gs_persp, fs_geom, sub,
                                sizeof sub);
     if (r->prog_persp)

@@ -55,7 +55,7 @@ typedef struct gl_ptm_options {
     double exponent;       /* its Blinn-Phong exponent n (default 32) */
     double uv_scale;       /* texture repeats per UV unit (default 1) */
     double horizon_fade;   /* default 0.05 */
-    double tess_tolerance; /* parabolic chord error in pixels (0.1) */
+    double tess_tolerance; /* parabolic chord error in pixels (0.02) */
 } gl_ptm_options;
 
 void gl_ptm_options_default(gl_ptm_options *o);

@@ -27,6 +27,8 @@
 #define SIZE 128
 #define STEP 2 /* every STEP-th pixel in each direction */
 
+static int step_px = STEP;
+
 static void check_depth(const mesh *m, const material *mat, const char *tag,
                         const uint32_t *cams, int ncams)
 {
@@ -57,8 +59,8 @@ static void check_depth(const mesh *m, const material *mat, const char *tag,
     for (ci = 0; ci < ncams; ci++) {
         uint32_t c = cams[ci];
         assert_int_equal(ta_camera(&f, c), 0);
-        for (j = 1; j + 1 < SIZE; j += STEP)
-            for (i = 1; i + 1 < SIZE; i += STEP) {
+        for (j = 1; j + 1 < SIZE; j += (uint32_t)step_px)
+            for (i = 1; i + 1 < SIZE; i += (uint32_t)step_px) {
                 size_t q = (size_t)j * SIZE + i;
                 double d[3], w[3], t;
                 uint16_t code = ta_depth(&f, q);
@@ -133,6 +135,46 @@ static void test_depth_torus(void **state)
     material_free(&mat);
 }
 
+/* Twelve big triangles: the parabolic images of their edges are clearly
+ * curved, so coverage and depth rest on the tessellation and the per-pixel
+ * ray (every pixel of four cameras is checked). */
+static void test_depth_cube(void **state)
+{
+    static const uint32_t cams[4] = {0, 3, 6, 10};
+    static const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                                    {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+    mesh m;
+    material mat;
+    mesh_prepare_options o;
+    char err[1024];
+    int f, k;
+    (void)state;
+    ta_env();
+    assert_int_equal(mesh_alloc(&m, 8, 12, 0, 0), 0);
+    for (k = 0; k < 8; k++) {
+        m.pos[k][0] = (k & 1) ? 1.0f : -1.0f;
+        m.pos[k][1] = (k & 2) ? 1.0f : -1.0f;
+        m.pos[k][2] = (k & 4) ? 1.0f : -1.0f;
+    }
+    for (f = 0; f < 6; f++) {
+        m.tri[2 * f][0] = (uint32_t)faces[f][0];
+        m.tri[2 * f][1] = (uint32_t)faces[f][2];
+        m.tri[2 * f][2] = (uint32_t)faces[f][1];
+        m.tri[2 * f + 1][0] = (uint32_t)faces[f][0];
+        m.tri[2 * f + 1][1] = (uint32_t)faces[f][3];
+        m.tri[2 * f + 1][2] = (uint32_t)faces[f][2];
+    }
+    mesh_prepare_defaults(&o);
+    o.uv = MESH_UV_BOX;
+    assert_int_equal(mesh_prepare(&m, &o, err, sizeof err), 0);
+    assert_int_equal(material_procedural(32, &mat, err, sizeof err), 0);
+    step_px = 1;
+    check_depth(&m, &mat, "cube (12 triangles)", cams, 4);
+    step_px = STEP;
+    mesh_free(&m);
+    material_free(&mat);
+}
+
 static void test_depth_bust(void **state)
 {
     static const uint32_t cams[2] = {2, 11};
@@ -162,6 +204,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_depth_torus),
+        cmocka_unit_test(test_depth_cube),
         cmocka_unit_test(test_depth_bust),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
