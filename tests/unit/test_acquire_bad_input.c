@@ -139,21 +139,24 @@ static int small_acquire2(const char *out, const double (*lights)[3],
     return rc;
 }
 
-static int small_acquire(const char *out, const double (*lights)[3],
-                         uint32_t nl, char *err, size_t cap)
+/* Every acquisition of this program runs in a child process, so that this
+ * process never holds a GL context: llvmpipe's threads do not survive
+ * fork(), and a child of a process that had a context can hang creating
+ * its own. The child's message comes back through a pipe. */
+static int acquire_in_child(const char *out, const double (*lights)[3],
+                            uint32_t nl, int fsize_limit, int two_pass,
+                            char *err, size_t cap)
 {
-    return small_acquire2(out, lights, nl, 0, err, cap);
-}
-
-/* The same in a child process, so that this process never holds a GL
- * context: llvmpipe's threads do not survive fork(), and a child of a
- * process that had a context would hang creating its own. */
-static int small_acquire_child(const char *out, int fsize_limit, int two_pass)
-{
-    pid_t pid = fork();
-    int status = 0;
+    int fds[2], status = 0;
+    pid_t pid;
+    if (pipe(fds) != 0)
+        return -1;
+    fflush(NULL);
+    pid = fork();
     if (pid == 0) {
-        char err[2048];
+        char msg[2048] = "";
+        int rc;
+        close(fds[0]);
         alarm(120); /* never hang a test run */
         if (fsize_limit) {
             struct rlimit rl;
@@ -161,18 +164,41 @@ static int small_acquire_child(const char *out, int fsize_limit, int two_pass)
             signal(SIGXFSZ, SIG_IGN);
             setrlimit(RLIMIT_FSIZE, &rl);
         }
-        if (small_acquire2(out, NULL, 0, two_pass, err, sizeof err) != 0) {
-            printf("  acquisition failed%s: %s\n",
-                   two_pass ? " (--two-pass: no spool)" : "", err);
-            fflush(stdout);
-            _exit(1);
-        }
-        _exit(0);
+        rc = small_acquire2(out, lights, nl, two_pass, msg, sizeof msg);
+        if (write(fds[1], msg, strlen(msg) + 1) < 0)
+            rc = -3;
+        _exit(rc == 0 ? 0 : 1);
     }
-    if (pid < 0)
+    close(fds[1]);
+    if (pid < 0) {
+        close(fds[0]);
         return -1;
+    }
+    if (err && cap) {
+        ssize_t n = read(fds[0], err, cap - 1);
+        err[n > 0 ? n : 0] = 0;
+    }
+    close(fds[0]);
     waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return WIFEXITED(status) ? (WEXITSTATUS(status) ? -1 : 0) : -2;
+}
+
+static int small_acquire(const char *out, const double (*lights)[3],
+                         uint32_t nl, char *err, size_t cap)
+{
+    return acquire_in_child(out, lights, nl, 0, 0, err, cap);
+}
+
+/* 1 when the child's acquisition failed, 0 when it succeeded. */
+static int small_acquire_child(const char *out, int fsize_limit, int two_pass)
+{
+    char err[2048];
+    int rc = acquire_in_child(out, NULL, 0, fsize_limit, two_pass, err,
+                              sizeof err);
+    if (rc == -1)
+        printf("  acquisition failed%s: %s\n",
+               two_pass ? " (--two-pass: no spool)" : "", err);
+    return rc == -1 ? 1 : rc == 0 ? 0 : -1;
 }
 
 static void test_too_few_lights(void **state)
