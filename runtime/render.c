@@ -793,9 +793,15 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
         ray_point(r, dir, t, xp);
         for (m = 0; m < 3; m++) {
             const rcam *c = &cams[tr[tri].cam[m]];
-            int64_t px, py, f = behind(c, &sl[m]->planes, xp, &px, &py);
+            int64_t px, py, f;
             uint32_t rgb[3];
             int64_t af;
+            /* A camera with under 1/64 of the weight changes the colour
+             * by less than the rounding: skip its projection and relight
+             * (the main camera has at least a third). */
+            if (m != main_cam && w[m] < 256)
+                continue;
+            f = behind(c, &sl[m]->planes, xp, &px, &py);
             if (f == NO_SURFACE)
                 continue;
             af = f < 0 ? -f : f;
