@@ -113,6 +113,17 @@ static uint64_t rsqrt_norm(uint64_t v, uint64_t *xo, int *ko)
 {
     uint64_t x = v, y;
     int k = 0, i;
+#if defined(__GNUC__)
+    {
+        /* one shift to put the top bit at 30 or 31 (an even shift) */
+        int top = 63 - __builtin_clzll(v), sh = (top - 30) & ~1;
+        if (sh > 0)
+            x = v >> sh;
+        else if (sh < 0)
+            x = v << -sh;
+        k = sh / 2;
+    }
+#else
     while (x >= ((uint64_t)1 << 40)) {
         x >>= 10;
         k += 5;
@@ -129,8 +140,11 @@ static uint64_t rsqrt_norm(uint64_t v, uint64_t *xo, int *ko)
         x <<= 2;
         k--;
     }
+#endif
+    /* 6 correct bits from the table, 12 after one Newton step, 24 after
+     * two: a relative 2^-24 is far below a depth step. */
     y = rsqrt_q30[(x >> 26) - 16];
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < 2; i++) {
         uint64_t y2 = (y * y) >> 30;
         uint64_t xy2 = (x * y2) >> 30;
         y = (y * (((uint64_t)3 << 30) - xy2)) >> 31;
@@ -140,7 +154,7 @@ static uint64_t rsqrt_norm(uint64_t v, uint64_t *xo, int *ko)
     return y;
 }
 
-/* sqrt(v) for 0 < v < 2^62 to a relative 2^-28: the geometry's hot path
+/* sqrt(v) for 0 < v < 2^62 to a relative 2^-24: the geometry's hot path
  * takes a square root per camera projection, and an exact bit-by-bit root
  * or a division-based Newton step costs several times more. (The
  * normative relight of §9 uses the exact isqrt.) */
