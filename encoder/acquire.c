@@ -228,7 +228,7 @@ typedef struct cam_work {
     uint8_t *lumf, *lumb, *chrm;
     uint16_t *depth;
     double err_fit[MAX_THREADS], err_q[MAX_THREADS];
-    uint64_t fg[MAX_THREADS];
+    uint64_t fg[MAX_THREADS], fg_err[MAX_THREADS];
     int oom;
 } cam_work;
 
@@ -238,7 +238,7 @@ typedef struct worker {
 } worker;
 
 static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
-                      double *ef)
+                      double *ef, int measure)
 {
     const acq_rig *r = w->r;
     size_t px = (size_t)r->size * r->size;
@@ -269,14 +269,15 @@ static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
         quant_range_add(&w->range[tid][k], a);
         quant_range_add(&w->range[tid][6 + k], b);
     }
-    for (l = 0; l < n; l++) {
+    for (l = 0; measure && l < n; l++) {
         const double *d = r->light[l];
         double e = acq_model_lum(r->tau, d[0], d[1], d[2], cf, cb) - lum[l];
         *ef += e * e;
     }
 }
 
-static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq)
+static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq,
+                           int measure)
 {
     const acq_rig *r = w->r;
     size_t px = (size_t)r->size * r->size;
@@ -291,7 +292,7 @@ static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq)
         qf[k] = quant_decode(a, w->qp[k]);
         qb[k] = quant_decode(b, w->qp[6 + k]);
     }
-    for (l = 0; l < n; l++) {
+    for (l = 0; measure && l < n; l++) {
         const double *d = r->light[l];
         double e = acq_model_lum(r->tau, d[0], d[1], d[2], qf, qb) -
                    w->lum[l * px + q] * (double)w->factor[q];
@@ -308,7 +309,7 @@ static void *work_rows(void *arg)
     uint32_t size = r->size, row, i;
     size_t px = (size_t)size * size;
     double *lum = malloc(r->light_count * sizeof *lum), e = 0;
-    uint64_t fg = 0;
+    uint64_t fg = 0, fg_err = 0;
     int k;
     if (!lum) {
         w->oom = 1;
@@ -334,14 +335,21 @@ static void *work_rows(void *arg)
                 continue;
             }
             fg++;
-            if (w->phase == 1)
-                fit_pixel(w, q, lum, wk->tid, &e);
-            else
-                quantise_pixel(w, q, lum, &e);
+            {
+                /* the error statistics on a quarter of the pixels, a
+                 * regular lattice: they cost as much as the fit itself */
+                int measure = ((i ^ row) & 3) == 0;
+                fg_err += (uint64_t)measure;
+                if (w->phase == 1)
+                    fit_pixel(w, q, lum, wk->tid, &e, measure);
+                else
+                    quantise_pixel(w, q, lum, &e, measure);
+            }
         }
     if (w->phase == 1) {
         w->err_fit[wk->tid] = e;
         w->fg[wk->tid] = fg;
+        w->fg_err[wk->tid] = fg_err;
     } else {
         w->err_q[wk->tid] = e;
     }
@@ -542,6 +550,95 @@ static void use_params(cam_work *w, const ptlf_camera *cam)
     }
 }
 
+/* The CPU side of one camera, after its rendering: fit, quantisation
+ * parameters, quantisation, then the spool or the writer. It runs in its
+ * own thread while the main thread renders the next camera (llvmpipe
+ * leaves about a core idle: its vertex stage is single-threaded), so the
+ * stage times it books overlap the rendering. One job at a time, cameras
+ * in order. */
+typedef struct cam_job {
+    const acquire_config *cfg;
+    acq_rig *r;
+    cam_work *w;
+    spool *sp;
+    ptlfw_writer *wr;
+    acquire_stats *st;
+    uint8_t *planes;
+    size_t px, rec;
+    uint32_t c;
+    int pass, render;
+    double sum_f, sum_q;
+    uint64_t n_err;
+    int rc;
+    char err[2048];
+} cam_job;
+
+static void *camera_cpu(void *arg)
+{
+    cam_job *j = arg;
+    cam_work *w = j->w;
+    acquire_stats *st = j->st;
+    int two = j->cfg->two_pass, pass = j->pass;
+    uint32_t th, c = j->c;
+    double t;
+    j->rc = -1;
+    if (j->render) {
+        t = now();
+        run_rows(w, 1);
+        if (w->oom) {
+            msg(j->err, sizeof j->err, "out of memory");
+            return NULL;
+        }
+        st->t_fit += now() - t;
+    }
+    if (pass == 1) {
+        t = now();
+        choose_params(w, &j->r->cams[c], &st->clamped_planes);
+        st->t_quant += now() - t;
+        for (th = 0; th < w->nthreads; th++) {
+            j->sum_f += w->err_fit[th];
+            st->foreground += w->fg[th];
+            j->n_err += w->fg_err[th];
+        }
+    }
+    if ((pass == 1 && !two) || (pass == 2 && two)) {
+        t = now();
+        use_params(w, &j->r->cams[c]);
+        run_rows(w, 2);
+        if (w->oom) {
+            msg(j->err, sizeof j->err, "out of memory");
+            return NULL;
+        }
+        for (th = 0; th < w->nthreads; th++)
+            j->sum_q += w->err_q[th];
+        st->t_quant += now() - t;
+    }
+    if (pass == 1 && !two) {
+        t = now();
+        if (spool_put(j->sp, c, j->planes, j->rec, j->err, sizeof j->err) != 0)
+            return NULL;
+        st->t_spool += now() - t;
+    }
+    if (pass == 2) {
+        if (!two) {
+            t = now();
+            if (spool_get(j->sp, c, j->planes, j->rec, j->err, sizeof j->err) != 0)
+                return NULL;
+            st->t_spool += now() - t;
+        }
+        t = now();
+        if (ptlfw_add_camera(j->wr, w->lumf, w->lumb, w->chrm, w->depth, j->err,
+                             sizeof j->err) != 0) {
+            st->t_writer += now() - t;
+            return NULL;
+        }
+        st->t_writer += now() - t;
+        st->raw_bytes += 17 * j->px;
+    }
+    j->rc = 0;
+    return NULL;
+}
+
 int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 const char *path, acquire_stats *st, char *err, size_t cap)
 {
@@ -550,20 +647,26 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     gl_ptm *g = NULL;
     gl_ptm_options go;
     cam_work w;
+    cam_job job;
+    pthread_t job_thread;
+    int job_running = 0;
     spool sp;
     ptlfw_writer *wr = NULL;
     ptlfw_desc desc;
     ptlfw_options wopt;
     ptlfw_meta meta[6];
     char acq[2048], norm[256], dir[4096];
-    float *dist = NULL, *chroma = NULL, *lum = NULL;
+    /* renderer output, double-buffered: camera c+1 renders while the job
+     * works on camera c */
+    float *dist[2] = {NULL, NULL}, *chroma[2] = {NULL, NULL}, *lum[2] = {NULL, NULL};
     uint8_t *ray_ok = NULL, *planes = NULL;
-    double (*lw)[3] = NULL, t0 = now(), t, sum_f = 0, sum_q = 0, rad = 0;
-    uint32_t c, k, size, i, j, nmeta, th;
+    double (*lw)[3] = NULL, t0 = now(), t, rad = 0;
+    uint32_t c, k, size, i, j, nmeta;
     size_t px, rec; /* pixels; bytes of a camera's planes in memory */
-    int rc = -1, have_ctx = 0, pass;
+    int rc = -1, have_ctx = 0, pass, b;
     memset(st, 0, sizeof *st);
     memset(&w, 0, sizeof w);
+    memset(&job, 0, sizeof job);
     memset(&sp, 0, sizeof sp);
     sp.fd = -1;
     if (cfg->threads < 1 || cfg->threads > MAX_THREADS) {
@@ -588,9 +691,11 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     w.nthreads = (uint32_t)cfg->threads;
     if (w.nthreads > size)
         w.nthreads = size;
-    dist = malloc(px * sizeof *dist);
-    chroma = malloc(3 * px * sizeof *chroma);
-    lum = malloc((size_t)r.light_count * px * sizeof *lum);
+    for (b = 0; b < 2; b++) {
+        dist[b] = malloc(px * sizeof *dist[b]);
+        chroma[b] = malloc(3 * px * sizeof *chroma[b]);
+        lum[b] = malloc((size_t)r.light_count * px * sizeof *lum[b]);
+    }
     ray_ok = malloc(px);
     lw = malloc(r.light_count * sizeof *lw);
     w.range = malloc(w.nthreads * sizeof *w.range);
@@ -598,8 +703,9 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     w.factor = malloc(px * sizeof *w.factor);
     rec = ((15 * px + 1) & ~(size_t)1) + 2 * px; /* depth 2-aligned */
     planes = malloc(rec);
-    if (!dist || !chroma || !lum || !ray_ok || !lw || !w.range || !w.coef ||
-        !w.factor || !planes) {
+    if (!dist[0] || !dist[1] || !chroma[0] || !chroma[1] || !lum[0] ||
+        !lum[1] || !ray_ok || !lw || !w.range || !w.coef || !w.factor ||
+        !planes) {
         msg(err, cap, "out of memory (%ux%u, %u lights)", size, size,
             r.light_count);
         goto out;
@@ -615,12 +721,17 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
             ray_ok[(size_t)j * size + i] =
                 (uint8_t)rig_parabolic_ray(r.extent, size, size, i, j, d);
         }
-    w.dist = dist;
-    w.chroma = chroma;
-    w.lum = lum;
     w.ray_ok = ray_ok;
     if (!cfg->two_pass && spool_open(&sp, dir, r.camera_count, rec, err, cap))
         goto out;
+    job.cfg = cfg;
+    job.r = &r;
+    job.w = &w;
+    job.sp = &sp;
+    job.st = st;
+    job.planes = planes;
+    job.px = px;
+    job.rec = rec;
 
     if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
         goto out;
@@ -692,67 +803,55 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
             st->t_writer += now() - t;
             if (!wr)
                 goto out;
+            job.wr = wr;
         }
-        for (c = 0; c < r.camera_count; c++) {
-            int render = pass == 1 || cfg->two_pass;
+        for (c = 0; c <= r.camera_count; c++) {
+            int render = c < r.camera_count && (pass == 1 || cfg->two_pass);
+            b = (int)(c & 1);
             if (render) {
                 t = now();
-                if (render_camera(g, &r, c, lw, dist, chroma, lum, err, cap) != 0)
+                if (render_camera(g, &r, c, lw, dist[b], chroma[b], lum[b], err,
+                                  cap) != 0)
                     goto out;
                 st->t_render += now() - t;
-                t = now();
-                run_rows(&w, 1);
-                if (w.oom) {
-                    msg(err, cap, "out of memory");
+            }
+            if (job_running) { /* camera c - 1 */
+                pthread_join(job_thread, NULL);
+                job_running = 0;
+                if (job.rc != 0) {
+                    msg(err, cap, "%s", job.err);
                     goto out;
                 }
-                st->t_fit += now() - t;
+                if (cfg->progress)
+                    cfg->progress(cfg->user, pass, c, r.camera_count);
             }
-            if (pass == 1) {
-                t = now();
-                choose_params(&w, &r.cams[c], &st->clamped_planes);
-                st->t_quant += now() - t;
-                for (th = 0; th < w.nthreads; th++) {
-                    sum_f += w.err_fit[th];
-                    st->foreground += w.fg[th];
-                }
-            }
-            if ((pass == 1 && !cfg->two_pass) || (pass == 2 && cfg->two_pass)) {
-                t = now();
-                use_params(&w, &r.cams[c]);
-                run_rows(&w, 2);
-                if (w.oom) {
-                    msg(err, cap, "out of memory");
+            if (c == r.camera_count)
+                break;
+            job.c = c;
+            job.pass = pass;
+            job.render = render;
+            w.dist = dist[b];
+            w.chroma = chroma[b];
+            w.lum = lum[b];
+            if (!render) { /* nothing to overlap with */
+                camera_cpu(&job);
+                if (job.rc != 0) {
+                    msg(err, cap, "%s", job.err);
                     goto out;
                 }
-                for (th = 0; th < w.nthreads; th++)
-                    sum_q += w.err_q[th];
-                st->t_quant += now() - t;
-            }
-            if (pass == 1 && !cfg->two_pass) {
-                t = now();
-                if (spool_put(&sp, c, planes, rec, err, cap) != 0)
-                    goto out;
-                st->t_spool += now() - t;
-            }
-            if (pass == 2) {
-                if (!cfg->two_pass) {
-                    t = now();
-                    if (spool_get(&sp, c, planes, rec, err, cap) != 0)
-                        goto out;
-                    st->t_spool += now() - t;
-                }
-                t = now();
-                if (ptlfw_add_camera(wr, w.lumf, w.lumb, w.chrm, w.depth, err,
-                                     cap) != 0) {
-                    st->t_writer += now() - t;
+                if (cfg->progress)
+                    cfg->progress(cfg->user, pass, c + 1, r.camera_count);
+            } else if (pthread_create(&job_thread, NULL, camera_cpu, &job) == 0) {
+                job_running = 1;
+            } else {
+                camera_cpu(&job); /* no thread: do it here */
+                if (job.rc != 0) {
+                    msg(err, cap, "%s", job.err);
                     goto out;
                 }
-                st->t_writer += now() - t;
-                st->raw_bytes += 17 * px;
+                if (cfg->progress)
+                    cfg->progress(cfg->user, pass, c + 1, r.camera_count);
             }
-            if (cfg->progress)
-                cfg->progress(cfg->user, pass, c + 1, r.camera_count);
         }
     }
     st->file_size = ptlfw_bytes_written(wr);
@@ -767,14 +866,16 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     st->size = size;
     st->pixels = (uint64_t)r.camera_count * px;
     st->spool_bytes = sp.end;
-    if (st->foreground) {
-        double cnt = (double)st->foreground * r.light_count;
-        st->rms_fit = sqrt(sum_f / cnt) * 255;
-        st->rms_quant = sqrt(sum_q / cnt) * 255;
+    if (job.n_err) {
+        double cnt = (double)job.n_err * r.light_count;
+        st->rms_fit = sqrt(job.sum_f / cnt) * 255;
+        st->rms_quant = sqrt(job.sum_q / cnt) * 255;
     }
     st->seconds = now() - t0;
     rc = 0;
 out:
+    if (job_running)
+        pthread_join(job_thread, NULL);
     if (wr)
         ptlfw_abort(wr);
     if (g)
@@ -782,9 +883,11 @@ out:
     if (have_ctx)
         gl_context_free(&ctx);
     spool_close(&sp);
-    free(dist);
-    free(chroma);
-    free(lum);
+    for (b = 0; b < 2; b++) {
+        free(dist[b]);
+        free(chroma[b]);
+        free(lum[b]);
+    }
     free(ray_ok);
     free(lw);
     free(w.range);

@@ -76,11 +76,14 @@ void acquire_config_default(acquire_config *c);
 typedef struct acquire_stats {
     uint32_t cameras, lights, size;
     uint64_t file_size, pixels, foreground;
-    double rms_fit;    /* float fit vs renders, luminance bytes (1.0 = 255) */
+    double rms_fit;    /* float fit vs renders, luminance bytes (1.0 = 255),
+                          over a lattice of a quarter of the pixels */
     double rms_quant;  /* after quantisation, same unit, relight's rule */
     uint32_t clamped_planes;
     /* seconds: GL (render), CPU fit, quantisation (+ depth codes),
-     * writer (zstd + pwrite), finish (header, fsync, rename) */
+     * spool (zstd 1, pwrite, read back), writer (zstd + pwrite), finish
+     * (header, fsync, rename). The CPU stages of a camera run while the
+     * next camera renders, so they overlap t_render. */
     double t_render, t_fit, t_quant, t_spool, t_writer, t_finish, t_setup,
         seconds;
     uint64_t raw_bytes;        /* bytes of planes handed to the writer */
