@@ -91,6 +91,95 @@ static void test_quad_perspective(void **state)
     material_free(&mat);
 }
 
+/* The real coin PTM (HP LRGB, 500x500) on the head-on quad, zoomed in so
+ * that texels are magnified (level 0): colour = L(l) * C bilinearly at
+ * each pixel's UV, the coin upright (file row 0 at the bottom). */
+static void test_real_ptm(void **state)
+{
+    static float rgb[W * W * 3];
+    static uint8_t got[W * W * 3], want[W * W * 3];
+    char path[1200], err[2048];
+    const char *sh = getenv("PTLF_SHARED");
+    render_session s;
+    render_mesh_params p;
+    mesh m;
+    material mat;
+    double h, db, rms = 0, ty, lx, ly, ln;
+    uint32_t i, j, tw;
+    (void)state;
+    snprintf(path, sizeof path, "%s/data/ptm/Athenian_Tetradrachma_Obv.ptm",
+             sh ? sh : "../shared");
+    if (access(path, R_OK) != 0)
+        snprintf(path, sizeof path,
+                 "/work/shared/data/ptm/Athenian_Tetradrachma_Obv.ptm");
+    if (access(path, R_OK) != 0) {
+        printf("  (skipped: no real PTM; set PTLF_SHARED to the folder holding "
+               "data/ptm)\n");
+        return;
+    }
+    ta_env();
+    assert_int_equal(material_load(path, &mat, err, sizeof err), 0);
+    assert_int_equal(mat.width, 500);
+    tw = mat.width;
+    assert_int_equal(mesh_builtin_quad(&m, 2, err, sizeof err), 0);
+    assert_int_equal(mesh_prepare(&m, NULL, err, sizeof err), 0);
+    h = fabs(m.pos[0][0]);
+    render_mesh_defaults(&p);
+    p.width = p.height = W;
+    p.fov_deg = 5;
+    p.gl.specular = 0;
+    p.light[0] = -0.3;
+    p.light[1] = 0.4;
+    p.light[2] = 1;
+    ln = sqrt(0.09 + 0.16 + 1);
+    lx = -0.3 / ln;
+    ly = 0.4 / ln;
+    assert_int_equal(render_session_init(&s, &m, &mat, &p.gl, 2, err, sizeof err), 0);
+    assert_int_equal(render_session_perspective(&s, &p, got, rgb, err, sizeof err), 0);
+    ty = tan(p.fov_deg * PI / 360);
+    for (j = 0; j < W; j++)
+        for (i = 0; i < W; i++) {
+            double x = 3 * (2.0 * (i + 0.5) / W - 1) * ty,
+                   y = 3 * (1 - 2.0 * (j + 0.5) / W) * ty;
+            double u = (x / h + 1) / 2, v = (y / h + 1) / 2, a[6], L = 0, fx, fy;
+            size_t q = (size_t)j * W + i;
+            int k;
+            /* bilinear at level 0 of a tw x tw texture, v up */
+            fx = u * tw - 0.5;
+            fy = v * tw - 0.5;
+            for (k = 0; k < 9; k++) {
+                long x0 = (long)floor(fx), y0 = (long)floor(fy);
+                double ax = fx - x0, ay = fy - y0, r = 0;
+                const float *pl = k < 6 ? mat.coef + (size_t)k * tw * tw
+                                        : mat.chroma + (size_t)(k - 6) * tw * tw;
+                int di, dj;
+                for (dj = 0; dj < 2; dj++)
+                    for (di = 0; di < 2; di++) {
+                        long xx = x0 + di, yy = y0 + dj;
+                        r += (di ? ax : 1 - ax) * (dj ? ay : 1 - ay) *
+                             pl[(size_t)(tw - 1 - yy) * tw + (size_t)xx];
+                    }
+                if (k < 6)
+                    a[k] = r;
+                else {
+                    double c;
+                    if (k == 6) {
+                        L = fmax(0, ptm_eval(a, lx, ly));
+                    }
+                    c = floor(255 * L * r + 0.5);
+                    want[3 * q + (k - 6)] = (uint8_t)(c > 255 ? 255 : c);
+                }
+            }
+        }
+    db = ta_psnr(got, want, NULL, W * W, &rms);
+    printf("  real coin PTM (500x500 LRGB) on the quad, zoomed to magnify: "
+           "PSNR %.1f dB (rms %.2f) against the file's PTM\n", db, rms);
+    assert_true(db > 45);
+    render_session_free(&s);
+    mesh_free(&m);
+    material_free(&mat);
+}
+
 /* A uniform texture: a5 only, white. */
 static void flat_material(material *mat, double a5)
 {
@@ -311,6 +400,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_quad_perspective),
+        cmocka_unit_test(test_real_ptm),
         cmocka_unit_test(test_cast_shadow),
         cmocka_unit_test(test_specular_estimate),
         cmocka_unit_test(test_cli),
