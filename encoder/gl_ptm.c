@@ -454,8 +454,13 @@ static int upload_material(gl_ptm *r, const material *mat, char *err,
                 memcpy(buf + dst, v, sizeof v);
             }
         glBindTexture(GL_TEXTURE_2D, r->tex[t]);
-        glTexStorage2D(GL_TEXTURE_2D, (GLsizei)levels, GL_RGBA32F, (GLsizei)w,
-                       (GLsizei)h);
+        /* coefficients and colour in float, so that the renderer is exact
+         * (the head-on tests agree to 85-99 dB), half floats (about 60 dB)
+         * for textures over 2 Mtexels and for the §4.2 normal, to bound
+         * the memory (56 bytes a texel in float, with mipmaps 75) */
+        glTexStorage2D(GL_TEXTURE_2D, (GLsizei)levels,
+                       t == 3 || px > ((size_t)1 << 21) ? GL_RGBA16F : GL_RGBA32F,
+                       (GLsizei)w, (GLsizei)h);
         glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, (GLsizei)w, (GLsizei)h, GL_RGBA,
                         GL_FLOAT, buf);
         glGenerateMipmap(GL_TEXTURE_2D);

@@ -36,6 +36,13 @@
  *   shadow L *= visibility from an orthographic shadow map along l
  *          (hardware 2x2 PCF, normal offset), unless shadows are off;
  *   colour = L * chroma.
+ *
+ * Textures: coefficients and chromaticity as RGBA32F (half floats beyond
+ * 2 Mtexels, and for the §4.2 normal always), trilinear. Shadow maps: one
+ * DEPTH32F atlas per lighting pass (up to 32 tiles of shadow_size), an
+ * orthographic view of the object's bounding sphere along each light.
+ * Setting PTLF_GL_PROFILE in the environment prints the time of the
+ * shadow-map and lighting passes (with a glFinish each) to stderr.
  */
 #ifndef PTLF_GL_PTM_H
 #define PTLF_GL_PTM_H
