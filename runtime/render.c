@@ -471,13 +471,17 @@ static uint32_t depth_at(const ptlf_planes *p, int64_t x, int64_t y)
     return (uint32_t)p->depth_le[2 * q] | (uint32_t)p->depth_le[2 * q + 1] << 8;
 }
 
-/* Bilinear depth (q16 distance) at image position (q8), background
- * samples left out; NO_SURFACE when all four are background. */
-static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
-                            int64_t py)
+/* The four bilinear taps around image position (q8), clamped to the
+ * image: pixel index q[i] and weight w[i] (q16, summing to 65536) of the
+ * foreground ones (background taps get weight 0). Returns the weight sum,
+ * or 0 when the nearest tap is background: leaving background out of the
+ * blend must not grow the object beyond its silhouette. */
+static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
+                     int64_t py, size_t q[4], uint32_t w[4])
 {
-    int64_t x0, y0, fx, fy, acc = 0, wsum = 0;
-    int dx, dy;
+    int64_t x0, y0, fx, fy;
+    uint32_t wsum = 0;
+    int i;
     if (px < 0)
         px = 0;
     if (py < 0)
@@ -486,32 +490,41 @@ static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
     y0 = py >> 8;
     fx = px & 255;
     fy = py & 255;
-    for (dy = 0; dy < 2; dy++)
-        for (dx = 0; dx < 2; dx++) {
-            int64_t xs = x0 + dx, ys = y0 + dy;
-            int64_t wgt = (dx ? fx : 256 - fx) * (dy ? fy : 256 - fy);
-            uint32_t code;
-            if (xs >= (int64_t)c->w)
-                xs = c->w - 1;
-            if (ys >= (int64_t)c->h)
-                ys = c->h - 1;
-            code = depth_at(p, xs, ys);
-            if (code == PTLF_DEPTH_NONE || wgt == 0)
-                continue;
-            acc += wgt * code;
-            wsum += wgt;
+    for (i = 0; i < 4; i++) {
+        int dx = i & 1, dy = i >> 1;
+        int64_t xs = x0 + dx, ys = y0 + dy;
+        if (xs >= (int64_t)c->w)
+            xs = c->w - 1;
+        if (ys >= (int64_t)c->h)
+            ys = c->h - 1;
+        q[i] = (size_t)ys * c->w + (size_t)xs;
+        w[i] = (uint32_t)((dx ? fx : 256 - fx) * (dy ? fy : 256 - fy));
+        if (depth_at(p, xs, ys) == PTLF_DEPTH_NONE) {
+            /* the nearest tap decides the silhouette */
+            if (dx == (fx >= 128) && dy == (fy >= 128))
+                return 0;
+            w[i] = 0;
         }
-    /* The silhouette is where the nearest sample is background: leaving
-     * background samples out of the blend must not grow the object. */
-    {
-        int64_t xn = x0 + (fx >= 128), yn = y0 + (fy >= 128);
-        if (xn >= (int64_t)c->w)
-            xn = c->w - 1;
-        if (yn >= (int64_t)c->h)
-            yn = c->h - 1;
-        if (wsum == 0 || depth_at(p, xn, yn) == PTLF_DEPTH_NONE)
-            return NO_SURFACE;
+        wsum += w[i];
     }
+    return wsum;
+}
+
+/* Bilinear depth (q16 distance) at image position (q8), background
+ * samples left out; NO_SURFACE past the silhouette. */
+static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
+                            int64_t py)
+{
+    size_t q[4];
+    uint32_t w[4], wsum = taps(c, p, px, py, q, w);
+    int64_t acc = 0;
+    int i;
+    if (wsum == 0)
+        return NO_SURFACE;
+    for (i = 0; i < 4; i++)
+        if (w[i])
+            acc += (int64_t)w[i] * (uint32_t)(p->depth_le[2 * q[i]] |
+                                              p->depth_le[2 * q[i] + 1] << 8);
     /* near + span * code / 65534: the weights sum to 2^16 unless a sample
      * was background (at silhouettes only) */
     acc = wsum == 65536 ? acc >> 8 : (acc << 8) / wsum; /* code, q8 */
@@ -611,37 +624,19 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
 static int32_t relight_at(const rslot *s, const rcam *c, int64_t px,
                           int64_t py, uint32_t rgb[3])
 {
-    int64_t x0, y0, fx, fy;
-    uint32_t acc[3] = {0, 0, 0}, wsum = 0;
-    int dx, dy, k;
-    if (px < 0)
-        px = 0;
-    if (py < 0)
-        py = 0;
-    x0 = px >> 8;
-    y0 = py >> 8;
-    fx = px & 255;
-    fy = py & 255;
-    for (dy = 0; dy < 2; dy++)
-        for (dx = 0; dx < 2; dx++) {
-            int64_t xs = x0 + dx, ys = y0 + dy;
-            uint32_t wgt = (uint32_t)((dx ? fx : 256 - fx) * (dy ? fy : 256 - fy));
-            uint32_t o[3];
-            size_t q;
-            if (xs >= (int64_t)c->w)
-                xs = c->w - 1;
-            if (ys >= (int64_t)c->h)
-                ys = c->h - 1;
-            if (wgt == 0 || depth_at(&s->planes, xs, ys) == PTLF_DEPTH_NONE)
-                continue;
-            q = (size_t)ys * c->w + (size_t)xs;
-            ptlf_relight_pixel(&s->setup, &s->planes, q, o);
-            for (k = 0; k < 3; k++)
-                acc[k] += wgt * o[k];
-            wsum += wgt;
-        }
+    size_t q[4];
+    uint32_t w[4], acc[3] = {0, 0, 0}, wsum = taps(c, &s->planes, px, py, q, w);
+    int i, k;
     if (wsum == 0)
         return 0;
+    for (i = 0; i < 4; i++) {
+        uint32_t o[3];
+        if (!w[i])
+            continue;
+        ptlf_relight_pixel(&s->setup, &s->planes, q[i], o);
+        for (k = 0; k < 3; k++)
+            acc[k] += w[i] * o[k];
+    }
     for (k = 0; k < 3; k++)
         rgb[k] = (acc[k] + wsum / 2) / wsum;
     return (int32_t)wsum;
