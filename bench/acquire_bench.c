@@ -11,7 +11,9 @@
  *     42 and 162 cameras at 256x256 with 12 lights: flat in the camera
  *     count.
  * Each run is its own process (llvmpipe's thread count and ru_maxrss are
- * per process). The writer compresses and writes in one call, so the
+ * per process). Stage times are busy times: a camera's fit, quantisation
+ * and spooling run while the next camera renders, so they overlap the
+ * render time and the stages add up to more than the total. The writer compresses and writes in one call, so the
  * write share is measured separately: the same number of bytes written
  * and fsync'ed to a scratch file in the same directory; compress is the
  * rest of the writer's and the spool's time.
@@ -168,7 +170,9 @@ int main(int argc, char **argv)
     int i, quick = argc > 1 && !strcmp(argv[1], "--quick");
     setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
     printf("acquisition of the built-in scene (torus, 16384 triangles, "
-           "brick-relief PTM 256x256), %d threads, zstd 6, load %.1f\n",
+           "brick-relief PTM 256x256), %d threads, zstd 6, load %.1f\n"
+           "(stage times are busy times; fit, quantise and compress overlap "
+           "the next camera's render)\n",
            threads, loadavg());
     if (run(12, 12, 512, threads, dir, &r12) != 0)
         return 1;
