@@ -124,7 +124,7 @@ int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
     r->camera_count = r->cam_sphere.vertex_count;
     r->light_count = n;
     r->size = c->size;
-    r->radius = c->camera_radius;
+    r->camera_radius = c->camera_radius;
     r->object_radius = object_radius;
     r->cams = calloc(r->camera_count, sizeof *r->cams);
     r->frame = calloc(r->camera_count, sizeof *r->frame);
@@ -162,10 +162,10 @@ int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
         r->lght[i].use = r->fit.use[i];
     r->tau_q14 = (uint16_t)lround(c->tau * 16384);
     r->tau = r->tau_q14 / 16384.0;
-    r->extent = rig_extent(object_radius, r->radius, RIG_FILL);
-    rig_depth_bracket(object_radius, r->radius, &r->near, &r->far);
+    r->extent = rig_extent(object_radius, r->camera_radius, RIG_FILL);
+    rig_depth_bracket(object_radius, r->camera_radius, &r->near, &r->far);
     for (i = 0; i < r->camera_count; i++)
-        rig_camera_record(&r->cams[i], r->cam_sphere.v[i], r->radius, r->extent,
+        rig_camera_record(&r->cams[i], r->cam_sphere.v[i], r->camera_radius, r->extent,
                           r->size, r->near, r->far, r->frame[i]);
     return 0;
 fail:
@@ -760,7 +760,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                      "front/back PTMs by SVD pseudo-inverse, seam margin "
                      "%.2f, tau %.3f; per-camera plane quantisation; UVs %s, "
                      "texture scale %g",
-                     r.camera_count, r.cam_sphere.level, r.radius, r.light_count,
+                     r.camera_count, r.cam_sphere.level, r.camera_radius, r.light_count,
                      size, size, r.extent, r.near, r.far,
                      go.specular ? "on" : "off", go.exponent,
                      go.shadows ? "on" : "off", go.shadow_size,

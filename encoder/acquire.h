@@ -101,7 +101,7 @@ typedef struct acq_rig {
     ptlfw_light *lght;
     ptm_hemi_fit fit;
     uint16_t tau_q14;
-    double tau, extent, near, far, radius, object_radius;
+    double tau, extent, near, far, camera_radius, object_radius;
 } acq_rig;
 
 int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
