@@ -114,12 +114,17 @@ int lp_parse(const char *text, size_t len, const char *dir, lp_file *lp,
         }
         *p = 0;
         name = line;
-        n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        /* Scale by the largest component first: the squares of huge
+         * components would overflow to infinity. */
+        n = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
         if (!(n > 1e-6)) {
             snprintf(err, cap, "line %u: light direction is zero", lineno);
             lp_free(lp);
             return -1;
         }
+        for (k = 0; k < 3; k++)
+            v[k] /= n;
+        n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         for (k = 0; k < 3; k++)
             lp->dir[i][k] = v[k] / n;
         {
