@@ -4,6 +4,7 @@
  * and a brute-force ray test.
  */
 #include "mesh.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -12,16 +13,6 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 int mesh_alloc(mesh *m, uint32_t vertices, uint32_t triangles, int normals,
                int uvs)

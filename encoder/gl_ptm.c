@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "gl_ptm.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -34,23 +35,6 @@ struct gl_ptm {
     float *readbuf; /* 4 * w * h */
     double seconds;
 };
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 void gl_ptm_options_default(gl_ptm_options *o)
 {

@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "hp_ptm.h"
+#include "diag.h"
 
 #include <errno.h>
 #include <math.h>
@@ -20,16 +21,6 @@
 #include "atomic_file.h"
 
 #define MAX_HEADER 65536 /* a real header is ~100 bytes; JPEG adds 8 lines */
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 typedef struct cursor {
     const uint8_t *p;

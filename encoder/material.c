@@ -4,6 +4,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "material.h"
+#include "diag.h"
 
 #include <errno.h>
 #include <pthread.h>
@@ -18,16 +19,6 @@
 #include "quantize.h"
 
 #define PI 3.14159265358979323846
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 void material_free(material *m)
 {

@@ -25,6 +25,7 @@
  * texture is exactly what an 8-bit LRGB PTM file would hold.
  */
 #include "material.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -35,16 +36,6 @@
 #include "ptm_fit.h"
 
 #define PI 3.14159265358979323846
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 #define COURSES 4
 #define BRICKS 2 /* per course */

@@ -9,6 +9,7 @@
  * `--ptm-scale` multiplies both.
  */
 #include "mesh.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -17,16 +18,6 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 int mesh_uv_mode_parse(const char *name)
 {

@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "ptm_convert.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -11,16 +12,6 @@
 #include <string.h>
 
 #include "quantize.h"
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 static void init_camera(ptlf_camera *c, uint32_t w, uint32_t h)
 {

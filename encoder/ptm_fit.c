@@ -2,22 +2,13 @@
  * ptm_fit.c - see ptm_fit.h. M = U S V^T (thin SVD), M+ = V S^-1 U^T.
  */
 #include "ptm_fit.h"
+#include "diag.h"
 
 #include <lapacke.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 void ptm_monomials(double lx, double ly, double m[6])
 {

@@ -2,22 +2,13 @@
  * render_mesh.c - see render_mesh.h.
  */
 #include "render_mesh.h"
+#include "diag.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 void scene_source_default(scene_source *s)
 {

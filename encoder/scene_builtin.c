@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "scene_builtin.h"
+#include "diag.h"
 
 #include <errno.h>
 #include <math.h>
@@ -17,16 +18,6 @@
 #include "quantize.h"
 
 #define PI 3.14159265358979323846
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 static double dot3(const double a[3], const double b[3])
 {

@@ -4,6 +4,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "writer.h"
+#include "diag.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -28,16 +29,6 @@ struct ptlfw_writer {
     uint8_t *scratch[2];
     size_t scratch_cap;
 };
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    if (!err || !cap)
-        return;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 static void put16(uint8_t *p, uint32_t v)
 {

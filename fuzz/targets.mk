@@ -7,7 +7,7 @@
 FUZZ_TARGET_SECONDS ?= 60
 FUZZ_XSAN := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 FUZZ_XFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Iruntime -Iencoder -Ifuzz
-FUZZ_PARSER_SRC := encoder/hp_ptm.c encoder/ptm_convert.c encoder/quantize.c \
+FUZZ_PARSER_SRC := encoder/hp_ptm.c encoder/ptm_convert.c encoder/quantize.c encoder/diag.c \
                    encoder/atomic_file.c encoder/writer.c
 FUZZ_XDEPS := $(RT_SRC) $(wildcard runtime/*.h) fuzz/fuzz_common.c fuzz/fuzz_common.h \
               fuzz/targets.mk $(FUZZ_PARSER_SRC)
@@ -32,7 +32,7 @@ fuzz_x_seeds_render := $(wildcard tests/conformance/valid tests/crashers/render)
 fuzz_x_seeds_ptm := $(wildcard fuzz/corpus-ptm tests/crashers/ptm)
 fuzz_x_seeds_lp := $(wildcard fuzz/corpus-lp tests/crashers/lp)
 fuzz_x_src_mesh := fuzz/fuzz_mesh.c
-fuzz_x_extra_mesh = encoder/acquire_mesh.c encoder/mesh_uv.c encoder/mesh_obj_check.c encoder/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
+fuzz_x_extra_mesh = encoder/acquire_mesh.c encoder/mesh_uv.c encoder/diag.c encoder/mesh_obj_check.c encoder/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
 fuzz_x_seeds_mesh := $(wildcard fuzz/corpus-mesh tests/crashers/mesh)
 
 # The draco shim is C++: compiled with the matching C++ compiler and the

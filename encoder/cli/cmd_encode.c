@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "acquire.h"
+#include "diag.h"
 #include "commands.h"
 #include "render_mesh.h"
 
@@ -69,13 +70,6 @@ typedef struct progress_state {
     int last_pass;
     double t0, t_pass, pass1;
 } progress_state;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* A bar over both passes with an ETA, on a terminal only; otherwise one
  * line per pass. Pass 1 carries the rendering; with the spool pass 2 only

@@ -10,19 +10,13 @@
 #include <time.h>
 
 #include "cli_args.h"
+#include "diag.h"
 #include "commands.h"
 #include "open_container.h"
 #include "gif_out.h"
 #include "png_out.h"
 #include "view_setup.h"
 
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + t.tv_nsec * 1e-9;
-}
 
 static int usage(void)
 {
