@@ -7,4 +7,9 @@
 /* "X,Y,Z" of finite numbers into v; 0, or -1 when malformed. */
 int parse_vec3(const char *s, double v[3]);
 
+/* A number in [lo, hi]; otherwise prints "ptlf CMD: OPT 'S': expected a
+ * number LO..HI" and returns -1. */
+int cli_parse_num(const char *cmd, const char *opt, const char *s, double lo,
+                  double hi, double *out);
+
 #endif

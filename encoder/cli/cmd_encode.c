@@ -13,7 +13,9 @@
 
 #include "acquire.h"
 #include "diag.h"
+#include "cli_args.h"
 #include "commands.h"
+#include "scene_args.h"
 #include "render_mesh.h"
 
 static void usage(FILE *f)
@@ -52,17 +54,7 @@ static void usage(FILE *f)
 static int parse_num(const char *opt, const char *s, double lo, double hi,
                      double *out)
 {
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(s, &end);
-    if (errno || end == s || *end || !(v >= lo && v <= hi)) {
-        fprintf(stderr, "ptlf encode: %s '%s': expected a number %g..%g\n", opt,
-                s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
+    return cli_parse_num("encode", opt, s, lo, hi, out);
 }
 
 typedef struct progress_state {
@@ -149,26 +141,12 @@ int cmd_encode(int argc, char **argv)
             quiet = 1;
             continue;
         }
-        if (!strcmp(a, "--no-shadows")) {
-            cfg.gl.shadows = 0;
-            continue;
-        }
         if (!strcmp(a, "--two-pass")) {
             cfg.two_pass = 1;
             continue;
         }
-        if (!strcmp(a, "--no-specular")) {
-            cfg.gl.specular = 0;
+        if (scene_flag(a, &src, &cfg.gl))
             continue;
-        }
-        if (!strcmp(a, "--force-uv")) {
-            src.prep.force_uv = 1;
-            continue;
-        }
-        if (!strcmp(a, "--flip-v")) {
-            src.prep.flip_v = 1;
-            continue;
-        }
         if (a[0] != '-') {
             if (src.mesh_path) {
                 fprintf(stderr, "ptlf encode: more than one mesh ('%s', '%s')\n",
@@ -178,12 +156,10 @@ int cmd_encode(int argc, char **argv)
             src.mesh_path = a;
             continue;
         }
-        if (strcmp(a, "-o") && strcmp(a, "--output") && strcmp(a, "--ptm") &&
+        if (!scene_takes_value(a) && strcmp(a, "-o") && strcmp(a, "--output") &&
             strcmp(a, "--cameras") && strcmp(a, "--lights") &&
             strcmp(a, "--lights-file") && strcmp(a, "--size") &&
-            strcmp(a, "--uv") && strcmp(a, "--ptm-scale") &&
-            strcmp(a, "--shadow-size") && strcmp(a, "--exponent") &&
-            strcmp(a, "--texture-size") && strcmp(a, "--zstd") &&
+            strcmp(a, "--zstd") &&
             strcmp(a, "--threads")) {
             fprintf(stderr, "ptlf encode: unknown option '%s'\n", a);
             usage(stderr);
@@ -194,20 +170,13 @@ int cmd_encode(int argc, char **argv)
             return 2;
         }
         i++;
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+        if (scene_takes_value(a)) {
+            if (scene_value("encode", a, val, 0, &src, &cfg.gl))
+                return 2;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
             out = val;
-        } else if (!strcmp(a, "--ptm")) {
-            src.ptm_path = val;
         } else if (!strcmp(a, "--lights-file")) {
             lights_file = val;
-        } else if (!strcmp(a, "--uv")) {
-            int mode = mesh_uv_mode_parse(val);
-            if (mode < 0 || mode == MESH_UV_FILE) {
-                fprintf(stderr, "ptlf encode: --uv '%s': expected spherical, "
-                                "cylindrical or box\n", val);
-                return 2;
-            }
-            src.prep.uv = (mesh_uv_mode)mode;
         } else {
             if (parse_num(a, val, -1e9, 1e9, &v))
                 return 2;
@@ -230,20 +199,6 @@ int cmd_encode(int argc, char **argv)
                 if (parse_num(a, val, 8, 4096, &v) || v != floor(v))
                     return 2;
                 cfg.size = (uint32_t)v;
-            } else if (!strcmp(a, "--ptm-scale")) {
-                if (parse_num(a, val, 1e-3, 1e3, &cfg.gl.uv_scale))
-                    return 2;
-            } else if (!strcmp(a, "--shadow-size")) {
-                if (parse_num(a, val, 16, 8192, &v))
-                    return 2;
-                cfg.gl.shadow_size = (uint32_t)v;
-            } else if (!strcmp(a, "--exponent")) {
-                if (parse_num(a, val, 1, 1000, &cfg.gl.exponent))
-                    return 2;
-            } else if (!strcmp(a, "--texture-size")) {
-                if (parse_num(a, val, 16, 2048, &v))
-                    return 2;
-                src.builtin_texture_size = (uint32_t)v;
             } else if (!strcmp(a, "--zstd")) {
                 if (parse_num(a, val, 0, 22, &v))
                     return 2;

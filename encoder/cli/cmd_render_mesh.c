@@ -10,7 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_args.h"
 #include "commands.h"
+#include "scene_args.h"
 #include "png_out.h"
 #include "render_mesh.h"
 
@@ -76,17 +78,7 @@ bad:
 static int parse_num(const char *opt, const char *s, double lo, double hi,
                      double *out)
 {
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(s, &end);
-    if (errno || end == s || *end || !(v >= lo && v <= hi)) {
-        fprintf(stderr, "ptlf render-mesh: %s '%s': expected a number %g..%g\n",
-                opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
+    return cli_parse_num("render-mesh", opt, s, lo, hi, out);
 }
 
 static int parse_size(const char *s, uint32_t *w, uint32_t *h)
@@ -138,22 +130,8 @@ int cmd_render_mesh(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        if (!strcmp(a, "--no-shadows")) {
-            p.gl.shadows = 0;
+        if (scene_flag(a, &src, &p.gl))
             continue;
-        }
-        if (!strcmp(a, "--no-specular")) {
-            p.gl.specular = 0;
-            continue;
-        }
-        if (!strcmp(a, "--force-uv")) {
-            src.prep.force_uv = 1;
-            continue;
-        }
-        if (!strcmp(a, "--flip-v")) {
-            src.prep.flip_v = 1;
-            continue;
-        }
         if (a[0] != '-') {
             if (src.mesh_path) {
                 fprintf(stderr, "ptlf render-mesh: more than one mesh ('%s', "
@@ -163,12 +141,10 @@ int cmd_render_mesh(int argc, char **argv)
             src.mesh_path = a;
             continue;
         }
-        if (strcmp(a, "-o") && strcmp(a, "--output") && strcmp(a, "--ptm") &&
+        if (!scene_takes_value(a) && strcmp(a, "-o") && strcmp(a, "--output") &&
             strcmp(a, "--eye") && strcmp(a, "--target") && strcmp(a, "--up") &&
             strcmp(a, "--fov") && strcmp(a, "--light") && strcmp(a, "--size") &&
-            strcmp(a, "--uv") && strcmp(a, "--ptm-scale") &&
-            strcmp(a, "--shadow-size") && strcmp(a, "--exponent") &&
-            strcmp(a, "--texture-size") && strcmp(a, "--threads")) {
+            strcmp(a, "--threads")) {
             fprintf(stderr, "ptlf render-mesh: unknown option '%s'\n", a);
             usage(stderr);
             return 2;
@@ -178,10 +154,11 @@ int cmd_render_mesh(int argc, char **argv)
             return 2;
         }
         i++;
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+        if (scene_takes_value(a)) {
+            if (scene_value("render-mesh", a, val, 1, &src, &p.gl))
+                return 2;
+        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
             out = val;
-        } else if (!strcmp(a, "--ptm")) {
-            src.ptm_path = val;
         } else if (!strcmp(a, "--eye")) {
             if (parse_vec(a, val, p.eye))
                 return 2;
@@ -200,28 +177,6 @@ int cmd_render_mesh(int argc, char **argv)
         } else if (!strcmp(a, "--size")) {
             if (parse_size(val, &p.width, &p.height))
                 return 2;
-        } else if (!strcmp(a, "--uv")) {
-            int mode = mesh_uv_mode_parse(val);
-            if (mode < 0) {
-                fprintf(stderr, "ptlf render-mesh: --uv '%s': expected "
-                                "spherical, cylindrical or box\n", val);
-                return 2;
-            }
-            src.prep.uv = (mesh_uv_mode)mode;
-        } else if (!strcmp(a, "--ptm-scale")) {
-            if (parse_num(a, val, 1e-3, 1e3, &p.gl.uv_scale))
-                return 2;
-        } else if (!strcmp(a, "--shadow-size")) {
-            if (parse_num(a, val, 16, 8192, &v))
-                return 2;
-            p.gl.shadow_size = (uint32_t)v;
-        } else if (!strcmp(a, "--exponent")) {
-            if (parse_num(a, val, 1, 1000, &p.gl.exponent))
-                return 2;
-        } else if (!strcmp(a, "--texture-size")) {
-            if (parse_num(a, val, 16, 2048, &v))
-                return 2;
-            src.builtin_texture_size = (uint32_t)v;
         } else {
             if (parse_num(a, val, 1, 64, &v))
                 return 2;
