@@ -27,45 +27,39 @@ check_dest() {
     fi
 }
 
-# 1. kill -9 at spread-out moments of a ~2 s acquisition.
-for delay in 0.05 0.2 0.4 0.7 1.0 1.3 1.7 2.2 3.0; do
-    cp "$T/old.ptlf" "$T/dest.ptlf"
-    "$PTLF" synth --cameras 42 --size 64 -q -o "$T/dest.ptlf" 2>/dev/null &
-    pid=$!
-    sleep "$delay"
-    kill -9 "$pid" 2>/dev/null
-    wait "$pid" 2>/dev/null
-    check_dest "synth killed after ${delay}s"
-done
-rm -f "$T"/dest.ptlf.tmp.*
-
-# 2. The same for the OSMesa acquisition of the built-in mesh.
-if "$PTLF" encode --help >/dev/null 2>&1; then
-    for delay in 0.1 0.5 1.0 1.8 2.8; do
+# kill_at NAME "DELAYS" CMD...: for each delay, start CMD (which writes
+# $T/dest.ptlf over a copy of the old file), kill -9 it after the delay,
+# and check the destination; then drop the temporaries the kills left.
+kill_at() {
+    name=$1
+    delays=$2
+    shift 2
+    for delay in $delays; do
         cp "$T/old.ptlf" "$T/dest.ptlf"
-        MESA_SHADER_CACHE_DISABLE=true "$PTLF" encode builtin --cameras 12 --lights 12 --size 96 -q -o "$T/dest.ptlf" 2>/dev/null &
+        "$@" 2>/dev/null &
         pid=$!
         sleep "$delay"
         kill -9 "$pid" 2>/dev/null
         wait "$pid" 2>/dev/null
-        check_dest "encode killed after ${delay}s"
+        check_dest "$name killed after ${delay}s"
     done
     rm -f "$T"/dest.ptlf.tmp.*
+}
+
+# 1. kill -9 at spread-out moments of a ~2 s acquisition.
+kill_at synth "0.05 0.2 0.4 0.7 1.0 1.3 1.7 2.2 3.0" \
+    "$PTLF" synth --cameras 42 --size 64 -q -o "$T/dest.ptlf"
+
+# 2. The same for the OSMesa acquisition of the built-in mesh.
+if "$PTLF" encode --help >/dev/null 2>&1; then
+    kill_at encode "0.1 0.5 1.0 1.8 2.8" env MESA_SHADER_CACHE_DISABLE=true \
+        "$PTLF" encode builtin --cameras 12 --lights 12 --size 96 -q -o "$T/dest.ptlf"
 fi
 
 # 3. The same for import of a real PTM, when the data is there.
 PTM=${PTLF_SHARED:-../shared}/data/ptm/Athenian_Tetradrachma_Obv.ptm
 if [ -r "$PTM" ]; then
-    for delay in 0.05 0.3 0.6 0.9 1.2; do
-        cp "$T/old.ptlf" "$T/dest.ptlf"
-        "$PTLF" import "$PTM" -o "$T/dest.ptlf" 2>/dev/null &
-        pid=$!
-        sleep "$delay"
-        kill -9 "$pid" 2>/dev/null
-        wait "$pid" 2>/dev/null
-        check_dest "import killed after ${delay}s"
-    done
-    rm -f "$T"/dest.ptlf.tmp.*
+    kill_at import "0.05 0.3 0.6 0.9 1.2" "$PTLF" import "$PTM" -o "$T/dest.ptlf"
 else
     echo "crash_safety: skipped import kills: $PTM is absent"
 fi
