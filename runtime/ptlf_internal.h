@@ -80,6 +80,12 @@ static inline uint64_t ptlf_isqrt64(uint64_t v)
     return r;
 }
 
+/* n / d truncated toward zero, as C's "/" (arith.c): without libgcc's
+ * 64-bit division on 32-bit builds for size. d != 0 and |d| <= 2^63;
+ * the signed quotient must fit in int64_t (n != INT64_MIN). */
+uint64_t ptlf_udiv64(uint64_t n, uint64_t d);
+int64_t ptlf_sdiv64(int64_t n, int64_t d);
+
 static inline uint64_t ptlf_align64(uint64_t x)
 {
     return (x + 63u) & ~(uint64_t)63u;

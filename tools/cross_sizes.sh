@@ -13,7 +13,7 @@
 #     target the runtime does not meet yet: reported, and held to a ceiling
 #     so that it does not grow while it is worked on).
 #
-# Features: decode = container globals decode crc32c status; relight =
+# Features: decode = container globals decode crc32c status arith; relight =
 # relight; relight_modes = relight_modes; render = render; zstd glue =
 # zstd_glue.
 set -eu
@@ -33,7 +33,7 @@ D, check, target, ceiling = sys.argv[1], sys.argv[2] == "1", int(sys.argv[3]), i
 targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-size"),
            ("aarch64", "aarch64-linux-gnu-size"), ("arm32", "arm-linux-gnueabihf-size"),
            ("ppc", "powerpc-linux-gnu-size")]
-features = [("decode", ["container", "globals", "decode", "crc32c", "status"]),
+features = [("decode", ["container", "globals", "decode", "crc32c", "status", "arith"]),
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
             ("render", ["render"]), ("zstd glue", ["zstd_glue"])]
 failures = []
@@ -60,7 +60,7 @@ for t, tool in targets:
     sizes[t] = obj_sizes(t, tool)
 hdr = "%-22s" % "feature" + "".join("%17s" % t for t, _ in targets)
 print(hdr)
-for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "relight", "render"]),
+for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "arith", "relight", "render"]),
                               ("all", None)]:
     row = "%-22s" % name
     for t, _ in targets:
