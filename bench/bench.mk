@@ -52,6 +52,32 @@ bench-view: $(B)/bench/view_quality
 	@echo "== novel views (runtime -O3 -march=native)"
 	@$(B)/bench/view_quality --views 20 --size 128 --out 256
 
+$(B)/bench/view_speed: bench/view_speed.c bench/bench_views.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
+$(B)/bench/view_speed_generic: bench/view_speed.c bench/bench_views.h $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC) $(ENC_LIBS) -lpthread
+# 512x512 views of 12, 42 and 162 camera light fields (128x128 cameras,
+# raw planes used in place): frames per second on one and two threads,
+# and callgrind instructions per pixel of the generic build.
+VIEW_SPEED_CAMS ?= 12 42 162
+.PHONY: bench-view-speed
+bench: bench-view-speed
+bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic
+	@echo "== novel view speed, 512x512 (runtime -O3 -march=native; callgrind: generic x86-64)"
+	@for n in $(VIEW_SPEED_CAMS); do \
+	  f=$(B)/bench/speed-$$n.ptlf; \
+	  [ -s $$f ] || $(B)/ptlf synth -q --cameras $$n --lights 42 --size 128 --zstd 0 -o $$f || exit 1; \
+	  $(B)/bench/view_speed $$f --size 512 || exit 1; \
+	  if command -v valgrind >/dev/null; then \
+	    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=$(B)/bench/callgrind.view-$$n \
+	      $(B)/bench/view_speed_generic $$f --size 512 --views 20 --callgrind >/dev/null 2>$(B)/bench/callgrind.view-$$n.log || exit 1; \
+	    c=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.view-$$n.log); \
+	    echo "  callgrind: $$(( c / 20 / 1000000 )) M instructions per frame, $$(( c / 20 / 262144 )) per pixel"; \
+	  fi; \
+	done
+
 $(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
 	$(CC) -std=c11 -O2 -Iencoder -Iruntime -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
 

@@ -25,6 +25,7 @@
 #include "ptlf.h"
 #include "scene_builtin.h"
 #include "view_setup.h"
+#include "bench_views.h"
 
 static double now(void)
 {
@@ -225,19 +226,9 @@ int main(int argc, char **argv)
             ptlf_view pv;
             half_job j[2];
             pthread_t th;
-            double t0, az = 0.7 + 2.39996 * v, el = -0.5 + 1.0 * (v % 7) / 6,
-                       laz = 2.0 + 1.7 * v, lel = -0.3 + 0.9 * (v % 5) / 4;
+            double t0;
             uint32_t q;
-            view_params_default(&vp);
-            vp.width = vp.height = out;
-            vp.eye[0] = 3.0 * cos(el) * sin(az);
-            vp.eye[1] = 3.0 * sin(el);
-            vp.eye[2] = 3.0 * cos(el) * cos(az);
-            vp.light[0] = cos(lel) * sin(laz);
-            vp.light[1] = sin(lel);
-            vp.light[2] = cos(lel) * cos(laz);
-            vp.fov_deg = 30;
-            vp.background[0] = vp.background[1] = vp.background[2] = 0;
+            bench_view(v, out, &vp);
             if (view_to_runtime(&vp, &pv, err, sizeof err) != 0)
                 return 1;
             ptlf_render_set_view(&rr[0], &pv);

@@ -27,7 +27,7 @@
 
 #define COORD_LIMIT ((int32_t)1 << 22) /* 64 world units */
 #define MARCH_STEPS 40
-#define BISECT_STEPS 10
+#define BISECT_STEPS 7
 #define REFINE_STEPS 6
 #define NO_SURFACE INT64_MAX
 
@@ -40,6 +40,7 @@ typedef struct rcam {
     int64_t kx, ky;    /* image q8 per unit parabolic coordinate: W/(2e) */
     int64_t u_max;     /* largest |u| (q30) inside the image: e * sqrt(2) */
     int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
+    int32_t eye_c[3];  /* the view's eye in the camera's frame, q16 */
 } rcam;
 
 /* A camera-sphere triangle for Moller-Trumbore: vertex a, edges. */
@@ -382,6 +383,22 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
     r->height = v->height;
     r->tan_q16 = v->tan_half_fov_q16;
     r->pixel_step_q32 = ((int64_t)v->tan_half_fov_q16 << 16) / v->height;
+    {
+        /* The eye in every camera's frame: probes then follow the view ray
+         * with three multiplications instead of a rotation. */
+        rcam *cams = (rcam *)r->cams;
+        uint32_t i;
+        for (i = 0; i < r->camera_count; i++) {
+            int64_t ev[3];
+            for (k = 0; k < 3; k++)
+                ev[k] = (int64_t)v->eye_q16[k] - cams[i].pos[k];
+            for (k = 0; k < 3; k++)
+                cams[i].eye_c[k] = (int32_t)ptlf_asr64(
+                    cams[i].ax[k][0] * ev[0] + cams[i].ax[k][1] * ev[1] +
+                        cams[i].ax[k][2] * ev[2],
+                    30);
+        }
+    }
     r->frame++;
     r->last_tri = 0;
     return PTLF_OK;
@@ -432,42 +449,8 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
     return PTLF_OK;
 }
 
-/* Point x (q16) in camera c: image position (q8) and distance (q16).
- * Returns 0 when x is not in front of the camera's image. */
-static int project(const rcam *c, const int64_t x[3], int64_t *px,
-                   int64_t *py, int64_t *dist)
+static uint32_t depth_at(const ptlf_planes *p, size_t q)
 {
-    int64_t v[3], vc[3], den, r, inv, u, w;
-    int k;
-    for (k = 0; k < 3; k++)
-        v[k] = x[k] - c->pos[k];
-    for (k = 0; k < 3; k++)
-        vc[k] = ptlf_asr64(c->ax[k][0] * v[0] + c->ax[k][1] * v[1] +
-                               c->ax[k][2] * v[2],
-                           30);
-    r = (int64_t)fast_sqrt((uint64_t)(vc[0] * vc[0] + vc[1] * vc[1] +
-                                      vc[2] * vc[2]));
-    den = r - vc[2]; /* r (1 - cos) with the camera looking along -z */
-    if (r < 64 || den * 4 < r)
-        return 0;
-    /* u = vx / (r - vz) in q30, through one reciprocal: |vx| <= r, so
-     * vx * inv stays below 2^55. */
-    inv = ((int64_t)1 << 52) / den;
-    u = ptlf_asr64(vc[0] * inv, 22);
-    w = ptlf_asr64(vc[1] * inv, 22);
-    if (u > c->u_max || u < -c->u_max || w > c->u_max || w < -c->u_max)
-        return 0;
-    /* i = u W / (2e) + W/2 - 1/2, rows running down. */
-    *px = ptlf_asr64(u * c->kx, 30) + ((int64_t)c->w << 7) - 128;
-    *py = -ptlf_asr64(w * c->ky, 30) + ((int64_t)c->h << 7) - 128;
-    *dist = r;
-    return *px > -128 && *py > -128 && *px < ((int64_t)c->w << 8) - 128 &&
-           *py < ((int64_t)c->h << 8) - 128;
-}
-
-static uint32_t depth_at(const ptlf_planes *p, int64_t x, int64_t y)
-{
-    size_t q = (size_t)y * p->width + (size_t)x;
     return (uint32_t)p->depth_le[2 * q] | (uint32_t)p->depth_le[2 * q + 1] << 8;
 }
 
@@ -479,29 +462,31 @@ static uint32_t depth_at(const ptlf_planes *p, int64_t x, int64_t y)
 static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
                      int64_t py, size_t q[4], uint32_t w[4])
 {
-    int64_t x0, y0, fx, fy;
-    uint32_t wsum = 0;
+    uint32_t x0, y0, x1, y1, fx, fy, wsum = 0;
     int i;
     if (px < 0)
         px = 0;
     if (py < 0)
         py = 0;
-    x0 = px >> 8;
-    y0 = py >> 8;
-    fx = px & 255;
-    fy = py & 255;
+    /* project() keeps positions below (w - 1/2) 256: the casts are safe */
+    x0 = (uint32_t)(px >> 8);
+    y0 = (uint32_t)(py >> 8);
+    fx = (uint32_t)px & 255u;
+    fy = (uint32_t)py & 255u;
+    x1 = x0 + 1 < c->w ? x0 + 1 : x0;
+    y1 = y0 + 1 < c->h ? y0 + 1 : y0;
+    q[0] = (size_t)y0 * c->w + x0;
+    q[1] = (size_t)y0 * c->w + x1;
+    q[2] = (size_t)y1 * c->w + x0;
+    q[3] = (size_t)y1 * c->w + x1;
+    w[0] = (256 - fx) * (256 - fy);
+    w[1] = fx * (256 - fy);
+    w[2] = (256 - fx) * fy;
+    w[3] = fx * fy;
     for (i = 0; i < 4; i++) {
-        int dx = i & 1, dy = i >> 1;
-        int64_t xs = x0 + dx, ys = y0 + dy;
-        if (xs >= (int64_t)c->w)
-            xs = c->w - 1;
-        if (ys >= (int64_t)c->h)
-            ys = c->h - 1;
-        q[i] = (size_t)ys * c->w + (size_t)xs;
-        w[i] = (uint32_t)((dx ? fx : 256 - fx) * (dy ? fy : 256 - fy));
-        if (depth_at(p, xs, ys) == PTLF_DEPTH_NONE) {
+        if (depth_at(p, q[i]) == PTLF_DEPTH_NONE) {
             /* the nearest tap decides the silhouette */
-            if (dx == (fx >= 128) && dy == (fy >= 128))
+            if ((i & 1) == (fx >= 128) && (i >> 1) == (fy >= 128))
                 return 0;
             w[i] = 0;
         }
@@ -510,45 +495,59 @@ static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
     return wsum;
 }
 
-/* Bilinear depth (q16 distance) at image position (q8), background
- * samples left out; NO_SURFACE past the silhouette. */
-static int64_t sample_depth(const rcam *c, const ptlf_planes *p, int64_t px,
-                            int64_t py)
-{
+/* What one camera sees of one point of the view ray: the point in the
+ * camera's frame, its distance, the bilinear taps of its image position,
+ * and f, the distance of the point behind the camera's depth surface
+ * (q16: < 0 in free space before it, > 0 behind it; NO_SURFACE when the
+ * point projects onto background, i.e. past the silhouette). */
+typedef struct probe {
+    int64_t f, dist, vc[3];
     size_t q[4];
-    uint32_t w[4], wsum = taps(c, p, px, py, q, w);
-    int64_t acc = 0;
-    int i;
-    if (wsum == 0)
-        return NO_SURFACE;
-    for (i = 0; i < 4; i++)
-        if (w[i])
-            acc += (int64_t)w[i] * (uint32_t)(p->depth_le[2 * q[i]] |
-                                              p->depth_le[2 * q[i] + 1] << 8);
-    /* near + span * code / 65534: the weights sum to 2^16 unless a sample
-     * was background (at silhouettes only) */
-    acc = wsum == 65536 ? acc >> 8 : (acc << 8) / wsum; /* code, q8 */
-    return c->near_q16 + ptlf_asr64(acc * c->depth_k, 32);
-}
+    uint32_t w[4], wsum;
+} probe;
 
-/* Signed distance of x behind camera c's depth surface (q16): < 0 in free
- * space before the surface, > 0 behind it; NO_SURFACE past the silhouette. */
-static int64_t behind(const rcam *c, const ptlf_planes *p, const int64_t x[3],
-                      int64_t *px, int64_t *py)
+/* Probe camera c at ray parameter t, the ray given in the camera's frame
+ * (eye_c + t dc). Returns 0 when the point is outside the camera's image
+ * (the camera knows nothing about it). */
+static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
+                    int64_t t, probe *pr)
 {
-    int64_t d, t;
-    if (!project(c, x, px, py, &d))
-        return NO_SURFACE;
-    t = sample_depth(c, p, *px, *py);
-    return t == NO_SURFACE ? NO_SURFACE : d - t;
-}
-
-static void ray_point(const ptlf_renderer *r, const int32_t dir[3], int64_t t,
-                      int64_t x[3])
-{
+    int64_t den, r, inv, u, w, px, py, acc = 0;
     int k;
     for (k = 0; k < 3; k++)
-        x[k] = r->eye[k] + ptlf_asr64(t * dir[k], 30);
+        pr->vc[k] = c->eye_c[k] + ptlf_asr64(t * dc[k], 30);
+    r = (int64_t)fast_sqrt((uint64_t)(pr->vc[0] * pr->vc[0] +
+                                      pr->vc[1] * pr->vc[1] +
+                                      pr->vc[2] * pr->vc[2]));
+    den = r - pr->vc[2]; /* r (1 - cos) with the camera looking along -z */
+    if (r < 64 || den * 4 < r)
+        return 0;
+    /* u = vx / (r - vz) in q30, through one reciprocal: |vx| <= r, so
+     * vx * inv stays below 2^55. */
+    inv = ptlf_sdiv64((int64_t)1 << 52, den);
+    u = ptlf_asr64(pr->vc[0] * inv, 22);
+    w = ptlf_asr64(pr->vc[1] * inv, 22);
+    if (u > c->u_max || u < -c->u_max || w > c->u_max || w < -c->u_max)
+        return 0;
+    /* i = u W / (2e) + W/2 - 1/2, rows running down. */
+    px = ptlf_asr64(u * c->kx, 30) + ((int64_t)c->w << 7) - 128;
+    py = -ptlf_asr64(w * c->ky, 30) + ((int64_t)c->h << 7) - 128;
+    if (px <= -128 || py <= -128 || px >= ((int64_t)c->w << 8) - 128 ||
+        py >= ((int64_t)c->h << 8) - 128)
+        return 0;
+    pr->dist = r;
+    pr->f = NO_SURFACE;
+    pr->wsum = taps(c, p, px, py, pr->q, pr->w);
+    if (pr->wsum == 0)
+        return 1;
+    for (k = 0; k < 4; k++) /* background taps have weight 0 */
+        acc += (int64_t)pr->w[k] * depth_at(p, pr->q[k]);
+    /* near + span * code / 65534: the weights sum to 2^16 unless a sample
+     * was background (at silhouettes only) */
+    acc = pr->wsum == 65536 ? acc >> 8
+                            : (int64_t)ptlf_udiv64((uint64_t)acc << 8, pr->wsum);
+    pr->f = r - c->near_q16 - ptlf_asr64(acc * c->depth_k, 32);
+    return 1;
 }
 
 /* The triangle the ray enters through, with q14 barycentric weights. */
@@ -619,27 +618,101 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
     return 1;
 }
 
-/* Bilinear relight of camera slot s at image position (q8), background
- * pixels left out. Returns the colour weight sum (0: all background). */
-static int32_t relight_at(const rslot *s, const rcam *c, int64_t px,
-                          int64_t py, uint32_t rgb[3])
+/* Bilinear relight of a probe's taps in camera slot s (wsum > 0). */
+static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
 {
-    size_t q[4];
-    uint32_t w[4], acc[3] = {0, 0, 0}, wsum = taps(c, &s->planes, px, py, q, w);
+    uint32_t acc[3] = {0, 0, 0};
     int i, k;
-    if (wsum == 0)
-        return 0;
     for (i = 0; i < 4; i++) {
         uint32_t o[3];
-        if (!w[i])
+        if (!pr->w[i])
             continue;
-        ptlf_relight_pixel(&s->setup, &s->planes, q[i], o);
+        ptlf_relight_pixel(&s->setup, &s->planes, pr->q[i], o);
         for (k = 0; k < 3; k++)
-            acc[k] += w[i] * o[k];
+            acc[k] += pr->w[i] * o[k];
     }
     for (k = 0; k < 3; k++)
-        rgb[k] = (acc[k] + wsum / 2) / wsum;
-    return (int32_t)wsum;
+        rgb[k] = (acc[k] + pr->wsum / 2) / pr->wsum;
+}
+
+/* The cameras of one pixel's triangle: their geometry, resident planes,
+ * the view ray in each camera's frame, and the main (largest weight) one. */
+typedef struct pix {
+    const rcam *c[3];
+    rslot *sl[3];
+    int32_t dc[3][3]; /* view direction in each camera's frame, q30 */
+    int32_t w[3];     /* q14 weights */
+    int main_cam;
+    int64_t tol;      /* depth disagreement that counts as free space */
+} pix;
+
+/* Is the ray point at t in free space? The main camera decides where it
+ * sees the point in front of its surface (or past its silhouette, or not
+ * at all); where it sees the point behind its surface, the point may be
+ * hidden from it by a nearer part of the object, and then the other
+ * cameras seeing it clearly in front of their surfaces make it free.
+ * *pm: the main camera's probe, *pm_ok whether it saw the point. */
+static int is_free(const pix *P, int64_t t, probe *pm, int *pm_ok)
+{
+    int m = P->main_cam, o;
+    *pm_ok = probe_at(P->c[m], &P->sl[m]->planes, P->dc[m], t, pm);
+    if (!*pm_ok || pm->f == NO_SURFACE || pm->f < 0)
+        return 1;
+    for (o = 0; o < 3; o++) {
+        probe po;
+        if (o != m && probe_at(P->c[o], &P->sl[o]->planes, P->dc[o], t, &po) &&
+            po.f != NO_SURFACE && po.f < -P->tol)
+            return 1;
+    }
+    return 0;
+}
+
+/* Iterative refinement with the main camera from ray parameter t0: project
+ * the ray point into the camera, read its depth, take the surface point on
+ * the camera ray and put it back onto the view ray (t -> g(t)), with
+ * secant steps on g(t) - t once two points are known (plain steps
+ * converge slowly where the view and camera rays meet at a wide angle).
+ * Returns 1 with *t = g(t) and *pm the main camera's probe when
+ * |g(t) - t| < 1/4096 unit inside [lo, hi]; 0 when the camera sees no
+ * surface there or the iteration leaves the interval or does not
+ * converge. */
+static int refine(const pix *P, int64_t t0, int64_t lo, int64_t hi,
+                  int64_t *t, probe *pm)
+{
+    const rcam *c = P->c[P->main_cam];
+    const int32_t *dc = P->dc[P->main_cam];
+    int64_t tt = t0, tp = 0, hp = 0;
+    int it, k;
+    for (it = 0; it < REFINE_STEPS; it++) {
+        int64_t ratio, nt = 0, h, next;
+        if (!probe_at(c, &P->sl[P->main_cam]->planes, dc, tt, pm) ||
+            pm->f == NO_SURFACE)
+            return 0;
+        /* (S - E) . dir in the camera's frame, S = C + (X - C) depth /
+         * dist: one division per step */
+        ratio = ptlf_sdiv64((pm->dist - pm->f) * ((int64_t)1 << 30), pm->dist);
+        for (k = 0; k < 3; k++)
+            nt += ptlf_asr64(
+                dc[k] * (ptlf_asr64(pm->vc[k] * ratio, 30) - c->eye_c[k]), 30);
+        h = nt - tt;
+        if (nt < lo || nt > hi)
+            return 0;
+        if (h > -16 && h < 16) { /* 1/4096 unit */
+            *t = nt;
+            return 1;
+        }
+        next = nt;
+        if (it > 0 && h != hp) {
+            /* the zero of the line through (tp, hp) and (tt, h) */
+            int64_t sc = tt - ptlf_sdiv64(h * (tt - tp), h - hp);
+            if (sc > lo && sc < hi)
+                next = sc;
+        }
+        tp = tt;
+        hp = h;
+        tt = next;
+    }
+    return 0;
 }
 
 /* One pixel: returns 1 and its colour, or 0 for background. */
@@ -649,10 +722,11 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     const rcam *cams = (const rcam *)r->cams;
     const rtri *tr = (const rtri *)r->tris;
     int64_t d64[3], sx, sy, t_in, t_out, b, cc, disc, t = 0;
-    int32_t dir[3], w[3];
+    int32_t dir[3];
     uint32_t tri, k;
-    rslot *sl[3];
-    int main_cam = 0, found = 0, m;
+    pix P;
+    probe pm;
+    int found = 0, pm_ok = 0, m;
     ptlf_status s;
     *hit = 0;
     /* View ray through the pixel centre (q30 direction). */
@@ -687,103 +761,62 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
         return PTLF_OK;
     if (t_in < 0)
         t_in = 0;
-    if (!find_triangle(r, dir, &tri, w))
+    if (!find_triangle(r, dir, &tri, P.w))
         return PTLF_OK;
+    P.main_cam = 0;
+    P.tol = r->object_q16 / 32 + 64;
     for (m = 0; m < 3; m++) {
-        s = get_slot(r, tr[tri].cam[m], &sl[m]);
+        const rcam *c = &cams[tr[tri].cam[m]];
+        s = get_slot(r, tr[tri].cam[m], &P.sl[m]);
         if (s != PTLF_OK)
             return s;
-        if (w[m] > w[main_cam])
-            main_cam = m;
+        P.c[m] = c;
+        for (k = 0; k < 3; k++)
+            P.dc[m][k] = (int32_t)ptlf_asr64((int64_t)c->ax[k][0] * dir[0] +
+                                                 (int64_t)c->ax[k][1] * dir[1] +
+                                                 (int64_t)c->ax[k][2] * dir[2],
+                                             30);
+        if (P.w[m] > P.w[P.main_cam])
+            P.main_cam = m;
     }
-    /* Iterative refinement with the main camera, from the neighbour's
-     * hit when there is one. */
-    {
-        const rcam *c = &cams[tr[tri].cam[main_cam]];
-        int64_t tt = (r->prev_hit && r->prev_t > t_in && r->prev_t < t_out)
-                         ? r->prev_t
-                         : t_in;
-        int it;
-        for (it = 0; it < REFINE_STEPS; it++) {
-            int64_t xp[3], px, py, dist, depth, sp[3], nt = 0;
-            ray_point(r, dir, tt, xp);
-            if (!project(c, xp, &px, &py, &dist))
-                break;
-            depth = sample_depth(c, &sl[main_cam]->planes, px, py);
-            if (depth == NO_SURFACE)
-                break;
-            /* Surface point on the camera ray through xp, back onto the
-             * view ray: nt = (S - E) . dir. */
-            {
-                /* depth / dist in q30, one division per step */
-                int64_t ratio = (depth << 30) / dist;
-                for (k = 0; k < 3; k++) {
-                    sp[k] = c->pos[k] +
-                            ptlf_asr64((xp[k] - c->pos[k]) * ratio, 30);
-                    nt += ptlf_asr64((sp[k] - r->eye[k]) * dir[k], 30);
-                }
-            }
-            if (nt < t_in || nt > t_out)
-                break;
-            if ((nt > tt ? nt - tt : tt - nt) < 16) { /* 1/4096 unit */
-                found = 1;
-                tt = nt;
-                break;
-            }
-            tt = nt;
-        }
-        /* Converged: the main camera saw a surface at the last step, and
-         * the visibility test below drops the cameras that see an
-         * occluder in front of it. */
-        if (found)
-            t = tt;
-    }
+    /* Iterative refinement from the neighbour's hit when there is one;
+     * else, or when it fails, ray marching. */
+    found = refine(&P, (r->prev_hit && r->prev_t > t_in && r->prev_t < t_out)
+                           ? r->prev_t
+                           : t_in,
+                   t_in, t_out, &t, &pm);
+    pm_ok = found;
     if (!found) {
-        /* Ray march with the main camera: the first sample it puts at or
-         * behind its surface, refined by bisection; then the other two
-         * cameras must not see that point clearly in free space (which
-         * happens when the main camera's view of it is blocked by a
-         * nearer part of the object), else the march goes on. */
-        const rcam *c = &cams[tr[tri].cam[main_cam]];
-        int64_t step = (t_out - t_in) / MARCH_STEPS, prev = t_in, tt;
-        int64_t tol = r->object_q16 / 32 + 64;
-        int i;
+        /* Ray march to the first point that is not free space; then the
+         * refinement inside the bracket, or bisection when that fails. */
+        int64_t step = (t_out - t_in) / MARCH_STEPS, lo = t_in, hi;
+        int i, j;
         if (step < 1)
             step = 1;
         for (i = 0; i <= MARCH_STEPS && !found; i++) {
-            int64_t xp[3], px, py, f;
-            tt = t_in + step * i;
-            ray_point(r, dir, tt, xp);
-            f = behind(c, &sl[main_cam]->planes, xp, &px, &py);
-            if (f != NO_SURFACE && f >= 0) {
-                int64_t lo = prev, hi = tt;
-                int j, ok = 1;
-                for (j = 0; j < BISECT_STEPS && i > 0; j++) {
-                    int64_t mid = (lo + hi) / 2, fm;
-                    ray_point(r, dir, mid, xp);
-                    fm = behind(c, &sl[main_cam]->planes, xp, &px, &py);
-                    if (fm != NO_SURFACE && fm >= 0)
-                        hi = mid;
-                    else
-                        lo = mid;
-                }
-                ray_point(r, dir, hi, xp);
-                for (m = 0; m < 3 && ok; m++) {
-                    int64_t fo;
-                    if (m == main_cam)
-                        continue;
-                    fo = behind(&cams[tr[tri].cam[m]], &sl[m]->planes, xp,
-                                &px, &py);
-                    if (fo != NO_SURFACE && fo < -tol)
-                        ok = 0;
-                }
-                if (ok) {
-                    t = hi;
-                    found = 2;
-                    r->marched++;
+            hi = t_in + step * i;
+            if (is_free(&P, hi, &pm, &pm_ok)) {
+                lo = hi;
+                continue;
+            }
+            found = 2;
+            r->marched++;
+            t = hi;
+            if (i == 0 || refine(&P, hi, lo, hi, &t, &pm))
+                break;
+            for (j = 0; j < BISECT_STEPS; j++) {
+                int64_t mid = lo + (hi - lo) / 2;
+                probe pt;
+                int ok;
+                if (is_free(&P, mid, &pt, &ok)) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                    pm = pt;
+                    pm_ok = ok;
                 }
             }
-            prev = tt;
+            t = hi;
         }
     }
     if (found == 1)
@@ -794,48 +827,42 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
         return PTLF_OK;
     /* Visibility, then Eq. 9 over the cameras that see the point. */
     {
-        int64_t xp[3], tol = r->object_q16 / 32 + 64;
-        uint32_t acc[3] = {0, 0, 0}, wsum = 0;
-        int32_t best_f_cam = -1;
+        uint32_t acc[3] = {0, 0, 0}, wsum = 0, rgb_best[3] = {0, 0, 0};
         int64_t best_f = INT64_MAX;
-        uint32_t rgb_best[3] = {0, 0, 0};
-        ray_point(r, dir, t, xp);
         for (m = 0; m < 3; m++) {
-            const rcam *c = &cams[tr[tri].cam[m]];
-            int64_t px, py, f;
+            probe po, *pr = &po;
             uint32_t rgb[3];
             int64_t af;
             /* A camera with under 1/64 of the weight changes the colour
              * by less than the rounding: skip its projection and relight
              * (the main camera has at least a third). */
-            if (m != main_cam && w[m] < 256)
+            if (m == P.main_cam) {
+                if (pm_ok)
+                    pr = &pm; /* the search's last look at the point */
+                else if (!probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr))
+                    continue;
+            } else if (P.w[m] < 256 ||
+                       !probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr)) {
                 continue;
-            f = behind(c, &sl[m]->planes, xp, &px, &py);
-            if (f == NO_SURFACE)
+            }
+            if (pr->f == NO_SURFACE)
                 continue;
-            af = f < 0 ? -f : f;
-            if (!relight_at(sl[m], c, px, py, rgb))
-                continue;
+            af = pr->f < 0 ? -pr->f : pr->f;
+            relight_taps(P.sl[m], pr, rgb);
             if (af < best_f) {
                 best_f = af;
-                best_f_cam = m;
                 memcpy(rgb_best, rgb, sizeof rgb);
             }
-            if (f > tol || w[m] <= 0)
+            if (pr->f > P.tol || P.w[m] <= 0)
                 continue; /* an occluder in front of the point */
             for (k = 0; k < 3; k++)
-                acc[k] += (uint32_t)w[m] * rgb[k];
-            wsum += (uint32_t)w[m];
+                acc[k] += (uint32_t)P.w[m] * rgb[k];
+            wsum += (uint32_t)P.w[m];
         }
-        if (wsum == 0) {
-            if (best_f_cam < 0)
-                return PTLF_OK;
-            for (k = 0; k < 3; k++)
-                out[k] = (uint8_t)rgb_best[k];
-        } else {
-            for (k = 0; k < 3; k++)
-                out[k] = (uint8_t)((acc[k] + wsum / 2) / wsum);
-        }
+        if (best_f == INT64_MAX)
+            return PTLF_OK;
+        for (k = 0; k < 3; k++)
+            out[k] = (uint8_t)(wsum ? (acc[k] + wsum / 2) / wsum : rgb_best[k]);
         *hit = 1;
     }
     return PTLF_OK;

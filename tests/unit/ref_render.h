@@ -199,6 +199,59 @@ static inline void ref_relight_pixel(const ref_scene *s, const ref_cam *c,
         o[k] = fmin(255, L * c->pl.chroma[k * plane + q]);
 }
 
+/* The runtime's refinement (render.c refine()): t -> g(t) through the
+ * main camera's depth, secant steps on g(t) - t after the first. */
+static inline int ref_refine(const ref_cam *const cs[3], int mc,
+                             const double eye[3], const double d[3], double t0,
+                             double lo, double hi, double *t)
+{
+    const ref_cam *c = cs[mc];
+    double tt = t0, tp = 0, hp = 0;
+    int it, k;
+    for (it = 0; it < 6; it++) {
+        double xp[3], px, py, dist, dep, nt = 0, h, next;
+        for (k = 0; k < 3; k++)
+            xp[k] = eye[k] + tt * d[k];
+        if (!ref_project(c, xp, &px, &py, &dist) || !ref_depth(c, px, py, &dep))
+            return 0;
+        for (k = 0; k < 3; k++)
+            nt += (c->pos[k] + (xp[k] - c->pos[k]) * dep / dist - eye[k]) * d[k];
+        h = nt - tt;
+        if (nt < lo || nt > hi)
+            return 0;
+        if (fabs(h) < 16 / 65536.0) {
+            *t = nt;
+            return 1;
+        }
+        next = nt;
+        if (it > 0 && h != hp) {
+            double sc = tt - h * (tt - tp) / (h - hp);
+            if (sc > lo && sc < hi)
+                next = sc;
+        }
+        tp = tt;
+        hp = h;
+        tt = next;
+    }
+    return 0;
+}
+
+/* The runtime's free-space test (render.c is_free()). */
+static inline int ref_is_free(const ref_cam *const cs[3], int mc, double tol,
+                           const double eye[3], const double d[3], double t)
+{
+    double xp[3], fo, px, py;
+    int k, m;
+    for (k = 0; k < 3; k++)
+        xp[k] = eye[k] + t * d[k];
+    if (!ref_behind(cs[mc], xp, &fo, &px, &py) || fo < 0)
+        return 1;
+    for (m = 0; m < 3; m++)
+        if (m != mc && ref_behind(cs[m], xp, &fo, &px, &py) && fo < -tol)
+            return 1;
+    return 0;
+}
+
 /* The reference of ptlf_render_rows for a whole view. mask gets 1 where
  * the object was hit. */
 static inline void ref_render(const ref_scene *s, const view_params *v,
@@ -290,67 +343,32 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                 if (bw[m] > bw[mc])
                     mc = m;
             {
-                const ref_cam *c = &s->cam[s->tri[tri][mc]];
+                const ref_cam *cs[3] = {&s->cam[s->tri[tri][0]],
+                                        &s->cam[s->tri[tri][1]],
+                                        &s->cam[s->tri[tri][2]]};
                 double t0 = prev_hit && prev_t > tin && prev_t < tout ? prev_t : tin;
-                for (it = 0; it < 6; it++) {
-                    double xp[3], px, py, dist, dep, nt = 0;
-                    for (k = 0; k < 3; k++)
-                        xp[k] = v->eye[k] + t0 * d[k];
-                    if (!ref_project(c, xp, &px, &py, &dist) ||
-                        !ref_depth(c, px, py, &dep))
-                        break;
-                    for (k = 0; k < 3; k++)
-                        nt += (c->pos[k] + (xp[k] - c->pos[k]) * dep / dist -
-                               v->eye[k]) * d[k];
-                    if (nt < tin || nt > tout)
-                        break;
-                    if (fabs(nt - t0) < 16 / 65536.0) {
-                        found = 1;
-                        t0 = nt;
-                        break;
-                    }
-                    t0 = nt;
-                }
-                if (found) {
-                    double xp[3], fo, px, py;
-                    for (k = 0; k < 3; k++)
-                        xp[k] = v->eye[k] + t0 * d[k];
-                    if (!ref_behind(c, xp, &fo, &px, &py))
-                        found = 0;
-                    tt = t0;
-                }
+                found = ref_refine(cs, mc, v->eye, d, t0, tin, tout, &tt);
                 if (!found) {
-                    double step = (tout - tin) / 40, prev = tin;
+                    double step = (tout - tin) / 40, lo = tin;
                     for (it = 0; it <= 40 && !found; it++) {
-                        double xp[3], fo, px, py, ts = tin + step * it;
-                        for (k = 0; k < 3; k++)
-                            xp[k] = v->eye[k] + ts * d[k];
-                        if (ref_behind(c, xp, &fo, &px, &py) && fo >= 0) {
-                            double lo = prev, hi = ts;
-                            int j, ok = 1;
-                            for (j = 0; j < 10 && it > 0; j++) {
-                                double mid = (lo + hi) / 2;
-                                for (k = 0; k < 3; k++)
-                                    xp[k] = v->eye[k] + mid * d[k];
-                                if (ref_behind(c, xp, &fo, &px, &py) && fo >= 0)
-                                    hi = mid;
-                                else
-                                    lo = mid;
-                            }
-                            for (k = 0; k < 3; k++)
-                                xp[k] = v->eye[k] + hi * d[k];
-                            for (m = 0; m < 3; m++)
-                                if (m != mc &&
-                                    ref_behind(&s->cam[s->tri[tri][m]], xp, &fo,
-                                               &px, &py) &&
-                                    fo < -tol)
-                                    ok = 0;
-                            if (ok) {
-                                tt = hi;
-                                found = 1;
-                            }
+                        double hi = tin + step * it;
+                        int j;
+                        if (ref_is_free(cs, mc, tol, v->eye, d, hi)) {
+                            lo = hi;
+                            continue;
                         }
-                        prev = ts;
+                        found = 1;
+                        tt = hi;
+                        if (it == 0 || ref_refine(cs, mc, v->eye, d, hi, lo, hi, &tt))
+                            break;
+                        for (j = 0; j < 7; j++) {
+                            double mid = (lo + hi) / 2;
+                            if (ref_is_free(cs, mc, tol, v->eye, d, mid))
+                                lo = mid;
+                            else
+                                hi = mid;
+                        }
+                        tt = hi;
                     }
                 }
             }
