@@ -451,7 +451,13 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
 
 static uint32_t depth_at(const ptlf_planes *p, size_t q)
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint16_t v; /* one load where the plane's byte order is the CPU's */
+    memcpy(&v, p->depth_le + 2 * q, 2);
+    return v;
+#else
     return (uint32_t)p->depth_le[2 * q] | (uint32_t)p->depth_le[2 * q + 1] << 8;
+#endif
 }
 
 /* The four bilinear taps around image position (q8), clamped to the
@@ -460,7 +466,7 @@ static uint32_t depth_at(const ptlf_planes *p, size_t q)
  * or 0 when the nearest tap is background: leaving background out of the
  * blend must not grow the object beyond its silhouette. */
 static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
-                     int64_t py, size_t q[4], uint32_t w[4])
+                     int64_t py, size_t q[4], uint32_t w[4], uint32_t code[4])
 {
     uint32_t x0, y0, x1, y1, fx, fy, wsum = 0;
     int i;
@@ -484,7 +490,8 @@ static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
     w[2] = (256 - fx) * fy;
     w[3] = fx * fy;
     for (i = 0; i < 4; i++) {
-        if (depth_at(p, q[i]) == PTLF_DEPTH_NONE) {
+        code[i] = depth_at(p, q[i]);
+        if (code[i] == PTLF_DEPTH_NONE) {
             /* the nearest tap decides the silhouette */
             if ((i & 1) == (fx >= 128) && (i >> 1) == (fy >= 128))
                 return 0;
@@ -513,6 +520,7 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
                     int64_t t, probe *pr)
 {
     int64_t den, r, inv, u, w, px, py, acc = 0;
+    uint32_t code[4];
     int k;
     for (k = 0; k < 3; k++)
         pr->vc[k] = c->eye_c[k] + ptlf_asr64(t * dc[k], 30);
@@ -537,11 +545,11 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
         return 0;
     pr->dist = r;
     pr->f = NO_SURFACE;
-    pr->wsum = taps(c, p, px, py, pr->q, pr->w);
+    pr->wsum = taps(c, p, px, py, pr->q, pr->w, code);
     if (pr->wsum == 0)
         return 1;
     for (k = 0; k < 4; k++) /* background taps have weight 0 */
-        acc += (int64_t)pr->w[k] * depth_at(p, pr->q[k]);
+        acc += (int64_t)pr->w[k] * code[k];
     /* near + span * code / 65534: the weights sum to 2^16 unless a sample
      * was background (at silhouettes only) */
     acc = pr->wsum == 65536 ? acc >> 8
@@ -787,22 +795,27 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
                    t_in, t_out, &t, &pm);
     pm_ok = found;
     if (!found) {
-        /* Ray march to the first point that is not free space; then the
-         * refinement inside the bracket, or bisection when that fails. */
-        int64_t step = (t_out - t_in) / MARCH_STEPS, lo = t_in, hi;
-        int i, j;
+        /* Ray march to the first point that is not free space, in steps
+         * of 1/40 of the bounding sphere's diameter (rays grazing it take
+         * few); then the refinement inside the bracket, or bisection when
+         * that fails. */
+        int64_t step = 2 * (int64_t)r->object_q16 / MARCH_STEPS, lo = t_in,
+                hi = t_in;
+        int j;
         if (step < 1)
             step = 1;
-        for (i = 0; i <= MARCH_STEPS && !found; i++) {
-            hi = t_in + step * i;
+        for (;;) {
             if (is_free(&P, hi, &pm, &pm_ok)) {
+                if (hi >= t_out)
+                    break;
                 lo = hi;
+                hi = t_out - hi > step ? hi + step : t_out;
                 continue;
             }
             found = 2;
             r->marched++;
             t = hi;
-            if (i == 0 || refine(&P, hi, lo, hi, &t, &pm))
+            if (hi == t_in || refine(&P, hi, lo, hi, &t, &pm))
                 break;
             for (j = 0; j < BISECT_STEPS; j++) {
                 int64_t mid = lo + (hi - lo) / 2;
@@ -817,6 +830,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
                 }
             }
             t = hi;
+            break;
         }
     }
     if (found == 1)

@@ -286,7 +286,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
             double sy = (v->height - 2.0 * y + -1) / v->height * t;
             double d[3], b, cc, disc, tin, tout, bw[3] = {0, 0, 0}, tt = 0;
             double tol = s->object / 32 + 64 / 65536.0;
-            int tri = -1, mc = 0, found = 0, m, it;
+            int tri = -1, mc = 0, found = 0, m;
             uint32_t i;
             for (k = 0; k < 3; k++) {
                 d[k] = f[k] + sx * r[k] + sy * u[k];
@@ -349,17 +349,19 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                 double t0 = prev_hit && prev_t > tin && prev_t < tout ? prev_t : tin;
                 found = ref_refine(cs, mc, v->eye, d, t0, tin, tout, &tt);
                 if (!found) {
-                    double step = (tout - tin) / 40, lo = tin;
-                    for (it = 0; it <= 40 && !found; it++) {
-                        double hi = tin + step * it;
+                    double step = 2 * s->object / 40, lo = tin, hi = tin;
+                    for (;;) {
                         int j;
                         if (ref_is_free(cs, mc, tol, v->eye, d, hi)) {
+                            if (hi >= tout)
+                                break;
                             lo = hi;
+                            hi = fmin(hi + step, tout);
                             continue;
                         }
                         found = 1;
                         tt = hi;
-                        if (it == 0 || ref_refine(cs, mc, v->eye, d, hi, lo, hi, &tt))
+                        if (hi == tin || ref_refine(cs, mc, v->eye, d, hi, lo, hi, &tt))
                             break;
                         for (j = 0; j < 7; j++) {
                             double mid = (lo + hi) / 2;
@@ -369,6 +371,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                                 hi = mid;
                         }
                         tt = hi;
+                        break;
                     }
                 }
             }
