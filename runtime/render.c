@@ -762,7 +762,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     disc = b * b - cc;
     if (disc <= 0)
         return PTLF_OK;
-    disc = (int64_t)ptlf_isqrt64((uint64_t)disc);
+    disc = (int64_t)fast_sqrt((uint64_t)disc); /* 2^-24: a bound, not an answer */
     t_in = -b - disc;
     t_out = -b + disc;
     if (t_out <= 0)
