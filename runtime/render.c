@@ -41,6 +41,7 @@ typedef struct rcam {
     int64_t u_max;     /* largest |u| (q30) inside the image: e * sqrt(2) */
     int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
     int32_t eye_c[3];  /* the view's eye in the camera's frame, q16 */
+    int64_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
 } rcam;
 
 /* A camera-sphere triangle for Moller-Trumbore: vertex a, edges. */
@@ -272,10 +273,15 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         cams[i].extent_q16 = c.extent_q16;
         cams[i].near_q16 = c.depth_near_q16;
         cams[i].span_q16 = c.depth_far_q16 - c.depth_near_q16;
-        cams[i].kx = ((int64_t)c.width << 23) / c.extent_q16;
-        cams[i].ky = ((int64_t)c.height << 23) / c.extent_q16;
+        cams[i].kx = ptlf_sdiv64((int64_t)c.width << 23, c.extent_q16);
+        cams[i].ky = ptlf_sdiv64((int64_t)c.height << 23, c.extent_q16);
         cams[i].u_max = (int64_t)c.extent_q16 * 23170; /* e sqrt 2, q30 */
-        cams[i].depth_k = ((int64_t)cams[i].span_q16 << 24) / 65534;
+        cams[i].depth_k = ptlf_sdiv64((int64_t)cams[i].span_q16 * (1 << 24), 65534);
+        /* a pixel spans about 4e/W radians (u = tan(theta/2)) */
+        cams[i].conv = ptlf_sdiv64((int64_t)c.depth_near_q16 * c.extent_q16,
+                                   (int64_t)c.width << 17);
+        if (cams[i].conv < 16)
+            cams[i].conv = 16;
         len = (int64_t)ptlf_isqrt64((uint64_t)((int64_t)c.position_q16[0] *
                                                 c.position_q16[0] +
                                             (int64_t)c.position_q16[1] *
@@ -382,7 +388,7 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
     r->width = v->width;
     r->height = v->height;
     r->tan_q16 = v->tan_half_fov_q16;
-    r->pixel_step_q32 = ((int64_t)v->tan_half_fov_q16 << 16) / v->height;
+    r->pixel_step_q32 = ptlf_sdiv64((int64_t)v->tan_half_fov_q16 << 16, v->height);
     {
         /* The eye in every camera's frame: probes then follow the view ray
          * with three multiplications instead of a rotation. */
@@ -605,7 +611,7 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
                 continue;
             {
                 /* one reciprocal; uu, vv <= det <= 2^40 */
-                int64_t inv = ((int64_t)16384 << 40) / det;
+                int64_t inv = ptlf_sdiv64((int64_t)16384 << 40, det);
                 bw[1] = (int32_t)((uu * inv) >> 40);
                 bw[2] = (int32_t)((vv * inv) >> 40);
             }
@@ -681,7 +687,7 @@ static int is_free(const pix *P, int64_t t, probe *pm, int *pm_ok)
  * secant steps on g(t) - t once two points are known (plain steps
  * converge slowly where the view and camera rays meet at a wide angle).
  * Returns 1 with *t = g(t) and *pm the main camera's probe when
- * |g(t) - t| < 1/4096 unit inside [lo, hi]; 0 when the camera sees no
+ * |g(t) - t| is below 1/8 of the camera's pixel inside [lo, hi]; 0 when the camera sees no
  * surface there or the iteration leaves the interval or does not
  * converge. */
 static int refine(const pix *P, int64_t t0, int64_t lo, int64_t hi,
@@ -705,7 +711,7 @@ static int refine(const pix *P, int64_t t0, int64_t lo, int64_t hi,
         h = nt - tt;
         if (nt < lo || nt > hi)
             return 0;
-        if (h > -16 && h < 16) { /* 1/4096 unit */
+        if (h > -c->conv && h < c->conv) {
             *t = nt;
             return 1;
         }
@@ -723,9 +729,19 @@ static int refine(const pix *P, int64_t t0, int64_t lo, int64_t hi,
     return 0;
 }
 
+/* What a row carries from pixel to pixel: the previous pixel's triangle
+ * and its cameras' slots (valid while no camera was loaded since), and
+ * how the hit distance changed from the pixel before. */
+typedef struct row_state {
+    pix P;
+    uint32_t tri, loads;
+    int valid;
+    int64_t dt;
+} row_state;
+
 /* One pixel: returns 1 and its colour, or 0 for background. */
-static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
-                               uint8_t out[3], int *hit)
+static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
+                               uint32_t y, uint8_t out[3], int *hit)
 {
     const rcam *cams = (const rcam *)r->cams;
     const rtri *tr = (const rtri *)r->tris;
@@ -775,9 +791,15 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     P.tol = r->object_q16 / 32 + 64;
     for (m = 0; m < 3; m++) {
         const rcam *c = &cams[tr[tri].cam[m]];
-        s = get_slot(r, tr[tri].cam[m], &P.sl[m]);
-        if (s != PTLF_OK)
-            return s;
+        if (st->valid && st->tri == tri && st->loads == r->loads) {
+            /* same triangle, same slots: only keep them fresh for LRU */
+            P.sl[m] = st->P.sl[m];
+            P.sl[m]->stamp = ++r->clock;
+        } else {
+            s = get_slot(r, tr[tri].cam[m], &P.sl[m]);
+            if (s != PTLF_OK)
+                return s;
+        }
         P.c[m] = c;
         for (k = 0; k < 3; k++)
             P.dc[m][k] = (int32_t)ptlf_asr64((int64_t)c->ax[k][0] * dir[0] +
@@ -787,12 +809,23 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
         if (P.w[m] > P.w[P.main_cam])
             P.main_cam = m;
     }
+    st->P.sl[0] = P.sl[0];
+    st->P.sl[1] = P.sl[1];
+    st->P.sl[2] = P.sl[2];
+    st->tri = tri;
+    st->loads = r->loads;
+    st->valid = 1;
     /* Iterative refinement from the neighbour's hit when there is one;
      * else, or when it fails, ray marching. */
-    found = refine(&P, (r->prev_hit && r->prev_t > t_in && r->prev_t < t_out)
-                           ? r->prev_t
-                           : t_in,
-                   t_in, t_out, &t, &pm);
+    {
+        /* start where the row's last two hits point to */
+        int64_t t0 = r->prev_hit ? r->prev_t + st->dt : t_in;
+        if (t0 <= t_in || t0 >= t_out)
+            t0 = r->prev_hit && r->prev_t > t_in && r->prev_t < t_out
+                     ? r->prev_t
+                     : t_in;
+        found = refine(&P, t0, t_in, t_out, &t, &pm);
+    }
     pm_ok = found;
     if (!found) {
         /* Ray march to the first point that is not free space, in steps
@@ -835,6 +868,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, uint32_t x, uint32_t y,
     }
     if (found == 1)
         r->refined++;
+    st->dt = r->prev_hit && found ? t - r->prev_t : 0;
     r->prev_hit = found;
     r->prev_t = t;
     if (!found)
@@ -887,6 +921,7 @@ ptlf_status ptlf_render_rows(ptlf_renderer *r, uint32_t row0, uint32_t rows,
 {
     size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
     uint32_t y, x;
+    row_state st;
     if (!r || r->state != PTLF_STATE_OPEN || r->frame == 0 || !dst ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
         return PTLF_E_ARGUMENT;
@@ -896,13 +931,15 @@ ptlf_status ptlf_render_rows(ptlf_renderer *r, uint32_t row0, uint32_t rows,
         return PTLF_E_ARGUMENT;
     if (stride < (size_t)r->width * bpp)
         return PTLF_E_BUFFER;
+    memset(&st, 0, sizeof st);
     for (y = 0; y < rows; y++) {
         uint8_t *o = (uint8_t *)dst + (size_t)y * stride;
         r->prev_hit = 0;
+        st.dt = 0;
         for (x = 0; x < r->width; x++) {
             uint8_t rgb[3];
             int hit;
-            ptlf_status s = shade_pixel(r, x, row0 + y, rgb, &hit);
+            ptlf_status s = shade_pixel(r, &st, x, row0 + y, rgb, &hit);
             if (s != PTLF_OK) {
                 r->sticky = s;
                 return s;

@@ -219,7 +219,7 @@ static inline int ref_refine(const ref_cam *const cs[3], int mc,
         h = nt - tt;
         if (nt < lo || nt > hi)
             return 0;
-        if (fabs(h) < 16 / 65536.0) {
+        if (fabs(h) < fmax(16 / 65536.0, c->near * c->e / (2.0 * c->w))) {
             *t = nt;
             return 1;
         }
@@ -279,7 +279,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
         lw[k] = v->light[k] / n;
     for (y = 0; y < v->height; y++) {
         int prev_hit = 0;
-        double prev_t = 0;
+        double prev_t = 0, prev_dt = 0;
         for (x = 0; x < v->width; x++) {
             size_t q = (size_t)y * v->width + x;
             double sx = (2.0 * x + 1 - v->width) / v->height * t;
@@ -299,10 +299,8 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
             b = ref_dot(v->eye, d);
             cc = ref_dot(v->eye, v->eye) - s->object * s->object;
             disc = b * b - cc;
-            if (disc <= 0) {
-                prev_hit = 0;
-                continue;
-            }
+            if (disc <= 0)
+                continue; /* as the runtime: the row's last hit stays */
             tin = fmax(0, -b - sqrt(disc));
             tout = -b + sqrt(disc);
             for (i = 0; i < s->ntri && tri < 0; i++) {
@@ -335,10 +333,8 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                 bw[0] = 1 - bw[1] - bw[2];
                 tri = (int)i;
             }
-            if (tri < 0) {
-                prev_hit = 0;
+            if (tri < 0)
                 continue;
-            }
             for (m = 1; m < 3; m++)
                 if (bw[m] > bw[mc])
                     mc = m;
@@ -346,7 +342,10 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                 const ref_cam *cs[3] = {&s->cam[s->tri[tri][0]],
                                         &s->cam[s->tri[tri][1]],
                                         &s->cam[s->tri[tri][2]]};
-                double t0 = prev_hit && prev_t > tin && prev_t < tout ? prev_t : tin;
+                /* start where the row's last two hits point to */
+                double t0 = prev_hit ? prev_t + prev_dt : tin;
+                if (t0 <= tin || t0 >= tout)
+                    t0 = prev_hit && prev_t > tin && prev_t < tout ? prev_t : tin;
                 found = ref_refine(cs, mc, v->eye, d, t0, tin, tout, &tt);
                 if (!found) {
                     double step = 2 * s->object / 40, lo = tin, hi = tin;
@@ -375,6 +374,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                     }
                 }
             }
+            prev_dt = prev_hit && found ? tt - prev_t : 0;
             prev_hit = found;
             prev_t = tt;
             if (!found)
