@@ -832,7 +832,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
          * of 1/40 of the bounding sphere's diameter (rays grazing it take
          * few); then the refinement inside the bracket, or bisection when
          * that fails. */
-        int64_t step = 2 * (int64_t)r->object_q16 / MARCH_STEPS, lo = t_in,
+        int64_t step = 2 * r->object_q16 / MARCH_STEPS, lo = t_in,
                 hi = t_in;
         int j;
         if (step < 1)
@@ -851,7 +851,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
             if (hi == t_in || refine(&P, hi, lo, hi, &t, &pm))
                 break;
             for (j = 0; j < BISECT_STEPS; j++) {
-                int64_t mid = lo + (hi - lo) / 2;
+                int64_t mid = lo + ((hi - lo) >> 1); /* hi > lo */
                 probe pt;
                 int ok;
                 if (is_free(&P, mid, &pt, &ok)) {
