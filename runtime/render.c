@@ -645,8 +645,9 @@ static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
         for (k = 0; k < 3; k++)
             acc[k] += pr->w[i] * o[k];
     }
-    for (k = 0; k < 3; k++)
-        rgb[k] = (acc[k] + pr->wsum / 2) / pr->wsum;
+    for (k = 0; k < 3; k++) /* all four taps foreground: a shift */
+        rgb[k] = pr->wsum == 65536 ? (acc[k] + 32768) >> 16
+                                   : (acc[k] + pr->wsum / 2) / pr->wsum;
 }
 
 /* The cameras of one pixel's triangle: their geometry, resident planes,
@@ -910,7 +911,9 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
         if (best_f == INT64_MAX)
             return PTLF_OK;
         for (k = 0; k < 3; k++)
-            out[k] = (uint8_t)(wsum ? (acc[k] + wsum / 2) / wsum : rgb_best[k]);
+            out[k] = (uint8_t)(wsum == 16384 ? (acc[k] + 8192) >> 14
+                               : wsum ? (acc[k] + wsum / 2) / wsum
+                                      : rgb_best[k]);
         *hit = 1;
     }
     return PTLF_OK;
