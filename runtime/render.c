@@ -97,17 +97,16 @@ static int64_t dot3_64(const int64_t a[3], const int64_t b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* 2^30 / sqrt(i / 16) for i = 16 .. 63, the midpoints of [1, 4) in
- * sixteenths: the start of the Newton iteration in fast_sqrt. */
-static const uint32_t rsqrt_q30[48] = {
-    1057347856, 1026693558, 998559613, 972618566, 948599586, 926276469,
-    905458609,  885984104,  867714429, 850530263, 834328203, 819018128,
-    804521086,  790767575,  777696137, 765252196, 753387102, 742057327,
-    731223792,  720851298,  710908045, 701365222, 692196655, 683378504,
-    674889000,  666708225,  658817909, 651201261, 643842818, 636728315,
-    629844563,  623179354,  616721362, 610460069, 604385689, 598489102,
-    592761802,  587195840,  581783781, 576518662, 571393950, 566403514,
-    561541591,  556802759,  552181909, 547674226, 543275165, 538980433};
+/* 2^15 / sqrt((i + 1/2) / 16) for i = 16 .. 63, midpoints of [1, 4) in
+ * sixteenths: the start of the Newton iteration in rsqrt_norm (six
+ * correct bits are all it needs, so 16-bit entries do). */
+static const uint16_t rsqrt_q15[48] = {
+    32268, 31332, 30474, 29682, 28949, 28268, 27632, 27038,
+    26481, 25956, 25462, 24994, 24552, 24132, 23733, 23354,
+    22992, 22646, 22315, 21999, 21695, 21404, 21124, 20855,
+    20596, 20346, 20106, 19873, 19649, 19431, 19221, 19018,
+    18821, 18630, 18444, 18264, 18090, 17920, 17755, 17594,
+    17438, 17285, 17137, 16992, 16851, 16714, 16579, 16448};
 
 /* v = x 4^k with x in [2^30, 2^32); returns y ~ 2^45 / sqrt(x) (q30 of
  * 1 / sqrt(x / 2^30)) by table and Newton steps, multiplications only. */
@@ -145,7 +144,7 @@ static uint64_t rsqrt_norm(uint64_t v, uint64_t *xo, int *ko)
 #endif
     /* 6 correct bits from the table, 12 after one Newton step, 24 after
      * two: a relative 2^-24 is far below a depth step. */
-    y = rsqrt_q30[(x >> 26) - 16];
+    y = (uint64_t)rsqrt_q15[(x >> 26) - 16] << 15;
     for (i = 0; i < 2; i++) {
         uint64_t y2 = (y * y) >> 30;
         uint64_t xy2 = (x * y2) >> 30;
