@@ -174,39 +174,32 @@ static uint64_t fast_sqrt(uint64_t v)
 /* Unit vector (q30) of v; 0 when v is zero. */
 static int normalise_q30(const int64_t v[3], int32_t out[3])
 {
-    int64_t m = 0, w[3];
-    uint64_t n;
-    int i, sh = 0;
-    for (i = 0; i < 3; i++)
-        if ((v[i] < 0 ? -v[i] : v[i]) > m)
-            m = v[i] < 0 ? -v[i] : v[i];
+    int64_t w[3];
+    uint64_t m = 0, x, y;
+    int i, k;
+    for (i = 0; i < 3; i++) {
+        uint64_t a = v[i] < 0 ? 0u - (uint64_t)v[i] : (uint64_t)v[i];
+        w[i] = v[i];
+        if (a > m)
+            m = a;
+    }
     if (m == 0)
         return 0;
-    while ((m >> sh) > ((int64_t)1 << 29))
-        sh++;
-    for (i = 0; i < 3; i++)
-        w[i] = ptlf_asr64(v[i], (unsigned)sh);
-    while (m < ((int64_t)1 << 28) && sh == 0) { /* scale small vectors up */
-        m <<= 1;
+    /* the largest component into (2^28, 2^29], halving or doubling (a
+     * halving at a time floors as one shift would) */
+    for (; m > ((uint64_t)1 << 29); m >>= 1)
+        for (i = 0; i < 3; i++)
+            w[i] = ptlf_asr64(w[i], 1);
+    for (; m <= ((uint64_t)1 << 28); m <<= 1)
         for (i = 0; i < 3; i++)
             w[i] *= 2;
-    }
-    {
-        /* w / |w| = w * y >> (15 + k) with y ~ 2^45 / sqrt(x): no
-         * division. |w| < 2^30, so dot < 2^62 and k is about 14. */
-        uint64_t x, y;
-        int k;
-        n = (uint64_t)dot3_64(w, w);
-        if (n == 0)
-            return 0;
-        y = rsqrt_norm(n, &x, &k);
-        for (i = 0; i < 3; i++) {
-            int64_t c = 15 + k >= 0
-                            ? ptlf_asr64(w[i] * (int64_t)y, (unsigned)(15 + k))
-                            : w[i] * (int64_t)y * ((int64_t)1 << (-15 - k));
-            out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
-                               : c < -(1 << 30) ? -(1 << 30) : c);
-        }
+    /* w / |w| = w y >> (15 + k), y ~ 2^45 / sqrt(x): |w|^2 is in
+     * [2^56, 3 2^58], so k is 13 or 14 and w y stays below 2^60. */
+    y = rsqrt_norm((uint64_t)dot3_64(w, w), &x, &k);
+    for (i = 0; i < 3; i++) {
+        int64_t c = ptlf_asr64(w[i] * (int64_t)y, (unsigned)(15 + k));
+        out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
+                           : c < -(1 << 30) ? -(1 << 30) : c);
     }
     return 1;
 }
@@ -281,7 +274,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
                                    (int64_t)c.width << 17);
         if (cams[i].conv < 16)
             cams[i].conv = 16;
-        len = (int64_t)ptlf_isqrt64((uint64_t)((int64_t)c.position_q16[0] *
+        len = (int64_t)fast_sqrt((uint64_t)((int64_t)c.position_q16[0] *
                                                 c.position_q16[0] +
                                             (int64_t)c.position_q16[1] *
                                                 c.position_q16[1] +
