@@ -206,9 +206,11 @@ static int normalise_q30(const int64_t v[3], int32_t out[3])
 
 static void cross_64(const int64_t a[3], const int64_t b[3], int64_t o[3])
 {
-    o[0] = a[1] * b[2] - a[2] * b[1];
-    o[1] = a[2] * b[0] - a[0] * b[2];
-    o[2] = a[0] * b[1] - a[1] * b[0];
+    int i;
+    for (i = 0; i < 3; i++) {
+        int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        o[i] = a[j] * b[k] - a[k] * b[j];
+    }
 }
 
 ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
