@@ -92,6 +92,15 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
     return n;
 }
 
+/* a . b >> 30 of 32-bit vectors: a q30 direction or rotation row against
+ * another (q30) or a position (q16 stays q16). */
+static int64_t dot_q30(const int32_t a[3], const int32_t b[3])
+{
+    return ptlf_asr64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] +
+                          (int64_t)a[2] * b[2],
+                      30);
+}
+
 static int64_t dot3_64(const int64_t a[3], const int64_t b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -389,14 +398,11 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
         rcam *cams = (rcam *)r->cams;
         uint32_t i;
         for (i = 0; i < r->camera_count; i++) {
-            int64_t ev[3];
+            int32_t ev[3]; /* both below 2^22 in magnitude */
             for (k = 0; k < 3; k++)
-                ev[k] = (int64_t)v->eye_q16[k] - cams[i].pos[k];
+                ev[k] = v->eye_q16[k] - cams[i].pos[k];
             for (k = 0; k < 3; k++)
-                cams[i].eye_c[k] = (int32_t)ptlf_asr64(
-                    cams[i].ax[k][0] * ev[0] + cams[i].ax[k][1] * ev[1] +
-                        cams[i].ax[k][2] * ev[2],
-                    30);
+                cams[i].eye_c[k] = (int32_t)dot_q30(cams[i].ax[k], ev);
         }
     }
     r->frame++;
@@ -508,7 +514,8 @@ static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
  * (q16: < 0 in free space before it, > 0 behind it; NO_SURFACE when the
  * point projects onto background, i.e. past the silhouette). */
 typedef struct probe {
-    int64_t f, dist, vc[3];
+    int64_t f, dist;
+    int32_t vc[3]; /* |eye_c| < 2^23 and t < 2^23: below 2^24 */
     size_t q[4];
     uint32_t w[4], wsum;
 } probe;
@@ -523,10 +530,10 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
     uint32_t code[4];
     int k;
     for (k = 0; k < 3; k++)
-        pr->vc[k] = c->eye_c[k] + ptlf_asr64(t * dc[k], 30);
-    r = (int64_t)fast_sqrt((uint64_t)(pr->vc[0] * pr->vc[0] +
-                                      pr->vc[1] * pr->vc[1] +
-                                      pr->vc[2] * pr->vc[2]));
+        pr->vc[k] = c->eye_c[k] + (int32_t)ptlf_asr64(t * dc[k], 30);
+    r = (int64_t)fast_sqrt((uint64_t)((int64_t)pr->vc[0] * pr->vc[0] +
+                                      (int64_t)pr->vc[1] * pr->vc[1] +
+                                      (int64_t)pr->vc[2] * pr->vc[2]));
     den = r - pr->vc[2]; /* r (1 - cos) with the camera looking along -z */
     if (r < 64 || den * 4 < r)
         return 0;
@@ -763,12 +770,10 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     if (!normalise_q30(d64, dir))
         return PTLF_OK;
     /* Chord through the object's bounding sphere (q16 distances). */
-    b = 0;
+    b = dot_q30(r->eye, dir);
     cc = 0;
-    for (k = 0; k < 3; k++) {
-        b += ptlf_asr64((int64_t)r->eye[k] * dir[k], 30);
+    for (k = 0; k < 3; k++)
         cc += (int64_t)r->eye[k] * r->eye[k];
-    }
     cc -= (int64_t)r->object_q16 * r->object_q16;
     disc = b * b - cc;
     if (disc <= 0)
@@ -797,10 +802,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
         }
         P.c[m] = c;
         for (k = 0; k < 3; k++)
-            P.dc[m][k] = (int32_t)ptlf_asr64((int64_t)c->ax[k][0] * dir[0] +
-                                                 (int64_t)c->ax[k][1] * dir[1] +
-                                                 (int64_t)c->ax[k][2] * dir[2],
-                                             30);
+            P.dc[m][k] = (int32_t)dot_q30(c->ax[k], dir);
         if (P.w[m] > P.w[P.main_cam])
             P.main_cam = m;
     }
