@@ -570,12 +570,10 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
                          uint32_t *tri, int32_t w[3])
 {
     const rtri *tr = (const rtri *)r->tris;
-    uint32_t n = r->triangle_count, i, k, best = PTLF_GLOBAL;
-    int64_t best_t = INT64_MAX;
-    int32_t bw[3] = {0, 0, 0};
+    uint32_t n = r->triangle_count, i, k;
     for (k = 0; k < n; k++) {
         /* Coherent rays: try the previous pixel's triangle first. */
-        int64_t d[3], e1[3], e2[3], p[3], tv[3], q[3], det, uu, vv, tt;
+        int64_t d[3], e1[3], e2[3], p[3], tv[3], q[3], det, uu, vv, inv;
         int m;
         i = k == 0 ? r->last_tri : (k <= r->last_tri ? k - 1 : k);
         if (i >= n)
@@ -587,50 +585,28 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
             tv[m] = (int64_t)r->eye[m] - tr[i].a[m];
         }
         cross_64(d, e2, p);
-        det = dot3_64(e1, p); /* q48 */
-        if (det <= 0)
-            continue; /* back face, or edge-on */
+        det = dot3_64(e1, p); /* q48; <= 0: back face, or edge-on */
         uu = dot3_64(tv, p);
-        if (uu < 0 || uu > det)
-            continue;
         cross_64(tv, e1, q);
         vv = dot3_64(d, q);
-        if (vv < 0 || uu + vv > det)
+        if (det <= 0 || uu < 0 || vv < 0 || uu + vv > det ||
+            dot3_64(e2, q) <= 0) /* t det: the triangle behind the eye */
             continue;
-        tt = dot3_64(e2, q); /* t * det */
-        if (tt <= 0)
-            continue;
-        {
-            /* Barycentrics in q14: shift so that the products fit. */
-            int sh = 0;
-            while ((det >> sh) > ((int64_t)1 << 40))
-                sh++;
-            det >>= sh;
-            uu >>= sh;
-            vv >>= sh;
-            if (det == 0)
-                continue;
-            {
-                /* one reciprocal; uu, vv <= det <= 2^40 */
-                int64_t inv = ptlf_sdiv64((int64_t)16384 << 40, det);
-                bw[1] = (int32_t)((uu * inv) >> 40);
-                bw[2] = (int32_t)((vv * inv) >> 40);
-            }
-            bw[0] = 16384 - bw[1] - bw[2];
-            best = i;
-            best_t = tt;
+        /* Barycentrics in q14 through one reciprocal, the operands
+         * halved (floors, all >= 0) until det <= 2^40 and the products
+         * fit. */
+        for (; det > ((int64_t)1 << 40); det >>= 1) {
+            uu >>= 1;
+            vv >>= 1;
         }
-        break; /* the camera sphere is convex: the first front face hit */
+        inv = ptlf_sdiv64((int64_t)16384 << 40, det);
+        w[1] = (int32_t)((uu * inv) >> 40);
+        w[2] = (int32_t)((vv * inv) >> 40);
+        w[0] = 16384 - w[1] - w[2];
+        r->last_tri = *tri = i;
+        return 1; /* the camera sphere is convex: the first front face hit */
     }
-    (void)best_t;
-    if (best == PTLF_GLOBAL)
-        return 0;
-    r->last_tri = best;
-    *tri = best;
-    w[0] = bw[0];
-    w[1] = bw[1];
-    w[2] = bw[2];
-    return 1;
+    return 0;
 }
 
 /* Bilinear relight of a probe's taps in camera slot s (wsum > 0). */
