@@ -92,18 +92,22 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
     return n;
 }
 
-/* a . b >> 30 of 32-bit vectors: a q30 direction or rotation row against
+/* Dot products of 32-bit vectors (64-bit sums), of a 32-bit with a 64-bit
+ * vector, and the q30 one: a q30 direction or rotation row against
  * another (q30) or a position (q16 stays q16). */
-static int64_t dot_q30(const int32_t a[3], const int32_t b[3])
+static int64_t dot_32(const int32_t a[3], const int32_t b[3])
 {
-    return ptlf_asr64((int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] +
-                          (int64_t)a[2] * b[2],
-                      30);
+    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
 }
 
-static int64_t dot3_64(const int64_t a[3], const int64_t b[3])
+static int64_t dot_mixed(const int32_t a[3], const int64_t b[3])
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static int64_t dot_q30(const int32_t a[3], const int32_t b[3])
+{
+    return ptlf_asr64(dot_32(a, b), 30);
 }
 
 /* 2^15 / sqrt((i + 1/2) / 16) for i = 16 .. 63, midpoints of [1, 4) in
@@ -183,12 +187,13 @@ static uint64_t fast_sqrt(uint64_t v)
 /* Unit vector (q30) of v; 0 when v is zero. */
 static int normalise_q30(const int64_t v[3], int32_t out[3])
 {
-    int64_t w[3];
+    int64_t t[3];
+    int32_t w[3];
     uint64_t m = 0, x, y;
     int i, k;
     for (i = 0; i < 3; i++) {
         uint64_t a = v[i] < 0 ? 0u - (uint64_t)v[i] : (uint64_t)v[i];
-        w[i] = v[i];
+        t[i] = v[i];
         if (a > m)
             m = a;
     }
@@ -198,13 +203,15 @@ static int normalise_q30(const int64_t v[3], int32_t out[3])
      * halving at a time floors as one shift would) */
     for (; m > ((uint64_t)1 << 29); m >>= 1)
         for (i = 0; i < 3; i++)
-            w[i] = ptlf_asr64(w[i], 1);
+            t[i] = ptlf_asr64(t[i], 1);
     for (; m <= ((uint64_t)1 << 28); m <<= 1)
         for (i = 0; i < 3; i++)
-            w[i] *= 2;
+            t[i] *= 2;
+    for (i = 0; i < 3; i++)
+        w[i] = (int32_t)t[i];
     /* w / |w| = w y >> (15 + k), y ~ 2^45 / sqrt(x): |w|^2 is in
      * [2^56, 3 2^58], so k is 13 or 14 and w y stays below 2^60. */
-    y = rsqrt_norm((uint64_t)dot3_64(w, w), &x, &k);
+    y = rsqrt_norm((uint64_t)dot_32(w, w), &x, &k);
     for (i = 0; i < 3; i++) {
         int64_t c = ptlf_asr64(w[i] * (int64_t)y, (unsigned)(15 + k));
         out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
@@ -213,12 +220,12 @@ static int normalise_q30(const int64_t v[3], int32_t out[3])
     return 1;
 }
 
-static void cross_64(const int64_t a[3], const int64_t b[3], int64_t o[3])
+static void cross_32(const int32_t a[3], const int32_t b[3], int64_t o[3])
 {
     int i;
     for (i = 0; i < 3; i++) {
         int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
-        o[i] = a[j] * b[k] - a[k] * b[j];
+        o[i] = (int64_t)a[j] * b[k] - (int64_t)a[k] * b[j];
     }
 }
 
@@ -337,7 +344,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
 
 ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
 {
-    int64_t f[3], up[3], rt[3], u[3], e2 = 0;
+    int64_t f[3], rt[3], u[3], e2 = 0;
     int32_t fn[3], rn[3], un[3];
     int k;
     if (!r || r->state != PTLF_STATE_OPEN || !v)
@@ -354,7 +361,6 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
             v->light_q16[k] < -(1 << 24))
             return PTLF_E_ARGUMENT;
         f[k] = (int64_t)v->target_q16[k] - v->eye_q16[k];
-        up[k] = v->up_q16[k];
         e2 += (int64_t)v->eye_q16[k] * v->eye_q16[k];
     }
     /* The eye must be outside the camera sphere: inside, the rays leave
@@ -363,14 +369,10 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
         return PTLF_E_UNSUPPORTED;
     if (!normalise_q30(f, fn))
         return PTLF_E_ARGUMENT; /* eye == target */
-    for (k = 0; k < 3; k++)
-        f[k] = fn[k];
-    cross_64(f, up, rt);
+    cross_32(fn, v->up_q16, rt);
     if (!normalise_q30(rt, rn))
         return PTLF_E_ARGUMENT; /* up parallel to the view direction or 0 */
-    for (k = 0; k < 3; k++)
-        rt[k] = rn[k];
-    cross_64(rt, f, u);
+    cross_32(rn, fn, u);
     if (!normalise_q30(u, un))
         return PTLF_E_ARGUMENT;
     {
@@ -379,7 +381,7 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
         if (!normalise_q30(lv, lw))
             return PTLF_E_ARGUMENT; /* zero light */
         for (k = 0; k < 3; k++)
-            r->light_q16[k] = lw[k] >> 14;
+            r->light_q16[k] = ptlf_asr32(lw[k], 14);
     }
     for (k = 0; k < 3; k++) {
         r->eye[k] = v->eye_q16[k];
@@ -573,24 +575,27 @@ static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
     uint32_t n = r->triangle_count, i, k;
     for (k = 0; k < n; k++) {
         /* Coherent rays: try the previous pixel's triangle first. */
-        int64_t d[3], e1[3], e2[3], p[3], tv[3], q[3], det, uu, vv, inv;
+        /* q12 direction, q16 positions and edges below 2^23: the
+         * products stay below 2^61 */
+        int64_t p[3], q[3], qs[3], det, uu, vv, inv;
+        int32_t d[3], tv[3];
         int m;
         i = k == 0 ? r->last_tri : (k <= r->last_tri ? k - 1 : k);
         if (i >= n)
             continue;
         for (m = 0; m < 3; m++) {
-            d[m] = dir[m] >> 14; /* q16 */
-            e1[m] = tr[i].e1[m];
-            e2[m] = tr[i].e2[m];
-            tv[m] = (int64_t)r->eye[m] - tr[i].a[m];
+            d[m] = ptlf_asr32(dir[m], 18); /* q12 */
+            tv[m] = r->eye[m] - tr[i].a[m];
         }
-        cross_64(d, e2, p);
-        det = dot3_64(e1, p); /* q48; <= 0: back face, or edge-on */
-        uu = dot3_64(tv, p);
-        cross_64(tv, e1, q);
-        vv = dot3_64(d, q);
+        cross_32(d, tr[i].e2, p);
+        det = dot_mixed(tr[i].e1, p); /* q44; <= 0: back face, or edge-on */
+        uu = dot_mixed(tv, p);
+        cross_32(tv, tr[i].e1, q);
+        vv = dot_mixed(d, q);
+        for (m = 0; m < 3; m++)
+            qs[m] = ptlf_asr64(q[m], 16); /* only the sign of t det is needed */
         if (det <= 0 || uu < 0 || vv < 0 || uu + vv > det ||
-            dot3_64(e2, q) <= 0) /* t det: the triangle behind the eye */
+            dot_mixed(tr[i].e2, qs) <= 0) /* the triangle behind the eye */
             continue;
         /* Barycentrics in q14 through one reciprocal, the operands
          * halved (floors, all >= 0) until det <= 2^40 and the products
