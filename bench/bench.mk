@@ -86,7 +86,7 @@ MESHES ?= ../shared/data/meshes
 .PHONY: bench-mesh-views
 bench: bench-mesh-views
 bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
-	@sh bench/mesh_view_quality.sh builtin "" "12 42"
+	@sh bench/mesh_view_quality.sh builtin "" "12 42 162"
 	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
-	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42"; \
+	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42 162"; \
 	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi
