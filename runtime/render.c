@@ -31,6 +31,15 @@
 #define REFINE_STEPS 6
 #define NO_SURFACE INT64_MAX
 
+/* Kept out of line where the compiler allows it: its locals then do not
+ * add to the frame that is live while a camera is decoded (the stack
+ * bound of ptlf_render_rows). */
+#if defined(__GNUC__)
+#define OUT_OF_LINE __attribute__((noinline))
+#else
+#define OUT_OF_LINE
+#endif
+
 /* Per-camera geometry, decoded once at init. */
 typedef struct rcam {
     int32_t pos[3];   /* q16 */
@@ -568,7 +577,7 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
 }
 
 /* The triangle the ray enters through, with q14 barycentric weights. */
-static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
+OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
                          uint32_t *tri, int32_t w[3])
 {
     const rtri *tr = (const rtri *)r->tris;
@@ -716,7 +725,7 @@ static int refine(const pix *P, int64_t t0, int64_t lo, int64_t hi,
  * and its cameras' slots (valid while no camera was loaded since), and
  * how the hit distance changed from the pixel before. */
 typedef struct row_state {
-    pix P;
+    rslot *sl[3];
     uint32_t tri, loads;
     int valid;
     int64_t dt;
@@ -774,7 +783,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
         const rcam *c = &cams[tr[tri].cam[m]];
         if (st->valid && st->tri == tri && st->loads == r->loads) {
             /* same triangle, same slots: only keep them fresh for LRU */
-            P.sl[m] = st->P.sl[m];
+            P.sl[m] = st->sl[m];
             P.sl[m]->stamp = ++r->clock;
         } else {
             s = get_slot(r, tr[tri].cam[m], &P.sl[m]);
@@ -787,9 +796,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
         if (P.w[m] > P.w[P.main_cam])
             P.main_cam = m;
     }
-    st->P.sl[0] = P.sl[0];
-    st->P.sl[1] = P.sl[1];
-    st->P.sl[2] = P.sl[2];
+    memcpy(st->sl, P.sl, sizeof st->sl);
     st->tri = tri;
     st->loads = r->loads;
     st->valid = 1;
@@ -830,14 +837,11 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
                 break;
             for (j = 0; j < BISECT_STEPS; j++) {
                 int64_t mid = lo + ((hi - lo) >> 1); /* hi > lo */
-                probe pt;
-                int ok;
-                if (is_free(&P, mid, &pt, &ok)) {
+                if (is_free(&P, mid, &pm, &pm_ok)) {
                     lo = mid;
+                    pm_ok = 0; /* pm is not at hi: shading looks again */
                 } else {
                     hi = mid;
-                    pm = pt;
-                    pm_ok = ok;
                 }
             }
             t = hi;
