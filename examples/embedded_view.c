@@ -31,7 +31,7 @@
 
 /* ptlf_render_workspace_size() for the limits above, rounded up; checked
  * at start-up. (Pointers make it larger on a 64-bit host.) */
-#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 3200u : 3136u)
+#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 3392u : 3328u)
 
 static ptlf_decoder decoder;
 static ptlf_renderer renderer;

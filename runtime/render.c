@@ -50,7 +50,7 @@ typedef struct rcam {
     int64_t u_max;     /* largest |u| (q30) inside the image: e * sqrt(2) */
     int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
     int32_t eye_c[3];  /* the view's eye in the camera's frame, q16 */
-    int64_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
+    int32_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
 } rcam;
 
 /* A camera-sphere triangle for Moller-Trumbore: vertex a, edges. */
@@ -297,7 +297,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         cams[i].u_max = (int64_t)c.extent_q16 * 23170; /* e sqrt 2, q30 */
         cams[i].depth_k = ptlf_sdiv64((int64_t)cams[i].span_q16 * (1 << 24), 65534);
         /* a pixel spans about 4e/W radians (u = tan(theta/2)) */
-        cams[i].conv = ptlf_sdiv64((int64_t)c.depth_near_q16 * c.extent_q16,
+        cams[i].conv = (int32_t)ptlf_sdiv64((int64_t)c.depth_near_q16 * c.extent_q16,
                                    (int64_t)c.width << 17);
         if (cams[i].conv < 16)
             cams[i].conv = 16;
