@@ -96,9 +96,16 @@ def node_frame(t):
         return ext_frame[t]
     return 0
 
+# gcc's call graph also names libgcc helpers whose calls were optimised
+# away (the object keeps an undefined symbol, with no relocation against
+# it); a helper absent from the --gc-sections link is called by nothing.
+unlinked = sorted({c for cs in edges.values() for c in cs
+                   if c.startswith("__") and c != "__indirect_call"
+                   and c not in frame and c not in ext_frame})
+
 def callees(t):
     if t in edges:
-        return edges[t]
+        return edges[t] - set(unlinked)
     if t not in frame and t in ext_edges:
         return ext_edges[t]
     return set()
@@ -157,6 +164,8 @@ worst_e = max(res, key=lambda e: res[e][0])
 print("largest: %s %d bytes (target %d each): %s" % (worst_e, res[worst_e][0], limit,
       "met" if not over else "MISSED: " + ", ".join(over)))
 print("memcpy/memset: the byte loops of cross/link_main.c; a C library's may take more")
+if unlinked:
+    print("named in the call graph but not in the link (never called): " + " ".join(unlinked))
 print("recursion: %s" % ("none" if not any(p.startswith("recursion") for p in problems) else "FOUND"))
 for p in sorted(set(problems)):
     print("FAIL: " + p)
