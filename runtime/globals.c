@@ -42,32 +42,30 @@ static uint64_t abs64(int64_t v)
 static int frame_valid(const int32_t ax[3][3])
 {
     const int64_t one = (int64_t)1 << 60, tol = (int64_t)1 << 50;
-    int64_t cx[3];
-    int i, j;
+    int32_t cx[3];
+    int i, k;
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            if (ax[i][j] > (1 << 30) + (1 << 21) ||
-                ax[i][j] < -((1 << 30) + (1 << 21)))
+        for (k = 0; k < 3; k++)
+            if (ax[i][k] > (1 << 30) + (1 << 21) ||
+                ax[i][k] < -((1 << 30) + (1 << 21)))
                 return 0;
-    for (i = 0; i < 3; i++) {
-        int64_t d = dot3(ax[i], ax[i]);
-        if (abs64(d - one) > (uint64_t)tol)
-            return 0;
-    }
-    if (abs64(dot3(ax[0], ax[1])) > (uint64_t)tol ||
-        abs64(dot3(ax[1], ax[2])) > (uint64_t)tol ||
-        abs64(dot3(ax[2], ax[0])) > (uint64_t)tol)
-        return 0;
+    /* |x.x - 1|, |x.y|, |y.y - 1|, |y.z|, |z.z - 1|, |z.x| */
+    for (i = 0; i < 3; i++)
+        for (k = 0; k < 2; k++)
+            if (abs64(dot3(ax[i], ax[i + k < 3 ? i + k : 0]) -
+                      (k ? 0 : one)) > (uint64_t)tol)
+                return 0;
     /* x cross y, each component shifted right by 30 (spec C3 allows it):
-     * for frames that passed the tests above it is z within 2^-9, so the
-     * sign of its dot with z is that of the exact determinant. */
-    cx[0] = ptlf_asr64((int64_t)ax[0][1] * ax[1][2] -
-                           (int64_t)ax[0][2] * ax[1][1], 30);
-    cx[1] = ptlf_asr64((int64_t)ax[0][2] * ax[1][0] -
-                           (int64_t)ax[0][0] * ax[1][2], 30);
-    cx[2] = ptlf_asr64((int64_t)ax[0][0] * ax[1][1] -
-                           (int64_t)ax[0][1] * ax[1][0], 30);
-    return cx[0] * ax[2][0] + cx[1] * ax[2][1] + cx[2] * ax[2][2] > 0;
+     * for frames that passed the tests above it is z within 2^-9 (so each
+     * component is below 2^31), and the sign of its dot with z is that of
+     * the exact determinant. */
+    for (i = 0; i < 3; i++) {
+        int a = i < 2 ? i + 1 : 0, b = i > 0 ? i - 1 : 2;
+        cx[i] = (int32_t)ptlf_asr64((int64_t)ax[0][a] * ax[1][b] -
+                                        (int64_t)ax[0][b] * ax[1][a],
+                                    30);
+    }
+    return dot3(cx, ax[2]) > 0;
 }
 
 /* C1-C6 for one record. */
@@ -124,216 +122,186 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     return PTLF_OK;
 }
 
-static ptlf_status check_cams(ptlf_decoder *d)
+/* L2, L3 for one light: direction of unit length within 2^-10, use flags
+ * naming a hemisphere the file has. */
+static ptlf_status check_light(const ptlf_decoder *d, const uint8_t *l)
 {
-    ptlf_chunk c;
+    int32_t x = ptlf_lei16(l), y = ptlf_lei16(l + 2), z = ptlf_lei16(l + 4);
+    /* Each square is at most 2^30, so the sum fits in 32 bits; the test is
+     * |n2 - 2^28| <= 2^18. */
+    uint32_t n2 = (uint32_t)(x * x) + (uint32_t)(y * y) + (uint32_t)(z * z);
+    if (l[7] != 0 || (l[6] & 0xfcu) != 0)
+        return PTLF_E_RESERVED;
+    if (n2 - (((uint32_t)1 << 28) - ((uint32_t)1 << 18)) > ((uint32_t)1 << 19))
+        return PTLF_E_LIGHTS; /* L2 */
+    if (l[6] == 0 || ((l[6] & 2u) && !(d->flags & PTLF_FLAG_HAS_BACK)))
+        return PTLF_E_LIGHTS; /* L3 */
+    return PTLF_OK;
+}
+
+/* T2, T3 for one triangle: three distinct cameras. */
+static ptlf_status check_triangle(const ptlf_decoder *d, const uint8_t *t)
+{
+    uint32_t a = ptlf_le16(t), b = ptlf_le16(t + 2), e = ptlf_le16(t + 4);
+    if (a >= d->camera_count || b >= d->camera_count ||
+        e >= d->camera_count || a == b || b == e || a == e)
+        return PTLF_E_TOPOLOGY;
+    return PTLF_OK;
+}
+
+/* CAMS, LGHT and TOPO (R20-R24), rank 0, 1, 2 of the global types: a head
+ * of 0, 8 or 4 bytes that gives the record count, then that many records
+ * of 144, 8 or 6 bytes, each checked. */
+static ptlf_status check_table(ptlf_decoder *d, const ptlf_chunk *c,
+                               unsigned rank)
+{
+    static const uint8_t heads[3] = {0, 8, 4}, sizes[3] = {144, 8, 6};
     uint8_t r[PTLF_CAMERA_RECORD_SIZE];
-    uint32_t i;
-    ptlf_status s = ptlf_get_chunk(d, 0, &c); /* CAMS is always first */
-    if (s != PTLF_OK)
-        return ptlf_fail(d, s, 0);
-    if (c.raw_length != (uint64_t)PTLF_CAMERA_RECORD_SIZE * d->camera_count)
-        return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, 0); /* R20 */
-    for (i = 0; i < d->camera_count; i++) {
-        s = ptlf_read(d, c.offset + (uint64_t)i * PTLF_CAMERA_RECORD_SIZE, r,
-                      sizeof r);
-        if (s == PTLF_OK)
-            s = check_camera(d, r); /* R21, R22 */
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, 0);
-    }
-    return PTLF_OK;
-}
-
-static ptlf_status check_lght(ptlf_decoder *d, const ptlf_chunk *c)
-{
-    uint8_t h[8];
-    uint32_t i;
-    ptlf_status s = PTLF_OK;
-    if (c->raw_length < 8)
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index);
-    s = ptlf_read(d, c->offset, h, 8);
-    if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
-    d->tau_q14 = ptlf_le16(h);
-    d->light_count = ptlf_le32(h + 4);
-    if (d->light_count > 65536u ||
-        c->raw_length != 8u + 8u * (uint64_t)d->light_count)
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* R23 */
-    if (ptlf_le16(h + 2) != 0)
-        return ptlf_fail(d, PTLF_E_RESERVED, c->index);
-    if (d->tau_q14 >= 16384u ||
-        (d->profile == PTLF_PROFILE_PTM_2D && d->tau_q14 != 0))
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L1 */
-    for (i = 0; i < d->light_count; i++) {
-        uint8_t l[8];
-        int64_t x, y, z, n2, dev;
-        s = ptlf_read(d, c->offset + 8u + 8u * (uint64_t)i, l, 8);
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
-        if (l[7] != 0 || (l[6] & 0xfcu) != 0)
-            return ptlf_fail(d, PTLF_E_RESERVED, c->index);
-        x = ptlf_lei16(l);
-        y = ptlf_lei16(l + 2);
-        z = ptlf_lei16(l + 4);
-        n2 = x * x + y * y + z * z;
-        dev = n2 - ((int64_t)1 << 28);
-        if (dev > ((int64_t)1 << 18) || dev < -((int64_t)1 << 18))
-            return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L2 */
-        if (l[6] == 0 ||
-            ((l[6] & 2u) && !(d->flags & PTLF_FLAG_HAS_BACK)))
-            return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L3 */
-    }
-    return PTLF_OK;
-}
-
-static ptlf_status check_topo(ptlf_decoder *d, const ptlf_chunk *c)
-{
-    uint8_t h[6];
-    uint32_t i;
+    uint32_t head = heads[rank], size = sizes[rank], count, i;
+    ptlf_status e = rank == 0   ? PTLF_E_CHUNK_LENGTH /* R20 */
+                    : rank == 1 ? PTLF_E_LIGHTS        /* R23 */
+                                : PTLF_E_TOPOLOGY;     /* R24 */
     ptlf_status s;
-    if (c->raw_length < 4)
-        return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index);
-    s = ptlf_read(d, c->offset, h, 4);
+    if (c->raw_length < head)
+        return e;
+    s = ptlf_read(d, c->offset, r, head);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
-    d->triangle_count = ptlf_le32(h);
-    if (d->triangle_count < 1 ||
-        d->triangle_count > 2u * d->camera_count ||
-        c->raw_length != 4u + 6u * (uint64_t)d->triangle_count)
-        return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index); /* T1 */
-    for (i = 0; i < d->triangle_count; i++) {
-        uint32_t a, b, e;
-        s = ptlf_read(d, c->offset + 4u + 6u * (uint64_t)i, h, 6);
+        return s;
+    /* CAMS: camera_count (>= 1) records; LGHT: at most 65536 lights; TOPO:
+     * 1 to 2 * camera_count triangles (T1) */
+    count = rank == 0 ? d->camera_count : ptlf_le32(r + head - 4);
+    if (rank == 1) {
+        d->tau_q14 = ptlf_le16(r);
+        d->light_count = count;
+    } else if (rank == 2) {
+        d->triangle_count = count;
+    }
+    if (count < (rank == 1 ? 0u : 1u) ||
+        count > (rank == 1 ? 65536u : 2u * d->camera_count) ||
+        c->raw_length != head + (uint64_t)size * count)
+        return e;
+    if (rank == 1) {
+        if (ptlf_le16(r + 2) != 0)
+            return PTLF_E_RESERVED;
+        if (d->tau_q14 >= 16384u ||
+            (d->profile == PTLF_PROFILE_PTM_2D && d->tau_q14 != 0))
+            return PTLF_E_LIGHTS; /* L1 */
+    }
+    for (i = 0; i < count; i++) {
+        s = ptlf_read(d, c->offset + head + (uint64_t)i * size, r, size);
+        if (s == PTLF_OK)
+            s = rank == 0   ? check_camera(d, r) /* R21, R22 */
+                : rank == 1 ? check_light(d, r)
+                            : check_triangle(d, r);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
-        a = ptlf_le16(h);
-        b = ptlf_le16(h + 2);
-        e = ptlf_le16(h + 4);
-        if (a >= d->camera_count || b >= d->camera_count ||
-            e >= d->camera_count || a == b || b == e || a == e)
-            return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index); /* T2, T3 */
+            return s;
     }
     return PTLF_OK;
-}
-
-/* Unsigned byte-wise lexicographic comparison, shorter prefix first. */
-static int key_less(const uint8_t *a, uint32_t al, const uint8_t *b,
-                    uint32_t bl)
-{
-    uint32_t n = al < bl ? al : bl;
-    int c = ptlf_bytecmp(a, b, n);
-    return c < 0 || (c == 0 && al < bl);
 }
 
 static ptlf_status check_meta(ptlf_decoder *d, const ptlf_chunk *c)
 {
     /* Keys are compared through two 256-byte halves of the staging block
      * (io_block >= 512), so this works the same for both open modes. */
-    uint8_t *prev = d->ws, *cur = d->ws + 256;
-    uint32_t prev_len = 0, i;
-    uint64_t pos = 4;
+    uint8_t *prev = d->ws, *cur = d->ws + 256, *t;
+    uint32_t prev_len = 0, pos = 4, len, i, kl, vl, j;
     uint8_t h[4];
     ptlf_status s;
     if (c->raw_length < 4 || c->raw_length > 1048576u)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        return PTLF_E_METADATA;
+    len = (uint32_t)c->raw_length; /* so positions fit in 32 bits */
     s = ptlf_read(d, c->offset, h, 4);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
+        return s;
     d->meta_count = ptlf_le32(h);
     if (d->meta_count < 1 || d->meta_count > 256u)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        return PTLF_E_METADATA;
     for (i = 0; i < d->meta_count; i++) {
-        uint32_t kl, vl, j;
-        uint8_t *t;
-        if (c->raw_length - pos < 4)
-            return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        int cmp;
+        if (len - pos < 4)
+            return PTLF_E_METADATA;
         s = ptlf_read(d, c->offset + pos, h, 4);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
+            return s;
         kl = ptlf_le16(h);
         vl = ptlf_le16(h + 2);
         pos += 4;
-        if (kl < 1 || kl > 255u || c->raw_length - pos < (uint64_t)kl + vl)
-            return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M1 */
+        if (kl < 1 || kl > 255u || len - pos < kl + vl)
+            return PTLF_E_METADATA; /* M1 */
         s = ptlf_read(d, c->offset + pos, cur, kl);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
+            return s;
         for (j = 0; j < kl; j++)
-            if (cur[j] < 0x21u || cur[j] > 0x7eu)
-                return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M2 */
-        if (i > 0 && !key_less(prev, prev_len, cur, kl))
-            return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M3 */
-        pos += (uint64_t)kl + vl;
+            if ((uint8_t)(cur[j] - 0x21u) > 0x7eu - 0x21u)
+                return PTLF_E_METADATA; /* M2: 0x21 .. 0x7e */
+        /* M3: strictly after the previous key (unsigned bytes, a prefix
+         * first); the first key is after the empty one */
+        cmp = ptlf_bytecmp(prev, cur, prev_len < kl ? prev_len : kl);
+        if (cmp > 0 || (cmp == 0 && prev_len >= kl))
+            return PTLF_E_METADATA;
+        pos += kl + vl;
         t = prev;
         prev = cur;
         cur = t;
         prev_len = kl;
     }
-    if (pos != c->raw_length)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M1 */
+    if (pos != len)
+        return PTLF_E_METADATA; /* M1 */
     return PTLF_OK;
 }
 
-/* R26: per-camera chunk lengths against their camera's dimensions. */
-static ptlf_status check_plane_lengths(ptlf_decoder *d)
+/* R26: a per-camera chunk's length against its camera's dimensions (at
+ * most 8192 x 8192 by C1, so every plane length fits in 32 bits). *wh is
+ * the camera record's width and height, read when the camera changes. */
+static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
+                                      uint32_t *cam, uint8_t wh[8])
 {
-    uint32_t i, cam = PTLF_GLOBAL;
-    uint64_t pixels = 0, width = 0;
-    for (i = 0; i < d->chunk_count; i++) {
-        ptlf_chunk c;
-        uint64_t want = 0;
-        ptlf_status s = ptlf_get_chunk(d, i, &c);
+    uint32_t width, pixels, want = 0;
+    if (c->camera != *cam) {
+        ptlf_status s = ptlf_read(
+            d, d->cams_offset + (uint64_t)c->camera * PTLF_CAMERA_RECORD_SIZE,
+            wh, 8);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
-        if (c.camera == PTLF_GLOBAL)
-            continue;
-        if (c.camera != cam) {
-            uint8_t wh[8];
-            s = ptlf_read(d, d->cams_offset +
-                                 (uint64_t)c.camera * PTLF_CAMERA_RECORD_SIZE,
-                          wh, 8);
-            if (s != PTLF_OK)
-                return ptlf_fail(d, s, i);
-            cam = c.camera;
-            width = ptlf_le32(wh);
-            pixels = width * ptlf_le32(wh + 4);
-        }
-        if (c.type == PTLF_CHUNK_LUMF || c.type == PTLF_CHUNK_LUMB)
-            want = 6u * pixels;
-        else if (c.type == PTLF_CHUNK_CHRM)
-            want = 3u * pixels;
-        else if (c.type == PTLF_CHUNK_DPTH)
-            want = 2u * pixels;
-        else if (c.filter == PTLF_FILTER_ROW_DELTA && c.raw_length % width)
-            return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, i); /* §7 ancillary */
-        if (want && c.raw_length != want)
-            return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, i);
+            return s;
+        *cam = c->camera;
     }
+    width = ptlf_le32(wh);
+    pixels = width * ptlf_le32(wh + 4);
+    if (c->type == PTLF_CHUNK_LUMF || c->type == PTLF_CHUNK_LUMB)
+        want = 6u * pixels;
+    else if (c->type == PTLF_CHUNK_CHRM)
+        want = 3u * pixels;
+    else if (c->type == PTLF_CHUNK_DPTH)
+        want = 2u * pixels;
+    else if (c->filter == PTLF_FILTER_ROW_DELTA &&
+             c->raw_length != ptlf_udiv64(c->raw_length, width) * width)
+        return PTLF_E_CHUNK_LENGTH; /* §7 ancillary */
+    if (want && c->raw_length != want)
+        return PTLF_E_CHUNK_LENGTH;
     return PTLF_OK;
 }
 
+/* R20-R26, chunk by chunk in index order: the global chunks (CAMS first),
+ * then the per-camera ones. */
 ptlf_status ptlf_check_globals(ptlf_decoder *d)
 {
-    ptlf_status s = check_cams(d);
-    uint32_t i;
-    for (i = 1; s == PTLF_OK && i < d->chunk_count; i++) {
+    uint32_t i, cam = PTLF_GLOBAL;
+    uint8_t wh[8];
+    for (i = 0; i < d->chunk_count; i++) {
         ptlf_chunk c;
-        s = ptlf_get_chunk(d, i, &c);
+        ptlf_status s = ptlf_get_chunk(d, i, &c);
+        if (s == PTLF_OK) {
+            if (c.camera != PTLF_GLOBAL)
+                s = check_plane_length(d, &c, &cam, wh);
+            else if (c.type == PTLF_CHUNK_META)
+                s = check_meta(d, &c);
+            else if (ptlf_type_rank(c.type, 1) < 3)
+                s = check_table(d, &c, (unsigned)ptlf_type_rank(c.type, 1));
+        }
         if (s != PTLF_OK)
             return ptlf_fail(d, s, i);
-        if (c.camera != PTLF_GLOBAL)
-            break;
-        if (c.type == PTLF_CHUNK_LGHT)
-            s = check_lght(d, &c);
-        else if (c.type == PTLF_CHUNK_TOPO)
-            s = check_topo(d, &c);
-        else if (c.type == PTLF_CHUNK_META)
-            s = check_meta(d, &c);
     }
-    if (s == PTLF_OK)
-        s = check_plane_lengths(d);
-    return s;
+    return PTLF_OK;
 }
 
 /* ---- accessors ---- */
