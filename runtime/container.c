@@ -111,9 +111,6 @@ void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c)
     c->raw_length = ptlf_le64(e + 32);
 }
 
-static int is_upper(uint8_t b) { return b >= 'A' && b <= 'Z'; }
-static int is_lower(uint8_t b) { return b >= 'a' && b <= 'z'; }
-
 uint64_t ptlf_type_rank(uint32_t type, int global)
 {
     static const uint32_t global_types[4] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
@@ -128,207 +125,180 @@ uint64_t ptlf_type_rank(uint32_t type, int global)
     return 4u + (uint64_t)type;
 }
 
-/* Known critical type: returns 1 for a global type, 2 for a camera type,
- * 0 for none. */
-static int known_type(uint32_t type)
-{
-    if (type == PTLF_CHUNK_CAMS || type == PTLF_CHUNK_LGHT ||
-        type == PTLF_CHUNK_TOPO || type == PTLF_CHUNK_META)
-        return 1;
-    if (type == PTLF_CHUNK_LUMF || type == PTLF_CHUNK_LUMB ||
-        type == PTLF_CHUNK_CHRM || type == PTLF_CHUNK_DPTH)
-        return 2;
-    return 0;
-}
-
 /* ---- phase A: header ---- */
 
 static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
 {
     uint8_t h[PTLF_HEADER_SIZE];
     ptlf_status s;
-    uint32_t header_size, reserved, index_crc, crc;
-    uint64_t index_offset;
+    uint32_t crc, cc, n, f;
     int lf, p2;
 
     if (actual < PTLF_HEADER_SIZE)
-        return ptlf_fail(d, PTLF_E_TRUNCATED, PTLF_GLOBAL); /* R1 */
+        return PTLF_E_TRUNCATED; /* R1 */
     s = ptlf_read(d, 0, h, sizeof h);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, PTLF_GLOBAL);
+        return s;
     if (ptlf_bytecmp(h, ptlf_identifier, sizeof ptlf_identifier) != 0)
-        return ptlf_fail(d, PTLF_E_SIGNATURE, PTLF_GLOBAL); /* R2 */
+        return PTLF_E_SIGNATURE; /* R2 */
     d->version_major = ptlf_le16(h + 12);
     d->version_minor = ptlf_le16(h + 14);
     if (d->version_major != PTLF_VERSION_MAJOR)
-        return ptlf_fail(d, PTLF_E_VERSION, PTLF_GLOBAL); /* R3 */
+        return PTLF_E_VERSION; /* R3 */
     if (ptlf_crc32c(0, h, 60) != ptlf_le32(h + 60))
-        return ptlf_fail(d, PTLF_E_HEADER_CRC, PTLF_GLOBAL); /* R4 */
-    header_size = ptlf_le32(h + 16);
+        return PTLF_E_HEADER_CRC; /* R4 */
     d->profile = ptlf_le32(h + 20);
-    d->flags = ptlf_le32(h + 24);
-    d->camera_count = ptlf_le32(h + 28);
-    d->chunk_count = ptlf_le32(h + 32);
-    reserved = ptlf_le32(h + 36);
-    index_offset = ptlf_le64(h + 40);
+    d->flags = f = ptlf_le32(h + 24);
+    d->camera_count = cc = ptlf_le32(h + 28);
+    d->chunk_count = n = ptlf_le32(h + 32);
     d->file_size = ptlf_le64(h + 48);
-    index_crc = ptlf_le32(h + 56);
-    if (reserved != 0 || (d->flags & ~3u) != 0)
-        return ptlf_fail(d, PTLF_E_RESERVED, PTLF_GLOBAL); /* R5 */
+    if (ptlf_le32(h + 36) != 0 || (f & ~3u) != 0)
+        return PTLF_E_RESERVED; /* R5 */
     lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
     p2 = d->profile == PTLF_PROFILE_PTM_2D;
-    if (header_size != PTLF_HEADER_SIZE || index_offset != PTLF_HEADER_SIZE ||
-        !(lf || p2) || d->camera_count < 1 ||
-        d->camera_count > PTLF_MAX_CAMERAS || d->chunk_count < 3 ||
-        d->chunk_count > PTLF_MAX_CHUNKS ||
-        (lf && (d->camera_count < 3 || !(d->flags & PTLF_FLAG_HAS_DEPTH))) ||
-        (p2 && (d->camera_count != 1 || d->flags != 0)))
-        return ptlf_fail(d, PTLF_E_HEADER, PTLF_GLOBAL); /* R6 */
-    if (d->camera_count > d->lim.max_cameras ||
-        d->chunk_count > d->lim.max_chunks)
-        return ptlf_fail(d, PTLF_E_LIMIT, PTLF_GLOBAL);
+    /* header_size and index_offset (h + 16, h + 40) are both 64 */
+    if (ptlf_le32(h + 16) != PTLF_HEADER_SIZE ||
+        ptlf_le64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
+        cc > PTLF_MAX_CAMERAS || n < 3 || n > PTLF_MAX_CHUNKS ||
+        (lf && (cc < 3 || !(f & PTLF_FLAG_HAS_DEPTH))) ||
+        (p2 && (cc != 1 || f != 0)))
+        return PTLF_E_HEADER; /* R6 */
+    if (cc > d->lim.max_cameras || n > d->lim.max_chunks)
+        return PTLF_E_LIMIT;
     if (actual < d->file_size)
-        return ptlf_fail(d, PTLF_E_TRUNCATED, PTLF_GLOBAL); /* R7 */
+        return PTLF_E_TRUNCATED; /* R7 */
     if (actual > d->file_size)
-        return ptlf_fail(d, PTLF_E_FILE_SIZE, PTLF_GLOBAL); /* R8 */
-    if (PTLF_HEADER_SIZE + (uint64_t)PTLF_INDEX_ENTRY_SIZE * d->chunk_count >
-        d->file_size)
-        return ptlf_fail(d, PTLF_E_LAYOUT, PTLF_GLOBAL); /* R9 */
-    s = ptlf_crc_range(d, PTLF_HEADER_SIZE,
-                       (uint64_t)PTLF_INDEX_ENTRY_SIZE * d->chunk_count, &crc);
+        return PTLF_E_FILE_SIZE; /* R8 */
+    /* n <= 131072: the index ends below 2^23 */
+    if (PTLF_HEADER_SIZE + PTLF_INDEX_ENTRY_SIZE * n > d->file_size)
+        return PTLF_E_LAYOUT; /* R9 */
+    s = ptlf_crc_range(d, PTLF_HEADER_SIZE, PTLF_INDEX_ENTRY_SIZE * n, &crc);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, PTLF_GLOBAL);
-    if (crc != index_crc)
-        return ptlf_fail(d, PTLF_E_INDEX_CRC, PTLF_GLOBAL); /* R10 */
+        return s;
+    if (crc != ptlf_le32(h + 56))
+        return PTLF_E_INDEX_CRC; /* R10 */
     return PTLF_OK;
 }
 
 /* ---- phase B: index entries; phase C: completeness ---- */
 
-/* Bits of the known types seen in the current group. */
-#define SEEN_0 1u /* CAMS or LUMF */
-#define SEEN_1 2u /* LGHT or LUMB */
-#define SEEN_2 4u /* TOPO or CHRM */
-#define SEEN_3 8u /* META or DPTH */
-
-static int group_complete(const ptlf_decoder *d, uint64_t group,
-                          unsigned seen)
+/* The known types (by rank, bit 1 << rank) a group must have; those it
+ * may have are the same plus META in the global group. */
+static unsigned need_mask(const ptlf_decoder *d, int global)
 {
-    unsigned need;
-    if (group == 0) {
-        need = SEEN_0 | SEEN_1;
-        if (d->profile == PTLF_PROFILE_LIGHT_FIELD)
-            need |= SEEN_2;
-    } else {
-        need = SEEN_0 | SEEN_2;
-        if (d->flags & PTLF_FLAG_HAS_BACK)
-            need |= SEEN_1;
-        if (d->flags & PTLF_FLAG_HAS_DEPTH)
-            need |= SEEN_3;
+    if (global) /* CAMS, LGHT, and TOPO for light fields */
+        return d->profile == PTLF_PROFILE_LIGHT_FIELD ? 7u : 3u;
+    /* LUMF, CHRM, and LUMB / DPTH as the flags say */
+    return 5u | (d->flags & PTLF_FLAG_HAS_BACK ? 2u : 0u) |
+           (d->flags & PTLF_FLAG_HAS_DEPTH ? 8u : 0u);
+}
+
+/* R11-R16 for entry c (raw bytes e); the order and group state live in
+ * *key (the smallest key the entry may have) and *group / *seen. */
+typedef struct index_state {
+    uint64_t next_key, expect_offset;
+    uint32_t group; /* 0 global, camera + 1; ~0 before the first entry */
+    unsigned seen;  /* known types seen in the group, 1 << rank */
+    int missing;
+} index_state;
+
+static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
+                               const uint8_t *e, index_state *st)
+{
+    int global = c->camera == PTLF_GLOBAL;
+    uint64_t rg = ptlf_type_rank(c->type, 1), rc = ptlf_type_rank(c->type, 0);
+    uint64_t rank = global ? rg : rc, key;
+    uint32_t g = global ? 0 : c->camera + 1u;
+    uint8_t b0 = (uint8_t)(c->type & 0xffu);
+    if (ptlf_le16(e + 10) != 0)
+        return PTLF_E_RESERVED; /* R11 */
+    /* R12: a letter; uppercase (critical) only if known; a camera that
+     * exists; known types in their group, and allowed by profile/flags */
+    if ((uint8_t)((b0 | 0x20u) - 'a') >= 26u ||
+        ((uint8_t)(b0 - 'A') < 26u && rg >= 4 && rc >= 4) ||
+        (!global && c->camera >= d->camera_count) ||
+        (global ? rc < 4 : rg < 4) ||
+        (rank < 4 &&
+         !((need_mask(d, global) | (global ? 8u : 0u)) >> rank & 1u)))
+        return PTLF_E_CHUNK_UNKNOWN;
+    /* R13: strictly increasing (group, rank) */
+    key = (uint64_t)g << 34 | rank;
+    if (key < st->next_key)
+        return PTLF_E_CHUNK_ORDER;
+    st->next_key = key + 1u;
+    if (g != st->group) {
+        /* Leaving a group (or skipping one) may leave chunks missing; that
+         * is reported after the whole index (phase C). */
+        unsigned need = need_mask(d, st->group == 0);
+        if ((st->seen & need) != need || g != st->group + 1u)
+            st->missing = 1;
+        st->group = g;
+        st->seen = 0;
     }
-    return (seen & need) == need;
+    if (rank < 4)
+        st->seen |= 1u << rank;
+    /* R14: codec and filter known; both 0 for globals (X2) */
+    if ((c->codec | c->filter) > (global ? 0u : 1u))
+        return PTLF_E_CODEC;
+    /* R15: lengths */
+    if (c->stored_length == 0 ||
+        (c->codec == PTLF_CODEC_RAW && c->stored_length != c->raw_length) ||
+        (c->codec == PTLF_CODEC_ZSTD &&
+         (c->raw_length > ((uint64_t)1 << 40) ||
+          c->stored_length > c->raw_length + c->raw_length / 256u + 1024u)))
+        return PTLF_E_CHUNK_LENGTH;
+    /* R16: offset as §3 prescribes, inside the file */
+    if (c->offset != st->expect_offset || c->stored_length > d->file_size ||
+        c->offset > d->file_size - c->stored_length)
+        return PTLF_E_LAYOUT;
+    st->expect_offset = ptlf_align64(c->offset + c->stored_length);
+    if (global) {
+        if (rank == 0)
+            d->cams_offset = c->offset;
+        else if (rank == 1)
+            d->lght_offset = c->offset;
+        else if (rank == 2)
+            d->topo_offset = c->offset;
+        else if (rank == 3) {
+            d->meta_offset = c->offset;
+            d->meta_length = c->raw_length;
+        }
+    }
+    return PTLF_OK;
 }
 
 static ptlf_status check_index(ptlf_decoder *d)
 {
     uint8_t e[PTLF_INDEX_ENTRY_SIZE];
     ptlf_chunk c;
-    uint64_t expect_offset, prev_key = 0, group = 0, end = 0;
-    unsigned seen = 0;
-    int missing = 0, first = 1;
+    index_state st;
     uint32_t i;
-    ptlf_status s;
+    unsigned need;
 
-    expect_offset = ptlf_align64(
-        PTLF_HEADER_SIZE + (uint64_t)PTLF_INDEX_ENTRY_SIZE * d->chunk_count);
-    d->cams_offset = d->lght_offset = d->topo_offset = d->meta_offset = 0;
-    d->meta_length = 0;
+    st.next_key = 0;
+    /* The index ends below 2^23 (check_header). */
+    st.expect_offset =
+        ptlf_align64(PTLF_HEADER_SIZE + PTLF_INDEX_ENTRY_SIZE * d->chunk_count);
+    st.group = ~(uint32_t)0; /* the group "before" 0: complete */
+    st.seen = 15u;
+    st.missing = 0;
     for (i = 0; i < d->chunk_count; i++) {
-        uint64_t g, key, rank;
-        int known, global;
-        s = ptlf_read(d, PTLF_HEADER_SIZE + (uint64_t)i * PTLF_INDEX_ENTRY_SIZE,
-                      e, sizeof e);
+        ptlf_status s = ptlf_read(
+            d, PTLF_HEADER_SIZE + (uint64_t)i * PTLF_INDEX_ENTRY_SIZE, e,
+            sizeof e);
+        if (s == PTLF_OK) {
+            ptlf_parse_entry(e, i, &c);
+            s = check_entry(d, &c, e, &st);
+        }
         if (s != PTLF_OK)
             return ptlf_fail(d, s, i);
-        ptlf_parse_entry(e, i, &c);
-        if (ptlf_le16(e + 10) != 0)
-            return ptlf_fail(d, PTLF_E_RESERVED, i); /* R11 */
-        /* R12: type and group */
-        known = known_type(c.type);
-        global = c.camera == PTLF_GLOBAL;
-        {
-            uint8_t b0 = (uint8_t)(c.type & 0xffu);
-            if (!is_upper(b0) && !is_lower(b0))
-                return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
-            if (is_upper(b0) && !known)
-                return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
-        }
-        if (!global && c.camera >= d->camera_count)
-            return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
-        if ((known == 1 && !global) || (known == 2 && global))
-            return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
-        if ((c.type == PTLF_CHUNK_TOPO &&
-             d->profile != PTLF_PROFILE_LIGHT_FIELD) ||
-            (c.type == PTLF_CHUNK_LUMB && !(d->flags & PTLF_FLAG_HAS_BACK)) ||
-            (c.type == PTLF_CHUNK_DPTH && !(d->flags & PTLF_FLAG_HAS_DEPTH)))
-            return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
-        /* R13: strictly increasing (group, rank) */
-        g = global ? 0 : (uint64_t)c.camera + 1u;
-        rank = ptlf_type_rank(c.type, global);
-        key = (g << 34) | rank;
-        if (!first && key <= prev_key)
-            return ptlf_fail(d, PTLF_E_CHUNK_ORDER, i);
-        if (first || g != group) {
-            /* Leaving a group (or skipping one) may leave chunks missing;
-             * that is reported after the whole index (phase C). */
-            if (!first && !group_complete(d, group, seen))
-                missing = 1;
-            if ((first && g != 0) || (!first && g != group + 1))
-                missing = 1;
-            group = g;
-            seen = 0;
-        }
-        first = 0;
-        prev_key = key;
-        if (rank < 4)
-            seen |= 1u << rank;
-        /* R14: codec and filter */
-        if (c.codec > PTLF_CODEC_ZSTD || c.filter > PTLF_FILTER_ROW_DELTA)
-            return ptlf_fail(d, PTLF_E_CODEC, i);
-        if (global && (c.filter != PTLF_FILTER_NONE ||
-                       c.codec != PTLF_CODEC_RAW)) /* X2 */
-            return ptlf_fail(d, PTLF_E_CODEC, i);
-        /* R15: lengths */
-        if (c.stored_length == 0 ||
-            (c.codec == PTLF_CODEC_RAW && c.stored_length != c.raw_length) ||
-            (c.codec == PTLF_CODEC_ZSTD &&
-             (c.raw_length > ((uint64_t)1 << 40) ||
-              c.stored_length > c.raw_length + c.raw_length / 256u + 1024u)))
-            return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, i);
-        /* R16: offset as §3 prescribes, inside the file */
-        if (c.offset != expect_offset || c.stored_length > d->file_size ||
-            c.offset > d->file_size - c.stored_length)
-            return ptlf_fail(d, PTLF_E_LAYOUT, i);
-        end = c.offset + c.stored_length;
-        expect_offset = ptlf_align64(end);
-        if (global) {
-            if (c.type == PTLF_CHUNK_CAMS)
-                d->cams_offset = c.offset;
-            else if (c.type == PTLF_CHUNK_LGHT)
-                d->lght_offset = c.offset;
-            else if (c.type == PTLF_CHUNK_TOPO)
-                d->topo_offset = c.offset;
-            else if (c.type == PTLF_CHUNK_META) {
-                d->meta_offset = c.offset;
-                d->meta_length = c.raw_length;
-            }
-        }
     }
-    /* Phase C */
-    if (!group_complete(d, group, seen) || group != d->camera_count ||
-        missing)
+    /* Phase C (the entries end at expect_offset rounded up to 64: their
+     * end is file_size exactly when that rounding is none) */
+    need = need_mask(d, st.group == 0);
+    if ((st.seen & need) != need || st.group != d->camera_count || st.missing)
         return ptlf_fail(d, PTLF_E_CHUNK_MISSING, PTLF_GLOBAL); /* R17 */
-    if (end != d->file_size)
+    if (c.offset + c.stored_length != d->file_size)
         return ptlf_fail(d, PTLF_E_LAYOUT, d->chunk_count - 1); /* R18 */
     return PTLF_OK;
 }
@@ -341,15 +311,15 @@ static ptlf_status check_global_crcs(ptlf_decoder *d)
         ptlf_chunk c;
         uint32_t crc;
         ptlf_status s = ptlf_get_chunk(d, i, &c);
+        if (s == PTLF_OK) {
+            if (c.camera != PTLF_GLOBAL)
+                break;
+            s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
+            if (s == PTLF_OK && crc != c.crc)
+                s = PTLF_E_CHUNK_CRC;
+        }
         if (s != PTLF_OK)
             return ptlf_fail(d, s, i);
-        if (c.camera != PTLF_GLOBAL)
-            break;
-        s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
-        if (crc != c.crc)
-            return ptlf_fail(d, PTLF_E_CHUNK_CRC, i);
     }
     return PTLF_OK;
 }
@@ -380,6 +350,8 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d); /* globals.c */
 static ptlf_status open_common(ptlf_decoder *d, uint64_t actual)
 {
     ptlf_status s = check_header(d, actual);
+    if (s != PTLF_OK)
+        return ptlf_fail(d, s, PTLF_GLOBAL);
     if (s == PTLF_OK)
         s = check_index(d);
     if (s == PTLF_OK)
