@@ -4,27 +4,20 @@
  */
 #include "ptlf_internal.h"
 
-/* Undo ROW_DELTA in place: a running sum along each row (spec §7). */
-static void unfilter_rows(uint8_t *p, uint64_t raw_length, uint32_t width,
+/* Undo ROW_DELTA in place: a running sum along each row (spec §7), of
+ * bytes (sample 1) or little-endian 16-bit values (sample 2), modulo 2^8
+ * or 2^16. n is a multiple of the row length (R26). */
+static void unfilter_rows(uint8_t *p, size_t n, uint32_t width,
                           unsigned sample)
 {
-    uint64_t row_bytes = (uint64_t)width * sample, r, rows;
-    uint32_t i;
-    rows = raw_length / row_bytes;
-    for (r = 0; r < rows; r++, p += row_bytes) {
-        if (sample == 1) {
-            uint8_t acc = p[0];
-            for (i = 1; i < width; i++) {
-                acc = (uint8_t)(acc + p[i]);
-                p[i] = acc;
-            }
-        } else {
-            uint16_t acc = ptlf_le16(p);
-            for (i = 1; i < width; i++) {
-                acc = (uint16_t)(acc + ptlf_le16(p + 2u * i));
-                p[2u * i] = (uint8_t)(acc & 0xffu);
-                p[2u * i + 1u] = (uint8_t)(acc >> 8);
-            }
+    size_t row = (size_t)width * sample, i;
+    for (; n >= row; n -= row, p += row) {
+        unsigned acc = 0;
+        for (i = 0; i < row; i += sample) {
+            acc += p[i] + (sample == 2 ? (unsigned)p[i + 1] << 8 : 0u);
+            p[i] = (uint8_t)(acc & 0xffu);
+            if (sample == 2)
+                p[i + 1] = (uint8_t)(acc >> 8 & 0xffu);
         }
     }
 }
@@ -39,6 +32,8 @@ static ptlf_status camera_width(ptlf_decoder *d, uint32_t camera,
     return s;
 }
 
+typedef char ptlf_chunk_has_no_padding[sizeof(ptlf_chunk) == 6 * 4 + 3 * 8 ? 1 : -1];
+
 static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
 {
     ptlf_chunk real;
@@ -52,11 +47,10 @@ static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
     s = ptlf_get_chunk(d, c->index, &real);
     if (s != PTLF_OK)
         return s;
-    if (real.type != c->type || real.camera != c->camera ||
-        real.codec != c->codec || real.filter != c->filter ||
-        real.crc != c->crc || real.offset != c->offset ||
-        real.stored_length != c->stored_length ||
-        real.raw_length != c->raw_length)
+    /* Field by field: ptlf_chunk has no padding (six 32-bit fields, then
+     * three 64-bit ones), and get_chunk set real.index = c->index. */
+    if (ptlf_bytecmp((const uint8_t *)&real, (const uint8_t *)c,
+                     sizeof real) != 0)
         return PTLF_E_ARGUMENT;
     return PTLF_OK;
 }
@@ -94,7 +88,7 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         s = camera_width(d, c->camera, &width);
         if (s != PTLF_OK)
             return ptlf_fail(d, s, c->index);
-        unfilter_rows(out, c->raw_length, width,
+        unfilter_rows(out, (size_t)c->raw_length, width,
                       c->type == PTLF_CHUNK_DPTH ? 2u : 1u);
     }
     return PTLF_OK;
