@@ -13,15 +13,25 @@
 static int32_t rdiv(int64_t a, uint64_t b)
 {
     uint64_t m = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
-    uint64_t q = (2u * m + b) / (2u * b);
+    uint64_t q = ptlf_udiv64(2u * m + b, 2u * b);
     return a < 0 ? -(int32_t)q : (int32_t)q;
 }
 
-static void weights(const uint32_t scale[6], const int32_t m[6], int64_t w[6])
+/* Largest r with r*r <= v (spec §9.1) for v < 2^50, as ptlf_isqrt64, but
+ * bit by bit from 2^24 down on r in 32 bits. */
+static uint32_t isqrt50(uint64_t v)
 {
-    int k;
-    for (k = 0; k < 6; k++)
-        w[k] = ptlf_rshr64((int64_t)scale[k] * m[k], 14);
+    uint32_t r = 0, b;
+    for (b = (uint32_t)1 << 24; b; b >>= 1)
+        if ((uint64_t)(r + b) * (r + b) <= v)
+            r += b;
+    return r;
+}
+
+/* rshr(x, 14) of spec §2. */
+static int64_t rshr14(int64_t x)
+{
+    return ptlf_rshr64(x, 14);
 }
 
 ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
@@ -29,13 +39,13 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
                                  ptlf_relight_setup *s)
 {
     const int32_t lim = 1 << 24;
-    int64_t wf[6], wb[6], k = 0;
-    int32_t m[6], lx, ly, lz, tau = tau_q14;
+    int64_t w[2][6];
+    int32_t L[3], m[6], lx, ly, lz, tau = tau_q14, mag = 0;
+    uint32_t k = 0;
     uint64_t n;
-    int i;
+    int i, h;
     if (!cam || !light || !s || tau_q14 >= 16384u)
         return PTLF_E_ARGUMENT;
-    int64_t L[3], mag = 0;
     for (i = 0; i < 3; i++) {
         if (light[i] > lim || light[i] < -lim)
             return PTLF_E_ARGUMENT;
@@ -52,45 +62,52 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
         for (i = 0; i < 3; i++)
             L[i] *= 2;
     }
-    n = ptlf_isqrt64((uint64_t)(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]));
-    lx = rdiv(L[0] * 16384, n);
-    ly = rdiv(L[1] * 16384, n);
-    lz = rdiv(L[2] * 16384, n);
-    m[0] = (int32_t)ptlf_rshr64((int64_t)lx * lx, 14);
-    m[1] = (int32_t)ptlf_rshr64((int64_t)ly * ly, 14);
-    m[2] = (int32_t)ptlf_rshr64((int64_t)lx * ly, 14);
+    /* |L[i]| <= 2^24: the sum is below 2^50 */
+    n = isqrt50((uint64_t)((int64_t)L[0] * L[0] + (int64_t)L[1] * L[1] +
+                           (int64_t)L[2] * L[2]));
+    lx = rdiv((int64_t)L[0] * 16384, n);
+    ly = rdiv((int64_t)L[1] * 16384, n);
+    lz = rdiv((int64_t)L[2] * 16384, n);
+    /* |lx|, |ly| <= 2^14: the products fit in 32 bits */
+    m[0] = ptlf_asr32(lx * lx + 8192, 14);
+    m[1] = ptlf_asr32(ly * ly + 8192, 14);
+    m[2] = ptlf_asr32(lx * ly + 8192, 14);
     m[3] = lx;
     m[4] = ly;
     m[5] = 16384;
-    weights(cam->scale_q24[0], m, wf);
-    weights(cam->scale_q24[1], m, wb);
+    for (h = 0; h < 2; h++)
+        for (i = 0; i < 6; i++)
+            w[h][i] = rshr14((int64_t)cam->scale_q24[h][i] * m[i]);
     s->use_front = 1;
     s->use_back = 0;
     s->alpha_q14 = 0;
     if (has_back && ((tau > 0 && lz < tau) || (tau == 0 && lz < 0))) {
+        s->use_back = 1;
         if ((tau > 0 && lz <= -tau) || tau == 0) {
             s->use_front = 0; /* back hemisphere alone */
-            s->use_back = 1;
             s->alpha_q14 = 16384;
-        } else { /* blend band, spec Eq. 10 */
-            int64_t alpha = ((int64_t)(tau - lz) * 16384 + tau) / (2 * tau);
+        } else { /* blend band, spec Eq. 10: -tau < lz < tau, so the
+                  * quotient's operands are positive and below 2^30 */
+            int32_t alpha = (int32_t)(((uint32_t)(tau - lz) * 16384u +
+                                       (uint32_t)tau) /
+                                      (2u * (uint32_t)tau));
             s->alpha_q14 = (uint16_t)alpha;
             for (i = 0; i < 6; i++) {
-                wf[i] = ptlf_rshr64(wf[i] * (16384 - alpha), 14);
-                wb[i] = ptlf_rshr64(wb[i] * alpha, 14);
+                w[0][i] = rshr14(w[0][i] * (16384 - alpha));
+                w[1][i] = rshr14(w[1][i] * alpha);
             }
-            s->use_back = 1;
         }
     }
-    for (i = 0; i < 6; i++) {
-        if (!s->use_front)
-            wf[i] = 0;
-        if (!s->use_back)
-            wb[i] = 0;
-        s->wf[i] = (int32_t)wf[i];
-        s->wb[i] = (int32_t)wb[i];
-        k -= wf[i] * cam->bias[0][i] + wb[i] * cam->bias[1][i];
-    }
+    /* k = -sum F_k*bf_k - sum B_k*bb_k, kept to its low 32 bits (all that
+     * s->k holds) in unsigned arithmetic. */
+    for (h = 0; h < 2; h++)
+        for (i = 0; i < 6; i++) {
+            int32_t *o = h ? s->wb : s->wf;
+            if (!(h ? s->use_back : s->use_front))
+                w[h][i] = 0;
+            o[i] = (int32_t)w[h][i];
+            k -= (uint32_t)w[h][i] * (uint32_t)(int32_t)cam->bias[h][i];
+        }
     s->k = (int32_t)k;
     s->lx_q14 = (int16_t)lx;
     s->ly_q14 = (int16_t)ly;
@@ -98,6 +115,7 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     return PTLF_OK;
 }
 
+#ifndef __OPTIMIZE_SIZE__
 /* Pixels per block of the row loop: small enough for the stack (under
  * 512 bytes of locals), large enough for the compiler to vectorise the
  * fixed-length inner loops. */
@@ -134,13 +152,15 @@ static void to_bytes(const int32_t *acc, const uint8_t *ch, uint8_t *out,
     }
 }
 
+#endif
+
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
                               size_t stride)
 {
-    size_t plane, bpp = fmt == PTLF_RGB565 ? 2u : 3u;
-    uint32_t r, i0, j, w;
+    size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
+    uint32_t r, j, w;
     if (!s || !p || !dst || !p->lum_front || !p->chroma ||
         (s->use_back && !p->lum_back) ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
@@ -150,10 +170,27 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     w = p->width;
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
-    plane = (size_t)w * p->height;
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
         size_t base = (size_t)(row0 + r) * w;
+#ifdef __OPTIMIZE_SIZE__
+        /* Builds for size: pixel by pixel, the same arithmetic. */
+        for (j = 0; j < w; j++) {
+            uint32_t c[3];
+            ptlf_relight_pixel(s, p, base + j, c);
+            if (fmt == PTLF_RGB888) {
+                o[3 * (size_t)j] = (uint8_t)c[0];
+                o[3 * (size_t)j + 1] = (uint8_t)c[1];
+                o[3 * (size_t)j + 2] = (uint8_t)c[2];
+            } else {
+                uint16_t v = (uint16_t)((c[0] >> 3) << 11 | (c[1] >> 2) << 5 |
+                                        (c[2] >> 3));
+                memcpy(o + 2 * (size_t)j, &v, 2);
+            }
+        }
+#else
+        size_t plane = (size_t)w * p->height;
+        uint32_t i0;
         for (i0 = 0; i0 < w; i0 += BLOCK) {
             int32_t acc[BLOCK];
             uint8_t rgb[3][BLOCK];
@@ -184,6 +221,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                 }
             }
         }
+#endif
     }
     return PTLF_OK;
 }
