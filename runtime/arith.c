@@ -3,7 +3,7 @@
  *
  * On 32-bit cores the compiler turns a 64-bit "/" into a call to libgcc's
  * __aeabi_ldivmod/__udivmoddi4, about 900 bytes of Cortex-M4 code. Builds
- * for size (-Os) on such cores use a 16-instruction restoring division
+ * for size (-Os) on such cores use a short restoring division loop
  * instead; every other build uses the compiler's division. Both give C's
  * quotient, truncated toward zero, so the results are identical.
  */
@@ -18,17 +18,19 @@
 uint64_t ptlf_udiv64(uint64_t n, uint64_t d)
 {
 #ifdef PTLF_SMALL_DIV
-    /* One quotient bit per step; r < d <= 2^63 keeps r << 1 in range. */
-    uint64_t q = 0, r = 0;
+    /* One quotient bit per step, shifted into n as its bits shift out;
+     * r < d <= 2^63 keeps r << 1 in range. */
+    uint64_t r = 0;
     int i;
-    for (i = 63; i >= 0; i--) {
-        r = r << 1 | (n >> i & 1u);
+    for (i = 0; i < 64; i++) {
+        r = r << 1 | n >> 63;
+        n <<= 1;
         if (r >= d) {
             r -= d;
-            q |= (uint64_t)1 << i;
+            n |= 1u;
         }
     }
-    return q;
+    return n;
 #else
     return n / d;
 #endif
