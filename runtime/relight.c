@@ -65,9 +65,11 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     /* |L[i]| <= 2^24: the sum is below 2^50 */
     n = isqrt50((uint64_t)((int64_t)L[0] * L[0] + (int64_t)L[1] * L[1] +
                            (int64_t)L[2] * L[2]));
-    lx = rdiv((int64_t)L[0] * 16384, n);
-    ly = rdiv((int64_t)L[1] * 16384, n);
-    lz = rdiv((int64_t)L[2] * 16384, n);
+    for (i = 0; i < 3; i++)
+        L[i] = rdiv((int64_t)L[i] * 16384, n);
+    lx = L[0];
+    ly = L[1];
+    lz = L[2];
     /* |lx|, |ly| <= 2^14: the products fit in 32 bits */
     m[0] = ptlf_asr32(lx * lx + 8192, 14);
     m[1] = ptlf_asr32(ly * ly + 8192, 14);
@@ -75,9 +77,10 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     m[3] = lx;
     m[4] = ly;
     m[5] = 16384;
-    for (h = 0; h < 2; h++)
-        for (i = 0; i < 6; i++)
-            w[h][i] = rshr14((int64_t)cam->scale_q24[h][i] * m[i]);
+    for (i = 0; i < 12; i++) { /* front then back: F_k, B_k before the blend */
+        h = i >= 6;
+        w[h][i % 6] = rshr14((int64_t)cam->scale_q24[h][i % 6] * m[i % 6]);
+    }
     s->use_front = 1;
     s->use_back = 0;
     s->alpha_q14 = 0;
@@ -100,14 +103,15 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     }
     /* k = -sum F_k*bf_k - sum B_k*bb_k, kept to its low 32 bits (all that
      * s->k holds) in unsigned arithmetic. */
-    for (h = 0; h < 2; h++)
-        for (i = 0; i < 6; i++) {
-            int32_t *o = h ? s->wb : s->wf;
-            if (!(h ? s->use_back : s->use_front))
-                w[h][i] = 0;
-            o[i] = (int32_t)w[h][i];
-            k -= (uint32_t)w[h][i] * (uint32_t)(int32_t)cam->bias[h][i];
-        }
+    for (i = 0; i < 12; i++) {
+        int j = i % 6;
+        int32_t *o = i >= 6 ? s->wb : s->wf;
+        h = i >= 6;
+        if (!(h ? s->use_back : s->use_front))
+            w[h][j] = 0;
+        o[j] = (int32_t)w[h][j];
+        k -= (uint32_t)w[h][j] * (uint32_t)(int32_t)cam->bias[h][j];
+    }
     s->k = (int32_t)k;
     s->lx_q14 = (int16_t)lx;
     s->ly_q14 = (int16_t)ly;
