@@ -101,28 +101,33 @@ ptlf_status ptlf_crc_range(ptlf_decoder *d, uint64_t offset, uint64_t len,
 void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c)
 {
     c->index = index;
-    c->type = ptlf_le32(e);
-    c->camera = ptlf_le32(e + 4);
+    c->type = ptlf_load32(e);
+    c->camera = ptlf_load32(e + 4);
     c->codec = e[8];
     c->filter = e[9];
-    c->crc = ptlf_le32(e + 12);
-    c->offset = ptlf_le64(e + 16);
-    c->stored_length = ptlf_le64(e + 24);
-    c->raw_length = ptlf_le64(e + 32);
+    c->crc = ptlf_load32(e + 12);
+    c->offset = ptlf_load64(e + 16);
+    c->stored_length = ptlf_load64(e + 24);
+    c->raw_length = ptlf_load64(e + 32);
+}
+
+unsigned ptlf_known_rank(uint32_t type, int global)
+{
+    static const uint32_t known[8] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
+                                      PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
+                                      PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
+                                      PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+    unsigned i;
+    for (i = 0; i < 4; i++)
+        if (known[i + (global ? 0u : 4u)] == type)
+            return i;
+    return 4;
 }
 
 uint64_t ptlf_type_rank(uint32_t type, int global)
 {
-    static const uint32_t global_types[4] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
-                                             PTLF_CHUNK_TOPO, PTLF_CHUNK_META};
-    static const uint32_t camera_types[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
-                                             PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
-    const uint32_t *t = global ? global_types : camera_types;
-    uint64_t i;
-    for (i = 0; i < 4; i++)
-        if (t[i] == type)
-            return i;
-    return 4u + (uint64_t)type;
+    unsigned r = ptlf_known_rank(type, global);
+    return r < 4 ? r : 4u + (uint64_t)type;
 }
 
 /* ---- phase A: header ---- */
@@ -145,20 +150,20 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     d->version_minor = ptlf_le16(h + 14);
     if (d->version_major != PTLF_VERSION_MAJOR)
         return PTLF_E_VERSION; /* R3 */
-    if (ptlf_crc32c(0, h, 60) != ptlf_le32(h + 60))
+    if (ptlf_crc32c(0, h, 60) != ptlf_load32(h + 60))
         return PTLF_E_HEADER_CRC; /* R4 */
-    d->profile = ptlf_le32(h + 20);
-    d->flags = f = ptlf_le32(h + 24);
-    d->camera_count = cc = ptlf_le32(h + 28);
-    d->chunk_count = n = ptlf_le32(h + 32);
-    d->file_size = ptlf_le64(h + 48);
-    if (ptlf_le32(h + 36) != 0 || (f & ~3u) != 0)
+    d->profile = ptlf_load32(h + 20);
+    d->flags = f = ptlf_load32(h + 24);
+    d->camera_count = cc = ptlf_load32(h + 28);
+    d->chunk_count = n = ptlf_load32(h + 32);
+    d->file_size = ptlf_load64(h + 48);
+    if (ptlf_load32(h + 36) != 0 || (f & ~3u) != 0)
         return PTLF_E_RESERVED; /* R5 */
     lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
     p2 = d->profile == PTLF_PROFILE_PTM_2D;
     /* header_size and index_offset (h + 16, h + 40) are both 64 */
-    if (ptlf_le32(h + 16) != PTLF_HEADER_SIZE ||
-        ptlf_le64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
+    if (ptlf_load32(h + 16) != PTLF_HEADER_SIZE ||
+        ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
         cc > PTLF_MAX_CAMERAS || n < 3 || n > PTLF_MAX_CHUNKS ||
         (lf && (cc < 3 || !(f & PTLF_FLAG_HAS_DEPTH))) ||
         (p2 && (cc != 1 || f != 0)))
@@ -175,7 +180,7 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     s = ptlf_crc_range(d, PTLF_HEADER_SIZE, PTLF_INDEX_ENTRY_SIZE * n, &crc);
     if (s != PTLF_OK)
         return s;
-    if (crc != ptlf_le32(h + 56))
+    if (crc != ptlf_load32(h + 56))
         return PTLF_E_INDEX_CRC; /* R10 */
     return PTLF_OK;
 }
@@ -206,9 +211,10 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
                                const uint8_t *e, index_state *st)
 {
     int global = c->camera == PTLF_GLOBAL;
-    uint64_t rg = ptlf_type_rank(c->type, 1), rc = ptlf_type_rank(c->type, 0);
-    uint64_t rank = global ? rg : rc, key;
+    unsigned rg = ptlf_known_rank(c->type, 1), rc = ptlf_known_rank(c->type, 0);
+    unsigned rank = global ? rg : rc;
     uint32_t g = global ? 0 : c->camera + 1u;
+    uint64_t key = (uint64_t)g << 34 | ptlf_type_rank(c->type, global);
     uint8_t b0 = (uint8_t)(c->type & 0xffu);
     if (ptlf_le16(e + 10) != 0)
         return PTLF_E_RESERVED; /* R11 */
@@ -222,7 +228,6 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
          !((need_mask(d, global) | (global ? 8u : 0u)) >> rank & 1u)))
         return PTLF_E_CHUNK_UNKNOWN;
     /* R13: strictly increasing (group, rank) */
-    key = (uint64_t)g << 34 | rank;
     if (key < st->next_key)
         return PTLF_E_CHUNK_ORDER;
     st->next_key = key + 1u;
@@ -303,27 +308,6 @@ static ptlf_status check_index(ptlf_decoder *d)
     return PTLF_OK;
 }
 
-/* R19 for every global chunk (they are the first entries). */
-static ptlf_status check_global_crcs(ptlf_decoder *d)
-{
-    uint32_t i;
-    for (i = 0; i < d->chunk_count; i++) {
-        ptlf_chunk c;
-        uint32_t crc;
-        ptlf_status s = ptlf_get_chunk(d, i, &c);
-        if (s == PTLF_OK) {
-            if (c.camera != PTLF_GLOBAL)
-                break;
-            s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
-            if (s == PTLF_OK && crc != c.crc)
-                s = PTLF_E_CHUNK_CRC;
-        }
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
-    }
-    return PTLF_OK;
-}
-
 static ptlf_status check_open_args(ptlf_decoder *d, const ptlf_limits *lim,
                                    void *ws, size_t ws_size)
 {
@@ -345,17 +329,14 @@ static ptlf_status check_open_args(ptlf_decoder *d, const ptlf_limits *lim,
     return PTLF_OK;
 }
 
-ptlf_status ptlf_check_globals(ptlf_decoder *d); /* globals.c */
+ptlf_status ptlf_check_globals(ptlf_decoder *d); /* globals.c: R19-R26 */
 
 static ptlf_status open_common(ptlf_decoder *d, uint64_t actual)
 {
     ptlf_status s = check_header(d, actual);
     if (s != PTLF_OK)
         return ptlf_fail(d, s, PTLF_GLOBAL);
-    if (s == PTLF_OK)
-        s = check_index(d);
-    if (s == PTLF_OK)
-        s = check_global_crcs(d);
+    s = check_index(d);
     if (s == PTLF_OK)
         s = ptlf_check_globals(d);
     if (s == PTLF_OK)

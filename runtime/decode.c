@@ -28,7 +28,7 @@ static ptlf_status camera_width(ptlf_decoder *d, uint32_t camera,
     uint8_t w[4];
     ptlf_status s = ptlf_read(
         d, d->cams_offset + (uint64_t)camera * PTLF_CAMERA_RECORD_SIZE, w, 4);
-    *width = ptlf_le32(w);
+    *width = ptlf_load32(w);
     return s;
 }
 

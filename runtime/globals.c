@@ -7,20 +7,20 @@
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
 {
     int i, j;
-    cam->width = ptlf_le32(r);
-    cam->height = ptlf_le32(r + 4);
+    cam->width = ptlf_load32(r);
+    cam->height = ptlf_load32(r + 4);
     cam->projection = r[8];
-    cam->extent_q16 = ptlf_le32(r + 12);
+    cam->extent_q16 = ptlf_load32(r + 12);
     for (i = 0; i < 3; i++)
-        cam->position_q16[i] = ptlf_lei32(r + 16 + 4 * i);
+        cam->position_q16[i] = ptlf_loadi32(r + 16 + 4 * i);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            cam->axis_q30[i][j] = ptlf_lei32(r + 28 + 12 * i + 4 * j);
-    cam->depth_near_q16 = ptlf_lei32(r + 64);
-    cam->depth_far_q16 = ptlf_lei32(r + 68);
+            cam->axis_q30[i][j] = ptlf_loadi32(r + 28 + 12 * i + 4 * j);
+    cam->depth_near_q16 = ptlf_loadi32(r + 64);
+    cam->depth_far_q16 = ptlf_loadi32(r + 68);
     for (i = 0; i < 6; i++) {
-        cam->scale_q24[0][i] = ptlf_le32(r + 72 + 4 * i);
-        cam->scale_q24[1][i] = ptlf_le32(r + 96 + 4 * i);
+        cam->scale_q24[0][i] = ptlf_load32(r + 72 + 4 * i);
+        cam->scale_q24[1][i] = ptlf_load32(r + 96 + 4 * i);
         cam->bias[0][i] = ptlf_lei16(r + 120 + 2 * i);
         cam->bias[1][i] = ptlf_lei16(r + 132 + 2 * i);
     }
@@ -29,11 +29,6 @@ void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
 static int64_t dot3(const int32_t *a, const int32_t *b)
 {
     return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
-}
-
-static uint64_t abs64(int64_t v)
-{
-    return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v;
 }
 
 /* Rule C3. Each dot product of q30 vectors is < 3 * 2^62 in magnitude only
@@ -52,9 +47,9 @@ static int frame_valid(const int32_t ax[3][3])
     /* |x.x - 1|, |x.y|, |y.y - 1|, |y.z|, |z.z - 1|, |z.x| */
     for (i = 0; i < 3; i++)
         for (k = 0; k < 2; k++)
-            if (abs64(dot3(ax[i], ax[i + k < 3 ? i + k : 0]) -
-                      (k ? 0 : one)) > (uint64_t)tol)
-                return 0;
+            if ((uint64_t)(dot3(ax[i], ax[i + k < 3 ? i + k : 0]) -
+                           (k ? 0 : one) + tol) > (uint64_t)(2 * tol))
+                return 0; /* |dot - target| > tol */
     /* x cross y, each component shifted right by 30 (spec C3 allows it):
      * for frames that passed the tests above it is z within 2^-9 (so each
      * component is below 2^31), and the sign of its dot with z is that of
@@ -92,29 +87,24 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
         if (cam.depth_near_q16 < 0 || cam.depth_near_q16 >= cam.depth_far_q16)
             return PTLF_E_CAMERA;
     } else {
-        int i, j;
-        if (cam.depth_near_q16 != 0 || cam.depth_far_q16 != 0)
-            return PTLF_E_CAMERA;
-        for (i = 0; i < 3; i++) {
-            if (cam.position_q16[i] != 0)
+        /* The 14 words from byte 16: position 0, the identity frame (1.0
+         * at words 3, 7, 11), depth range 0. */
+        for (k = 0; k < 14; k++)
+            if (ptlf_load32(r + 16 + 4 * k) !=
+                (k % 4 == 3 && k < 12 ? (uint32_t)1 << 30 : 0u))
                 return PTLF_E_CAMERA;
-            for (j = 0; j < 3; j++)
-                if (cam.axis_q30[i][j] != (i == j ? (1 << 30) : 0))
-                    return PTLF_E_CAMERA;
-        }
     }
     for (h = 0; h < 2; h++) { /* C5, C6 */
         for (k = 0; k < 6; k++) {
             uint32_t sc = cam.scale_q24[h][k];
             int32_t b = cam.bias[h][k];
-            uint64_t mag = 255u + (uint64_t)(b < 0 ? -b : b);
+            uint32_t mag = 255u + (uint32_t)(b < 0 ? -b : b);
             if (h == 1 && !back) {
                 if (sc != 0 || b != 0)
                     return PTLF_E_RESERVED;
-                continue;
-            }
-            if (sc < 1 || (uint64_t)sc * mag > ((uint64_t)1 << 27))
+            } else if (sc < 1 || (uint64_t)sc * mag > ((uint64_t)1 << 27)) {
                 return PTLF_E_CAMERA;
+            }
         }
     }
     if (cam.width > d->lim.max_width || cam.height > d->lim.max_height)
@@ -149,15 +139,17 @@ static ptlf_status check_triangle(const ptlf_decoder *d, const uint8_t *t)
     return PTLF_OK;
 }
 
+/* CAMS, LGHT and TOPO: bytes before the records, bytes a record. */
+static const uint8_t rec_heads[3] = {0, 8, 4}, rec_sizes[3] = {144, 8, 6};
+
 /* CAMS, LGHT and TOPO (R20-R24), rank 0, 1, 2 of the global types: a head
  * of 0, 8 or 4 bytes that gives the record count, then that many records
  * of 144, 8 or 6 bytes, each checked. */
 static ptlf_status check_table(ptlf_decoder *d, const ptlf_chunk *c,
                                unsigned rank)
 {
-    static const uint8_t heads[3] = {0, 8, 4}, sizes[3] = {144, 8, 6};
     uint8_t r[PTLF_CAMERA_RECORD_SIZE];
-    uint32_t head = heads[rank], size = sizes[rank], count, i;
+    uint32_t head = rec_heads[rank], size = rec_sizes[rank], count, i;
     ptlf_status e = rank == 0   ? PTLF_E_CHUNK_LENGTH /* R20 */
                     : rank == 1 ? PTLF_E_LIGHTS        /* R23 */
                                 : PTLF_E_TOPOLOGY;     /* R24 */
@@ -169,7 +161,7 @@ static ptlf_status check_table(ptlf_decoder *d, const ptlf_chunk *c,
         return s;
     /* CAMS: camera_count (>= 1) records; LGHT: at most 65536 lights; TOPO:
      * 1 to 2 * camera_count triangles (T1) */
-    count = rank == 0 ? d->camera_count : ptlf_le32(r + head - 4);
+    count = rank == 0 ? d->camera_count : ptlf_load32(r + head - 4);
     if (rank == 1) {
         d->tau_q14 = ptlf_le16(r);
         d->light_count = count;
@@ -213,7 +205,7 @@ static ptlf_status check_meta(ptlf_decoder *d, const ptlf_chunk *c)
     s = ptlf_read(d, c->offset, h, 4);
     if (s != PTLF_OK)
         return s;
-    d->meta_count = ptlf_le32(h);
+    d->meta_count = ptlf_load32(h);
     if (d->meta_count < 1 || d->meta_count > 256u)
         return PTLF_E_METADATA;
     for (i = 0; i < d->meta_count; i++) {
@@ -257,6 +249,7 @@ static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
                                       uint32_t *cam, uint8_t wh[8])
 {
     uint32_t width, pixels, want = 0;
+    unsigned rank;
     if (c->camera != *cam) {
         ptlf_status s = ptlf_read(
             d, d->cams_offset + (uint64_t)c->camera * PTLF_CAMERA_RECORD_SIZE,
@@ -265,14 +258,11 @@ static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
             return s;
         *cam = c->camera;
     }
-    width = ptlf_le32(wh);
-    pixels = width * ptlf_le32(wh + 4);
-    if (c->type == PTLF_CHUNK_LUMF || c->type == PTLF_CHUNK_LUMB)
-        want = 6u * pixels;
-    else if (c->type == PTLF_CHUNK_CHRM)
-        want = 3u * pixels;
-    else if (c->type == PTLF_CHUNK_DPTH)
-        want = 2u * pixels;
+    width = ptlf_load32(wh);
+    pixels = width * ptlf_load32(wh + 4);
+    rank = ptlf_known_rank(c->type, 0);
+    if (rank < 4) /* LUMF, LUMB: 6 bytes a pixel; CHRM 3; DPTH 2 */
+        want = (rank < 2 ? 6u : 5u - rank) * pixels;
     else if (c->filter == PTLF_FILTER_ROW_DELTA &&
              c->raw_length != ptlf_udiv64(c->raw_length, width) * width)
         return PTLF_E_CHUNK_LENGTH; /* §7 ancillary */
@@ -281,25 +271,36 @@ static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
     return PTLF_OK;
 }
 
-/* R20-R26, chunk by chunk in index order: the global chunks (CAMS first),
- * then the per-camera ones. */
+/* R19 for every global chunk (they are the first entries), then R20-R26
+ * chunk by chunk in index order: the global chunks (CAMS first), then the
+ * per-camera ones. */
 ptlf_status ptlf_check_globals(ptlf_decoder *d)
 {
-    uint32_t i, cam = PTLF_GLOBAL;
+    uint32_t i, cam = PTLF_GLOBAL, crc;
     uint8_t wh[8];
-    for (i = 0; i < d->chunk_count; i++) {
-        ptlf_chunk c;
-        ptlf_status s = ptlf_get_chunk(d, i, &c);
-        if (s == PTLF_OK) {
-            if (c.camera != PTLF_GLOBAL)
-                s = check_plane_length(d, &c, &cam, wh);
-            else if (c.type == PTLF_CHUNK_META)
-                s = check_meta(d, &c);
-            else if (ptlf_type_rank(c.type, 1) < 3)
-                s = check_table(d, &c, (unsigned)ptlf_type_rank(c.type, 1));
+    int pass;
+    for (pass = 0; pass < 2; pass++) {
+        for (i = 0; i < d->chunk_count; i++) {
+            ptlf_chunk c;
+            ptlf_status s = ptlf_get_chunk(d, i, &c);
+            if (s == PTLF_OK) {
+                if (pass == 0) {
+                    if (c.camera != PTLF_GLOBAL)
+                        break;
+                    s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
+                    if (s == PTLF_OK && crc != c.crc)
+                        s = PTLF_E_CHUNK_CRC;
+                } else if (c.camera != PTLF_GLOBAL) {
+                    s = check_plane_length(d, &c, &cam, wh);
+                } else if (ptlf_known_rank(c.type, 1) == 3) {
+                    s = check_meta(d, &c);
+                } else if (ptlf_known_rank(c.type, 1) < 3) {
+                    s = check_table(d, &c, ptlf_known_rank(c.type, 1));
+                }
+            }
+            if (s != PTLF_OK)
+                return ptlf_fail(d, s, i);
         }
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
     }
     return PTLF_OK;
 }

@@ -35,6 +35,34 @@ static inline int16_t ptlf_lei16(const uint8_t *p)
     return u < 0x8000u ? (int16_t)u : (int16_t)(-(int32_t)(uint16_t)~u - 1);
 }
 
+/* The same values as ptlf_le32/ptlf_lei32/ptlf_le64, for the container
+ * code: builds for size keep the byte-wise helpers out of line and call
+ * them, so where the target loads unaligned little-endian words these are
+ * one load each instead. */
+#if defined(__OPTIMIZE_SIZE__) && defined(__ARM_FEATURE_UNALIGNED) && \
+    defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+static inline uint32_t ptlf_load32(const uint8_t *p)
+{
+    uint32_t v;
+    memcpy(&v, p, 4);
+    return v;
+}
+static inline uint64_t ptlf_load64(const uint8_t *p)
+{
+    uint64_t v;
+    memcpy(&v, p, 8);
+    return v;
+}
+#else
+#define ptlf_load32 ptlf_le32
+#define ptlf_load64 ptlf_le64
+#endif
+static inline int32_t ptlf_loadi32(const uint8_t *p)
+{
+    uint32_t u = ptlf_load32(p);
+    return u < 0x80000000u ? (int32_t)u : -(int32_t)(~u) - 1;
+}
+
 /* floor(x / 2^n) for any sign: C99 leaves >> of negatives to the
  * implementation, so negative values go through ~x, which is >= 0. */
 static inline int64_t ptlf_asr64(int64_t x, unsigned n)
@@ -111,6 +139,10 @@ ptlf_status ptlf_crc_range(ptlf_decoder *d, uint64_t offset, uint64_t len,
 
 /* Decode a 40-byte index entry. */
 void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c);
+
+/* Rank 0-3 of a known type in its group's list (spec §5: CAMS LGHT TOPO
+ * META, LUMF LUMB CHRM DPTH), 4 for any other type. */
+unsigned ptlf_known_rank(uint32_t type, int global);
 
 /* Sort rank of a type within its group (spec §5). */
 uint64_t ptlf_type_rank(uint32_t type, int global);
