@@ -187,6 +187,18 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
 
 /* ---- phase B: index entries; phase C: completeness ---- */
 
+/* Index entry i: its bytes into e, decoded into c. */
+static ptlf_status read_entry(ptlf_decoder *d, uint32_t i, uint8_t *e,
+                              ptlf_chunk *c)
+{
+    ptlf_status s = ptlf_read(
+        d, PTLF_HEADER_SIZE + (uint64_t)i * PTLF_INDEX_ENTRY_SIZE, e,
+        PTLF_INDEX_ENTRY_SIZE);
+    if (s == PTLF_OK)
+        ptlf_parse_entry(e, i, c);
+    return s;
+}
+
 /* The known types (by rank, bit 1 << rank) a group must have; those it
  * may have are the same plus META in the global group. */
 static unsigned need_mask(const ptlf_decoder *d, int global)
@@ -288,13 +300,9 @@ static ptlf_status check_index(ptlf_decoder *d)
     st.seen = 15u;
     st.missing = 0;
     for (i = 0; i < d->chunk_count; i++) {
-        ptlf_status s = ptlf_read(
-            d, PTLF_HEADER_SIZE + (uint64_t)i * PTLF_INDEX_ENTRY_SIZE, e,
-            sizeof e);
-        if (s == PTLF_OK) {
-            ptlf_parse_entry(e, i, &c);
+        ptlf_status s = read_entry(d, i, e, &c);
+        if (s == PTLF_OK)
             s = check_entry(d, &c, e, &st);
-        }
         if (s != PTLF_OK)
             return ptlf_fail(d, s, i);
     }
@@ -374,7 +382,6 @@ ptlf_status ptlf_open_reader(ptlf_decoder *d, ptlf_read_fn read, void *user,
 ptlf_status ptlf_get_chunk(ptlf_decoder *d, uint32_t index, ptlf_chunk *c)
 {
     uint8_t e[PTLF_INDEX_ENTRY_SIZE];
-    ptlf_status s;
     if (!d || !c)
         return PTLF_E_ARGUMENT;
     if (d->sticky != PTLF_OK)
@@ -382,12 +389,7 @@ ptlf_status ptlf_get_chunk(ptlf_decoder *d, uint32_t index, ptlf_chunk *c)
     /* Also used during open, before the state is set. */
     if (index >= d->chunk_count)
         return PTLF_E_ARGUMENT;
-    s = ptlf_read(d, PTLF_HEADER_SIZE + (uint64_t)index * PTLF_INDEX_ENTRY_SIZE,
-                  e, sizeof e);
-    if (s != PTLF_OK)
-        return s;
-    ptlf_parse_entry(e, index, c);
-    return PTLF_OK;
+    return read_entry(d, index, e, c);
 }
 
 ptlf_status ptlf_find_chunk(ptlf_decoder *d, uint32_t camera, uint32_t type,
