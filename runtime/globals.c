@@ -2,7 +2,24 @@
  * globals.c - the global chunks CAMS, LGHT, TOPO, META (spec §6.1-6.4):
  * their validation at open (rules R20-R26) and their accessors.
  */
+#include <stddef.h>
+
 #include "ptlf_internal.h"
+
+/* Bytes 16-143 of a record (position, frame, depth range, scales, biases,
+ * all little-endian) are the fields of ptlf_camera from position_q16 on,
+ * in the same order with no padding: on little-endian targets one copy. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define CAMERA_COPY                                                        \
+    (offsetof(ptlf_camera, position_q16) == 16 &&                          \
+     offsetof(ptlf_camera, axis_q30) == 28 &&                              \
+     offsetof(ptlf_camera, depth_near_q16) == 64 &&                        \
+     offsetof(ptlf_camera, depth_far_q16) == 68 &&                         \
+     offsetof(ptlf_camera, scale_q24) == 72 &&                             \
+     offsetof(ptlf_camera, bias) == 120 && sizeof(ptlf_camera) == 144)
+#else
+#define CAMERA_COPY 0
+#endif
 
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
 {
@@ -11,6 +28,10 @@ void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
     cam->height = ptlf_load32(r + 4);
     cam->projection = r[8];
     cam->extent_q16 = ptlf_load32(r + 12);
+    if (CAMERA_COPY) {
+        memcpy((uint8_t *)cam + 16, r + 16, 128);
+        return;
+    }
     for (i = 0; i < 3; i++)
         cam->position_q16[i] = ptlf_loadi32(r + 16 + 4 * i);
     for (i = 0; i < 3; i++)
@@ -26,29 +47,29 @@ void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
     }
 }
 
-static int64_t dot3(const int32_t *a, const int32_t *b)
+/* a.b modulo 2^64: each product of int32 fits in int64, and every use
+ * below reads the sum where its true value is representable. */
+static uint64_t dot3(const int32_t *a, const int32_t *b)
 {
-    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
+    return (uint64_t)((int64_t)a[0] * b[0]) + (uint64_t)((int64_t)a[1] * b[1]) +
+           (uint64_t)((int64_t)a[2] * b[2]);
 }
 
-/* Rule C3. Each dot product of q30 vectors is < 3 * 2^62 in magnitude only
- * for vectors near unit length, so lengths are bounded first (every
- * component of a unit vector is <= 2^30 + tolerance). */
+/* Rule C3: |x.x - 1|, |x.y|, |y.y - 1|, |y.z|, |z.z - 1|, |z.x| at most
+ * 2^-10, then a right-handed frame. A squared length is at most 3 * 2^62,
+ * exact in 64 unsigned bits; once it is within tolerance every component
+ * of that vector is below 2^30 + 2^20, so each dot product with a vector
+ * already checked is below 2^63 in magnitude. (A component beyond
+ * 2^30 + 2^21 fails its length test: no separate bound is needed.) */
 static int frame_valid(const int32_t ax[3][3])
 {
-    const int64_t one = (int64_t)1 << 60, tol = (int64_t)1 << 50;
+    const uint64_t one = (uint64_t)1 << 60, tol = (uint64_t)1 << 50;
     int32_t cx[3];
     int i, k;
     for (i = 0; i < 3; i++)
-        for (k = 0; k < 3; k++)
-            if (ax[i][k] > (1 << 30) + (1 << 21) ||
-                ax[i][k] < -((1 << 30) + (1 << 21)))
-                return 0;
-    /* |x.x - 1|, |x.y|, |y.y - 1|, |y.z|, |z.z - 1|, |z.x| */
-    for (i = 0; i < 3; i++)
         for (k = 0; k < 2; k++)
-            if ((uint64_t)(dot3(ax[i], ax[i + k < 3 ? i + k : 0]) -
-                           (k ? 0 : one) + tol) > (uint64_t)(2 * tol))
+            if (dot3(ax[i], ax[i + k < 3 ? i + k : 0]) - (k ? 0 : one) + tol >
+                2 * tol)
                 return 0; /* |dot - target| > tol */
     /* x cross y, each component shifted right by 30 (spec C3 allows it):
      * for frames that passed the tests above it is z within 2^-9 (so each
@@ -60,7 +81,8 @@ static int frame_valid(const int32_t ax[3][3])
                                         (int64_t)ax[0][b] * ax[1][a],
                                     30);
     }
-    return dot3(cx, ax[2]) > 0;
+    /* > 0 as a signed value */
+    return dot3(cx, ax[2]) - 1u < ((uint64_t)1 << 63) - 1u;
 }
 
 /* C1-C6 for one record. */
