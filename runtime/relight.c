@@ -9,11 +9,11 @@
 #include "ptlf_internal.h"
 
 
-/* rdiv of spec §9.1: round half away from zero, b > 0. */
-static int32_t rdiv(int64_t a, uint64_t b)
+/* rdiv(a * 2^14, b) of spec §9.1: round half away from zero, b > 0. */
+static int32_t rdiv14(int32_t a, uint32_t b)
 {
-    uint64_t m = a < 0 ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
-    uint64_t q = ptlf_udiv64(2u * m + b, 2u * b);
+    uint64_t m = (uint64_t)(a < 0 ? 0u - (uint32_t)a : (uint32_t)a) << 14;
+    uint64_t q = ptlf_udiv64(2u * m + b, 2u * (uint64_t)b);
     return a < 0 ? -(int32_t)q : (int32_t)q;
 }
 
@@ -41,8 +41,7 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     const int32_t lim = 1 << 24;
     int64_t w[2][6];
     int32_t L[3], m[6], lx, ly, lz, tau = tau_q14, mag = 0;
-    uint32_t k = 0;
-    uint64_t n;
+    uint32_t k = 0, n;
     int i, h;
     if (!cam || !light || !s || tau_q14 >= 16384u)
         return PTLF_E_ARGUMENT;
@@ -66,7 +65,7 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     n = isqrt50((uint64_t)((int64_t)L[0] * L[0] + (int64_t)L[1] * L[1] +
                            (int64_t)L[2] * L[2]));
     for (i = 0; i < 3; i++)
-        L[i] = rdiv((int64_t)L[i] * 16384, n);
+        L[i] = rdiv14(L[i], n);
     lx = L[0];
     ly = L[1];
     lz = L[2];
