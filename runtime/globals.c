@@ -98,11 +98,10 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     if (cam.width < 1 || cam.width > PTLF_MAX_DIMENSION || cam.height < 1 ||
         cam.height > PTLF_MAX_DIMENSION)
         return PTLF_E_CAMERA; /* C1 */
-    if (cam.projection != (lf ? PTLF_PROJ_PARABOLIC : PTLF_PROJ_PLANAR))
-        return PTLF_E_CAMERA;
-    if (cam.extent_q16 < 1 || cam.extent_q16 > 65536u ||
+    if (cam.projection != (lf ? PTLF_PROJ_PARABOLIC : PTLF_PROJ_PLANAR) ||
+        cam.extent_q16 < 1 || cam.extent_q16 > 65536u ||
         (!lf && cam.extent_q16 != 65536u))
-        return PTLF_E_CAMERA; /* C2 */
+        return PTLF_E_CAMERA; /* projection, C2 */
     if (!frame_valid((const int32_t(*)[3])cam.axis_q30))
         return PTLF_E_CAMERA; /* C3 */
     if (lf) { /* C4 */
