@@ -2,72 +2,87 @@
  * globals.c - the global chunks CAMS, LGHT, TOPO, META (spec §6.1-6.4):
  * their validation at open (rules R20-R26) and their accessors.
  */
+#include <stddef.h>
+
 #include "ptlf_internal.h"
+
+/* Bytes 16-143 of a record (position, frame, depth range, scales, biases,
+ * all little-endian) are the fields of ptlf_camera from position_q16 on,
+ * in the same order with no padding: on little-endian targets one copy. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+#define CAMERA_COPY                                                        \
+    (offsetof(ptlf_camera, position_q16) == 16 &&                          \
+     offsetof(ptlf_camera, axis_q30) == 28 &&                              \
+     offsetof(ptlf_camera, depth_near_q16) == 64 &&                        \
+     offsetof(ptlf_camera, depth_far_q16) == 68 &&                         \
+     offsetof(ptlf_camera, scale_q24) == 72 &&                             \
+     offsetof(ptlf_camera, bias) == 120 && sizeof(ptlf_camera) == 144)
+#else
+#define CAMERA_COPY 0
+#endif
 
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam)
 {
     int i, j;
-    cam->width = ptlf_le32(r);
-    cam->height = ptlf_le32(r + 4);
+    cam->width = ptlf_load32(r);
+    cam->height = ptlf_load32(r + 4);
     cam->projection = r[8];
-    cam->extent_q16 = ptlf_le32(r + 12);
+    cam->extent_q16 = ptlf_load32(r + 12);
+    if (CAMERA_COPY) {
+        memcpy((uint8_t *)cam + 16, r + 16, 128);
+        return;
+    }
     for (i = 0; i < 3; i++)
-        cam->position_q16[i] = ptlf_lei32(r + 16 + 4 * i);
+        cam->position_q16[i] = ptlf_loadi32(r + 16 + 4 * i);
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            cam->axis_q30[i][j] = ptlf_lei32(r + 28 + 12 * i + 4 * j);
-    cam->depth_near_q16 = ptlf_lei32(r + 64);
-    cam->depth_far_q16 = ptlf_lei32(r + 68);
+            cam->axis_q30[i][j] = ptlf_loadi32(r + 28 + 12 * i + 4 * j);
+    cam->depth_near_q16 = ptlf_loadi32(r + 64);
+    cam->depth_far_q16 = ptlf_loadi32(r + 68);
     for (i = 0; i < 6; i++) {
-        cam->scale_q24[0][i] = ptlf_le32(r + 72 + 4 * i);
-        cam->scale_q24[1][i] = ptlf_le32(r + 96 + 4 * i);
+        cam->scale_q24[0][i] = ptlf_load32(r + 72 + 4 * i);
+        cam->scale_q24[1][i] = ptlf_load32(r + 96 + 4 * i);
         cam->bias[0][i] = ptlf_lei16(r + 120 + 2 * i);
         cam->bias[1][i] = ptlf_lei16(r + 132 + 2 * i);
     }
 }
 
-static int64_t dot3(const int32_t *a, const int32_t *b)
+/* a.b modulo 2^64: each product of int32 fits in int64, and every use
+ * below reads the sum where its true value is representable. */
+static uint64_t dot3(const int32_t *a, const int32_t *b)
 {
-    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
+    return (uint64_t)((int64_t)a[0] * b[0]) + (uint64_t)((int64_t)a[1] * b[1]) +
+           (uint64_t)((int64_t)a[2] * b[2]);
 }
 
-static uint64_t abs64(int64_t v)
-{
-    return v < 0 ? (uint64_t)0 - (uint64_t)v : (uint64_t)v;
-}
-
-/* Rule C3. Each dot product of q30 vectors is < 3 * 2^62 in magnitude only
- * for vectors near unit length, so lengths are bounded first (every
- * component of a unit vector is <= 2^30 + tolerance). */
+/* Rule C3: |x.x - 1|, |x.y|, |y.y - 1|, |y.z|, |z.z - 1|, |z.x| at most
+ * 2^-10, then a right-handed frame. A squared length is at most 3 * 2^62,
+ * exact in 64 unsigned bits; once it is within tolerance every component
+ * of that vector is below 2^30 + 2^20, so each dot product with a vector
+ * already checked is below 2^63 in magnitude. (A component beyond
+ * 2^30 + 2^21 fails its length test: no separate bound is needed.) */
 static int frame_valid(const int32_t ax[3][3])
 {
-    const int64_t one = (int64_t)1 << 60, tol = (int64_t)1 << 50;
-    int64_t cx[3];
-    int i, j;
+    const uint64_t one = (uint64_t)1 << 60, tol = (uint64_t)1 << 50;
+    int32_t cx[3];
+    int i, k;
     for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            if (ax[i][j] > (1 << 30) + (1 << 21) ||
-                ax[i][j] < -((1 << 30) + (1 << 21)))
-                return 0;
-    for (i = 0; i < 3; i++) {
-        int64_t d = dot3(ax[i], ax[i]);
-        if (abs64(d - one) > (uint64_t)tol)
-            return 0;
-    }
-    if (abs64(dot3(ax[0], ax[1])) > (uint64_t)tol ||
-        abs64(dot3(ax[1], ax[2])) > (uint64_t)tol ||
-        abs64(dot3(ax[2], ax[0])) > (uint64_t)tol)
-        return 0;
+        for (k = 0; k < 2; k++)
+            if (dot3(ax[i], ax[i + k < 3 ? i + k : 0]) - (k ? 0 : one) + tol >
+                2 * tol)
+                return 0; /* |dot - target| > tol */
     /* x cross y, each component shifted right by 30 (spec C3 allows it):
-     * for frames that passed the tests above it is z within 2^-9, so the
-     * sign of its dot with z is that of the exact determinant. */
-    cx[0] = ptlf_asr64((int64_t)ax[0][1] * ax[1][2] -
-                           (int64_t)ax[0][2] * ax[1][1], 30);
-    cx[1] = ptlf_asr64((int64_t)ax[0][2] * ax[1][0] -
-                           (int64_t)ax[0][0] * ax[1][2], 30);
-    cx[2] = ptlf_asr64((int64_t)ax[0][0] * ax[1][1] -
-                           (int64_t)ax[0][1] * ax[1][0], 30);
-    return cx[0] * ax[2][0] + cx[1] * ax[2][1] + cx[2] * ax[2][2] > 0;
+     * for frames that passed the tests above it is z within 2^-9 (so each
+     * component is below 2^31), and the sign of its dot with z is that of
+     * the exact determinant. */
+    for (i = 0; i < 3; i++) {
+        int a = i < 2 ? i + 1 : 0, b = i > 0 ? i - 1 : 2;
+        cx[i] = (int32_t)ptlf_asr64((int64_t)ax[0][a] * ax[1][b] -
+                                        (int64_t)ax[0][b] * ax[1][a],
+                                    30);
+    }
+    /* > 0 as a signed value */
+    return dot3(cx, ax[2]) - 1u < ((uint64_t)1 << 63) - 1u;
 }
 
 /* C1-C6 for one record. */
@@ -83,40 +98,34 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     if (cam.width < 1 || cam.width > PTLF_MAX_DIMENSION || cam.height < 1 ||
         cam.height > PTLF_MAX_DIMENSION)
         return PTLF_E_CAMERA; /* C1 */
-    if (cam.projection != (lf ? PTLF_PROJ_PARABOLIC : PTLF_PROJ_PLANAR))
-        return PTLF_E_CAMERA;
-    if (cam.extent_q16 < 1 || cam.extent_q16 > 65536u ||
+    if (cam.projection != (lf ? PTLF_PROJ_PARABOLIC : PTLF_PROJ_PLANAR) ||
+        cam.extent_q16 < 1 || cam.extent_q16 > 65536u ||
         (!lf && cam.extent_q16 != 65536u))
-        return PTLF_E_CAMERA; /* C2 */
+        return PTLF_E_CAMERA; /* projection, C2 */
     if (!frame_valid((const int32_t(*)[3])cam.axis_q30))
         return PTLF_E_CAMERA; /* C3 */
     if (lf) { /* C4 */
         if (cam.depth_near_q16 < 0 || cam.depth_near_q16 >= cam.depth_far_q16)
             return PTLF_E_CAMERA;
     } else {
-        int i, j;
-        if (cam.depth_near_q16 != 0 || cam.depth_far_q16 != 0)
-            return PTLF_E_CAMERA;
-        for (i = 0; i < 3; i++) {
-            if (cam.position_q16[i] != 0)
+        /* The 14 words from byte 16: position 0, the identity frame (1.0
+         * at words 3, 7, 11), depth range 0. */
+        for (k = 0; k < 14; k++)
+            if (ptlf_load32(r + 16 + 4 * k) !=
+                (k % 4 == 3 && k < 12 ? (uint32_t)1 << 30 : 0u))
                 return PTLF_E_CAMERA;
-            for (j = 0; j < 3; j++)
-                if (cam.axis_q30[i][j] != (i == j ? (1 << 30) : 0))
-                    return PTLF_E_CAMERA;
-        }
     }
     for (h = 0; h < 2; h++) { /* C5, C6 */
         for (k = 0; k < 6; k++) {
             uint32_t sc = cam.scale_q24[h][k];
             int32_t b = cam.bias[h][k];
-            uint64_t mag = 255u + (uint64_t)(b < 0 ? -b : b);
+            uint32_t mag = 255u + (uint32_t)(b < 0 ? -b : b);
             if (h == 1 && !back) {
                 if (sc != 0 || b != 0)
                     return PTLF_E_RESERVED;
-                continue;
-            }
-            if (sc < 1 || (uint64_t)sc * mag > ((uint64_t)1 << 27))
+            } else if (sc < 1 || (uint64_t)sc * mag > ((uint64_t)1 << 27)) {
                 return PTLF_E_CAMERA;
+            }
         }
     }
     if (cam.width > d->lim.max_width || cam.height > d->lim.max_height)
@@ -124,216 +133,197 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     return PTLF_OK;
 }
 
-static ptlf_status check_cams(ptlf_decoder *d)
+/* L2, L3 for one light: direction of unit length within 2^-10, use flags
+ * naming a hemisphere the file has. */
+static ptlf_status check_light(const ptlf_decoder *d, const uint8_t *l)
 {
-    ptlf_chunk c;
+    int32_t x = ptlf_lei16(l), y = ptlf_lei16(l + 2), z = ptlf_lei16(l + 4);
+    /* Each square is at most 2^30, so the sum fits in 32 bits; the test is
+     * |n2 - 2^28| <= 2^18. */
+    uint32_t n2 = (uint32_t)(x * x) + (uint32_t)(y * y) + (uint32_t)(z * z);
+    if (l[7] != 0 || (l[6] & 0xfcu) != 0)
+        return PTLF_E_RESERVED;
+    if (n2 - (((uint32_t)1 << 28) - ((uint32_t)1 << 18)) > ((uint32_t)1 << 19))
+        return PTLF_E_LIGHTS; /* L2 */
+    if (l[6] == 0 || ((l[6] & 2u) && !(d->flags & PTLF_FLAG_HAS_BACK)))
+        return PTLF_E_LIGHTS; /* L3 */
+    return PTLF_OK;
+}
+
+/* T2, T3 for one triangle: three distinct cameras. */
+static ptlf_status check_triangle(const ptlf_decoder *d, const uint8_t *t)
+{
+    uint32_t a = ptlf_le16(t), b = ptlf_le16(t + 2), e = ptlf_le16(t + 4);
+    if (a >= d->camera_count || b >= d->camera_count ||
+        e >= d->camera_count || a == b || b == e || a == e)
+        return PTLF_E_TOPOLOGY;
+    return PTLF_OK;
+}
+
+/* CAMS, LGHT and TOPO: bytes before the records, bytes a record. */
+static const uint8_t rec_heads[3] = {0, 8, 4}, rec_sizes[3] = {144, 8, 6};
+
+/* CAMS, LGHT and TOPO (R20-R24), rank 0, 1, 2 of the global types: a head
+ * of 0, 8 or 4 bytes that gives the record count, then that many records
+ * of 144, 8 or 6 bytes, each checked. */
+static ptlf_status check_table(ptlf_decoder *d, const ptlf_chunk *c,
+                               unsigned rank)
+{
     uint8_t r[PTLF_CAMERA_RECORD_SIZE];
-    uint32_t i;
-    ptlf_status s = ptlf_get_chunk(d, 0, &c); /* CAMS is always first */
-    if (s != PTLF_OK)
-        return ptlf_fail(d, s, 0);
-    if (c.raw_length != (uint64_t)PTLF_CAMERA_RECORD_SIZE * d->camera_count)
-        return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, 0); /* R20 */
-    for (i = 0; i < d->camera_count; i++) {
-        s = ptlf_read(d, c.offset + (uint64_t)i * PTLF_CAMERA_RECORD_SIZE, r,
-                      sizeof r);
-        if (s == PTLF_OK)
-            s = check_camera(d, r); /* R21, R22 */
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, 0);
-    }
-    return PTLF_OK;
-}
-
-static ptlf_status check_lght(ptlf_decoder *d, const ptlf_chunk *c)
-{
-    uint8_t h[8];
-    uint32_t i;
-    ptlf_status s = PTLF_OK;
-    if (c->raw_length < 8)
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index);
-    s = ptlf_read(d, c->offset, h, 8);
-    if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
-    d->tau_q14 = ptlf_le16(h);
-    d->light_count = ptlf_le32(h + 4);
-    if (d->light_count > 65536u ||
-        c->raw_length != 8u + 8u * (uint64_t)d->light_count)
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* R23 */
-    if (ptlf_le16(h + 2) != 0)
-        return ptlf_fail(d, PTLF_E_RESERVED, c->index);
-    if (d->tau_q14 >= 16384u ||
-        (d->profile == PTLF_PROFILE_PTM_2D && d->tau_q14 != 0))
-        return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L1 */
-    for (i = 0; i < d->light_count; i++) {
-        uint8_t l[8];
-        int64_t x, y, z, n2, dev;
-        s = ptlf_read(d, c->offset + 8u + 8u * (uint64_t)i, l, 8);
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
-        if (l[7] != 0 || (l[6] & 0xfcu) != 0)
-            return ptlf_fail(d, PTLF_E_RESERVED, c->index);
-        x = ptlf_lei16(l);
-        y = ptlf_lei16(l + 2);
-        z = ptlf_lei16(l + 4);
-        n2 = x * x + y * y + z * z;
-        dev = n2 - ((int64_t)1 << 28);
-        if (dev > ((int64_t)1 << 18) || dev < -((int64_t)1 << 18))
-            return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L2 */
-        if (l[6] == 0 ||
-            ((l[6] & 2u) && !(d->flags & PTLF_FLAG_HAS_BACK)))
-            return ptlf_fail(d, PTLF_E_LIGHTS, c->index); /* L3 */
-    }
-    return PTLF_OK;
-}
-
-static ptlf_status check_topo(ptlf_decoder *d, const ptlf_chunk *c)
-{
-    uint8_t h[6];
-    uint32_t i;
+    uint32_t head = rec_heads[rank], size = rec_sizes[rank], count, i;
+    ptlf_status e = rank == 0   ? PTLF_E_CHUNK_LENGTH /* R20 */
+                    : rank == 1 ? PTLF_E_LIGHTS        /* R23 */
+                                : PTLF_E_TOPOLOGY;     /* R24 */
     ptlf_status s;
-    if (c->raw_length < 4)
-        return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index);
-    s = ptlf_read(d, c->offset, h, 4);
+    if (c->raw_length < head)
+        return e;
+    s = ptlf_read(d, c->offset, r, head);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
-    d->triangle_count = ptlf_le32(h);
-    if (d->triangle_count < 1 ||
-        d->triangle_count > 2u * d->camera_count ||
-        c->raw_length != 4u + 6u * (uint64_t)d->triangle_count)
-        return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index); /* T1 */
-    for (i = 0; i < d->triangle_count; i++) {
-        uint32_t a, b, e;
-        s = ptlf_read(d, c->offset + 4u + 6u * (uint64_t)i, h, 6);
+        return s;
+    /* CAMS: camera_count (>= 1) records; LGHT: at most 65536 lights; TOPO:
+     * 1 to 2 * camera_count triangles (T1) */
+    count = rank == 0 ? d->camera_count : ptlf_load32(r + head - 4);
+    if (rank == 1) {
+        d->tau_q14 = ptlf_le16(r);
+        d->light_count = count;
+    } else if (rank == 2) {
+        d->triangle_count = count;
+    }
+    if (count < (rank == 1 ? 0u : 1u) ||
+        count > (rank == 1 ? 65536u : 2u * d->camera_count) ||
+        c->raw_length != head + (uint64_t)size * count)
+        return e;
+    if (rank == 1) {
+        if (ptlf_le16(r + 2) != 0)
+            return PTLF_E_RESERVED;
+        if (d->tau_q14 >= 16384u ||
+            (d->profile == PTLF_PROFILE_PTM_2D && d->tau_q14 != 0))
+            return PTLF_E_LIGHTS; /* L1 */
+    }
+    for (i = 0; i < count; i++) {
+        s = ptlf_read(d, c->offset + head + (uint64_t)i * size, r, size);
+        if (s == PTLF_OK)
+            s = rank == 0   ? check_camera(d, r) /* R21, R22 */
+                : rank == 1 ? check_light(d, r)
+                            : check_triangle(d, r);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
-        a = ptlf_le16(h);
-        b = ptlf_le16(h + 2);
-        e = ptlf_le16(h + 4);
-        if (a >= d->camera_count || b >= d->camera_count ||
-            e >= d->camera_count || a == b || b == e || a == e)
-            return ptlf_fail(d, PTLF_E_TOPOLOGY, c->index); /* T2, T3 */
+            return s;
     }
     return PTLF_OK;
-}
-
-/* Unsigned byte-wise lexicographic comparison, shorter prefix first. */
-static int key_less(const uint8_t *a, uint32_t al, const uint8_t *b,
-                    uint32_t bl)
-{
-    uint32_t n = al < bl ? al : bl;
-    int c = ptlf_bytecmp(a, b, n);
-    return c < 0 || (c == 0 && al < bl);
 }
 
 static ptlf_status check_meta(ptlf_decoder *d, const ptlf_chunk *c)
 {
     /* Keys are compared through two 256-byte halves of the staging block
      * (io_block >= 512), so this works the same for both open modes. */
-    uint8_t *prev = d->ws, *cur = d->ws + 256;
-    uint32_t prev_len = 0, i;
-    uint64_t pos = 4;
+    uint8_t *prev = d->ws, *cur = d->ws + 256, *t;
+    uint32_t prev_len = 0, pos = 4, len, i, kl, vl, j;
     uint8_t h[4];
     ptlf_status s;
     if (c->raw_length < 4 || c->raw_length > 1048576u)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        return PTLF_E_METADATA;
+    len = (uint32_t)c->raw_length; /* so positions fit in 32 bits */
     s = ptlf_read(d, c->offset, h, 4);
     if (s != PTLF_OK)
-        return ptlf_fail(d, s, c->index);
-    d->meta_count = ptlf_le32(h);
+        return s;
+    d->meta_count = ptlf_load32(h);
     if (d->meta_count < 1 || d->meta_count > 256u)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        return PTLF_E_METADATA;
     for (i = 0; i < d->meta_count; i++) {
-        uint32_t kl, vl, j;
-        uint8_t *t;
-        if (c->raw_length - pos < 4)
-            return ptlf_fail(d, PTLF_E_METADATA, c->index);
+        int cmp;
+        if (len - pos < 4)
+            return PTLF_E_METADATA;
         s = ptlf_read(d, c->offset + pos, h, 4);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
+            return s;
         kl = ptlf_le16(h);
         vl = ptlf_le16(h + 2);
         pos += 4;
-        if (kl < 1 || kl > 255u || c->raw_length - pos < (uint64_t)kl + vl)
-            return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M1 */
+        if (kl < 1 || kl > 255u || len - pos < kl + vl)
+            return PTLF_E_METADATA; /* M1 */
         s = ptlf_read(d, c->offset + pos, cur, kl);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, c->index);
+            return s;
         for (j = 0; j < kl; j++)
-            if (cur[j] < 0x21u || cur[j] > 0x7eu)
-                return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M2 */
-        if (i > 0 && !key_less(prev, prev_len, cur, kl))
-            return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M3 */
-        pos += (uint64_t)kl + vl;
+            if ((uint8_t)(cur[j] - 0x21u) > 0x7eu - 0x21u)
+                return PTLF_E_METADATA; /* M2: 0x21 .. 0x7e */
+        /* M3: strictly after the previous key (unsigned bytes, a prefix
+         * first); the first key is after the empty one */
+        cmp = ptlf_bytecmp(prev, cur, prev_len < kl ? prev_len : kl);
+        if (cmp > 0 || (cmp == 0 && prev_len >= kl))
+            return PTLF_E_METADATA;
+        pos += kl + vl;
         t = prev;
         prev = cur;
         cur = t;
         prev_len = kl;
     }
-    if (pos != c->raw_length)
-        return ptlf_fail(d, PTLF_E_METADATA, c->index); /* M1 */
+    if (pos != len)
+        return PTLF_E_METADATA; /* M1 */
     return PTLF_OK;
 }
 
-/* R26: per-camera chunk lengths against their camera's dimensions. */
-static ptlf_status check_plane_lengths(ptlf_decoder *d)
+/* R26: a per-camera chunk's length against its camera's dimensions (at
+ * most 8192 x 8192 by C1, so every plane length fits in 32 bits). *wh is
+ * the camera record's width and height, read when the camera changes. */
+static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
+                                      uint32_t *cam, uint8_t wh[8])
 {
-    uint32_t i, cam = PTLF_GLOBAL;
-    uint64_t pixels = 0, width = 0;
-    for (i = 0; i < d->chunk_count; i++) {
-        ptlf_chunk c;
-        uint64_t want = 0;
-        ptlf_status s = ptlf_get_chunk(d, i, &c);
+    uint32_t width, pixels, want = 0;
+    unsigned rank;
+    if (c->camera != *cam) {
+        ptlf_status s = ptlf_read(
+            d, d->cams_offset + (uint64_t)c->camera * PTLF_CAMERA_RECORD_SIZE,
+            wh, 8);
         if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
-        if (c.camera == PTLF_GLOBAL)
-            continue;
-        if (c.camera != cam) {
-            uint8_t wh[8];
-            s = ptlf_read(d, d->cams_offset +
-                                 (uint64_t)c.camera * PTLF_CAMERA_RECORD_SIZE,
-                          wh, 8);
-            if (s != PTLF_OK)
-                return ptlf_fail(d, s, i);
-            cam = c.camera;
-            width = ptlf_le32(wh);
-            pixels = width * ptlf_le32(wh + 4);
-        }
-        if (c.type == PTLF_CHUNK_LUMF || c.type == PTLF_CHUNK_LUMB)
-            want = 6u * pixels;
-        else if (c.type == PTLF_CHUNK_CHRM)
-            want = 3u * pixels;
-        else if (c.type == PTLF_CHUNK_DPTH)
-            want = 2u * pixels;
-        else if (c.filter == PTLF_FILTER_ROW_DELTA && c.raw_length % width)
-            return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, i); /* §7 ancillary */
-        if (want && c.raw_length != want)
-            return ptlf_fail(d, PTLF_E_CHUNK_LENGTH, i);
+            return s;
+        *cam = c->camera;
     }
+    width = ptlf_load32(wh);
+    pixels = width * ptlf_load32(wh + 4);
+    rank = ptlf_known_rank(c->type, 0);
+    if (rank < 4) /* LUMF, LUMB: 6 bytes a pixel; CHRM 3; DPTH 2 */
+        want = (rank < 2 ? 6u : 5u - rank) * pixels;
+    else if (c->filter == PTLF_FILTER_ROW_DELTA &&
+             c->raw_length != ptlf_udiv64(c->raw_length, width) * width)
+        return PTLF_E_CHUNK_LENGTH; /* §7 ancillary */
+    if (want && c->raw_length != want)
+        return PTLF_E_CHUNK_LENGTH;
     return PTLF_OK;
 }
 
+/* R19 for every global chunk (they are the first entries), then R20-R26
+ * chunk by chunk in index order: the global chunks (CAMS first), then the
+ * per-camera ones. */
 ptlf_status ptlf_check_globals(ptlf_decoder *d)
 {
-    ptlf_status s = check_cams(d);
-    uint32_t i;
-    for (i = 1; s == PTLF_OK && i < d->chunk_count; i++) {
-        ptlf_chunk c;
-        s = ptlf_get_chunk(d, i, &c);
-        if (s != PTLF_OK)
-            return ptlf_fail(d, s, i);
-        if (c.camera != PTLF_GLOBAL)
-            break;
-        if (c.type == PTLF_CHUNK_LGHT)
-            s = check_lght(d, &c);
-        else if (c.type == PTLF_CHUNK_TOPO)
-            s = check_topo(d, &c);
-        else if (c.type == PTLF_CHUNK_META)
-            s = check_meta(d, &c);
+    uint32_t i, cam = PTLF_GLOBAL, crc;
+    uint8_t wh[8];
+    int pass;
+    for (pass = 0; pass < 2; pass++) {
+        for (i = 0; i < d->chunk_count; i++) {
+            ptlf_chunk c;
+            ptlf_status s = ptlf_get_chunk(d, i, &c);
+            if (s == PTLF_OK) {
+                if (pass == 0) {
+                    if (c.camera != PTLF_GLOBAL)
+                        break;
+                    s = ptlf_crc_range(d, c.offset, c.stored_length, &crc);
+                    if (s == PTLF_OK && crc != c.crc)
+                        s = PTLF_E_CHUNK_CRC;
+                } else if (c.camera != PTLF_GLOBAL) {
+                    s = check_plane_length(d, &c, &cam, wh);
+                } else if (ptlf_known_rank(c.type, 1) == 3) {
+                    s = check_meta(d, &c);
+                } else if (ptlf_known_rank(c.type, 1) < 3) {
+                    s = check_table(d, &c, ptlf_known_rank(c.type, 1));
+                }
+            }
+            if (s != PTLF_OK)
+                return ptlf_fail(d, s, i);
+        }
     }
-    if (s == PTLF_OK)
-        s = check_plane_lengths(d);
-    return s;
+    return PTLF_OK;
 }
 
 /* ---- accessors ---- */
