@@ -178,6 +178,16 @@ static inline void ptlf_relight_pixel(const ptlf_relight_setup *s,
     }
 }
 
+/* Builds for size keep one out-of-line copy of it (relight.c), which
+ * relight.c and render.c share; other builds inline it. */
+#ifdef __OPTIMIZE_SIZE__
+void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t q, uint32_t out[3]);
+#define PTLF_RELIGHT_PIXEL ptlf_relight_pixel_small
+#else
+#define PTLF_RELIGHT_PIXEL ptlf_relight_pixel
+#endif
+
 /* Zstd glue (zstd_glue.c): workspace bytes for zstd, 0 when compiled out. */
 size_t ptlf_zstd_workspace_size(void);
 /* Check the frame header rules (R28) from the first bytes of the frame. */

@@ -34,6 +34,14 @@ static int64_t rshr14(int64_t x)
     return ptlf_rshr64(x, 14);
 }
 
+#ifdef __OPTIMIZE_SIZE__
+void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t q, uint32_t out[3])
+{
+    ptlf_relight_pixel(s, p, q, out);
+}
+#endif
+
 ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
                                  uint16_t tau_q14, const int32_t light[3],
                                  ptlf_relight_setup *s)
@@ -180,7 +188,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         /* Builds for size: pixel by pixel, the same arithmetic. */
         for (j = 0; j < w; j++) {
             uint32_t c[3];
-            ptlf_relight_pixel(s, p, base + j, c);
+            PTLF_RELIGHT_PIXEL(s, p, base + j, c);
             if (fmt == PTLF_RGB888) {
                 o[3 * (size_t)j] = (uint8_t)c[0];
                 o[3 * (size_t)j + 1] = (uint8_t)c[1];

@@ -632,7 +632,7 @@ static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
         uint32_t o[3];
         if (!pr->w[i])
             continue;
-        ptlf_relight_pixel(&s->setup, &s->planes, pr->q[i], o);
+        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, pr->q[i], o);
         for (k = 0; k < 3; k++)
             acc[k] += pr->w[i] * o[k];
     }
