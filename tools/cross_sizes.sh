@@ -9,9 +9,8 @@
 #     and every libgcc helper that got pulled in;
 #  3. checks (--check makes a failed one fail the script): no .data/.bss in
 #     any runtime object, no soft-float helper in the Cortex-M links, and
-#     decode + relight + render in at most 12 KB of .text on Cortex-M4 (a
-#     target the runtime does not meet yet: reported, and held to a ceiling
-#     so that it does not grow while it is worked on).
+#     decode + relight + render in at most 12 KB of .text on Cortex-M4,
+#     libgcc helpers included (what the device carries).
 #
 # Features: decode = container globals decode crc32c status arith; relight =
 # relight; relight_modes = relight_modes; render = render; zstd glue =
@@ -21,10 +20,9 @@ check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
 D=${1:-build/cross}
 TARGET_TEXT=12288
-# Ceiling for the Cortex-M4 viewer link of decode + relight + render
-# (15464 bytes when these checks were written): 16 KB, so that the gap to
-# TARGET_TEXT does not grow. Lower it as the runtime shrinks.
-CEILING_TEXT=16384
+# (Until the target was met this was a looser ceiling; now the target is
+# the limit, so the argument repeats it.)
+CEILING_TEXT=$TARGET_TEXT
 
 exec python3 - "$D" "$check" "$TARGET_TEXT" "$CEILING_TEXT" <<'EOF'
 import os, re, subprocess, sys
@@ -151,14 +149,14 @@ print("  runtime objects: .data and .bss zero on every target: %s" %
 print("  no soft-float helper in the Cortex-M4/M0 links (nm): %s" %
       ("no" if any("soft-float" in f for f in failures) else "yes"))
 print("  Cortex-M4 helpers linked: %s" % " ".join(m4_helpers))
-over = m4_drr[0] - target
+over = m4_total - target
 if over <= 0:
-    print("  Cortex-M4 decode+relight+render .text %d <= %d: met" % (m4_drr[0], target))
+    print("  Cortex-M4 decode+relight+render .text %d with libgcc <= %d: met" % (m4_total, target))
 else:
-    print("  Cortex-M4 decode+relight+render .text %d (%d with libgcc) > %d: MISSED by %d bytes "
-          "(ceiling %d holds it)" % (m4_drr[0], m4_total, target, over, ceiling))
-    if m4_drr[0] > ceiling:
-        failures.append("Cortex-M4 decode+relight+render .text %d above the ceiling %d" % (m4_drr[0], ceiling))
+    print("  Cortex-M4 decode+relight+render .text %d (%d with libgcc) > %d: MISSED by %d bytes"
+          % (m4_drr[0], m4_total, target, over))
+    if m4_total > ceiling:
+        failures.append("Cortex-M4 decode+relight+render .text %d with libgcc above %d" % (m4_total, ceiling))
 # The largest functions, to say where the bytes are.
 nm = subprocess.run(["arm-none-eabi-nm", "-S", "--size-sort", os.path.join(D, "cortex-m4", "link_viewer.elf")],
                     check=True, capture_output=True, text=True).stdout.splitlines()
