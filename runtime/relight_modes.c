@@ -43,8 +43,8 @@ static void max_direction(const int64_t a[6], int32_t n[3])
         int64_t nv = a[2] * a[3] - 2 * a[0] * a[4];
         int64_t d = ptlf_asr64(den, 20); /* q28: room for the << 14 */
         if (d > 0) {
-            int64_t u = (ptlf_asr64(nu, 20) * 16384) / d;
-            int64_t v = (ptlf_asr64(nv, 20) * 16384) / d;
+            int64_t u = ptlf_sdiv64(ptlf_asr64(nu, 20) * 16384, d);
+            int64_t v = ptlf_sdiv64(ptlf_asr64(nv, 20) * 16384, d);
             if (u >= -16384 && u <= 16384 && v >= -16384 && v <= 16384) {
                 int64_t r2 = u * u + v * v; /* q28 */
                 if (r2 <= ((int64_t)1 << 28)) {
@@ -130,9 +130,10 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
         uint32_t len = (uint32_t)ptlf_isqrt64((uint64_t)(hx * hx + hy * hy + hz * hz));
         if (len == 0)
             len = 1;
-        h[0] = (int32_t)(hx * 16384 / len);
-        h[1] = (int32_t)(hy * 16384 / len);
-        h[2] = (int32_t)(hz * 16384 / len);
+        /* |h| <= 2^15 q14: 32-bit quotients */
+        h[0] = (int32_t)(hx * 16384) / (int32_t)len;
+        h[1] = (int32_t)(hy * 16384) / (int32_t)len;
+        h[2] = (int32_t)(hz * 16384) / (int32_t)len;
     }
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
