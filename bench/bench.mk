@@ -64,3 +64,12 @@ bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
 	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
 	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42"; \
 	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi
+
+# Error budget at the acquisition cameras (no view synthesis).
+$(B)/bench/acq_budget: bench/acq_budget.c $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/acq_budget.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
+
+.PHONY: bench-budget
+bench-budget: $(B)/bench/acq_budget
+	@$(B)/bench/acq_budget --cameras 42 --size 128

@@ -146,6 +146,29 @@ static void *render_half(void *p)
     return NULL;
 }
 
+/* VQ_DIAG: the error split by where the two images show the object:
+ * both, the ground truth only (pixels the runtime leaves background) and
+ * the runtime only; squared error, signed error (runtime - truth) and
+ * sample counts. */
+static double diag[3][3];
+
+static void diagnose(const uint8_t *a, const uint8_t *b, const uint8_t *ma,
+                     const uint8_t *mb, uint32_t w, uint32_t h)
+{
+    uint32_t i;
+    for (i = 0; i < w * h; i++) {
+        int cat = ma[i] && mb[i] ? 0 : mb[i] ? 1 : ma[i] ? 2 : -1, k;
+        if (cat < 0)
+            continue;
+        for (k = 0; k < 3; k++) {
+            double d = (double)a[3 * i + k] - b[3 * i + k];
+            diag[cat][0] += d * d;
+            diag[cat][1] += d;
+            diag[cat][2] += 1;
+        }
+    }
+}
+
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) & ~(size_t)63); }
 
 int main(int argc, char **argv)
@@ -262,6 +285,8 @@ int main(int argc, char **argv)
             for (q = 0; q < out * out; q++)
                 mask_rt[q] = img[3 * q] | img[3 * q + 1] | img[3 * q + 2] ? 1 : 0;
             compare(img, gt, mask_rt, mask_gt, out, out, &sse, &cnt, &ss, &sn);
+            if (getenv("VQ_DIAG"))
+                diagnose(img, gt, mask_rt, mask_gt, out, out);
             if (v == 0 && getenv("VQ_DUMP")) {
                 FILE *o = fopen(getenv("VQ_DUMP"), "wb");
                 fprintf(o, "P6 %u %u 255\n", out, 2 * out);
@@ -273,6 +298,18 @@ int main(int argc, char **argv)
         printf("%8u %10.2f %8.2f %8.4f %12.1f %12.1f %12.2f\n", cfg.cameras,
                n / 1e6, 10 * log10(255.0 * 255.0 / (sse / cnt)), ss / sn,
                views / t1, views / t2, 1000 * t1 / views);
+        if (getenv("VQ_DIAG")) {
+            static const char *cn[3] = {"both", "truth only", "runtime only"};
+            int k;
+            for (k = 0; k < 3; k++) {
+                double m = diag[k][2] ? diag[k][2] : 1;
+                printf("    %-12s %8.0f px  %7.2f dB  mean error %+7.2f  "
+                       "share of SSE %5.1f%%\n", cn[k], diag[k][2] / 3,
+                       10 * log10(255.0 * 255.0 / (diag[k][0] / m)),
+                       diag[k][1] / m, 100 * diag[k][0] / sse);
+            }
+            memset(diag, 0, sizeof diag);
+        }
         fflush(stdout);
         free(img);
         free(gt);
