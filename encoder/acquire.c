@@ -48,6 +48,7 @@ void acq_rig_free(acq_rig *r)
     free(r->light);
     free(r->lght);
     ptm_hemi_free(&r->fit);
+    ptm_relit_free(&r->relit);
     memset(r, 0, sizeof *r);
 }
 
@@ -142,10 +143,16 @@ int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
             msg(err, cap, "%u lights (%u front, %u back): %s", n, nf, nb, sub);
         goto fail;
     }
-    for (i = 0; i < n; i++)
-        r->lght[i].use = r->fit.use[i];
     r->tau_q14 = (uint16_t)lround(c->tau * 16384);
     r->tau = r->tau_q14 / 16384.0;
+    if (ptm_relit_init(&r->relit, (const double(*)[3])r->light, n, r->tau,
+                       c->seam_margin, PTM_RELIT_SEAM_WEIGHT, sub,
+                       sizeof sub) != 0) {
+        msg(err, cap, "%u lights: %s", n, sub);
+        goto fail;
+    }
+    for (i = 0; i < n; i++)
+        r->lght[i].use = r->relit.use[i];
     r->extent = rig_extent(object_radius, r->camera_radius, RIG_FILL);
     rig_depth_bracket(object_radius, r->camera_radius, &r->near, &r->far);
     for (i = 0; i < r->camera_count; i++)
@@ -245,7 +252,7 @@ static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
     w->factor[q] = (float)f;
     for (l = 0; l < n; l++)
         lum[l] = w->lum[l * px + q] * (double)w->factor[q];
-    ptm_hemi_apply(&r->fit, lum, cf, cb);
+    ptm_relit_apply(&r->relit, lum, cf, cb, lum + n);
     for (k = 0; k < 6; k++) {
         float a = (float)cf[k], b = (float)cb[k];
         w->coef[k * px + q] = a;
@@ -292,7 +299,9 @@ static void *work_rows(void *arg)
     const acq_rig *r = w->r;
     uint32_t size = r->size, row, i;
     size_t px = (size_t)size * size;
-    double *lum = malloc(r->light_count * sizeof *lum), e = 0;
+    /* luminances, then the relit fit's work space (2 per row) */
+    double *lum = malloc((r->light_count + 2 * (size_t)r->relit.rows) *
+                         sizeof *lum), e = 0;
     uint64_t fg = 0, fg_err = 0;
     int k;
     if (!lum) {
@@ -741,14 +750,17 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                      "%.5f; depth bracket %.5f..%.5f; 3D PTM renderer (OpenGL "
                      "4.5 llvmpipe): per-pixel tangent frames, "
                      "specular correction %s (n %.0f), shadow maps %s (%u); "
-                     "front/back PTMs by SVD pseudo-inverse, seam margin "
-                     "%.2f, tau %.3f; per-camera plane quantisation; UVs %s, "
+                     "front/back PTMs by one censored least-squares fit of "
+                     "the blended, clamped model (seam margin %.2f at weight "
+                     "%.2f, ridge %g), tau %.3f; per-camera plane "
+                     "quantisation; UVs %s, "
                      "texture scale %g",
                      r.camera_count, r.cam_sphere.level, r.camera_radius, r.light_count,
                      size, size, r.extent, r.near, r.far,
                      go.specular ? "on" : "off", go.exponent,
                      go.shadows ? "on" : "off", go.shadow_size,
-                     cfg->seam_margin, r.tau, m->uv_mode, go.uv_scale);
+                     cfg->seam_margin, PTM_RELIT_SEAM_WEIGHT, PTM_RELIT_RIDGE,
+                     r.tau, m->uv_mode, go.uv_scale);
             nmeta = 0;
             meta[nmeta].key = "producer";
             meta[nmeta++].value = (const uint8_t *)"ptlf encode";

@@ -7,8 +7,11 @@
  * mesh inside the unit sphere; parabolic images with the bounding sphere
  * at 92% of the half-width; the same lights around every camera, defined
  * in the camera frame (icosphere 12, 42, 162, or a list), so one fitting
- * matrix (ptm_hemi_fit: front and back hemispheres, lights with |lz| <
- * seam margin 0.2 in both) serves every pixel of every camera.
+ * set-up (ptm_relit_fit: front and back PTMs fitted together for the
+ * blended, clamped model the relight evaluates, censored where the pixel
+ * is black, lights with |lz| <= seam margin 0.2 also in each hemisphere
+ * alone at a low weight; ptm_hemi_fit checks the light geometry) serves
+ * every pixel of every camera.
  *
  * Per camera: the 3D PTM renderer (gl_ptm.h) renders the parabolic view
  * once for geometry (distance along each view ray, chromaticity) and then
@@ -45,6 +48,7 @@
 #include "material.h"
 #include "mesh.h"
 #include "ptm_fit.h"
+#include "ptm_fit_relit.h"
 
 #define ACQ_CAMERA_RADIUS 3.0
 #define ACQ_TAU 0.15
@@ -99,7 +103,8 @@ typedef struct acq_rig {
     double (*frame)[4][3];
     double (*light)[3];   /* camera frame, from q14 */
     ptlfw_light *lght;
-    ptm_hemi_fit fit;
+    ptm_hemi_fit fit;      /* geometry checks of the light set */
+    ptm_relit_fit relit;   /* the fit (ptm_fit_relit.h) */
     uint16_t tau_q14;
     double tau, extent, near, far, camera_radius, object_radius;
 } acq_rig;

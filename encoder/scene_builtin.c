@@ -340,6 +340,7 @@ void synth_rig_free(synth_rig *r)
     icosphere_free(&r->cam_sphere);
     icosphere_free(&r->light_sphere);
     ptm_hemi_free(&r->fit);
+    ptm_relit_free(&r->relit);
     free(r->cams);
     free(r->frame);
     free(r->light);
@@ -459,6 +460,14 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
     }
     r->tau_q14 = (uint16_t)lround(SYNTH_TAU * 16384);
     r->tau = r->tau_q14 / 16384.0;
+    if (ptm_relit_init(&r->relit, (const double(*)[3])r->light, r->light_count,
+                       r->tau, PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, sub,
+                       sizeof sub) != 0) {
+        msg(err, cap, "%u lights: %s", r->light_count, sub);
+        goto fail;
+    }
+    for (i = 0; i < r->light_count; i++)
+        r->lght[i].use = r->relit.use[i];
 
     /* View rays, the same for every camera (spec §8.2). */
     for (j = 0; j < r->size; j++)
@@ -587,6 +596,7 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
                     double *lum, double front[6], double back[6],
                     uint8_t chroma[3], double *t)
 {
+    double work[PTM_RELIT_WORK(162)];
     scene_hit h;
     double d[3], v[3], amax, ych;
     uint32_t l;
@@ -609,7 +619,7 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
         scene_shade(&h, lw, v, rgb);
         lum[l] = LUMA(rgb[0], rgb[1], rgb[2]) / ych;
     }
-    ptm_hemi_apply(&r->fit, lum, front, back);
+    ptm_relit_apply(&r->relit, lum, front, back, work);
     if (t)
         *t = h.t;
     return 1;
@@ -830,12 +840,13 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
              "(icosphere level %d, camera frame); %ux%u parabolic images, "
              "extent %.5f; depth bracket %.5f..%.5f; analytic relief sphere "
              "r=%.2f relief %.3f, Lambert kd %.2f + Blinn-Phong ks %.2f "
-             "n %.0f, horizon self-shadowing; front/back PTMs by SVD "
-             "pseudo-inverse, seam margin %.2f, tau %.3f",
+             "n %.0f, horizon self-shadowing; front/back PTMs by one "
+             "censored least-squares fit of the blended, clamped model "
+             "(seam margin %.2f at weight %.2f, ridge %g), tau %.3f",
              r.camera_count, r.cam_sphere.level, SYNTH_CAMERA_RADIUS,
              r.light_count, r.light_sphere.level, size, size, r.extent,
              r.near, r.far, SCENE_RADIUS, SCENE_RELIEF, KD, KS, SHININESS,
-             PTM_FIT_SEAM_MARGIN, r.tau);
+             PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, PTM_RELIT_RIDGE, r.tau);
     meta[0].key = "producer";
     meta[0].value = (const uint8_t *)"ptlf synth";
     meta[1].key = "object";

@@ -33,8 +33,10 @@
  * image half-width, depth bracketed by the bounding sphere (spec §8.3);
  * the same lights (icosphere vertices, q14) around every camera, in the
  * camera frame, so the fitting matrix is computed once; front and back
- * PTMs per pixel (paper §5.3) with lights of |lz| < 0.2 in both fits, blend
- * threshold tau 0.15.
+ * PTMs per pixel (paper §5.3), blend threshold tau 0.15, fitted together
+ * for the blended and clamped model the relight evaluates
+ * (ptm_fit_relit.h: censored where the pixel is black, lights of |lz| <=
+ * 0.2 also in each hemisphere alone at weight 0.1).
  */
 #ifndef PTLF_SCENE_BUILTIN_H
 #define PTLF_SCENE_BUILTIN_H
@@ -45,6 +47,7 @@
 #include "icosphere.h"
 #include "ptlf.h"
 #include "ptm_fit.h"
+#include "ptm_fit_relit.h"
 #include "writer.h"
 
 /* ---- The object ---- */
@@ -110,6 +113,7 @@ typedef struct synth_rig {
     double extent;              /* e of spec §8.2, as stored (q16) */
     double near, far;           /* depth bracket, as stored (q16) */
     ptm_hemi_fit fit;
+    ptm_relit_fit relit;        /* the fit (ptm_fit_relit.h); fit: geometry checks */
     double (*ray)[3];           /* per pixel camera-frame view ray (spec §8.2) */
     uint8_t *ray_ok;            /* 0 where r^2 >= 1: always background */
 } synth_rig;

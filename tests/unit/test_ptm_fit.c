@@ -374,7 +374,7 @@ static void test_synth_geometry(void **st)
         uint8_t use;
         assert_int_equal(ptlf_get_light(&e2e_dec.d, l, d, &use), PTLF_OK);
         assert_memory_equal(d, r->lght[l].dir_q14, sizeof d);
-        assert_int_equal(use, r->fit.use[l]);
+        assert_int_equal(use, r->relit.use[l]);
     }
     for (c = 0; c < in.camera_count; c++) {
         ptlf_camera cam;
