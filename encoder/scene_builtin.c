@@ -549,7 +549,6 @@ void synth_render_image(const synth_rig *r, uint32_t c, const double l[3],
 
 /* ---- The pipeline ---- */
 
-#define LUMA(r, g, b) (0.299 * (r) + 0.587 * (g) + 0.114 * (b))
 
 typedef struct cam_job {
     const synth_rig *r;
@@ -592,13 +591,27 @@ double synth_model_lum(const synth_rig *r, double lx, double ly, double lz,
     return f > 0 ? f : 0;
 }
 
+/* The luminance that reproduces rgb best as L * chroma bytes (least
+ * squares over the three channels): 255 (chroma . rgb) / (chroma . chroma). */
+static void project_lum(const double (*rgb)[3], uint32_t n,
+                        const uint8_t ch[3], double *lum)
+{
+    double cc = (double)ch[0] * ch[0] + (double)ch[1] * ch[1] +
+                (double)ch[2] * ch[2];
+    uint32_t l;
+    for (l = 0; l < n; l++)
+        lum[l] = cc > 0 ? 255 * (ch[0] * rgb[l][0] + ch[1] * rgb[l][1] +
+                                 ch[2] * rgb[l][2]) / cc
+                        : 0;
+}
+
 int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
                     double *lum, double front[6], double back[6],
                     uint8_t chroma[3], double *t)
 {
-    double work[PTM_RELIT_WORK(162)];
+    double rgbs[162][3], work[PTM_RELIT_WORK(162)];
     scene_hit h;
-    double d[3], v[3], amax, ych;
+    double d[3], v[3], amax;
     uint32_t l;
     int k;
     if (!trace(r, c, (size_t)j * r->size + i, &h, d))
@@ -606,20 +619,42 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
     v[0] = -d[0];
     v[1] = -d[1];
     v[2] = -d[2];
-    /* Chromaticity: the albedo scaled to a peak of 255 (spec §9.4), and L
-     * measured against the chromaticity bytes' luminance (Eq. 1), so that
-     * colour = L * chroma for a diffuse pixel. */
+    /* Colour = L * chroma bytes / 255 (spec §9.4; chroma at a peak of 255
+     * for precision). First the albedo as the chromaticity, and per light
+     * the luminance that reproduces the rendered RGB best with it (least
+     * squares over the channels: for a diffuse pixel exactly, for a white
+     * highlight on a coloured albedo in between); the PTM fit; then the
+     * chromaticity that is least-squares optimal for the fitted
+     * luminances (their squares weight the lights: a highlight pulls it
+     * towards white where the PTM reproduces the highlight), and the
+     * luminances and fit once more for the rounded bytes. */
     amax = fmax(h.albedo[0], fmax(h.albedo[1], h.albedo[2]));
     for (k = 0; k < 3; k++)
         chroma[k] = (uint8_t)lround(255 * h.albedo[k] / amax);
-    ych = LUMA(chroma[0], chroma[1], chroma[2]) / 255.0;
     for (l = 0; l < r->light_count; l++) {
-        double lw[3], rgb[3];
+        double lw[3];
         synth_camera_to_world(r, c, r->light[l], lw);
-        scene_shade(&h, lw, v, rgb);
-        lum[l] = LUMA(rgb[0], rgb[1], rgb[2]) / ych;
+        scene_shade(&h, lw, v, rgbs[l]);
     }
+    project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
     ptm_relit_apply(&r->relit, lum, front, back, work);
+    {
+        double num[3] = {0, 0, 0}, den = 0, pk;
+        for (l = 0; l < r->light_count; l++) {
+            const double *d = r->light[l];
+            double p = synth_model_lum(r, d[0], d[1], d[2], front, back);
+            for (k = 0; k < 3; k++)
+                num[k] += p * rgbs[l][k];
+            den += p * p;
+        }
+        pk = fmax(num[0], fmax(num[1], num[2]));
+        if (den > 0 && pk > 0) {
+            for (k = 0; k < 3; k++)
+                chroma[k] = (uint8_t)lround(255 * num[k] / pk);
+            project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
+            ptm_relit_apply(&r->relit, lum, front, back, work);
+        }
+    }
     if (t)
         *t = h.t;
     return 1;
