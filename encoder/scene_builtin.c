@@ -458,6 +458,12 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
         for (i = 0; i < r->light_count; i++)
             r->lght[i].use = r->fit.use[i];
     }
+    /* A wide blend band: fitted for the blend (ptm_fit_relit.h), the two
+     * PTMs and the blend weight linear in lz make a richer model of the
+     * band than one hemisphere's polynomial; on the 42 lights, whose band
+     * then holds the rings at lz = 0 and +-0.31, novel lights gain 0.55
+     * dB over tau 0.15 at the acquisition cameras (0.3 .. 0.45: within
+     * 0.2 dB of that; 0.6 and more lose). */
     r->tau_q14 = (uint16_t)lround(SYNTH_TAU * 16384);
     r->tau = r->tau_q14 / 16384.0;
     if (ptm_relit_init(&r->relit, (const double(*)[3])r->light, r->light_count,

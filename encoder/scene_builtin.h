@@ -33,7 +33,7 @@
  * image half-width, depth bracketed by the bounding sphere (spec §8.3);
  * the same lights (icosphere vertices, q14) around every camera, in the
  * camera frame, so the fitting matrix is computed once; front and back
- * PTMs per pixel (paper §5.3), blend threshold tau 0.15, fitted together
+ * PTMs per pixel (paper §5.3), blend threshold tau 0.4, fitted together
  * for the blended and clamped model the relight evaluates
  * (ptm_fit_relit.h: censored where the pixel is black, lights of |lz| <=
  * 0.2 also in each hemisphere alone at weight 0.1).
@@ -97,7 +97,7 @@ typedef struct synth_config {
 void synth_config_default(synth_config *c);
 
 #define SYNTH_CAMERA_RADIUS 2.0
-#define SYNTH_TAU 0.15
+#define SYNTH_TAU 0.4 /* blend band |lz| < 0.4: see synth_rig_init */
 #define SYNTH_FILL 0.92 /* silhouette radius over image half-width */
 
 typedef struct synth_rig {
