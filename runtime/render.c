@@ -666,8 +666,10 @@ static int is_free(const pix *P, int64_t t, probe *pm, int *pm_ok)
         return 1;
     for (o = 0; o < 3; o++) {
         probe po;
+        /* past another camera's silhouette is free space too, when that
+         * camera counts (its weight is not negligible) */
         if (o != m && probe_at(P->c[o], &P->sl[o]->planes, P->dc[o], t, &po) &&
-            po.f != NO_SURFACE && po.f < -P->tol)
+            (po.f == NO_SURFACE ? P->w[o] >= 256 : po.f < -P->tol))
             return 1;
     }
     return 0;

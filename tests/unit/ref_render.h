@@ -237,8 +237,9 @@ static inline int ref_refine(const ref_cam *const cs[3], int mc,
 }
 
 /* The runtime's free-space test (render.c is_free()). */
-static inline int ref_is_free(const ref_cam *const cs[3], int mc, double tol,
-                           const double eye[3], const double d[3], double t)
+static inline int ref_is_free(const ref_cam *const cs[3], int mc,
+                              const double bw[3], double tol,
+                              const double eye[3], const double d[3], double t)
 {
     double xp[3], fo, px, py;
     int k, m;
@@ -246,9 +247,14 @@ static inline int ref_is_free(const ref_cam *const cs[3], int mc, double tol,
         xp[k] = eye[k] + t * d[k];
     if (!ref_behind(cs[mc], xp, &fo, &px, &py) || fo < 0)
         return 1;
-    for (m = 0; m < 3; m++)
-        if (m != mc && ref_behind(cs[m], xp, &fo, &px, &py) && fo < -tol)
-            return 1;
+    for (m = 0; m < 3; m++) {
+        double dist, dep;
+        if (m == mc || !ref_project(cs[m], xp, &px, &py, &dist))
+            continue;
+        if (!ref_depth(cs[m], px, py, &dep) ? bw[m] >= 256 / 16384.0
+                                            : dist - dep < -tol)
+            return 1; /* past its silhouette, or clearly before its surface */
+    }
     return 0;
 }
 
@@ -351,7 +357,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                     double step = 2 * s->object / 40, lo = tin, hi = tin;
                     for (;;) {
                         int j;
-                        if (ref_is_free(cs, mc, tol, v->eye, d, hi)) {
+                        if (ref_is_free(cs, mc, bw, tol, v->eye, d, hi)) {
                             if (hi >= tout)
                                 break;
                             lo = hi;
@@ -364,7 +370,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                             break;
                         for (j = 0; j < 7; j++) {
                             double mid = (lo + hi) / 2;
-                            if (ref_is_free(cs, mc, tol, v->eye, d, mid))
+                            if (ref_is_free(cs, mc, bw, tol, v->eye, d, mid))
                                 lo = mid;
                             else
                                 hi = mid;
