@@ -4,7 +4,8 @@
 # count, then for VIEWS views and lights outside the acquisition sets the
 # runtime's `ptlf view` is compared with the OSMesa render of the mesh
 # itself (`ptlf render-mesh`, same camera and light). Prints PSNR and SSIM
-# over the pixels where either image shows the object.
+# over the pixels where either image shows the object (both rendered on a
+# magenta background, so that shadowed object pixels count).
 # usage: mesh_view_quality.sh MESH "ENCODE OPTIONS" [CAMERA COUNTS]
 set -eu
 B=${B:-build}
@@ -28,9 +29,11 @@ for n in $COUNTS; do
         # all around: golden-angle spirals, so none is an acquisition one
         eye=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=0.6*(1-2*(i+0.5)/n); r=sqrt(1-z*z); a=i*2.39996323+0.3; printf "%.5f,%.5f,%.5f", 4.2*r*cos(a), 4.2*z, 4.2*r*sin(a)}')
         light=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=1-2*(i+0.5)/n; r=sqrt(1-z*z); a=i*2.39996323+1.9; printf "%.5f,%.5f,%.5f", r*cos(a), z, r*sin(a)}')
-        "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" -o "$T/gt.png" >/dev/null 2>&1
-        "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 0,0,0 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
-        "$B/bench/img_compare" "$T/lf.png" "$T/gt.png" 0,0,0 >>"$T/scores"
+        # magenta background on both: black is a legitimate shadow colour,
+        # so the object mask must not be "not black"
+        "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt.png" >/dev/null 2>&1
+        "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
+        "$B/bench/img_compare" "$T/lf.png" "$T/gt.png" 255,0,255 >>"$T/scores"
         sed -n 's/.* \([0-9.]*\) ms per frame.*/\1/p' "$T/view.log" >>"$T/ms"
         i=$((i + 1))
     done

@@ -127,6 +127,21 @@ int render_session_perspective(render_session *s, const render_mesh_params *p,
     rc = render_session_view(s, &v, p->light, buf, err, cap);
     if (rc == 0 && rgb8)
         render_to_rgb8(buf, px, rgb8);
+    if (rc == 0 && rgb8 && p->has_background) {
+        /* coverage from the geometry pass: distance > 0 where a surface is */
+        float *dist = malloc(px * sizeof *dist);
+        size_t i;
+        if (!dist) {
+            msg(err, cap, "out of memory");
+            rc = -1;
+        } else if ((rc = gl_ptm_read_geometry(s->gl, dist, NULL, NULL, err,
+                                              cap)) == 0) {
+            for (i = 0; i < px; i++)
+                if (!(dist[i] > 0))
+                    memcpy(rgb8 + 3 * i, p->background, 3);
+        }
+        free(dist);
+    }
     if (buf != rgbf)
         free(buf);
     return rc;

@@ -45,6 +45,10 @@ typedef struct render_mesh_params {
     double light[3];
     gl_ptm_options gl;
     int threads; /* llvmpipe threads for the first context (0: default) */
+    /* 1: pixels that see no surface get `background` (else black, which
+     * cannot be told from a shadow) */
+    int has_background;
+    uint8_t background[3];
 } render_mesh_params;
 
 /* eye (0, 0, 3), target 0, up (0, 1, 0), fov 40, 512x512, light (1, 1, 1),

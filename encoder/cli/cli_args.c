@@ -41,3 +41,19 @@ int cli_parse_num(const char *cmd, const char *opt, const char *s, double lo,
     *out = v;
     return 0;
 }
+
+int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
+                  unsigned char rgb[3])
+{
+    unsigned r, g, b;
+    char tail;
+    if (sscanf(s, "%u,%u,%u%c", &r, &g, &b, &tail) != 3 || r > 255 ||
+        g > 255 || b > 255) {
+        fprintf(stderr, "ptlf %s: %s takes R,G,B (0..255)\n", cmd, opt);
+        return -1;
+    }
+    rgb[0] = (unsigned char)r;
+    rgb[1] = (unsigned char)g;
+    rgb[2] = (unsigned char)b;
+    return 0;
+}

@@ -12,4 +12,9 @@ int parse_vec3(const char *s, double v[3]);
 int cli_parse_num(const char *cmd, const char *opt, const char *s, double lo,
                   double hi, double *out);
 
+/* "R,G,B" of 0..255 into rgb; otherwise prints "ptlf CMD: OPT takes
+ * R,G,B (0..255)" and returns -1. */
+int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
+                  unsigned char rgb[3]);
+
 #endif

@@ -36,6 +36,8 @@ static void usage(FILE *f)
             "  --fov DEG           vertical field of view (default 40)\n"
             "  --light X,Y,Z       direction towards the light (default 1,1,1)\n"
             "  --size WxH | N      image size (default 512x512)\n"
+            "  --background R,G,B  colour of pixels that see no surface\n"
+            "                      (default black, like a full shadow)\n"
             "  --uv MODE           generate UVs: spherical, cylindrical, box\n"
             "                      (needed for meshes without UVs)\n"
             "  --force-uv          generate UVs even if the mesh has some\n"
@@ -144,7 +146,7 @@ int cmd_render_mesh(int argc, char **argv)
         if (!scene_takes_value(a) && strcmp(a, "-o") && strcmp(a, "--output") &&
             strcmp(a, "--eye") && strcmp(a, "--target") && strcmp(a, "--up") &&
             strcmp(a, "--fov") && strcmp(a, "--light") && strcmp(a, "--size") &&
-            strcmp(a, "--threads")) {
+            strcmp(a, "--threads") && strcmp(a, "--background")) {
             fprintf(stderr, "ptlf render-mesh: unknown option '%s'\n", a);
             usage(stderr);
             return 2;
@@ -177,6 +179,10 @@ int cmd_render_mesh(int argc, char **argv)
         } else if (!strcmp(a, "--size")) {
             if (parse_size(val, &p.width, &p.height))
                 return 2;
+        } else if (!strcmp(a, "--background")) {
+            if (cli_parse_rgb("render-mesh", a, val, p.background))
+                return 2;
+            p.has_background = 1;
         } else {
             if (parse_num(a, val, 1, 64, &v))
                 return 2;

@@ -84,15 +84,8 @@ int cmd_view(int argc, char **argv)
                                             : vp.up,
                    t, sizeof t);
         } else if (!strcmp(a, "--background")) {
-            unsigned r, g, b;
-            if (sscanf(v, "%u,%u,%u", &r, &g, &b) != 3 || r > 255 || g > 255 ||
-                b > 255) {
-                fprintf(stderr, "ptlf view: --background takes R,G,B (0..255)\n");
+            if (cli_parse_rgb("view", a, v, vp.background))
                 return 2;
-            }
-            vp.background[0] = (uint8_t)r;
-            vp.background[1] = (uint8_t)g;
-            vp.background[2] = (uint8_t)b;
         } else if (!strcmp(a, "--fov")) {
             vp.fov_deg = strtod(v, &end);
             if (*end || !(vp.fov_deg > 0.5 && vp.fov_deg < 179)) {

@@ -86,6 +86,34 @@ static void test_quad_perspective(void **state)
            "against L(l) * C of the texture\n", n, p_db, rms);
     assert_true(n > 3000);
     assert_true(p_db > 45);
+    {
+        /* --background: pixels that see no surface get the colour, the
+         * quad's own pixels stay as they were (even where they are dark) */
+        static uint8_t bg[W * W * 3];
+        double ty = tan(p.fov_deg * PI / 360);
+        size_t inside = 0, outside = 0;
+        p.has_background = 1;
+        p.background[0] = 255;
+        p.background[1] = 0;
+        p.background[2] = 255;
+        assert_int_equal(render_session_perspective(&s, &p, bg, rgb, err, sizeof err), 0);
+        for (j = 0; j < W; j++)
+            for (i = 0; i < W; i++) {
+                size_t q = (size_t)j * W + i;
+                double x = 3 * (2.0 * (i + 0.5) / W - 1) * ty,
+                       y = 3 * (1 - 2.0 * (j + 0.5) / W) * ty;
+                if (mask[q]) {
+                    assert_memory_equal(bg + 3 * q, got + 3 * q, 3);
+                    inside++;
+                } else if (fabs(x) > h * 1.02 || fabs(y) > h * 1.02) {
+                    assert_int_equal(bg[3 * q], 255);
+                    assert_int_equal(bg[3 * q + 1], 0);
+                    assert_int_equal(bg[3 * q + 2], 255);
+                    outside++;
+                }
+            }
+        assert_true(inside == n && outside > 1000);
+    }
     render_session_free(&s);
     mesh_free(&m);
     material_free(&mat);
