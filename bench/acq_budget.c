@@ -24,6 +24,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "bench_common.h"
 #include "ptlf.h"
 #include "scene_builtin.h"
 
@@ -61,11 +62,10 @@ static double psnr(const acc *a)
 int main(int argc, char **argv)
 {
     synth_config cfg;
-    synth_stats st;
     synth_rig r;
-    char err[512], path[128];
+    char err[512];
+    synth_stats st;
     uint32_t tests = 20, i, c, nl, nt, l, px_i, px_j;
-    FILE *fp;
     uint8_t *data, *ws;
     size_t n;
     ptlf_decoder dec;
@@ -87,28 +87,12 @@ int main(int argc, char **argv)
     }
     memset(A, 0, sizeof A);
     memset(Z, 0, sizeof Z);
-    snprintf(path, sizeof path, "/tmp/ptlf-budget-%d.ptlf", (int)getpid());
-    if (synth_run(&cfg, path, &st, err, sizeof err) != 0 ||
-        synth_rig_init(&r, &cfg, err, sizeof err) != 0) {
+    if (bench_synth_open(&cfg, &dec, &lim, &data, &n, &ws, &st) != 0)
+        return 1;
+    if (synth_rig_init(&r, &cfg, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
-    fp = fopen(path, "rb");
-    fseek(fp, 0, SEEK_END);
-    n = (size_t)ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    data = malloc(n);
-    if (fread(data, 1, n, fp) != n)
-        return 1;
-    fclose(fp);
-    unlink(path);
-    ptlf_limits_default(&lim);
-    lim.max_width = lim.max_height = cfg.size;
-    lim.max_cameras = cfg.cameras;
-    ws = aligned_alloc(64, (ptlf_workspace_size(&lim) + 63) & ~(size_t)63);
-    if (ptlf_open_memory(&dec, data, n, &lim, ws, ptlf_workspace_size(&lim)) !=
-        PTLF_OK)
-        return 1;
     nl = r.light_count;
     nt = nl + tests;
     {

@@ -42,7 +42,7 @@ bench-relight: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
 	fi
 
 # Novel views against the analytic ground truth, and their speed.
-$(B)/bench/view_quality: bench/view_quality.c $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+$(B)/bench/view_quality: bench/view_quality.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_quality.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 
@@ -52,10 +52,10 @@ bench-view: $(B)/bench/view_quality
 	@echo "== novel views (runtime -O3 -march=native)"
 	@$(B)/bench/view_quality --views 20 --size 128 --out 256
 
-$(B)/bench/view_speed: bench/view_speed.c bench/bench_views.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+$(B)/bench/view_speed: bench/view_speed.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
-$(B)/bench/view_speed_generic: bench/view_speed.c bench/bench_views.h $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC)
+$(B)/bench/view_speed_generic: bench/view_speed.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC) $(ENC_LIBS) -lpthread
 # 512x512 views of 12, 42 and 162 camera light fields (128x128 cameras,
@@ -92,7 +92,7 @@ bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
 	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi
 
 # Error budget at the acquisition cameras (no view synthesis).
-$(B)/bench/acq_budget: bench/acq_budget.c $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+$(B)/bench/acq_budget: bench/acq_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/acq_budget.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 

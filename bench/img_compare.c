@@ -1,7 +1,9 @@
 /*
  * img_compare.c - PSNR and SSIM of two RGB images (PNG or JPEG) over the
  * pixels where either shows the object (differs from the background
- * colour given), as the novel-view quality benchmarks report them.
+ * colour given), as the novel-view quality benchmarks report them. The
+ * background colour marks the mask only: errors are computed with
+ * background pixels black, so any marker colour gives the same figures.
  * SSIM: 8x8 windows with stride 4 on luma (BT.601), C1 = (0.01*255)^2,
  * C2 = (0.03*255)^2, averaged over windows that touch the object.
  *
@@ -54,6 +56,14 @@ int main(int argc, char **argv)
             fb |= b.rgb[3 * i + k] != bg[k];
         }
         mask[i] = (uint8_t)(fa | fb);
+        /* the background colour only marks where no object is: errors and
+         * SSIM are those of the images on black, whatever colour marked it */
+        for (k = 0; k < 3; k++) {
+            if (!fa)
+                a.rgb[3 * i + k] = 0;
+            if (!fb)
+                b.rgb[3 * i + k] = 0;
+        }
         if (mask[i]) {
             for (k = 0; k < 3; k++) {
                 double d = (double)a.rgb[3 * i + k] - b.rgb[3 * i + k];

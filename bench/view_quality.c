@@ -13,7 +13,6 @@
  *
  * usage: view_quality [--views N] [--size S] [--out W] [--cameras LIST]
  */
-#define _GNU_SOURCE
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -26,6 +25,7 @@
 #include "scene_builtin.h"
 #include "view_setup.h"
 #include "bench_views.h"
+#include "bench_common.h"
 
 static double now(void)
 {
@@ -131,21 +131,6 @@ static void compare(const uint8_t *a, const uint8_t *b, const uint8_t *ma,
         }
 }
 
-typedef struct half_job {
-    ptlf_renderer *r;
-    uint32_t row0, rows;
-    uint8_t *dst;
-    size_t stride;
-    ptlf_status s;
-} half_job;
-
-static void *render_half(void *p)
-{
-    half_job *j = p;
-    j->s = ptlf_render_rows(j->r, j->row0, j->rows, PTLF_RGB888, j->dst,
-                            j->stride);
-    return NULL;
-}
 
 /* VQ_DIAG: the error split by where the two images show the object:
  * both, the ground truth only (pixels the runtime leaves background) and
@@ -170,7 +155,6 @@ static void diagnose(const uint8_t *a, const uint8_t *b, const uint8_t *ma,
     }
 }
 
-static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) & ~(size_t)63); }
 
 int main(int argc, char **argv)
 {
@@ -196,11 +180,9 @@ int main(int argc, char **argv)
            "PSNR dB", "SSIM", "fps 1 thr", "fps 2 thr", "ms/frame");
     for (ci = 0; ci < ncams; ci++) {
         synth_config cfg;
-        synth_stats st;
-        char path[128];
         uint8_t *data, *ws_dec, *ws_r[2], *img, *gt, *mask_rt, *mask_gt;
         size_t n, wsn;
-        FILE *fp;
+        synth_stats st;
         ptlf_decoder dec;
         ptlf_limits lim;
         ptlf_renderer rr[2];
@@ -212,27 +194,7 @@ int main(int argc, char **argv)
         cfg.size = size;
         cfg.zstd_level = 0; /* raw planes: used in place, zero copy */
         cfg.threads = 2;
-        snprintf(path, sizeof path, "/tmp/ptlf-vq-%d-%u.ptlf", (int)getpid(),
-                 cfg.cameras);
-        if (synth_run(&cfg, path, &st, err, sizeof err) != 0) {
-            fprintf(stderr, "synth: %s\n", err);
-            return 1;
-        }
-        fp = fopen(path, "rb");
-        fseek(fp, 0, SEEK_END);
-        n = (size_t)ftell(fp);
-        fseek(fp, 0, SEEK_SET);
-        data = alloc64(n);
-        if (fread(data, 1, n, fp) != n)
-            return 1;
-        fclose(fp);
-        unlink(path);
-        ptlf_limits_default(&lim);
-        lim.max_width = lim.max_height = size;
-        lim.max_cameras = cfg.cameras;
-        ws_dec = alloc64(ptlf_workspace_size(&lim));
-        if (ptlf_open_memory(&dec, data, n, &lim, ws_dec,
-                             ptlf_workspace_size(&lim)) != PTLF_OK)
+        if (bench_synth_open(&cfg, &dec, &lim, &data, &n, &ws_dec, &st) != 0)
             return 1;
         wsn = ptlf_render_workspace_size(&lim, 8, 1);
         for (i = 0; i < 2; i++) {
@@ -247,7 +209,7 @@ int main(int argc, char **argv)
         for (v = 0; v < views; v++) {
             view_params vp;
             ptlf_view pv;
-            half_job j[2];
+            strip_job j[2];
             pthread_t th;
             double t0;
             uint32_t q;
@@ -262,12 +224,12 @@ int main(int argc, char **argv)
             /* Two threads, two renderers, halves of the same frame. */
             ptlf_render_set_view(&rr[0], &pv);
             ptlf_render_set_view(&rr[1], &pv);
-            j[0] = (half_job){&rr[0], 0, out / 2, img, 3 * (size_t)out, PTLF_OK};
-            j[1] = (half_job){&rr[1], out / 2, out - out / 2,
+            j[0] = (strip_job){&rr[0], 0, out / 2, img, 3 * (size_t)out, PTLF_OK};
+            j[1] = (strip_job){&rr[1], out / 2, out - out / 2,
                               img + (size_t)(out / 2) * out * 3, 3 * (size_t)out, PTLF_OK};
             t0 = now();
-            pthread_create(&th, NULL, render_half, &j[1]);
-            render_half(&j[0]);
+            pthread_create(&th, NULL, render_strip, &j[1]);
+            render_strip(&j[0]);
             pthread_join(th, NULL);
             t2 += now() - t0;
             if (j[0].s != PTLF_OK || j[1].s != PTLF_OK)

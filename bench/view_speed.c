@@ -22,24 +22,10 @@
 
 #include "ptlf.h"
 #include "bench_views.h"
+#include "bench_common.h"
 
 #define SLOTS 8
 
-typedef struct job {
-    ptlf_renderer *r;
-    uint32_t row0, rows;
-    uint8_t *dst;
-    size_t stride;
-    ptlf_status s;
-} job;
-
-static void *render_part(void *p)
-{
-    job *j = p;
-    j->s = ptlf_render_rows(j->r, j->row0, j->rows, PTLF_RGB888, j->dst,
-                            j->stride);
-    return NULL;
-}
 
 static double now(void)
 {
@@ -48,10 +34,6 @@ static double now(void)
     return (double)t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-static void *alloc64(size_t n)
-{
-    return aligned_alloc(64, (n + 63) & ~(size_t)63);
-}
 
 static int set_view(ptlf_renderer *r, uint32_t v, uint32_t size)
 {
@@ -73,26 +55,26 @@ static double pass(ptlf_renderer rr[2], uint32_t views, uint32_t size,
     double t = 0, t0;
     uint32_t v;
     for (v = 0; v < views; v++) {
-        job j[2];
+        strip_job j[2];
         pthread_t th;
         int k;
         for (k = 0; k < threads; k++)
             if (set_view(&rr[k], v, size) != 0)
                 return -1;
         if (threads == 1) {
-            j[0] = (job){&rr[0], 0, size, img, 3 * (size_t)size, PTLF_OK};
+            j[0] = (strip_job){&rr[0], 0, size, img, 3 * (size_t)size, PTLF_OK};
             t0 = now();
-            render_part(&j[0]);
+            render_strip(&j[0]);
             t += now() - t0;
         } else {
-            j[0] = (job){&rr[0], 0, size / 2, img, 3 * (size_t)size, PTLF_OK};
-            j[1] = (job){&rr[1], size / 2, size - size / 2,
+            j[0] = (strip_job){&rr[0], 0, size / 2, img, 3 * (size_t)size, PTLF_OK};
+            j[1] = (strip_job){&rr[1], size / 2, size - size / 2,
                          img + (size_t)(size / 2) * size * 3, 3 * (size_t)size,
                          PTLF_OK};
             t0 = now();
-            if (pthread_create(&th, NULL, render_part, &j[1]) != 0)
+            if (pthread_create(&th, NULL, render_strip, &j[1]) != 0)
                 return -1;
-            render_part(&j[0]);
+            render_strip(&j[0]);
             pthread_join(th, NULL);
             t += now() - t0;
         }
@@ -110,10 +92,8 @@ int main(int argc, char **argv)
     uint32_t size = 512, views = 20, passes = 3, i;
     int cg = 0;
     const char *path = NULL;
-    FILE *fp;
     uint8_t *data, *wsd, *wsr[2], *img;
     size_t n, wn;
-    long len;
     ptlf_limits lim;
     ptlf_decoder dec;
     ptlf_renderer rr[2];
@@ -136,19 +116,11 @@ int main(int argc, char **argv)
                         "[--passes N] [--callgrind]\n");
         return 2;
     }
-    fp = fopen(path, "rb");
-    if (!fp || fseek(fp, 0, SEEK_END) != 0 || (len = ftell(fp)) <= 0 ||
-        fseek(fp, 0, SEEK_SET) != 0) {
+    data = bench_read_file(path, &n);
+    if (!data) {
         fprintf(stderr, "view_speed: cannot read %s\n", path);
         return 1;
     }
-    n = (size_t)len;
-    data = alloc64(n);
-    if (!data || fread(data, 1, n, fp) != n) {
-        fprintf(stderr, "view_speed: cannot read %s\n", path);
-        return 1;
-    }
-    fclose(fp);
     ptlf_limits_default(&lim);
     wsd = alloc64(ptlf_workspace_size(&lim));
     if (ptlf_open_memory(&dec, data, n, &lim, wsd, ptlf_workspace_size(&lim)) !=
