@@ -64,11 +64,15 @@ $(B)/bench/view_speed_generic: bench/view_speed.c bench/bench_views.h bench/benc
 VIEW_SPEED_CAMS ?= 12 42 162
 .PHONY: bench-view-speed
 bench: bench-view-speed
-bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic
+# (remade when the tool changes: the encoder decides what is rendered)
+$(B)/bench/speed-%.ptlf: $(B)/ptlf
+	@mkdir -p $(dir $@)
+	$(B)/ptlf synth -q --cameras $* --lights 42 --size 128 --zstd 0 -o $@
+bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic \
+                  $(foreach n,$(VIEW_SPEED_CAMS),$(B)/bench/speed-$(n).ptlf)
 	@echo "== novel view speed, 512x512 (runtime -O3 -march=native; callgrind: generic x86-64)"
 	@for n in $(VIEW_SPEED_CAMS); do \
 	  f=$(B)/bench/speed-$$n.ptlf; \
-	  [ -s $$f ] || $(B)/ptlf synth -q --cameras $$n --lights 42 --size 128 --zstd 0 -o $$f || exit 1; \
 	  $(B)/bench/view_speed $$f --size 512 || exit 1; \
 	  if command -v valgrind >/dev/null; then \
 	    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=$(B)/bench/callgrind.view-$$n \
