@@ -10,16 +10,15 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "test_support.h"
+
 #define PTLF_SMALL_DIV 1
 #include "../../runtime/arith.c"
 
-static uint64_t rng = 0x9e3779b97f4a7c15ull;
 static uint64_t next(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return rng;
+    uint64_t hi = ts_rand();
+    return hi << 32 | ts_rand();
 }
 
 /* A random value of random bit length: small and huge operands alike. */
