@@ -865,15 +865,17 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
             probe po, *pr = &po;
             uint32_t rgb[3];
             int64_t af;
-            /* A camera with under 1/64 of the weight changes the colour
-             * by less than the rounding: skip its projection and relight
-             * (the main camera has at least a third). */
+            /* A camera with under 1/16 of the weight moves the colour by
+             * 1/16 of its disagreement with the others (a fraction of a
+             * level): skip its projection and relight (the main camera
+             * has at least a third). 1/8 measured 0.01 dB worse at 9%
+             * fewer instructions, but the step at the threshold grows. */
             if (m == P.main_cam) {
                 if (pm_ok)
                     pr = &pm; /* the search's last look at the point */
                 else if (!probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr))
                     continue;
-            } else if (P.w[m] < 256 ||
+            } else if (P.w[m] < 1024 ||
                        !probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr)) {
                 continue;
             }

@@ -396,7 +396,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                     double fo, px, py, col[3] = {0, 0, 0}, lc[3], tw = 0;
                     int xs[4], ys[4], nt, j;
                     double wt[4];
-                    if (m != mc && bw[m] < 256 / 16384.0)
+                    if (m != mc && bw[m] < 1024 / 16384.0)
                         continue; /* as the runtime: negligible weight */
                     if (!ref_behind(c, xp, &fo, &px, &py))
                         continue;
