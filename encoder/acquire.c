@@ -273,16 +273,13 @@ static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq,
     const acq_rig *r = w->r;
     size_t px = (size_t)r->size * r->size;
     uint32_t n = r->light_count, l;
-    double qf[6], qb[6];
+    double cf[6], cb[6], qf[6], qb[6];
     int k;
     for (k = 0; k < 6; k++) {
-        uint8_t a = quant_encode(w->coef[k * px + q], w->qp[k]);
-        uint8_t b = quant_encode(w->coef[(6 + k) * px + q], w->qp[6 + k]);
-        w->lumf[k * px + q] = a;
-        w->lumb[k * px + q] = b;
-        qf[k] = quant_decode(a, w->qp[k]);
-        qb[k] = quant_decode(b, w->qp[6 + k]);
+        cf[k] = w->coef[k * px + q];
+        cb[k] = w->coef[(6 + k) * px + q];
     }
+    rig_quantise_pixel(cf, cb, w->qp, w->lumf, w->lumb, px, q, qf, qb);
     for (l = 0; measure && l < n; l++) {
         const double *d = r->light[l];
         double e = acq_model_lum(r->tau, d[0], d[1], d[2], qf, qb) -
@@ -315,16 +312,9 @@ static void *work_rows(void *arg)
         for (i = 0; i < size; i++) {
             size_t q = (size_t)row * size + i;
             if (!(w->dist[q] > 0) || !w->ray_ok[q]) {
-                /* background: depth sentinel, zeros elsewhere (spec §6.5) */
-                if (w->phase == 1) {
-                    for (k = 0; k < 6; k++) {
-                        w->lumf[k * px + q] = 0;
-                        w->lumb[k * px + q] = 0;
-                    }
-                    for (k = 0; k < 3; k++)
-                        w->chrm[k * px + q] = 0;
-                    w->depth[q] = PTLF_DEPTH_NONE;
-                }
+                if (w->phase == 1)
+                    rig_background_pixel(w->lumf, w->lumb, w->chrm, w->depth,
+                                         px, q);
                 continue;
             }
             fg++;

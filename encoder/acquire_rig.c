@@ -211,3 +211,32 @@ fail:
     free(dir);
     return -1;
 }
+
+void rig_background_pixel(uint8_t *lumf, uint8_t *lumb, uint8_t *chroma,
+                          uint16_t *depth, size_t px, size_t q)
+{
+    int k;
+    for (k = 0; k < 6; k++) {
+        lumf[k * px + q] = 0;
+        lumb[k * px + q] = 0;
+    }
+    for (k = 0; k < 3; k++)
+        chroma[k * px + q] = 0;
+    depth[q] = PTLF_DEPTH_NONE;
+}
+
+void rig_quantise_pixel(const double cf[6], const double cb[6],
+                        const quant_param qp[12], uint8_t *lumf,
+                        uint8_t *lumb, size_t px, size_t q, double qf[6],
+                        double qb[6])
+{
+    int k;
+    for (k = 0; k < 6; k++) {
+        uint8_t a = quant_encode(cf[k], qp[k]);
+        uint8_t b = quant_encode(cb[k], qp[6 + k]);
+        lumf[k * px + q] = a;
+        lumb[k * px + q] = b;
+        qf[k] = quant_decode(a, qp[k]);
+        qb[k] = quant_decode(b, qp[6 + k]);
+    }
+}

@@ -29,6 +29,7 @@
 #include <stdint.h>
 
 #include "icosphere.h"
+#include "quantize.h"
 #include "ptlf.h"
 #include "writer.h"
 
@@ -71,5 +72,16 @@ int rig_lights_q14(const double (*in)[3], uint32_t n, ptlfw_light *rec,
  * count (>= 1), or -1 with a message. */
 int rig_read_lights_file(const char *path, double (**dir)[3], char *err,
                          size_t cap);
+
+/* Pixel q of a camera's planes (px pixels each), as synth and encode
+ * store it: background gets zero coefficients and chroma and the depth
+ * sentinel (spec §6.5); a foreground pixel's front and back coefficients
+ * are quantised with qp[0..11], the decoded values left in qf, qb. */
+void rig_background_pixel(uint8_t *lumf, uint8_t *lumb, uint8_t *chroma,
+                          uint16_t *depth, size_t px, size_t q);
+void rig_quantise_pixel(const double cf[6], const double cb[6],
+                        const quant_param qp[12], uint8_t *lumf,
+                        uint8_t *lumb, size_t px, size_t q, double qf[6],
+                        double qb[6]);
 
 #endif

@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "acquire_rig.h"
 #include "quantize.h"
 
 #define PI 3.14159265358979323846
@@ -690,15 +691,9 @@ static void *work(void *arg)
             double cf[6], cb[6], qf[6], qb[6], t;
             uint8_t ch[3];
             if (!synth_fit_pixel(r, jb->cam, i, row, lum, cf, cb, ch, &t)) {
-                if (jb->pass == 2) {
-                    for (k = 0; k < 6; k++) {
-                        jb->lumf[k * plane + q] = 0;
-                        jb->lumb[k * plane + q] = 0;
-                    }
-                    for (k = 0; k < 3; k++)
-                        jb->chroma[k * plane + q] = 0;
-                    jb->depth[q] = PTLF_DEPTH_NONE;
-                }
+                if (jb->pass == 2)
+                    rig_background_pixel(jb->lumf, jb->lumb, jb->chroma,
+                                         jb->depth, plane, q);
                 continue;
             }
             fg++;
@@ -711,18 +706,11 @@ static void *work(void *arg)
                 }
                 continue;
             }
-            for (k = 0; k < 6; k++) {
-                uint8_t a = quant_encode(cf[k], jb->qp[k]);
-                uint8_t b = quant_encode(cb[k], jb->qp[6 + k]);
-                jb->lumf[k * plane + q] = a;
-                jb->lumb[k * plane + q] = b;
-                qf[k] = quant_decode(a, jb->qp[k]);
-                qb[k] = quant_decode(b, jb->qp[6 + k]);
-            }
+            rig_quantise_pixel(cf, cb, jb->qp, jb->lumf, jb->lumb, plane, q,
+                               qf, qb);
             for (k = 0; k < 3; k++)
                 jb->chroma[k * plane + q] = ch[k];
-            t = floor((t - r->near) / (r->far - r->near) * 65534 + 0.5);
-            jb->depth[q] = (uint16_t)(t < 0 ? 0 : (t > 65534 ? 65534 : t));
+            jb->depth[q] = rig_depth_code(t, r->near, r->far);
             for (l = 0; l < n; l++) {
                 const double *ld = r->light[l];
                 double a = synth_model_lum(r, ld[0], ld[1], ld[2], cf, cb) - lum[l];
