@@ -94,19 +94,19 @@ stack-report: $(CROSS_RT_cortex-m4) $(CROSS_B)/cortex-m4/link_full.elf
 # 64-bit file offsets: a 32-bit guest's readdir fails (EOVERFLOW) on the
 # host's 64-bit directory cookies otherwise.
 define cross_prog
-$(CROSS_B)/$(1)/conformance_runner: tests/conformance_runner.c $$(CROSS_RT_$(1))
-	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$^
-$(CROSS_B)/$(1)/runtime_check: cross/runtime_check.c $$(CROSS_RT_$(1))
-	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$^
+$(CROSS_B)/$(1)/conformance_runner: tests/conformance_runner.c tests/memory_source.h $$(CROSS_RT_$(1))
+	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$(filter-out %.h,$$^)
+$(CROSS_B)/$(1)/runtime_check: cross/runtime_check.c tests/memory_source.h $$(CROSS_RT_$(1))
+	$(XCC_$(1)) $(XFL_$(1)) $(CROSS_HOST_FLAGS) -D_FILE_OFFSET_BITS=64 -DPTLF_NO_ZSTD -static -o $$@ $$(filter-out %.h,$$^)
 endef
 $(foreach t,ppc arm32 aarch64,$(eval $(call cross_prog,$(t))))
 
 # Host references, without zstd like the cross builds: the conformance
 # runner, and the runtime checks whose output the targets must reproduce.
-$(CROSS_B)/host/conformance_runner_nozstd: tests/conformance_runner.c $(RT_SRC) $(RT_HDR)
+$(CROSS_B)/host/conformance_runner_nozstd: tests/conformance_runner.c tests/memory_source.h $(RT_SRC) $(RT_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(CROSS_HOST_FLAGS) -DPTLF_NO_ZSTD -o $@ tests/conformance_runner.c $(RT_SRC)
-$(CROSS_B)/host/runtime_check: cross/runtime_check.c $(RT_SRC) $(RT_HDR)
+$(CROSS_B)/host/runtime_check: cross/runtime_check.c tests/memory_source.h $(RT_SRC) $(RT_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(CROSS_HOST_FLAGS) -O2 -DPTLF_NO_ZSTD -o $@ cross/runtime_check.c $(RT_SRC)
 

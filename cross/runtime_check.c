@@ -17,42 +17,9 @@
 #include <string.h>
 
 #include "ptlf.h"
+#include "../tests/memory_source.h"
 
 static int errors;
-
-typedef struct src {
-    const uint8_t *p;
-    size_t n;
-} src;
-
-static int read_cb(void *user, uint64_t off, void *dst, size_t len)
-{
-    src *s = user;
-    if (off > s->n || len > s->n - off)
-        return -1;
-    memcpy(dst, s->p + off, len);
-    return 0;
-}
-
-static uint8_t *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *b = NULL;
-    long len;
-    if (!f)
-        return NULL;
-    if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0) {
-        rewind(f);
-        b = malloc((size_t)len + 1);
-        if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-            free(b);
-            b = NULL;
-        }
-        *n = (size_t)len;
-    }
-    fclose(f);
-    return b;
-}
 
 /* CRC of 32-bit values as little-endian bytes. */
 static uint32_t crc_u32(uint32_t crc, uint32_t v)

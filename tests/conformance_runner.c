@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "ptlf.h"
+#include "memory_source.h"
 
 static int failures, checks, skipped;
 
@@ -30,26 +31,6 @@ static void fail(const char *vec, const char *mode, const char *fmt,
     fprintf(stderr, "FAIL %s [%s]: ", vec, mode);
     fprintf(stderr, fmt, a, x, y);
     fputc('\n', stderr);
-}
-
-static uint8_t *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *b = NULL;
-    long len;
-    if (!f)
-        return NULL;
-    if (fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0) {
-        rewind(f);
-        b = malloc((size_t)len + 1);
-        if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-            free(b);
-            b = NULL;
-        }
-        *n = (size_t)len;
-    }
-    fclose(f);
-    return b;
 }
 
 #ifdef PTLF_NO_ZSTD
@@ -83,20 +64,6 @@ static int skip_no_zstd(ptlf_status s, const uint8_t *data, size_t size)
     (void)size;
     return 0;
 #endif
-}
-
-typedef struct src {
-    const uint8_t *p;
-    size_t n;
-} src;
-
-static int read_cb(void *user, uint64_t off, void *dst, size_t len)
-{
-    src *s = user;
-    if (off > s->n || len > s->n - off)
-        return -1;
-    memcpy(dst, s->p + off, len);
-    return 0;
 }
 
 static uint32_t fourcc(const char *t)

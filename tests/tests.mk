@@ -14,7 +14,7 @@ $(B)/tests/test_%: tests/unit/test_%.c $(wildcard tests/unit/*.h) $(B)/libptlf_e
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
 
-$(B)/tests/conformance_runner: tests/conformance_runner.c $(B)/libptlf.a
+$(B)/tests/conformance_runner: tests/conformance_runner.c tests/memory_source.h $(B)/libptlf.a
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CFLAGS) -o $@ $< $(B)/libptlf.a -lzstd
 
@@ -52,7 +52,7 @@ SAN_FLAGS := -std=c11 -D_DEFAULT_SOURCE -O1 -g -Iruntime
 $(B)/san/corruption_test: tests/corruption_test.c $(RT_SRC) $(RT_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(SAN_FLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -o $@ tests/corruption_test.c $(RT_SRC) -lzstd
-$(B)/msan/conformance_runner: tests/conformance_runner.c $(RT_SRC) $(RT_HDR)
+$(B)/msan/conformance_runner: tests/conformance_runner.c tests/memory_source.h $(RT_SRC) $(RT_HDR)
 	@mkdir -p $(dir $@)
 	$(CLANG) $(SAN_FLAGS) -fsanitize=memory -fno-omit-frame-pointer -DPTLF_NO_ZSTD -o $@ tests/conformance_runner.c $(RT_SRC)
 $(B)/msan/corruption_test: tests/corruption_test.c $(RT_SRC) $(RT_HDR)
