@@ -8,11 +8,12 @@
  *     its barycentric weights: the three cameras and Eq. 9's w_i;
  *  2. the surface point: iterative refinement with the triangle's main
  *     camera (project the ray point into the camera, read its depth,
- *     rebuild the surface point, project it back onto the ray), started
- *     from the neighbouring pixel's hit when there is one; when that does
- *     not converge, ray marching through the object's bounding sphere
- *     until every camera's depth map agrees the ray is at or behind the
- *     surface, then bisection;
+ *     rebuild the surface point, project it back onto the ray; secant
+ *     steps), started where the row's last hits point to; when that does
+ *     not converge, ray marching through the object's bounding sphere to
+ *     the first point no camera sees as free space (in front of its
+ *     surface or past its silhouette), then the refinement inside that
+ *     bracket, or bisection;
  *  3. visibility: a camera whose depth map shows something clearly nearer
  *     than the surface point sees an occluder and is dropped, the weights
  *     renormalised;
