@@ -4,20 +4,18 @@
  * On 32-bit cores the compiler turns a 64-bit "/" into a call to libgcc's
  * __aeabi_ldivmod/__udivmoddi4, about 900 bytes of Cortex-M4 code. Builds
  * for size (-Os) on such cores use a short restoring division loop
- * instead; every other build uses the compiler's division. Both give C's
- * quotient, truncated toward zero, so the results are identical.
+ * instead; every other build inlines the compiler's division (see
+ * ptlf_internal.h). Both give C's quotient, truncated toward zero, so the
+ * results are identical.
  */
 #include "ptlf_internal.h"
 
-/* PTLF_SMALL_DIV can also be defined by hand (the unit test does, to
- * check it against the compiler's division on the host). */
-#if defined(__OPTIMIZE_SIZE__) && UINTPTR_MAX <= 0xffffffffu && !defined(PTLF_SMALL_DIV)
-#define PTLF_SMALL_DIV 1
-#endif
-
+/* PTLF_SMALL_DIV (ptlf_internal.h) can also be defined by hand: the unit
+ * test does, to check the loop against the compiler's division on the
+ * host. Without it the header's inline divisions are all there is. */
+#ifdef PTLF_SMALL_DIV
 uint64_t ptlf_udiv64(uint64_t n, uint64_t d)
 {
-#ifdef PTLF_SMALL_DIV
     /* One quotient bit per step, shifted into n as its bits shift out;
      * r < d <= 2^63 keeps r << 1 in range. */
     uint64_t r = 0;
@@ -31,9 +29,6 @@ uint64_t ptlf_udiv64(uint64_t n, uint64_t d)
         }
     }
     return n;
-#else
-    return n / d;
-#endif
 }
 
 int64_t ptlf_sdiv64(int64_t n, int64_t d)
@@ -43,3 +38,6 @@ int64_t ptlf_sdiv64(int64_t n, int64_t d)
     int64_t q = (int64_t)ptlf_udiv64(un, ud);
     return (n < 0) != (d < 0) ? -q : q;
 }
+#else
+typedef int ptlf_arith_unused; /* ISO C wants a declaration in every file */
+#endif

@@ -108,11 +108,22 @@ static inline uint64_t ptlf_isqrt64(uint64_t v)
     return r;
 }
 
-/* n / d truncated toward zero, as C's "/" (arith.c): without libgcc's
- * 64-bit division on 32-bit builds for size. d != 0 and |d| <= 2^63;
- * the signed quotient must fit in int64_t (n != INT64_MIN). */
+/* n / d truncated toward zero, as C's "/": d != 0 and |d| <= 2^63; the
+ * signed quotient must fit in int64_t (n != INT64_MIN). Builds for size
+ * on 32-bit cores call arith.c's short loop in place of libgcc's 64-bit
+ * division (about 900 bytes of Cortex-M4 code); every other build uses
+ * the compiler's division inline (the renderer divides per probe). */
+#if !defined(PTLF_SMALL_DIV) && defined(__OPTIMIZE_SIZE__) && \
+    UINTPTR_MAX <= 0xffffffffu
+#define PTLF_SMALL_DIV 1
+#endif
+#ifdef PTLF_SMALL_DIV
 uint64_t ptlf_udiv64(uint64_t n, uint64_t d);
 int64_t ptlf_sdiv64(int64_t n, int64_t d);
+#else
+static inline uint64_t ptlf_udiv64(uint64_t n, uint64_t d) { return n / d; }
+static inline int64_t ptlf_sdiv64(int64_t n, int64_t d) { return n / d; }
+#endif
 
 static inline uint64_t ptlf_align64(uint64_t x)
 {

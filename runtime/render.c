@@ -54,11 +54,16 @@ typedef struct rcam {
     int32_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
 } rcam;
 
-/* A camera-sphere triangle for Moller-Trumbore: vertex a, edges. */
+/* A camera-sphere triangle: its cameras, and the view's Moller-Trumbore
+ * terms folded into three vectors (set_view): for a ray direction d,
+ * det = n[0].d, u det = n[1].d and v det = n[2].d, all three to one
+ * scale, below 2^30 per component. A ray leaves the eye through the
+ * triangle when 0 < det, 0 <= u det, 0 <= v det and u det + v det <= det,
+ * and the triangle's plane lies in front of the eye (ahead, per view). */
 typedef struct rtri {
-    int32_t a[3], e1[3], e2[3]; /* q16 */
+    int32_t n[3][3];
     uint16_t cam[3];
-    uint16_t pad;
+    uint16_t ahead;
 } rtri;
 
 /* A resident camera: its planes, and the light prepared for its frame. */
@@ -102,17 +107,12 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
     return n;
 }
 
-/* Dot products of 32-bit vectors (64-bit sums), of a 32-bit with a 64-bit
- * vector, and the q30 one: a q30 direction or rotation row against
- * another (q30) or a position (q16 stays q16). */
+/* Dot products of 32-bit vectors (64-bit sums), and the q30 one: a q30
+ * direction or rotation row against another (q30) or a position (q16
+ * stays q16). */
 static int64_t dot_32(const int32_t a[3], const int32_t b[3])
 {
     return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
-}
-
-static int64_t dot_mixed(const int32_t a[3], const int64_t b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 static int64_t dot_q30(const int32_t a[3], const int32_t b[3])
@@ -318,12 +318,9 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         s = ptlf_get_triangle(d, i, t);
         if (s != PTLF_OK)
             return s;
-        for (k = 0; k < 3; k++) {
+        for (k = 0; k < 3; k++)
             tris[i].cam[k] = t[k];
-            tris[i].a[k] = cams[t[0]].pos[k];
-            tris[i].e1[k] = cams[t[1]].pos[k] - cams[t[0]].pos[k];
-            tris[i].e2[k] = cams[t[2]].pos[k] - cams[t[0]].pos[k];
-        }
+        tris[i].ahead = 0; /* until a view is set */
     }
     for (i = 0; i < slots; i++) {
         memset(&sl[i], 0, sizeof sl[i]);
@@ -352,6 +349,56 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     return PTLF_OK;
 }
 
+/* Number of bits of v (0 for 0). */
+static int bit_length(uint64_t v)
+{
+#if defined(__GNUC__)
+    return v ? 64 - __builtin_clzll(v) : 0;
+#else
+    int n = 0;
+    for (; v; v >>= 1)
+        n++;
+    return n;
+#endif
+}
+
+/* Moller-Trumbore for the eye and triangle t, folded for a view: with a
+ * the first vertex, edges e1, e2 and s = eye - a, det = e1.(d x e2) =
+ * d.(e2 x e1), u det = s.(d x e2) = d.(e2 x s), v det = d.(s x e1), and
+ * t det = e2.(s x e1) does not depend on d. Positions and edges are
+ * below 2^23 (q16), so the cross products stay below 2^47; all three are
+ * shifted by one amount to below 2^30, which keeps their ratios. */
+static void view_triangle(const rcam *cams, const int32_t eye[3], rtri *t)
+{
+    const int32_t *a = cams[t->cam[0]].pos;
+    int32_t e1[3], e2[3], sv[3];
+    int64_t nv[3][3];
+    uint64_t m = 0;
+    int j, k, sh;
+    for (k = 0; k < 3; k++) {
+        e1[k] = cams[t->cam[1]].pos[k] - a[k];
+        e2[k] = cams[t->cam[2]].pos[k] - a[k];
+        sv[k] = eye[k] - a[k];
+    }
+    cross_32(e2, e1, nv[0]);
+    cross_32(e2, sv, nv[1]);
+    cross_32(sv, e1, nv[2]);
+    for (j = 0; j < 3; j++)
+        for (k = 0; k < 3; k++) {
+            uint64_t v = nv[j][k] < 0 ? 0u - (uint64_t)nv[j][k]
+                                      : (uint64_t)nv[j][k];
+            m |= v;
+        }
+    sh = bit_length(m) - 30;
+    if (sh < 0)
+        sh = 0;
+    for (j = 0; j < 3; j++)
+        for (k = 0; k < 3; k++)
+            t->n[j][k] = (int32_t)ptlf_asr64(nv[j][k], (unsigned)sh);
+    /* t det > 0: the plane is ahead of the eye (e2 below 2^23) */
+    t->ahead = dot_32(e2, t->n[2]) > 0;
+}
+
 ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
 {
     int64_t f[3], rt[3], u[3], e2 = 0;
@@ -361,8 +408,9 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
         return PTLF_E_ARGUMENT;
     if (v->width < 1 || v->width > PTLF_MAX_DIMENSION || v->height < 1 ||
         v->height > PTLF_MAX_DIMENSION || v->tan_half_fov_q16 < 656 ||
-        v->tan_half_fov_q16 > 6553600)
-        return PTLF_E_ARGUMENT;
+        v->tan_half_fov_q16 > 6553600 ||
+        (uint64_t)v->tan_half_fov_q16 * v->width > (uint64_t)6553600 * v->height)
+        return PTLF_E_ARGUMENT; /* tan of either half angle over 100 */
     for (k = 0; k < 3; k++) {
         if (v->eye_q16[k] >= COORD_LIMIT || v->eye_q16[k] <= -COORD_LIMIT ||
             v->target_q16[k] >= COORD_LIMIT ||
@@ -416,6 +464,8 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
             for (k = 0; k < 3; k++)
                 cams[i].eye_c[k] = (int32_t)dot_q30(cams[i].ax[k], ev);
         }
+        for (i = 0; i < r->triangle_count; i++)
+            view_triangle(cams, v->eye_q16, &((rtri *)r->tris)[i]);
     }
     r->frame++;
     r->last_tri = 0;
@@ -577,42 +627,40 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
     return 1;
 }
 
-/* The triangle the ray enters through, with q14 barycentric weights. */
+/* The triangle the ray enters through, with q14 barycentric weights:
+ * three dot products per triangle tried (the terms set_view folded). */
 OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
-                         uint32_t *tri, int32_t w[3])
+                                     uint32_t *tri, int32_t w[3])
 {
     const rtri *tr = (const rtri *)r->tris;
     uint32_t n = r->triangle_count, i, k;
     for (k = 0; k < n; k++) {
+        /* n[] below 2^30 per component, dir q30: sums below 2^62 */
+        int64_t det, uu, vv, inv;
+        int sh;
         /* Coherent rays: try the previous pixel's triangle first. */
-        /* q12 direction, q16 positions and edges below 2^23: the
-         * products stay below 2^61 */
-        int64_t p[3], q[3], qs[3], det, uu, vv, inv;
-        int32_t d[3], tv[3];
-        int m;
         i = k == 0 ? r->last_tri : (k <= r->last_tri ? k - 1 : k);
-        if (i >= n)
+        if (i >= n || !tr[i].ahead)
             continue;
-        for (m = 0; m < 3; m++) {
-            d[m] = ptlf_asr32(dir[m], 18); /* q12 */
-            tv[m] = r->eye[m] - tr[i].a[m];
-        }
-        cross_32(d, tr[i].e2, p);
-        det = dot_mixed(tr[i].e1, p); /* q44; <= 0: back face, or edge-on */
-        uu = dot_mixed(tv, p);
-        cross_32(tv, tr[i].e1, q);
-        vv = dot_mixed(d, q);
-        for (m = 0; m < 3; m++)
-            qs[m] = ptlf_asr64(q[m], 16); /* only the sign of t det is needed */
-        if (det <= 0 || uu < 0 || vv < 0 || uu + vv > det ||
-            dot_mixed(tr[i].e2, qs) <= 0) /* the triangle behind the eye */
+        det = dot_32(tr[i].n[0], dir); /* <= 0: back face, or edge-on */
+        if (det <= 0)
+            continue;
+        uu = dot_32(tr[i].n[1], dir);
+        if (uu < 0)
+            continue;
+        vv = dot_32(tr[i].n[2], dir);
+        if (vv < 0 || uu + vv > det)
             continue;
         /* Barycentrics in q14 through one reciprocal, the operands
-         * halved (floors, all >= 0) until det <= 2^40 and the products
+         * shifted (floors, all >= 0) until det < 2^40 and the products
          * fit. */
-        for (; det > ((int64_t)1 << 40); det >>= 1) {
-            uu >>= 1;
-            vv >>= 1;
+        sh = bit_length((uint64_t)det) - 40;
+        if (sh > 0) {
+            det >>= sh;
+            uu >>= sh;
+            vv >>= sh;
+            if (det == 0)
+                continue;
         }
         inv = ptlf_sdiv64((int64_t)16384 << 40, det);
         w[1] = (int32_t)((uu * inv) >> 40);
@@ -734,13 +782,47 @@ typedef struct row_state {
     int64_t dt;
 } row_state;
 
+/* The view ray through pixel centre (x, y), a q30 unit vector. The
+ * image plane sits at distance 1 along fwd, so with (sx, sy) the pixel's
+ * offsets along the orthonormal right and up, |d|^2 = 1 + sx^2 + sy^2:
+ * one reciprocal square root, no search for the vector's magnitude. */
+static void ray_dir(const ptlf_renderer *r, uint32_t x, uint32_t y,
+                    int32_t dir[3])
+{
+    int64_t sx, sy;
+    uint64_t q, yr, xn;
+    int k, kk;
+    /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32;
+     * set_view keeps both half angles' tangents at most 100, so |sx|,
+     * |sy| < 2^23 (q16) */
+    sx = ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
+                        r->pixel_step_q32,
+                    16);
+    sy = ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
+                        r->pixel_step_q32,
+                    16);
+    q = ((uint64_t)1 << 32) + (uint64_t)(sx * sx) + (uint64_t)(sy * sy);
+    /* q = x 4^kk, yr ~ 2^45 / sqrt(x): |d| = sqrt(x) 2^kk / 2^16 */
+    yr = rsqrt_norm(q, &xn, &kk);
+    for (k = 0; k < 3; k++) {
+        /* the unnormalised direction in q23 (below 2^31), then scaled by
+         * 1/|d|: q23 * 2^23 y / (2^45 2^kk) is q30 */
+        int64_t d23 = ptlf_asr64((int64_t)r->fwd[k] * 65536 + sx * r->right[k] +
+                                     sy * r->up[k],
+                                 23);
+        int64_t c = ptlf_asr64(d23 * (int64_t)yr, (unsigned)(22 + kk));
+        dir[k] = (int32_t)(c > (1 << 30) ? (1 << 30)
+                           : c < -(1 << 30) ? -(1 << 30) : c);
+    }
+}
+
 /* One pixel: returns 1 and its colour, or 0 for background. */
 static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
                                uint32_t y, uint8_t out[3], int *hit)
 {
     const rcam *cams = (const rcam *)r->cams;
     const rtri *tr = (const rtri *)r->tris;
-    int64_t d64[3], sx, sy, t_in, t_out, b, cc, disc, t = 0;
+    int64_t t_in, t_out, b, cc, disc, t = 0;
     int32_t dir[3];
     uint32_t tri, k;
     pix P;
@@ -748,20 +830,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     int found = 0, pm_ok = 0, m;
     ptlf_status s;
     *hit = 0;
-    /* View ray through the pixel centre (q30 direction). */
-    /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32 */
-    sx = ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
-                        r->pixel_step_q32,
-                    16); /* q16, aspect folded in */
-    sy = ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
-                        r->pixel_step_q32,
-                    16);
-    for (k = 0; k < 3; k++)
-        d64[k] = ptlf_asr64((int64_t)r->fwd[k] * 65536 + sx * r->right[k] +
-                                sy * r->up[k],
-                            16);
-    if (!normalise_q30(d64, dir))
-        return PTLF_OK;
+    ray_dir(r, x, y, dir);
     /* Chord through the object's bounding sphere (q16 distances). */
     b = dot_q30(r->eye, dir);
     cc = 0;
