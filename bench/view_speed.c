@@ -160,7 +160,10 @@ int main(int argc, char **argv)
         if (pass(rr, views, size, 1, img) < 0)
             return 1;
         CALLGRIND_STOP_INSTRUMENTATION;
-        printf("%u views %ux%u rendered once for callgrind\n", views, size, size);
+        printf("%u views %ux%u rendered once for callgrind: per view %.0f "
+               "background, %.0f refined, %.0f marched pixels\n",
+               views, size, size, (double)rr[0].misses / views,
+               (double)rr[0].refined / views, (double)rr[0].marched / views);
         return 0;
     }
     {

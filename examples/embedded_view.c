@@ -30,8 +30,9 @@
 #define SLOTS 3 /* resident cameras: one camera-sphere triangle */
 
 /* ptlf_render_workspace_size() for the limits above, rounded up; checked
- * at start-up. (Pointers make it larger on a 64-bit host.) */
-#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 3392u : 3328u)
+ * at start-up. (Pointers make it larger on a 64-bit host, and builds not
+ * for size add 512 bytes a slot of relit-pixel cache.) */
+#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 4992u : 3328u)
 
 static ptlf_decoder decoder;
 static ptlf_renderer renderer;

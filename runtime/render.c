@@ -27,10 +27,13 @@
 #include "ptlf_internal.h"
 
 #define COORD_LIMIT ((int32_t)1 << 22) /* 64 world units */
+#ifndef MARCH_STEPS
 #define MARCH_STEPS 40
+#endif
 #define BISECT_STEPS 7
 #define REFINE_STEPS 6
 #define NO_SURFACE INT64_MAX
+#define EDGE_SLACK ((int64_t)1 << 33) /* find_triangle */
 
 /* Kept out of line where the compiler allows it: its locals then do not
  * add to the frame that is live while a camera is decoded (the stack
@@ -56,29 +59,68 @@ typedef struct rcam {
 
 /* A camera-sphere triangle: its cameras, and the view's Moller-Trumbore
  * terms folded into three vectors (set_view): for a ray direction d,
- * det = n[0].d, u det = n[1].d and v det = n[2].d, all three to one
+ * det = n[0..2].d, u det = n[3..5].d and v det = n[6..8].d, to one
  * scale, below 2^30 per component. A ray leaves the eye through the
  * triangle when 0 < det, 0 <= u det, 0 <= v det and u det + v det <= det,
  * and the triangle's plane lies in front of the eye (ahead, per view). */
 typedef struct rtri {
-    int32_t n[3][3];
+    int32_t n[9];
     uint16_t cam[3];
     uint16_t ahead;
 } rtri;
 
-/* A resident camera: its planes, and the light prepared for its frame. */
+/* A relit camera pixel, remembered: views magnify the cameras (a camera
+ * pixel is under several view pixels, and four view pixels' bilinear
+ * footprints share each), so most taps were relit for a neighbour. */
+typedef struct rcache {
+    uint32_t q; /* pixel index; CACHE_EMPTY when the entry holds nothing */
+    uint8_t rgb[3];
+    uint8_t pad;
+} rcache;
+
+#define CACHE_EMPTY 0xffffffffu
+/* Builds for size leave the cache out: on the small devices they are for,
+ * its 2 entries per camera column per slot are most of the renderer's
+ * RAM, and its code would overshoot the Cortex-M4 budget. */
+#ifndef PTLF_RELIT_CACHE
+#ifdef __OPTIMIZE_SIZE__
+#define PTLF_RELIT_CACHE 0
+#else
+#define PTLF_RELIT_CACHE 1
+#endif
+#endif
+#define CACHE_HALF_MAX_BITS 9 /* at most 2 x 512 entries (8 KiB) a slot */
+
+/* A resident camera: its planes, the light prepared for its frame, and
+ * its relit pixels of this frame: entry (y & 1) 2^bits + (x mod 2^bits),
+ * so that the four taps of a bilinear footprint never collide. */
 typedef struct rslot {
     uint32_t camera; /* PTLF_GLOBAL when empty */
     uint32_t stamp;  /* last use, for least-recently-used eviction */
     uint32_t frame;  /* view the setup belongs to */
-    uint32_t pad;
+    uint32_t cache_bits;
     ptlf_planes planes;
     ptlf_relight_setup setup;
     ptlf_camera cam;
+    rcache *cache;
     uint8_t *buf;
 } rslot;
 
 static size_t a64(size_t x) { return (x + 63u) & ~(size_t)63u; }
+
+/* log2 of half the relit-pixel cache's entries: a camera row, up to 512 */
+static uint32_t cache_bits(const ptlf_limits *lim)
+{
+    uint32_t b = 0;
+    while (b < CACHE_HALF_MAX_BITS && ((uint32_t)1 << b) < lim->max_width)
+        b++;
+    return b;
+}
+
+static size_t cache_size(const ptlf_limits *lim)
+{
+    return PTLF_RELIT_CACHE ? a64(sizeof(rcache) << (cache_bits(lim) + 1)) : 0;
+}
 
 static size_t slot_buffer_size(const ptlf_limits *lim)
 {
@@ -97,7 +139,7 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
         return 0;
     n = a64(sizeof(rcam) * lim->max_cameras) +
         a64(sizeof(rtri) * 2u * lim->max_cameras) +
-        a64(sizeof(rslot) * slots);
+        a64(sizeof(rslot) * slots) + cache_size(lim) * slots;
     if (!in_place_only) {
         size_t b = slot_buffer_size(lim);
         if (b > ((size_t)-1 - n) / slots)
@@ -249,6 +291,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     rcam *cams;
     rtri *tris;
     rslot *sl;
+    uint8_t *caches;
     uint32_t i, k;
     int64_t radius = 0;
     int32_t min_near = INT32_MAX;
@@ -273,6 +316,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     off += a64(sizeof(rtri) * 2u * d->lim.max_cameras);
     sl = (rslot *)(void *)(w + off);
     off += a64(sizeof(rslot) * slots);
+    caches = w + off;
+    off += cache_size(&d->lim) * slots;
     for (i = 0; i < in.camera_count; i++) {
         ptlf_camera c;
         int64_t len;
@@ -325,6 +370,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     for (i = 0; i < slots; i++) {
         memset(&sl[i], 0, sizeof sl[i]);
         sl[i].camera = PTLF_GLOBAL;
+        sl[i].cache_bits = cache_bits(&d->lim);
+        sl[i].cache = (rcache *)(void *)(caches + (size_t)i * cache_size(&d->lim));
         sl[i].buf = in_place_only
                         ? 0
                         : w + off + (size_t)i * slot_buffer_size(&d->lim);
@@ -372,31 +419,26 @@ static void view_triangle(const rcam *cams, const int32_t eye[3], rtri *t)
 {
     const int32_t *a = cams[t->cam[0]].pos;
     int32_t e1[3], e2[3], sv[3];
-    int64_t nv[3][3];
+    int64_t f[9];
     uint64_t m = 0;
-    int j, k, sh;
+    int k, sh;
     for (k = 0; k < 3; k++) {
         e1[k] = cams[t->cam[1]].pos[k] - a[k];
         e2[k] = cams[t->cam[2]].pos[k] - a[k];
         sv[k] = eye[k] - a[k];
     }
-    cross_32(e2, e1, nv[0]);
-    cross_32(e2, sv, nv[1]);
-    cross_32(sv, e1, nv[2]);
-    for (j = 0; j < 3; j++)
-        for (k = 0; k < 3; k++) {
-            uint64_t v = nv[j][k] < 0 ? 0u - (uint64_t)nv[j][k]
-                                      : (uint64_t)nv[j][k];
-            m |= v;
-        }
+    cross_32(e2, e1, f);
+    cross_32(e2, sv, f + 3);
+    cross_32(sv, e1, f + 6);
+    for (k = 0; k < 9; k++)
+        m |= f[k] < 0 ? 0u - (uint64_t)f[k] : (uint64_t)f[k];
     sh = bit_length(m) - 30;
     if (sh < 0)
         sh = 0;
-    for (j = 0; j < 3; j++)
-        for (k = 0; k < 3; k++)
-            t->n[j][k] = (int32_t)ptlf_asr64(nv[j][k], (unsigned)sh);
+    for (k = 0; k < 9; k++)
+        t->n[k] = (int32_t)ptlf_asr64(f[k], (unsigned)sh);
     /* t det > 0: the plane is ahead of the eye (e2 below 2^23) */
-    t->ahead = dot_32(e2, t->n[2]) > 0;
+    t->ahead = dot_32(e2, t->n + 6) > 0;
 }
 
 ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
@@ -511,6 +553,11 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
         if (s != PTLF_OK)
             return s;
         victim->frame = r->frame;
+#if PTLF_RELIT_CACHE
+        /* a new light: nothing relit yet */
+        for (i = 0; i < (uint32_t)2 << victim->cache_bits; i++)
+            victim->cache[i].q = CACHE_EMPTY;
+#endif
     }
     victim->stamp = r->clock;
     *out = victim;
@@ -528,37 +575,45 @@ static uint32_t depth_at(const ptlf_planes *p, size_t q)
 #endif
 }
 
+/* What one camera sees of one point of the view ray: the point in the
+ * camera's frame, its distance, the bilinear taps of its image position,
+ * and f, the distance of the point behind the camera's depth surface
+ * (q16: < 0 in free space before it, > 0 behind it; NO_SURFACE when the
+ * point projects onto background, i.e. past the silhouette). */
+typedef struct probe {
+    int64_t f, dist;
+    int32_t vc[3]; /* |eye_c| < 2^23 and t < 2^23: below 2^24 */
+    uint32_t x[2], y[2]; /* tap i is pixel (x[i & 1], y[i >> 1]) */
+    uint32_t w[4], wsum;
+} probe;
+
 /* The four bilinear taps around image position (q8), clamped to the
- * image: pixel index q[i] and weight w[i] (q16, summing to 65536) of the
- * foreground ones (background taps get weight 0). Returns the weight sum,
- * or 0 when the nearest tap is background: leaving background out of the
+ * image: pixels and weights (q16, summing to 65536) into pr, background
+ * taps with weight 0, and their depth codes. Returns the weight sum, or 0
+ * when the nearest tap is background: leaving background out of the
  * blend must not grow the object beyond its silhouette. */
 static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
-                     int64_t py, size_t q[4], uint32_t w[4], uint32_t code[4])
+                     int64_t py, probe *pr, uint32_t code[4])
 {
-    uint32_t x0, y0, x1, y1, fx, fy, wsum = 0;
+    uint32_t fx, fy, wsum = 0, *w = pr->w;
     int i;
     if (px < 0)
         px = 0;
     if (py < 0)
         py = 0;
-    /* project() keeps positions below (w - 1/2) 256: the casts are safe */
-    x0 = (uint32_t)(px >> 8);
-    y0 = (uint32_t)(py >> 8);
+    /* probe_at keeps positions below (w - 1/2) 256: the casts are safe */
+    pr->x[0] = (uint32_t)(px >> 8);
+    pr->y[0] = (uint32_t)(py >> 8);
     fx = (uint32_t)px & 255u;
     fy = (uint32_t)py & 255u;
-    x1 = x0 + 1 < c->w ? x0 + 1 : x0;
-    y1 = y0 + 1 < c->h ? y0 + 1 : y0;
-    q[0] = (size_t)y0 * c->w + x0;
-    q[1] = (size_t)y0 * c->w + x1;
-    q[2] = (size_t)y1 * c->w + x0;
-    q[3] = (size_t)y1 * c->w + x1;
+    pr->x[1] = pr->x[0] + 1 < c->w ? pr->x[0] + 1 : pr->x[0];
+    pr->y[1] = pr->y[0] + 1 < c->h ? pr->y[0] + 1 : pr->y[0];
     w[0] = (256 - fx) * (256 - fy);
     w[1] = fx * (256 - fy);
     w[2] = (256 - fx) * fy;
     w[3] = fx * fy;
     for (i = 0; i < 4; i++) {
-        code[i] = depth_at(p, q[i]);
+        code[i] = depth_at(p, (size_t)pr->y[i >> 1] * c->w + pr->x[i & 1]);
         if (code[i] == PTLF_DEPTH_NONE) {
             /* the nearest tap decides the silhouette */
             if ((i & 1) == (fx >= 128) && (i >> 1) == (fy >= 128))
@@ -569,18 +624,6 @@ static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
     }
     return wsum;
 }
-
-/* What one camera sees of one point of the view ray: the point in the
- * camera's frame, its distance, the bilinear taps of its image position,
- * and f, the distance of the point behind the camera's depth surface
- * (q16: < 0 in free space before it, > 0 behind it; NO_SURFACE when the
- * point projects onto background, i.e. past the silhouette). */
-typedef struct probe {
-    int64_t f, dist;
-    int32_t vc[3]; /* |eye_c| < 2^23 and t < 2^23: below 2^24 */
-    size_t q[4];
-    uint32_t w[4], wsum;
-} probe;
 
 /* Probe camera c at ray parameter t, the ray given in the camera's frame
  * (eye_c + t dc). Returns 0 when the point is outside the camera's image
@@ -614,7 +657,7 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
         return 0;
     pr->dist = r;
     pr->f = NO_SURFACE;
-    pr->wsum = taps(c, p, px, py, pr->q, pr->w, code);
+    pr->wsum = taps(c, p, px, py, pr, code);
     if (pr->wsum == 0)
         return 1;
     for (k = 0; k < 4; k++) /* background taps have weight 0 */
@@ -642,15 +685,24 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
         i = k == 0 ? r->last_tri : (k <= r->last_tri ? k - 1 : k);
         if (i >= n || !tr[i].ahead)
             continue;
-        det = dot_32(tr[i].n[0], dir); /* <= 0: back face, or edge-on */
+        det = dot_32(tr[i].n, dir); /* <= 0: back face, or edge-on */
         if (det <= 0)
             continue;
-        uu = dot_32(tr[i].n[1], dir);
+        /* The folded terms are rounded (each dot product by under 3 2^30),
+         * so the edge tests take a little more than that: neighbouring
+         * triangles overlap by a hair instead of leaving gaps. */
+        uu = dot_32(tr[i].n + 3, dir);
+        if (uu < -EDGE_SLACK)
+            continue;
+        vv = dot_32(tr[i].n + 6, dir);
+        if (vv < -EDGE_SLACK || uu + vv > det + EDGE_SLACK)
+            continue;
         if (uu < 0)
-            continue;
-        vv = dot_32(tr[i].n[2], dir);
-        if (vv < 0 || uu + vv > det)
-            continue;
+            uu = 0;
+        if (vv < 0)
+            vv = 0;
+        if (uu > det)
+            uu = det;
         /* Barycentrics in q14 through one reciprocal, the operands
          * shifted (floors, all >= 0) until det < 2^40 and the products
          * fit. */
@@ -659,12 +711,12 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
             det >>= sh;
             uu >>= sh;
             vv >>= sh;
-            if (det == 0)
-                continue;
         }
         inv = ptlf_sdiv64((int64_t)16384 << 40, det);
         w[1] = (int32_t)((uu * inv) >> 40);
         w[2] = (int32_t)((vv * inv) >> 40);
+        if (w[1] + w[2] > 16384)
+            w[2] = 16384 - w[1];
         w[0] = 16384 - w[1] - w[2];
         r->last_tri = *tri = i;
         return 1; /* the camera sphere is convex: the first front face hit */
@@ -672,16 +724,34 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
     return 0;
 }
 
-/* Bilinear relight of a probe's taps in camera slot s (wsum > 0). */
+/* Bilinear relight of a probe's taps in camera slot s (wsum > 0), each
+ * tap from the slot's cache of this frame's relit pixels when it is
+ * there. */
 static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
 {
     uint32_t acc[3] = {0, 0, 0};
     int i, k;
     for (i = 0; i < 4; i++) {
-        uint32_t o[3];
+        uint32_t x = pr->x[i & 1], y = pr->y[i >> 1], o[3];
+        uint32_t q = y * s->planes.width + x; /* below 2^26 */
+#if PTLF_RELIT_CACHE
+        uint32_t half = (uint32_t)1 << s->cache_bits;
+        rcache *e = &s->cache[(y & 1) * half + (x & (half - 1))];
+#endif
         if (!pr->w[i])
             continue;
-        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, pr->q[i], o);
+#if PTLF_RELIT_CACHE
+        if (e->q != q) {
+            PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, q, o);
+            e->q = q;
+            for (k = 0; k < 3; k++)
+                e->rgb[k] = (uint8_t)o[k];
+        }
+        for (k = 0; k < 3; k++)
+            o[k] = e->rgb[k];
+#else
+        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, q, o);
+#endif
         for (k = 0; k < 3; k++)
             acc[k] += pr->w[i] * o[k];
     }
@@ -789,28 +859,31 @@ typedef struct row_state {
 static void ray_dir(const ptlf_renderer *r, uint32_t x, uint32_t y,
                     int32_t dir[3])
 {
-    int64_t sx, sy;
-    uint64_t q, yr, xn;
+    int32_t sx, sy, yr;
+    uint64_t q, xn;
     int k, kk;
     /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32;
      * set_view keeps both half angles' tangents at most 100, so |sx|,
      * |sy| < 2^23 (q16) */
-    sx = ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
-                        r->pixel_step_q32,
-                    16);
-    sy = ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
-                        r->pixel_step_q32,
-                    16);
-    q = ((uint64_t)1 << 32) + (uint64_t)(sx * sx) + (uint64_t)(sy * sy);
-    /* q = x 4^kk, yr ~ 2^45 / sqrt(x): |d| = sqrt(x) 2^kk / 2^16 */
-    yr = rsqrt_norm(q, &xn, &kk);
+    sx = (int32_t)ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
+                                 r->pixel_step_q32,
+                             16);
+    sy = (int32_t)ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
+                                 r->pixel_step_q32,
+                             16);
+    q = ((uint64_t)1 << 32) + (uint64_t)((int64_t)sx * sx) +
+        (uint64_t)((int64_t)sy * sy);
+    /* q = x 4^kk, yr ~ 2^45 / sqrt(x) in (2^29, 2^30]: |d| = sqrt(x)
+     * 2^kk / 2^16 */
+    yr = (int32_t)rsqrt_norm(q, &xn, &kk);
     for (k = 0; k < 3; k++) {
         /* the unnormalised direction in q23 (below 2^31), then scaled by
          * 1/|d|: q23 * 2^23 y / (2^45 2^kk) is q30 */
-        int64_t d23 = ptlf_asr64((int64_t)r->fwd[k] * 65536 + sx * r->right[k] +
-                                     sy * r->up[k],
-                                 23);
-        int64_t c = ptlf_asr64(d23 * (int64_t)yr, (unsigned)(22 + kk));
+        int32_t d23 = (int32_t)ptlf_asr64((int64_t)r->fwd[k] * 65536 +
+                                              (int64_t)sx * r->right[k] +
+                                              (int64_t)sy * r->up[k],
+                                          23);
+        int64_t c = ptlf_asr64((int64_t)d23 * yr, (unsigned)(22 + kk));
         dir[k] = (int32_t)(c > (1 << 30) ? (1 << 30)
                            : c < -(1 << 30) ? -(1 << 30) : c);
     }
