@@ -236,36 +236,40 @@ static uint64_t fast_sqrt(uint64_t v)
 }
 
 
-/* Unit vector (q30) of v; 0 when v is zero. */
+/* Number of bits of v (0 for 0). */
+static int bit_length(uint64_t v)
+{
+#if defined(__GNUC__)
+    return v ? 64 - __builtin_clzll(v) : 0;
+#else
+    int n = 0;
+    for (; v; v >>= 1)
+        n++;
+    return n;
+#endif
+}
+
+/* Unit vector (q30) of v; 0 when v is zero. Once per view (set_view). */
 static int normalise_q30(const int64_t v[3], int32_t out[3])
 {
-    int64_t t[3];
     int32_t w[3];
-    uint64_t m = 0, x, y;
-    int i, k;
-    for (i = 0; i < 3; i++) {
-        uint64_t a = v[i] < 0 ? 0u - (uint64_t)v[i] : (uint64_t)v[i];
-        t[i] = v[i];
-        if (a > m)
-            m = a;
-    }
+    uint64_t m = 0;
+    int64_t n;
+    int i, sh;
+    for (i = 0; i < 3; i++)
+        m |= v[i] < 0 ? 0u - (uint64_t)v[i] : (uint64_t)v[i];
     if (m == 0)
         return 0;
-    /* the largest component into (2^28, 2^29], halving or doubling (a
-     * halving at a time floors as one shift would) */
-    for (; m > ((uint64_t)1 << 29); m >>= 1)
-        for (i = 0; i < 3; i++)
-            t[i] = ptlf_asr64(t[i], 1);
-    for (; m <= ((uint64_t)1 << 28); m <<= 1)
-        for (i = 0; i < 3; i++)
-            t[i] *= 2;
+    /* the largest component into [2^28, 2^29) by one shift */
+    sh = bit_length(m) - 29;
     for (i = 0; i < 3; i++)
-        w[i] = (int32_t)t[i];
-    /* w / |w| = w y >> (15 + k), y ~ 2^45 / sqrt(x): |w|^2 is in
-     * [2^56, 3 2^58], so k is 13 or 14 and w y stays below 2^60. */
-    y = rsqrt_norm((uint64_t)dot_32(w, w), &x, &k);
+        w[i] = (int32_t)(sh > 0 ? ptlf_asr64(v[i], (unsigned)sh)
+                                : v[i] * ((int64_t)1 << -sh));
+    /* |w|^2 is in [2^56, 3 2^58): |w| to a relative 2^-24 (once per view,
+     * so a division per component costs nothing) */
+    n = (int64_t)fast_sqrt((uint64_t)dot_32(w, w));
     for (i = 0; i < 3; i++) {
-        int64_t c = ptlf_asr64(w[i] * (int64_t)y, (unsigned)(15 + k));
+        int64_t c = ptlf_sdiv64((int64_t)w[i] * ((int64_t)1 << 30), n);
         out[i] = (int32_t)(c > (1 << 30) ? (1 << 30)
                            : c < -(1 << 30) ? -(1 << 30) : c);
     }
@@ -394,19 +398,6 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         r->object_q16 = (int32_t)radius;
     r->state = PTLF_STATE_OPEN;
     return PTLF_OK;
-}
-
-/* Number of bits of v (0 for 0). */
-static int bit_length(uint64_t v)
-{
-#if defined(__GNUC__)
-    return v ? 64 - __builtin_clzll(v) : 0;
-#else
-    int n = 0;
-    for (; v; v >>= 1)
-        n++;
-    return n;
-#endif
 }
 
 /* Moller-Trumbore for the eye and triangle t, folded for a view: with a
@@ -595,31 +586,40 @@ typedef struct probe {
 static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
                      int64_t py, probe *pr, uint32_t code[4])
 {
-    uint32_t fx, fy, wsum = 0, *w = pr->w;
+    uint32_t fx, fy, wsum = 0, *w = pr->w, x0, y0;
+    size_t q0, dx, dy;
     int i;
     if (px < 0)
         px = 0;
     if (py < 0)
         py = 0;
     /* probe_at keeps positions below (w - 1/2) 256: the casts are safe */
-    pr->x[0] = (uint32_t)(px >> 8);
-    pr->y[0] = (uint32_t)(py >> 8);
+    pr->x[0] = x0 = (uint32_t)(px >> 8);
+    pr->y[0] = y0 = (uint32_t)(py >> 8);
     fx = (uint32_t)px & 255u;
     fy = (uint32_t)py & 255u;
-    pr->x[1] = pr->x[0] + 1 < c->w ? pr->x[0] + 1 : pr->x[0];
-    pr->y[1] = pr->y[0] + 1 < c->h ? pr->y[0] + 1 : pr->y[0];
+    dx = x0 + 1 < c->w;
+    dy = y0 + 1 < c->h ? c->w : 0;
+    pr->x[1] = x0 + (uint32_t)dx;
+    pr->y[1] = y0 + (dy != 0);
+    q0 = (size_t)y0 * c->w + x0;
+    code[0] = depth_at(p, q0);
+    code[1] = depth_at(p, q0 + dx);
+    code[2] = depth_at(p, q0 + dy);
+    code[3] = depth_at(p, q0 + dy + dx);
     w[0] = (256 - fx) * (256 - fy);
     w[1] = fx * (256 - fy);
     w[2] = (256 - fx) * fy;
     w[3] = fx * fy;
+    if (code[0] != PTLF_DEPTH_NONE && code[1] != PTLF_DEPTH_NONE &&
+        code[2] != PTLF_DEPTH_NONE && code[3] != PTLF_DEPTH_NONE)
+        return 65536; /* inside the silhouette: the common case */
+    /* the nearest tap decides the silhouette */
+    if (code[(fx >= 128) + 2 * (fy >= 128)] == PTLF_DEPTH_NONE)
+        return 0;
     for (i = 0; i < 4; i++) {
-        code[i] = depth_at(p, (size_t)pr->y[i >> 1] * c->w + pr->x[i & 1]);
-        if (code[i] == PTLF_DEPTH_NONE) {
-            /* the nearest tap decides the silhouette */
-            if ((i & 1) == (fx >= 128) && (i >> 1) == (fy >= 128))
-                return 0;
+        if (code[i] == PTLF_DEPTH_NONE)
             w[i] = 0;
-        }
         wsum += w[i];
     }
     return wsum;
@@ -724,37 +724,67 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
     return 0;
 }
 
-/* Bilinear relight of a probe's taps in camera slot s (wsum > 0), each
+#if PTLF_RELIT_CACHE
+/* Camera pixel q, cache entry e of slot s: its colour, relit now when the
+ * entry holds another pixel (or none). */
+static const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
+{
+    rcache *c = &s->cache[e];
+    if (c->q != q) {
+        uint32_t o[3];
+        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, q, o);
+        c->q = q;
+        c->rgb[0] = (uint8_t)o[0];
+        c->rgb[1] = (uint8_t)o[1];
+        c->rgb[2] = (uint8_t)o[2];
+    }
+    return c->rgb;
+}
+#endif
+
+/* Bilinear relight of a probe's taps in camera slot s (wsum > 0): each
  * tap from the slot's cache of this frame's relit pixels when it is
- * there. */
+ * there (builds for size relight every tap). */
 static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
 {
     uint32_t acc[3] = {0, 0, 0};
     int i, k;
-    for (i = 0; i < 4; i++) {
-        uint32_t x = pr->x[i & 1], y = pr->y[i >> 1], o[3];
-        uint32_t q = y * s->planes.width + x; /* below 2^26 */
 #if PTLF_RELIT_CACHE
-        uint32_t half = (uint32_t)1 << s->cache_bits;
-        rcache *e = &s->cache[(y & 1) * half + (x & (half - 1))];
-#endif
+    uint32_t half = (uint32_t)1 << s->cache_bits, m = half - 1;
+    uint32_t w = s->planes.width; /* q below 2^26 */
+    uint32_t x0 = pr->x[0], x1 = pr->x[1], y0 = pr->y[0], y1 = pr->y[1];
+    uint32_t e0 = (y0 & 1) * half, e1 = (y1 & 1) * half;
+    if (pr->wsum == 65536) {
+        /* all four taps foreground: no weight is zero, a shift at the end */
+        const uint8_t *c0 = relit(s, y0 * w + x0, e0 + (x0 & m));
+        const uint8_t *c1 = relit(s, y0 * w + x1, e0 + (x1 & m));
+        const uint8_t *c2 = relit(s, y1 * w + x0, e1 + (x0 & m));
+        const uint8_t *c3 = relit(s, y1 * w + x1, e1 + (x1 & m));
+        for (k = 0; k < 3; k++)
+            rgb[k] = (pr->w[0] * c0[k] + pr->w[1] * c1[k] + pr->w[2] * c2[k] +
+                      pr->w[3] * c3[k] + 32768) >> 16;
+        return;
+    }
+    for (i = 0; i < 4; i++) {
+        uint32_t x = i & 1 ? x1 : x0, y = i >> 1 ? y1 : y0;
+        const uint8_t *c;
         if (!pr->w[i])
             continue;
-#if PTLF_RELIT_CACHE
-        if (e->q != q) {
-            PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, q, o);
-            e->q = q;
-            for (k = 0; k < 3; k++)
-                e->rgb[k] = (uint8_t)o[k];
-        }
+        c = relit(s, y * w + x, (i >> 1 ? e1 : e0) + (x & m));
         for (k = 0; k < 3; k++)
-            o[k] = e->rgb[k];
+            acc[k] += pr->w[i] * c[k];
+    }
 #else
-        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes, q, o);
-#endif
+    for (i = 0; i < 4; i++) {
+        uint32_t o[3];
+        if (!pr->w[i])
+            continue;
+        PTLF_RELIGHT_PIXEL(&s->setup, &s->planes,
+                           (size_t)pr->y[i >> 1] * s->planes.width + pr->x[i & 1], o);
         for (k = 0; k < 3; k++)
             acc[k] += pr->w[i] * o[k];
     }
+#endif
     for (k = 0; k < 3; k++) /* all four taps foreground: a shift */
         rgb[k] = pr->wsum == 65536 ? (acc[k] + 32768) >> 16
                                    : (acc[k] + pr->wsum / 2) / pr->wsum;
