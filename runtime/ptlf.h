@@ -348,6 +348,8 @@ typedef struct ptlf_renderer {
     uint8_t background[3];
     uint32_t width, height, tan_q16;
     int64_t pixel_step_q32; /* tan(fov/2) / height */
+    int32_t cull_q12[3];  /* bounding-sphere culling (render.c view_cull) */
+    int64_t cull_c2_q24;
     int prev_hit;
     int64_t prev_t;
     /* statistics: camera loads, background pixels, pixels found by

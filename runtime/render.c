@@ -79,14 +79,18 @@ typedef struct rcache {
 } rcache;
 
 #define CACHE_EMPTY 0xffffffffu
-/* Builds for size leave the cache out: on the small devices they are for,
- * its 2 entries per camera column per slot are most of the renderer's
- * RAM, and its code would overshoot the Cortex-M4 budget. */
-#ifndef PTLF_RELIT_CACHE
+/* The paths that only save time, with results identical to the ones
+ * without: the relit-pixel cache, and culling pixels whose ray clearly
+ * misses the object's bounding sphere before the ray is built. Builds for
+ * size leave them out: on the small devices they are for, the cache's 2
+ * entries per camera column per slot are most of the renderer's RAM, and
+ * their code would overshoot the Cortex-M4 budget. (The cross tests
+ * compare the two builds' frames bit for bit.) */
+#ifndef PTLF_RENDER_FAST
 #ifdef __OPTIMIZE_SIZE__
-#define PTLF_RELIT_CACHE 0
+#define PTLF_RENDER_FAST 0
 #else
-#define PTLF_RELIT_CACHE 1
+#define PTLF_RENDER_FAST 1
 #endif
 #endif
 #define CACHE_HALF_MAX_BITS 9 /* at most 2 x 512 entries (8 KiB) a slot */
@@ -119,7 +123,7 @@ static uint32_t cache_bits(const ptlf_limits *lim)
 
 static size_t cache_size(const ptlf_limits *lim)
 {
-    return PTLF_RELIT_CACHE ? a64(sizeof(rcache) << (cache_bits(lim) + 1)) : 0;
+    return PTLF_RENDER_FAST ? a64(sizeof(rcache) << (cache_bits(lim) + 1)) : 0;
 }
 
 static size_t slot_buffer_size(const ptlf_limits *lim)
@@ -432,6 +436,54 @@ static void view_triangle(const rcam *cams, const int32_t eye[3], rtri *t)
     t->ahead = dot_32(e2, t->n + 6) > 0;
 }
 
+#if PTLF_RENDER_FAST
+/* Does the ray through (sx, sy) clearly miss the object's bounding
+ * sphere? Its angle to the sphere's centre is then over the angle the
+ * (slightly enlarged) sphere subtends: with g = -e.d for e the unit eye
+ * vector, g <= 0 or g^2 < cos^2 |d|^2 (view_cull). In q12, which the
+ * enlargement leaves room for; image-plane offsets of 4 and more are
+ * left to the exact test. */
+static int culled(const ptlf_renderer *r, int32_t sx, int32_t sy)
+{
+    int64_t g, d2;
+    int32_t x12, y12;
+    if (r->cull_c2_q24 <= 0 || sx >= (1 << 18) || sx <= -(1 << 18) ||
+        sy >= (1 << 18) || sy <= -(1 << 18))
+        return 0;
+    x12 = ptlf_asr32(sx, 4);
+    y12 = ptlf_asr32(sy, 4);
+    /* g below 2^28, d2 below 2^30: g^2 and c2 d2 below 2^56 */
+    g = -((int64_t)r->cull_q12[0] * 4096 + (int64_t)x12 * r->cull_q12[1] +
+          (int64_t)y12 * r->cull_q12[2]);
+    if (g <= 0)
+        return 1;
+    d2 = ((int64_t)1 << 24) + (int64_t)x12 * x12 + (int64_t)y12 * y12;
+    return g * g < r->cull_c2_q24 * d2;
+}
+
+/* The view's terms of culled(): the unit eye vector along fwd, right and
+ * up (q12), and cos^2 of the angle a sphere 1/32 larger than the object's
+ * subtends (q24); 0 turns culling off. */
+static void view_cull(ptlf_renderer *r, int64_t e2)
+{
+    int64_t len = (int64_t)fast_sqrt((uint64_t)e2), es, rs;
+    int64_t rho = (int64_t)r->object_q16 + r->object_q16 / 32 + 64;
+    const int32_t *basis[3];
+    int k;
+    r->cull_c2_q24 = 0;
+    es = e2 >> 20;
+    rs = (rho * rho) >> 20;
+    if (len <= rho || es < 4096 || es <= rs)
+        return;
+    basis[0] = r->fwd;
+    basis[1] = r->right;
+    basis[2] = r->up;
+    for (k = 0; k < 3; k++) /* |e . axis| <= len, so within q12's 4096 */
+        r->cull_q12[k] = (int32_t)ptlf_sdiv64(dot_q30(basis[k], r->eye) * 4096, len);
+    r->cull_c2_q24 = ptlf_sdiv64((es - rs) * ((int64_t)1 << 24), es);
+}
+#endif
+
 ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
 {
     int64_t f[3], rt[3], u[3], e2 = 0;
@@ -500,6 +552,9 @@ ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v)
         for (i = 0; i < r->triangle_count; i++)
             view_triangle(cams, v->eye_q16, &((rtri *)r->tris)[i]);
     }
+#if PTLF_RENDER_FAST
+    view_cull(r, e2);
+#endif
     r->frame++;
     r->last_tri = 0;
     return PTLF_OK;
@@ -544,7 +599,7 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
         if (s != PTLF_OK)
             return s;
         victim->frame = r->frame;
-#if PTLF_RELIT_CACHE
+#if PTLF_RENDER_FAST
         /* a new light: nothing relit yet */
         for (i = 0; i < (uint32_t)2 << victim->cache_bits; i++)
             victim->cache[i].q = CACHE_EMPTY;
@@ -724,7 +779,7 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
     return 0;
 }
 
-#if PTLF_RELIT_CACHE
+#if PTLF_RENDER_FAST
 /* Camera pixel q, cache entry e of slot s: its colour, relit now when the
  * entry holds another pixel (or none). */
 static const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
@@ -749,7 +804,7 @@ static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
 {
     uint32_t acc[3] = {0, 0, 0};
     int i, k;
-#if PTLF_RELIT_CACHE
+#if PTLF_RENDER_FAST
     uint32_t half = (uint32_t)1 << s->cache_bits, m = half - 1;
     uint32_t w = s->planes.width; /* q below 2^26 */
     uint32_t x0 = pr->x[0], x1 = pr->x[1], y0 = pr->y[0], y1 = pr->y[1];
@@ -882,25 +937,16 @@ typedef struct row_state {
     int64_t dt;
 } row_state;
 
-/* The view ray through pixel centre (x, y), a q30 unit vector. The
- * image plane sits at distance 1 along fwd, so with (sx, sy) the pixel's
- * offsets along the orthonormal right and up, |d|^2 = 1 + sx^2 + sy^2:
- * one reciprocal square root, no search for the vector's magnitude. */
-static void ray_dir(const ptlf_renderer *r, uint32_t x, uint32_t y,
+/* The view ray through the pixel centre at (sx, sy) (q16) on the image
+ * plane, a q30 unit vector. The plane sits at distance 1 along fwd, and
+ * right and up are orthonormal, so |d|^2 = 1 + sx^2 + sy^2: one
+ * reciprocal square root, no search for the vector's magnitude. */
+static void ray_dir(const ptlf_renderer *r, int32_t sx, int32_t sy,
                     int32_t dir[3])
 {
-    int32_t sx, sy, yr;
+    int32_t yr;
     uint64_t q, xn;
     int k, kk;
-    /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32;
-     * set_view keeps both half angles' tangents at most 100, so |sx|,
-     * |sy| < 2^23 (q16) */
-    sx = (int32_t)ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
-                                 r->pixel_step_q32,
-                             16);
-    sy = (int32_t)ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
-                                 r->pixel_step_q32,
-                             16);
     q = ((uint64_t)1 << 32) + (uint64_t)((int64_t)sx * sx) +
         (uint64_t)((int64_t)sy * sy);
     /* q = x 4^kk, yr ~ 2^45 / sqrt(x) in (2^29, 2^30]: |d| = sqrt(x)
@@ -926,14 +972,27 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     const rcam *cams = (const rcam *)r->cams;
     const rtri *tr = (const rtri *)r->tris;
     int64_t t_in, t_out, b, cc, disc, t = 0;
-    int32_t dir[3];
+    int32_t dir[3], sx, sy;
     uint32_t tri, k;
     pix P;
     probe pm;
     int found = 0, pm_ok = 0, m;
     ptlf_status s;
     *hit = 0;
-    ray_dir(r, x, y, dir);
+    /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32;
+     * set_view keeps both half angles' tangents at most 100, so |sx|,
+     * |sy| < 2^23 (q16) */
+    sx = (int32_t)ptlf_asr64(((int64_t)(2 * x + 1) - (int64_t)r->width) *
+                                 r->pixel_step_q32,
+                             16);
+    sy = (int32_t)ptlf_asr64(((int64_t)r->height - (int64_t)(2 * y + 1)) *
+                                 r->pixel_step_q32,
+                             16);
+#if PTLF_RENDER_FAST
+    if (culled(r, sx, sy))
+        return PTLF_OK;
+#endif
+    ray_dir(r, sx, sy, dir);
     /* Chord through the object's bounding sphere (q16 distances). */
     b = dot_q30(r->eye, dir);
     cc = 0;
