@@ -27,8 +27,12 @@
 #include "ptlf_internal.h"
 
 #define COORD_LIMIT ((int32_t)1 << 22) /* 64 world units */
+/* Steps across the bounding sphere's diameter of the fallback march: 30
+ * measured as good as 40 on the built-in scene, the torus and the bust
+ * (within 0.1 dB either way) at 2.5% fewer instructions; 20 lost 0.16 dB
+ * on the bust. */
 #ifndef MARCH_STEPS
-#define MARCH_STEPS 40
+#define MARCH_STEPS 30
 #endif
 #define BISECT_STEPS 7
 #define REFINE_STEPS 6
@@ -1048,7 +1052,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     pm_ok = found;
     if (!found) {
         /* Ray march to the first point that is not free space, in steps
-         * of 1/40 of the bounding sphere's diameter (rays grazing it take
+         * of 1/30 of the bounding sphere's diameter (rays grazing it take
          * few); then the refinement inside the bracket, or bisection when
          * that fails. */
         int64_t step = 2 * r->object_q16 / MARCH_STEPS, lo = t_in,

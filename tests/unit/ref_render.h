@@ -354,7 +354,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                     t0 = prev_hit && prev_t > tin && prev_t < tout ? prev_t : tin;
                 found = ref_refine(cs, mc, v->eye, d, t0, tin, tout, &tt);
                 if (!found) {
-                    double step = 2 * s->object / 40, lo = tin, hi = tin;
+                    double step = 2 * s->object / 30, lo = tin, hi = tin;
                     for (;;) {
                         int j;
                         if (ref_is_free(cs, mc, bw, tol, v->eye, d, hi)) {
