@@ -55,7 +55,6 @@ typedef struct rcam {
     uint32_t w, h, extent_q16;
     int32_t near_q16, span_q16; /* depth: near + span * code / 65534 */
     int64_t kx, ky;    /* image q8 per unit parabolic coordinate: W/(2e) */
-    int64_t u_max;     /* largest |u| (q30) inside the image: e * sqrt(2) */
     int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
     int32_t eye_c[3];  /* the view's eye in the camera's frame, q16 */
     int32_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
@@ -352,7 +351,11 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         cams[i].span_q16 = c.depth_far_q16 - c.depth_near_q16;
         cams[i].kx = ptlf_sdiv64((int64_t)c.width << 23, c.extent_q16);
         cams[i].ky = ptlf_sdiv64((int64_t)c.height << 23, c.extent_q16);
-        cams[i].u_max = (int64_t)c.extent_q16 * 23170; /* e sqrt 2, q30 */
+        /* probe_at's |u| stays below 2^32 (q30), so kx, ky below 2^31
+         * keep u kx in range: extents of at least W/256 (q16), a field
+         * of view far below any real camera's otherwise */
+        if (cams[i].kx >= ((int64_t)1 << 31) || cams[i].ky >= ((int64_t)1 << 31))
+            return PTLF_E_UNSUPPORTED;
         cams[i].depth_k = ptlf_sdiv64((int64_t)cams[i].span_q16 * (1 << 24), 65534);
         /* a pixel spans about 4e/W radians (u = tan(theta/2)) */
         cams[i].conv = (int32_t)ptlf_sdiv64((int64_t)c.depth_near_q16 * c.extent_q16,
@@ -704,15 +707,15 @@ static int probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
     /* u = vx / (r - vz) in q30, through one reciprocal: |vx| <= r, so
      * vx * inv stays below 2^55. */
     inv = ptlf_sdiv64((int64_t)1 << 52, den);
+    /* |u|, |w| <= |v| / den <= 4: below 2^32 */
     u = ptlf_asr64(pr->vc[0] * inv, 22);
     w = ptlf_asr64(pr->vc[1] * inv, 22);
-    if (u > c->u_max || u < -c->u_max || w > c->u_max || w < -c->u_max)
-        return 0;
-    /* i = u W / (2e) + W/2 - 1/2, rows running down. */
+    /* i = u W / (2e) + W/2 - 1/2, rows running down; inside the image
+     * when -128 < px < 256 W - 128 (one unsigned comparison) */
     px = ptlf_asr64(u * c->kx, 30) + ((int64_t)c->w << 7) - 128;
     py = -ptlf_asr64(w * c->ky, 30) + ((int64_t)c->h << 7) - 128;
-    if (px <= -128 || py <= -128 || px >= ((int64_t)c->w << 8) - 128 ||
-        py >= ((int64_t)c->h << 8) - 128)
+    if ((uint64_t)(px + 127) >= ((uint64_t)c->w << 8) - 1 ||
+        (uint64_t)(py + 127) >= ((uint64_t)c->h << 8) - 1)
         return 0;
     pr->dist = r;
     pr->f = NO_SURFACE;

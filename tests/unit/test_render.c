@@ -214,6 +214,13 @@ static void test_refusals(void **state)
         bad.width = 100000; /* huge */
         assert_int_equal(ptlf_render_set_view(&r, &bad), PTLF_E_ARGUMENT);
         bad = v;
+        bad.width = 8192; /* a strip: the horizontal half angle's tangent */
+        bad.height = 1;   /* would be 8192 tan, far over the limit of 100 */
+        bad.tan_half_fov_q16 = 65536;
+        assert_int_equal(ptlf_render_set_view(&r, &bad), PTLF_E_ARGUMENT);
+        bad.width = 100; /* exactly 100: still a view */
+        assert_int_equal(ptlf_render_set_view(&r, &bad), PTLF_OK);
+        bad = v;
         memset(bad.light_q16, 0, sizeof bad.light_q16);
         assert_int_equal(ptlf_render_set_view(&r, &bad), PTLF_E_ARGUMENT);
         bad = v;
