@@ -37,6 +37,14 @@
 #define BISECT_STEPS 7
 #define REFINE_STEPS 6
 #define NO_SURFACE INT64_MAX
+/* Eq. 9's weights (q14) below BLEND_FLOOR are dropped without a probe,
+ * and those up to twice it ramp up from 0, so the colour does not step
+ * where a camera drops out. 1536 (under 1/10) measured 0.01-0.03 dB below
+ * 1024 on the built-in scene, the torus and the bust, at 2.3% fewer
+ * instructions; 2048 lost 0.06 dB. */
+#ifndef BLEND_FLOOR
+#define BLEND_FLOOR 1536
+#endif
 #define EDGE_SLACK ((int64_t)1 << 33) /* find_triangle */
 
 /* Kept out of line where the compiler allows it: its locals then do not
@@ -1104,17 +1112,15 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
             probe po, *pr = &po;
             uint32_t rgb[3];
             int64_t af;
-            /* A camera with under 1/16 of the weight moves the colour by
-             * 1/16 of its disagreement with the others (a fraction of a
-             * level): skip its projection and relight (the main camera
-             * has at least a third). 1/8 measured 0.01 dB worse at 9%
-             * fewer instructions, but the step at the threshold grows. */
+            /* A camera at the blend floor has no weight left: skip its
+             * projection and relight (the main camera has at least a
+             * third). */
             if (m == P.main_cam) {
                 if (pm_ok)
                     pr = &pm; /* the search's last look at the point */
                 else if (!probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr))
                     continue;
-            } else if (P.w[m] < 1024 ||
+            } else if (P.w[m] <= BLEND_FLOOR ||
                        !probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr)) {
                 continue;
             }
@@ -1126,11 +1132,17 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
                 best_f = af;
                 memcpy(rgb_best, rgb, sizeof rgb);
             }
-            if (pr->f > P.tol || P.w[m] <= 0)
+            if (pr->f > P.tol || P.w[m] <= BLEND_FLOOR)
                 continue; /* an occluder in front of the point */
-            for (k = 0; k < 3; k++)
-                acc[k] += (uint32_t)P.w[m] * rgb[k];
-            wsum += (uint32_t)P.w[m];
+            {
+                /* 0 at the floor, the weight itself from twice the floor */
+                uint32_t wb = P.w[m] >= 2 * BLEND_FLOOR
+                                  ? (uint32_t)P.w[m]
+                                  : 2 * (uint32_t)(P.w[m] - BLEND_FLOOR);
+                for (k = 0; k < 3; k++)
+                    acc[k] += wb * rgb[k];
+                wsum += wb;
+            }
         }
         if (best_f == INT64_MAX)
             return PTLF_OK;

@@ -10,6 +10,9 @@
 #ifndef PTLF_REF_RENDER_H
 #define PTLF_REF_RENDER_H
 
+#ifndef BLEND_FLOOR
+#define BLEND_FLOOR 1536 /* as runtime/render.c */
+#endif
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -396,7 +399,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                     double fo, px, py, col[3] = {0, 0, 0}, lc[3], tw = 0;
                     int xs[4], ys[4], nt, j;
                     double wt[4];
-                    if (m != mc && bw[m] < 1024 / 16384.0)
+                    if (m != mc && bw[m] <= BLEND_FLOOR / 16384.0)
                         continue; /* as the runtime: negligible weight */
                     if (!ref_behind(c, xp, &fo, &px, &py))
                         continue;
@@ -419,11 +422,15 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                         memcpy(cbest, col, sizeof col);
                         any = 1;
                     }
-                    if (fo > tol || bw[m] <= 0)
+                    if (fo > tol || bw[m] <= BLEND_FLOOR / 16384.0)
                         continue;
-                    for (k = 0; k < 3; k++)
-                        acc[k] += bw[m] * col[k];
-                    wsum += bw[m];
+                    {
+                        double f = BLEND_FLOOR / 16384.0;
+                        double wb = bw[m] >= 2 * f ? bw[m] : 2 * (bw[m] - f);
+                        for (k = 0; k < 3; k++)
+                            acc[k] += wb * col[k];
+                        wsum += wb;
+                    }
                 }
                 if (!any)
                     continue;
