@@ -367,13 +367,19 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
                                   uint32_t in_place_only);
 
 /* Bind a renderer to an open LIGHT_FIELD decoder (PTLF_E_UNSUPPORTED for
- * files without depth or topology). The workspace must be 64-byte
- * aligned. */
+ * files without depth or topology, or with a camera whose extent_q16 is
+ * under its width/256 or height/256: at most 32, a field of view under
+ * 0.06 degrees, which no camera sphere uses). The workspace must be
+ * 64-byte aligned. */
 ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
                              size_t ws_size, uint32_t slots,
                              uint32_t in_place_only);
 
-/* Set the view and light for the following ptlf_render_rows calls. */
+/* Set the view and light for the following ptlf_render_rows calls.
+ * PTLF_E_ARGUMENT for degenerate vectors, sizes over PTLF_MAX_DIMENSION,
+ * and fields of view whose vertical or horizontal half angle has a
+ * tangent under 0.01 or over 100; PTLF_E_UNSUPPORTED for an eye inside
+ * the camera sphere. */
 ptlf_status ptlf_render_set_view(ptlf_renderer *r, const ptlf_view *v);
 
 /* Render rows row0 .. row0+rows-1 of the view into dst (stride bytes

@@ -19,7 +19,8 @@
  *     renormalised;
  *  4. each remaining camera relit at the point (bilinear over its four
  *     nearest pixels, each by the normative per-pixel arithmetic of spec
- *     §9 with the light in that camera's frame), blended by the weights.
+ *     §9 with the light in that camera's frame, and kept in the slot's
+ *     cache for the neighbours that share it), blended by the weights.
  *
  * Formats: world coordinates q16 in int32 (|x| < 2^22), directions q30,
  * image coordinates q8 (pixel centres at integers), weights q14.
