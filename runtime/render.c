@@ -46,6 +46,7 @@
 #ifndef BLEND_FLOOR
 #define BLEND_FLOOR 1536
 #endif
+#define SILHOUETTE_Q16 36864 /* taps(): 9/16 */
 #define EDGE_SLACK ((int64_t)1 << 33) /* find_triangle */
 
 /* Kept out of line where the compiler allows it: its locals then do not
@@ -652,8 +653,8 @@ typedef struct probe {
 /* The four bilinear taps around image position (q8), clamped to the
  * image: pixels and weights (q16, summing to 65536) into pr, background
  * taps with weight 0, and their depth codes. Returns the weight sum, or 0
- * when the nearest tap is background: leaving background out of the
- * blend must not grow the object beyond its silhouette. */
+ * outside the silhouette (below): leaving background out of the blend
+ * must not grow the object beyond it. */
 static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
                      int64_t py, probe *pr, uint32_t code[4])
 {
@@ -685,15 +686,18 @@ static uint32_t taps(const rcam *c, const ptlf_planes *p, int64_t px,
     if (code[0] != PTLF_DEPTH_NONE && code[1] != PTLF_DEPTH_NONE &&
         code[2] != PTLF_DEPTH_NONE && code[3] != PTLF_DEPTH_NONE)
         return 65536; /* inside the silhouette: the common case */
-    /* the nearest tap decides the silhouette */
-    if (code[(fx >= 128) + 2 * (fy >= 128)] == PTLF_DEPTH_NONE)
-        return 0;
     for (i = 0; i < 4; i++) {
         if (code[i] == PTLF_DEPTH_NONE)
             w[i] = 0;
         wsum += w[i];
     }
-    return wsum;
+    /* The silhouette is where 9/16 of the bilinear weight is on the
+     * object. (With the nearest tap deciding, the object is the union of
+     * its pixels' squares, whose corners stick out; rays grazing it find
+     * those, and views of the torus and the bust grew by about half a
+     * pixel all round. 9/16 measured best of 1/2 .. 3/4, 0.1-0.2 dB over
+     * the nearest tap on the built-in scene, the torus and the bust.) */
+    return wsum >= SILHOUETTE_Q16 ? wsum : 0;
 }
 
 /* Probe camera c at ray parameter t, the ray given in the camera's frame

@@ -149,21 +149,15 @@ static inline int ref_taps(const ref_cam *c, double px, double py, int xs[4],
 
 static inline int ref_depth(const ref_cam *c, double px, double py, double *t)
 {
-    int xs[4], ys[4], n, k, xn, yn;
+    int xs[4], ys[4], n, k;
     double wt[4], acc = 0, ws = 0;
     n = ref_taps(c, px, py, xs, ys, wt);
-    xn = (int)floor(fmax(px, 0) + 0.5);
-    yn = (int)floor(fmax(py, 0) + 0.5);
-    if (xn > (int)c->w - 1)
-        xn = (int)c->w - 1;
-    if (yn > (int)c->h - 1)
-        yn = (int)c->h - 1;
-    if (!n || ref_code(c, xn, yn) == 0xFFFF) /* silhouette: nearest sample */
-        return 0;
     for (k = 0; k < n; k++) {
         acc += wt[k] * ref_code(c, xs[k], ys[k]);
         ws += wt[k];
     }
+    if (!n || ws < 9.0 / 16) /* the silhouette: 9/16 of the weight */
+        return 0;
     *t = c->near + c->span * (acc / ws) / 65534.0;
     return 1;
 }
