@@ -59,7 +59,21 @@ int view_to_runtime(const view_params *in, ptlf_view *out, char *err,
         out->light_q16[k] = (int32_t)lround(in->light[k] / ln * 16777216.0);
         out->background[k] = in->background[k];
     }
-    out->tan_half_fov_q16 = (uint32_t)lround(tan(in->fov_deg * M_PI / 360) * 65536);
+    {
+        /* the runtime takes half angles whose tangents lie in [0.01, 100],
+         * vertically and horizontally (width / height times the first) */
+        double t = tan(in->fov_deg * M_PI / 360);
+        double th = in->height ? t * in->width / in->height : t;
+        if (!(t >= 0.01 && t <= 100) || !(th <= 100)) {
+            snprintf(err, cap,
+                     "field of view %.1f degrees at %ux%u: the tangents of the "
+                     "half angles are %.3g vertically and %.3g horizontally, "
+                     "and must lie in 0.01..100",
+                     in->fov_deg, in->width, in->height, t, th);
+            return -1;
+        }
+        out->tan_half_fov_q16 = (uint32_t)lround(t * 65536);
+    }
     out->width = in->width;
     out->height = in->height;
     return 0;

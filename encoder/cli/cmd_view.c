@@ -88,8 +88,9 @@ int cmd_view(int argc, char **argv)
                 return 2;
         } else if (!strcmp(a, "--fov")) {
             vp.fov_deg = strtod(v, &end);
-            if (*end || !(vp.fov_deg > 0.5 && vp.fov_deg < 179)) {
-                fprintf(stderr, "ptlf view: --fov takes 0.5..179 degrees\n");
+            /* the runtime's range: tan(fov / 2) in [0.01, 100] */
+            if (*end || !(vp.fov_deg >= 1.2 && vp.fov_deg <= 178.8)) {
+                fprintf(stderr, "ptlf view: --fov takes 1.2..178.8 degrees\n");
                 return 2;
             }
         } else if (!strcmp(a, "--size")) {

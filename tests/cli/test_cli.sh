@@ -88,5 +88,17 @@ if "$PTLF" synth --help >/dev/null 2>&1; then
     [ "$(cat "$T/keep.ptlf")" = "precious" ] && ok || no "existing file changed"
 fi
 
+# ptlf view: views the runtime cannot render are refused with a message
+# that says why, and no image is written
+expect 0 "$PTLF" synth -q --cameras 12 --lights 12 --size 16 -o "$T/lf.ptlf"
+expect 0 "$PTLF" view "$T/lf.ptlf" --eye 0,0.5,3.5 --light 0,1,1 --size 32x32 -o "$T/v.png"
+[ -s "$T/v.png" ] && ok || no "view wrote no image"
+expect 1 "$PTLF" view "$T/lf.ptlf" --eye 0,0.5,3.5 --light 0,1,1 --size 8000x10 --fov 120 -o "$T/wide.png"
+grep -q "horizontally" "$T/err" && ok || no "wide view: no reason given: $(cat "$T/err")"
+[ ! -e "$T/wide.png" ] && ok || no "refused view wrote an image"
+expect 2 "$PTLF" view "$T/lf.ptlf" --eye 0,0.5,3.5 --light 0,1,1 --fov 179 -o "$T/fov.png"
+expect 1 "$PTLF" view "$T/lf.ptlf" --eye 0,0,0.5 --light 0,1,1 -o "$T/inside.png"
+grep -q "outside the camera sphere" "$T/err" && ok || no "eye inside: no reason given: $(cat "$T/err")"
+
 echo "cli: $pass passed, $fail failed"
 [ $fail -eq 0 ]
