@@ -95,6 +95,13 @@ bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
 	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42 162"; \
 	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi
 
+# The working tree's novel-view speed against git revision REV's, side by
+# side in one run (`make bench-view-vs REV=3d52fe8`).
+.PHONY: bench-view-vs
+bench-view-vs: $(B)/ptlf $(B)/libptlf_encoder.a
+	@if [ -z "$(REV)" ]; then echo "bench-view-vs: say REV=<git revision>"; exit 2; fi
+	@sh bench/view_speed_vs.sh $(REV) $(or $(CAMS),42)
+
 # Error budget at the acquisition cameras (no view synthesis).
 $(B)/bench/acq_budget: bench/acq_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/acq_budget.c \
