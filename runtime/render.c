@@ -62,10 +62,10 @@
 typedef struct rcam {
     int32_t pos[3];   /* q16 */
     int32_t ax[3][3]; /* q30 */
-    uint32_t w, h, extent_q16;
-    int32_t near_q16, span_q16; /* depth: near + span * code / 65534 */
+    uint32_t w, h;
+    int32_t near_q16;  /* depth: near + (far - near) * code / 65534 */
     int64_t kx, ky;    /* image q8 per unit parabolic coordinate: W/(2e) */
-    int64_t depth_k;   /* span * 2^24 / 65534: distance of a q8 code */
+    int64_t depth_k;   /* (far - near) 2^24 / 65534: distance of a q8 code */
     int32_t eye_c[3];  /* the view's eye in the camera's frame, q16 */
     int32_t conv;      /* refinement tolerance: 1/8 of a pixel at near */
 } rcam;
@@ -356,9 +356,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         }
         cams[i].w = c.width;
         cams[i].h = c.height;
-        cams[i].extent_q16 = c.extent_q16;
         cams[i].near_q16 = c.depth_near_q16;
-        cams[i].span_q16 = c.depth_far_q16 - c.depth_near_q16;
         cams[i].kx = ptlf_sdiv64((int64_t)c.width << 23, c.extent_q16);
         cams[i].ky = ptlf_sdiv64((int64_t)c.height << 23, c.extent_q16);
         /* probe_at's |u| stays below 2^32 (q30), so kx, ky below 2^31
@@ -366,7 +364,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
          * of view far below any real camera's otherwise */
         if (cams[i].kx >= ((int64_t)1 << 31) || cams[i].ky >= ((int64_t)1 << 31))
             return PTLF_E_UNSUPPORTED;
-        cams[i].depth_k = ptlf_sdiv64((int64_t)cams[i].span_q16 * (1 << 24), 65534);
+        cams[i].depth_k = ptlf_sdiv64(
+            ((int64_t)c.depth_far_q16 - c.depth_near_q16) * (1 << 24), 65534);
         /* a pixel spans about 4e/W radians (u = tan(theta/2)) */
         cams[i].conv = (int32_t)ptlf_sdiv64((int64_t)c.depth_near_q16 * c.extent_q16,
                                    (int64_t)c.width << 17);
