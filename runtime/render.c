@@ -829,7 +829,9 @@ static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
     uint32_t x0 = pr->x[0], x1 = pr->x[1], y0 = pr->y[0], y1 = pr->y[1];
     uint32_t e0 = (y0 & 1) * half, e1 = (y1 & 1) * half;
     if (pr->wsum == 65536) {
-        /* all four taps foreground: no weight is zero, a shift at the end */
+        /* all four taps foreground: no weight is zero, a shift at the end
+         * (one loop for both cases through a shared tap helper measured
+         * 4% more instructions per pixel) */
         const uint8_t *c0 = relit(s, y0 * w + x0, e0 + (x0 & m));
         const uint8_t *c1 = relit(s, y0 * w + x1, e0 + (x1 & m));
         const uint8_t *c2 = relit(s, y1 * w + x0, e1 + (x0 & m));
@@ -995,7 +997,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     uint32_t tri, k;
     pix P;
     probe pm;
-    int found = 0, pm_ok = 0, m;
+    int found = 0, pm_ok = 0, m, same;
     ptlf_status s;
     *hit = 0;
     /* (2x + 1 - W) tan / H, through the per-view step tan / H in q32;
@@ -1032,9 +1034,10 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
         return PTLF_OK;
     P.main_cam = 0;
     P.tol = r->object_q16 / 32 + 64;
+    same = st->valid && st->tri == tri && st->loads == r->loads;
     for (m = 0; m < 3; m++) {
         const rcam *c = &cams[tr[tri].cam[m]];
-        if (st->valid && st->tri == tri && st->loads == r->loads) {
+        if (same) {
             /* same triangle, same slots: only keep them fresh for LRU */
             P.sl[m] = st->sl[m];
             P.sl[m]->stamp = ++r->clock;
@@ -1136,10 +1139,12 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
                 best_f = af;
                 memcpy(rgb_best, rgb, sizeof rgb);
             }
-            if (pr->f > P.tol || P.w[m] <= BLEND_FLOOR)
+            if (pr->f > P.tol)
                 continue; /* an occluder in front of the point */
             {
-                /* 0 at the floor, the weight itself from twice the floor */
+                /* 0 at the floor, the weight itself from twice the floor
+                 * (cameras at or under it were skipped above; the main
+                 * camera has at least a third) */
                 uint32_t wb = P.w[m] >= 2 * BLEND_FLOOR
                                   ? (uint32_t)P.w[m]
                                   : 2 * (uint32_t)(P.w[m] - BLEND_FLOOR);

@@ -416,7 +416,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                         memcpy(cbest, col, sizeof col);
                         any = 1;
                     }
-                    if (fo > tol || bw[m] <= BLEND_FLOOR / 16384.0)
+                    if (fo > tol)
                         continue;
                     {
                         double f = BLEND_FLOOR / 16384.0;
