@@ -110,3 +110,17 @@ $(B)/bench/acq_budget: bench/acq_budget.c bench/bench_common.h $(B)/libptlf_enco
 .PHONY: bench-budget
 bench-budget: $(B)/bench/acq_budget
 	@$(B)/bench/acq_budget --cameras 42 --size 128
+
+# The ceiling of a mesh light field's novel views: each acquisition camera
+# relit against the direct render of that camera (no view synthesis).
+$(B)/bench/mesh_budget: bench/mesh_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/mesh_budget.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
+
+.PHONY: bench-mesh-budget
+bench: bench-mesh-budget
+bench-mesh-budget: $(B)/bench/mesh_budget
+	@$(B)/bench/mesh_budget builtin --cameras 42 --size 128
+	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
+	    $(B)/bench/mesh_budget $(MESHES)/demosthenes-low-res.drc --uv spherical --cameras 42 --size 128; \
+	else echo "bench-mesh-budget: $(MESHES) absent, bust skipped"; fi
