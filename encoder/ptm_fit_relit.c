@@ -82,7 +82,9 @@ int ptm_relit_init(ptm_relit_fit *f, const double (*dir)[3], uint32_t n,
     f->n = n;
     f->rows = rows;
     f->tau = tau;
-    f->ridge = PTM_RELIT_RIDGE;
+    /* the Gram matrix sums over lights: keep the ridge's weight against
+     * it from 42 lights up (fewer lights keep the full ridge) */
+    f->ridge = PTM_RELIT_RIDGE * (n > 42 ? n / 42.0 : 1.0);
     f->iterations = PTM_RELIT_ITERATIONS;
     for (i = 0, r = 0; i < n; i++) {
         double m[6], a = back_weight(tau, dir[i][2]);

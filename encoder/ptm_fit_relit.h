@@ -39,7 +39,11 @@
  *     ridge, which matters when censoring leaves a hemisphere with too
  *     few lights to pin its six coefficients (it pulls them towards 0
  *     instead of letting one pixel blow up its plane's quantisation
- *     range).
+ *     range). The normal equations sum over the lights, so above 42
+ *     lights the ridge grows with their count: with 162 lights a fixed
+ *     one let coefficients pass the format's |a| <= 8 and planes clamp
+ *     (luminance rms 11.7 grey levels fitted, 13.4 quantised; now 11.7
+ *     both, and +1.0 dB at novel lights, bench/mesh_budget.c).
  * The weights were chosen on the built-in scene (bench/acq_budget.c,
  * novel lights) and the seam continuity test.
  */
