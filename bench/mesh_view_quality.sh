@@ -7,6 +7,8 @@
 # over the pixels where either image shows the object (both rendered on a
 # magenta background, so that shadowed object pixels count).
 # usage: mesh_view_quality.sh MESH "ENCODE OPTIONS" [CAMERA COUNTS]
+# (environment: VIEWS 20, SIZE 128 camera pixels, OUT 256 view pixels,
+# LIGHTS 42 acquisition lights)
 set -eu
 B=${B:-build}
 MESH=$1
@@ -15,12 +17,13 @@ COUNTS=${3:-"12 42 162"}
 VIEWS=${VIEWS:-20}
 SIZE=${SIZE:-128}
 OUT=${OUT:-256}
+LIGHTS=${LIGHTS:-42}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-echo "novel views of $MESH ($OPTS), $VIEWS views ${OUT}x${OUT}, cameras ${SIZE}x${SIZE}, 42 lights"
+echo "novel views of $MESH ($OPTS), $VIEWS views ${OUT}x${OUT}, cameras ${SIZE}x${SIZE}, $LIGHTS lights"
 printf '%8s %10s %9s %8s %10s\n' cameras "file MB" "PSNR dB" SSIM "ms/view"
 for n in $COUNTS; do
-    "$B/ptlf" encode "$MESH" $OPTS --cameras "$n" --lights 42 --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
+    "$B/ptlf" encode "$MESH" $OPTS --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
     psnr_sum=0
     sse_list=""
     i=0
