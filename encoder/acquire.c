@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "acquire.h"
+#include "atomic_file.h"
 #include "diag.h"
 
 #include <errno.h>
@@ -380,31 +381,6 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
     return 0;
 }
 
-static int check_destination(const char *path, char *dir, size_t dcap,
-                             char *err, size_t cap)
-{
-    const char *slash = strrchr(path, '/');
-    size_t len;
-    if (!slash) {
-        snprintf(dir, dcap, ".");
-    } else {
-        len = (size_t)(slash - path);
-        if (len == 0)
-            len = 1;
-        if (len >= dcap) {
-            msg(err, cap, "%s: path too long", path);
-            return -1;
-        }
-        memcpy(dir, path, len);
-        dir[len] = 0;
-    }
-    if (access(dir, W_OK) != 0) {
-        msg(err, cap, "%s: cannot write into %s: %s", path, dir,
-            strerror(errno));
-        return -1;
-    }
-    return 0;
-}
 
 /* ---- The spool: finished cameras, zstd level 1, in an unlinked file
  * beside the destination. ---- */
@@ -666,7 +642,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                              (double)m->pos[i][2] * m->pos[i][2]));
     if (acq_rig_init(&r, cfg, rad * 1.0001 + 1e-6, err, cap) != 0)
         return -1;
-    if (check_destination(path, dir, sizeof dir, err, cap) != 0)
+    if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
         goto out;
     size = r.size;
     px = (size_t)size * size;

@@ -19,6 +19,29 @@ static void set_err(char *err, size_t cap, const char *what, const char *path)
         snprintf(err, cap, "%s '%s': %s", what, path, strerror(errno));
 }
 
+int atomic_file_check_dir(const char *dest, char *dir, size_t dcap, char *err,
+                          size_t cap)
+{
+    const char *slash = strrchr(dest, '/'), *from = slash ? dest : ".";
+    size_t len = 1; /* ".", or "/" for a file in the root */
+    if (slash && slash > dest)
+        len = (size_t)(slash - dest);
+    if (len >= dcap) {
+        if (err && cap)
+            snprintf(err, cap, "%s: path too long", dest);
+        return -1;
+    }
+    memcpy(dir, from, len);
+    dir[len] = 0;
+    if (access(dir, W_OK) != 0) {
+        if (err && cap)
+            snprintf(err, cap, "%s: cannot write into %s: %s", dest, dir,
+                     strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
 int atomic_file_open(atomic_file *f, const char *dest, char *err, size_t cap)
 {
     size_t n = strlen(dest);

@@ -26,6 +26,13 @@ int atomic_file_commit(atomic_file *f, char *err, size_t cap);
 /* Remove the temporary file. Safe to call after a failed commit. */
 void atomic_file_abort(atomic_file *f);
 
+/* The directory dest's temporary file will be made in, into dir (dcap
+ * bytes), checked to be writable: for commands that work a long time
+ * before they open their output, to refuse a hopeless destination first.
+ * 0, or -1 with a message. */
+int atomic_file_check_dir(const char *dest, char *dir, size_t dcap, char *err,
+                          size_t cap);
+
 /* Whole buffer to path, atomically. */
 int atomic_file_write_all(const char *dest, const void *buf, size_t len,
                           char *err, size_t cap);

@@ -3,6 +3,8 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "scene_builtin.h"
+#include "acquire_rig.h"
+#include "atomic_file.h"
 #include "diag.h"
 
 #include <errno.h>
@@ -315,25 +317,10 @@ void synth_config_default(synth_config *c)
     c->threads = 1;
 }
 
-void synth_camera_frame(const double z[3], double x[3], double y[3])
-{
-    double up[3] = {0, 1, 0};
-    if (fabs(z[1]) > 0.9) {
-        up[1] = 0;
-        up[2] = 1;
-    }
-    cross3(up, z, x);
-    normalize3(x);
-    cross3(z, x, y);
-}
-
 void synth_camera_to_world(const synth_rig *r, uint32_t c, const double in[3],
                            double out[3])
 {
-    const double (*f)[3] = r->frame[c];
-    int i;
-    for (i = 0; i < 3; i++)
-        out[i] = in[0] * f[1][i] + in[1] * f[2][i] + in[2] * f[3][i];
+    rig_to_world((const double(*)[3])r->frame[c], in, out);
 }
 
 void synth_rig_free(synth_rig *r)
@@ -358,7 +345,7 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
     int ll = icosphere_level_for_count(cfg->lights);
     const double D = SYNTH_CAMERA_RADIUS, rb = scene_bound_radius();
     const double ri = SCENE_RADIUS - SCENE_RELIEF;
-    double e, near, far;
+    double near, far;
     uint32_t c, i, j, n;
     char sub[300];
     memset(r, 0, sizeof *r);
@@ -396,15 +383,7 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
 
     /* Extent: the bounding sphere's silhouette, at angle asin(rb/D) off
      * the axis, maps to parabolic radius tan(angle/2) (spec §8.2). */
-    e = tan(asin(rb / D) / 2) / SYNTH_FILL;
-    {
-        long q = lround(e * 65536);
-        if (q < 1)
-            q = 1;
-        if (q > 65536)
-            q = 65536;
-        r->extent = q / 65536.0;
-    }
+    r->extent = rig_extent(rb, D, SYNTH_FILL);
     /* Depth bracket: nearest point of the bounding sphere; farthest point
      * any ray can reach before the solid inner sphere or after grazing the
      * relief shell (sqrt(D^2-ri^2) + sqrt(rb^2-ri^2)). */
@@ -413,43 +392,18 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
     r->near = near;
     r->far = far;
 
-    for (c = 0; c < r->camera_count; c++) {
-        ptlf_camera *k = &r->cams[c];
-        double z[3], x[3], y[3];
-        int a;
-        memcpy(z, r->cam_sphere.v[c], sizeof z);
-        synth_camera_frame(z, x, y);
-        k->width = k->height = r->size;
-        k->projection = PTLF_PROJ_PARABOLIC;
-        k->extent_q16 = (uint32_t)lround(r->extent * 65536);
-        for (a = 0; a < 3; a++) {
-            k->position_q16[a] = (int32_t)lround(D * z[a] * 65536);
-            k->axis_q30[0][a] = (int32_t)lround(x[a] * 1073741824.0);
-            k->axis_q30[1][a] = (int32_t)lround(y[a] * 1073741824.0);
-            k->axis_q30[2][a] = (int32_t)lround(z[a] * 1073741824.0);
-        }
-        k->depth_near_q16 = (int32_t)lround(near * 65536);
-        k->depth_far_q16 = (int32_t)lround(far * 65536);
-        /* Render from what the file says. */
-        for (a = 0; a < 3; a++) {
-            r->frame[c][0][a] = k->position_q16[a] / 65536.0;
-            r->frame[c][1][a] = k->axis_q30[0][a] / 1073741824.0;
-            r->frame[c][2][a] = k->axis_q30[1][a] / 1073741824.0;
-            r->frame[c][3][a] = k->axis_q30[2][a] / 1073741824.0;
-        }
-    }
+    /* Records, and the frames rendered from: what the file says. */
+    for (c = 0; c < r->camera_count; c++)
+        rig_camera_record(&r->cams[c], r->cam_sphere.v[c], D, r->extent,
+                          r->size, near, far, r->frame[c]);
 
     /* Lights: icosphere vertices taken as camera-frame directions, q14. */
     {
         double (*dir)[3] = r->light;
-        for (i = 0; i < r->light_count; i++) {
-            int a;
-            for (a = 0; a < 3; a++) {
-                long q = lround(r->light_sphere.v[i][a] * 16384);
-                r->lght[i].dir_q14[a] = (int16_t)q;
-                dir[i][a] = q / 16384.0;
-            }
-            normalize3(dir[i]);
+        if (rig_lights_q14((const double(*)[3])r->light_sphere.v,
+                           r->light_count, r->lght, dir) != 0) {
+            msg(err, cap, "a zero light direction"); /* not on an icosphere */
+            goto fail;
         }
         if (ptm_hemi_init(&r->fit, (const double(*)[3])dir, r->light_count,
                           PTM_FIT_SEAM_MARGIN, sub, sizeof sub) != 0) {
@@ -479,16 +433,9 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
     /* View rays, the same for every camera (spec §8.2). */
     for (j = 0; j < r->size; j++)
         for (i = 0; i < r->size; i++) {
-            double s = 2.0 * (i + 0.5) / r->size - 1,
-                   t = 1 - 2.0 * (j + 0.5) / r->size;
-            double u = r->extent * s, v = r->extent * t, r2 = u * u + v * v;
             size_t q = (size_t)j * r->size + i;
-            if (r2 >= 1)
-                continue;
-            r->ray[q][0] = 2 * u / (1 + r2);
-            r->ray[q][1] = 2 * v / (1 + r2);
-            r->ray[q][2] = -(1 - r2) / (1 + r2);
-            r->ray_ok[q] = 1;
+            r->ray_ok[q] = (uint8_t)rig_parabolic_ray(r->extent, r->size, r->size,
+                                                      i, j, r->ray[q]);
         }
     return 0;
 fail:
@@ -756,33 +703,6 @@ static double now_seconds(void)
     return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-/* Refuse early (before the long first pass) a destination whose directory
- * cannot be written. */
-static int check_destination(const char *path, char *err, size_t cap)
-{
-    char dir[4096];
-    const char *slash = strrchr(path, '/');
-    size_t len;
-    if (!slash) {
-        strcpy(dir, ".");
-    } else {
-        len = (size_t)(slash - path);
-        if (len == 0)
-            len = 1;
-        if (len >= sizeof dir) {
-            msg(err, cap, "%s: path too long", path);
-            return -1;
-        }
-        memcpy(dir, path, len);
-        dir[len] = 0;
-    }
-    if (access(dir, W_OK) != 0) {
-        msg(err, cap, "%s: cannot write into %s: %s", path, dir,
-            strerror(errno));
-        return -1;
-    }
-    return 0;
-}
 
 int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
               char *err, size_t cap)
@@ -793,7 +713,7 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     ptlfw_desc desc;
     ptlfw_options opt;
     ptlfw_meta meta[4];
-    char acq[1024];
+    char acq[1024], dir[4096];
     double t0 = now_seconds(), sum_f = 0, sum_q = 0;
     uint32_t c, row, k, size;
     size_t plane;
@@ -810,7 +730,7 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     }
     if (synth_rig_init(&r, cfg, err, cap) != 0)
         return -1;
-    if (check_destination(path, err, cap) != 0)
+    if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
         goto out;
     size = r.size;
     plane = (size_t)size * size;

@@ -118,11 +118,6 @@ typedef struct synth_rig {
     uint8_t *ray_ok;            /* 0 where r^2 >= 1: always background */
 } synth_rig;
 
-/* Deterministic right-handed camera frame for a camera at unit direction
- * z from the origin: x = normalize(up x z), y = z x x, with up the world y
- * axis, or the z axis when |z_y| > 0.9. */
-void synth_camera_frame(const double z[3], double x[3], double y[3]);
-
 /* Build the rig of a configuration (records without scales). Returns 0 or
  * -1 with a message. */
 int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
