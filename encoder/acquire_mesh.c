@@ -4,6 +4,7 @@
  * and a brute-force ray test.
  */
 #include "mesh.h"
+#include "vec3.h"
 #include "diag.h"
 
 #include <math.h>
@@ -58,15 +59,6 @@ static void sub3(const float a[3], const float b[3], double o[3])
     o[0] = (double)a[0] - b[0];
     o[1] = (double)a[1] - b[1];
     o[2] = (double)a[2] - b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
 }
 
 /* Twice the area vector of triangle f. */

@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "acquire_rig.h"
+#include "vec3.h"
 #include "diag.h"
 
 #include <errno.h>
@@ -11,16 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void unit(double v[3])
-{
-    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (l > 0) {
-        v[0] /= l;
-        v[1] /= l;
-        v[2] /= l;
-    }
-}
 
 void rig_camera_frame(const double z[3], double x[3], double y[3])
 {
@@ -32,7 +23,7 @@ void rig_camera_frame(const double z[3], double x[3], double y[3])
     x[0] = up[1] * z[2] - up[2] * z[1];
     x[1] = up[2] * z[0] - up[0] * z[2];
     x[2] = up[0] * z[1] - up[1] * z[0];
-    unit(x);
+    normalize3(x);
     y[0] = z[1] * x[2] - z[2] * x[1];
     y[1] = z[2] * x[0] - z[0] * x[2];
     y[2] = z[0] * x[1] - z[1] * x[0];
@@ -61,7 +52,7 @@ void rig_camera_record(ptlf_camera *k, const double z_in[3], double D,
 {
     double z[3] = {z_in[0], z_in[1], z_in[2]}, x[3], y[3];
     int a;
-    unit(z);
+    normalize3(z);
     rig_camera_frame(z, x, y);
     memset(k, 0, sizeof *k);
     k->width = k->height = size;
@@ -124,7 +115,7 @@ int rig_lights_q14(const double (*in)[3], uint32_t n, ptlfw_light *rec,
     for (i = 0; i < n; i++) {
         double v[3] = {in[i][0], in[i][1], in[i][2]};
         int a;
-        unit(v);
+        normalize3(v);
         if (!(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0.5))
             return -1;
         memset(&rec[i], 0, sizeof rec[i]);
@@ -133,7 +124,7 @@ int rig_lights_q14(const double (*in)[3], uint32_t n, ptlfw_light *rec,
             rec[i].dir_q14[a] = (int16_t)q;
             dir[i][a] = q / 16384.0;
         }
-        unit(dir[i]);
+        normalize3(dir[i]);
     }
     return 0;
 }

@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "gl_ptm.h"
+#include "vec3.h"
 #include "diag.h"
 
 #include <math.h>
@@ -48,25 +49,6 @@ void gl_ptm_options_default(gl_ptm_options *o)
     o->tess_tolerance = 0.02;
 }
 
-static void norm3(double v[3])
-{
-    double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (l > 0) {
-        v[0] /= l;
-        v[1] /= l;
-        v[2] /= l;
-    }
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
-}
-
 int gl_view_look_at(gl_view *v, const double eye[3], const double target[3],
                     const double up[3], double fov_deg, uint32_t width,
                     uint32_t height, double radius)
@@ -79,11 +61,11 @@ int gl_view_look_at(gl_view *v, const double eye[3], const double target[3],
     d = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
     if (!(d > 0) || !(fov_deg > 0 && fov_deg < 179) || !width || !height)
         return -1;
-    norm3(z);
+    normalize3(z);
     cross3(up, z, x);
     if (!(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) > 1e-9))
         return -1; /* up parallel to the view direction */
-    norm3(x);
+    normalize3(x);
     cross3(z, x, y);
     v->projection = GL_VIEW_PERSPECTIVE;
     for (k = 0; k < 3; k++) {
@@ -822,13 +804,13 @@ static void shadow_matrix(const gl_ptm *r, const double l[3], float tex[16],
     double z[3] = {l[0], l[1], l[2]}, x[3], y[3], up[3] = {0, 1, 0};
     double R = r->radius * 1.02 + 1e-6;
     int k;
-    norm3(z);
+    normalize3(z);
     if (fabs(z[1]) > 0.9) {
         up[1] = 0;
         up[0] = 1;
     }
     cross3(up, z, x);
-    norm3(x);
+    normalize3(x);
     cross3(z, x, y);
     memset(ndc, 0, 16 * sizeof *ndc);
     for (k = 0; k < 3; k++) {
@@ -931,7 +913,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         double l[3] = {light[i][0], light[i][1], light[i][2]};
         uint32_t tx = r->opt.shadows ? i % r->atlas_cols : 0,
                  ty = r->opt.shadows ? i / r->atlas_cols : 0;
-        norm3(l);
+        normalize3(l);
         shadow_matrix(r, l, smat[i], ndc);
         if (r->opt.shadows) {
             /* texture coordinates of tile (tx, ty) of the atlas */

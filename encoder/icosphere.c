@@ -5,6 +5,7 @@
  * midpoint is created once, found again through a small hash table.
  */
 #include "icosphere.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -24,14 +25,6 @@ int icosphere_level_for_count(uint32_t n)
         if (icosphere_vertex_count(k) == n)
             return k;
     return -1;
-}
-
-static void normalize3(double v[3])
-{
-    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    v[0] /= n;
-    v[1] /= n;
-    v[2] /= n;
 }
 
 /* Open-addressing table from an edge (lo, hi) to its midpoint vertex. */

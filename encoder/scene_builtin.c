@@ -3,6 +3,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "scene_builtin.h"
+#include "vec3.h"
 #include "acquire_rig.h"
 #include "atomic_file.h"
 #include "diag.h"
@@ -21,30 +22,6 @@
 #include "quantize.h"
 
 #define PI 3.14159265358979323846
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double o[3])
-{
-    double x = a[1] * b[2] - a[2] * b[1], y = a[2] * b[0] - a[0] * b[2],
-           z = a[0] * b[1] - a[1] * b[0];
-    o[0] = x;
-    o[1] = y;
-    o[2] = z;
-}
-
-static void normalize3(double v[3])
-{
-    double n = sqrt(dot3(v, v));
-    if (n > 0) {
-        v[0] /= n;
-        v[1] /= n;
-        v[2] /= n;
-    }
-}
 
 /* ---- The object ---- */
 
