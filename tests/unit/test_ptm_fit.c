@@ -2,6 +2,7 @@
  * test_ptm_fit.c - the SVD fit of ptm_fit.c: luminances rendered from
  * known polynomials are recovered, for one light set and for front/back
  * hemisphere sets; degenerate light sets are refused with a message.
+ * The relit fit keeps coefficients inside the format for any light count.
  * End to end (synth_run, the writer, the runtime): relighting a camera of
  * the built-in scene with an acquisition light matches the float PTM
  * model closely and the float rendering as well as a PTM can; depth
@@ -19,6 +20,8 @@
 
 #include "icosphere.h"
 #include "ptm_fit.h"
+#include "ptm_fit_relit.h"
+#include "quantize.h"
 #include "scene_builtin.h"
 #include "test_support.h"
 
@@ -141,6 +144,64 @@ static void test_seam_sharing(void **st)
         assert_true(h.front_count >= 6 && h.back_count >= 6);
         assert_true(h.front.cond < 20 && h.back.cond < 20);
         ptm_hemi_free(&h);
+        icosphere_free(&s);
+    }
+}
+
+/* The relit fit (acquisition's) keeps every coefficient inside the
+ * format's range (|a| <= 8, QUANT_LIMIT) however few lights light the
+ * pixel: random Lambert pixels (any normal, albedo 0.2 .. 1) in the cast
+ * shadow of a random half-space, on 12, 42 and 162 icosphere lights.
+ * (A ridge that did not grow with the light count let 162-light fits
+ * reach 8.7 here, and planes of real acquisitions clamp.) */
+static void test_relit_bounded(void **st)
+{
+    int lvl;
+    (void)st;
+    for (lvl = 0; lvl <= 2; lvl++) {
+        icosphere s;
+        ptm_relit_fit f;
+        char err[256];
+        double *lum, *work, worst = 0;
+        int t;
+        assert_int_equal(icosphere_build(lvl, &s), 0);
+        if (ptm_relit_init(&f, (const double(*)[3])s.v, s.vertex_count, 0.15,
+                           PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, err,
+                           sizeof err))
+            fail_msg("%s", err);
+        lum = malloc(s.vertex_count * sizeof *lum);
+        work = malloc(PTM_RELIT_WORK(s.vertex_count) * sizeof *work);
+        assert_non_null(lum);
+        assert_non_null(work);
+        for (t = 0; t < 20000; t++) {
+            double n[3], sh[3], c, albedo, nn, fr[6], bk[6];
+            uint32_t i;
+            int k;
+            for (k = 0; k < 3; k++) {
+                n[k] = urand() * 2 - 1;
+                sh[k] = urand() * 2 - 1;
+            }
+            nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            for (k = 0; k < 3; k++)
+                n[k] /= nn;
+            c = urand() * 1.6 - 0.8;
+            albedo = 0.2 + 0.8 * urand();
+            for (i = 0; i < s.vertex_count; i++) {
+                const double *l = s.v[i];
+                double d = n[0] * l[0] + n[1] * l[1] + n[2] * l[2],
+                       e = sh[0] * l[0] + sh[1] * l[1] + sh[2] * l[2];
+                lum[i] = d > 0 && e > c ? albedo * d : 0;
+            }
+            ptm_relit_apply(&f, lum, fr, bk, work);
+            for (k = 0; k < 6; k++)
+                worst = fmax(worst, fmax(fabs(fr[k]), fabs(bk[k])));
+        }
+        printf("relit fit, %u lights: largest |coefficient| %.2f\n",
+               s.vertex_count, worst);
+        assert_true(worst < QUANT_LIMIT);
+        free(lum);
+        free(work);
+        ptm_relit_free(&f);
         icosphere_free(&s);
     }
 }
@@ -442,6 +503,7 @@ int main(void)
         cmocka_unit_test(test_recover_hemispheres),
         cmocka_unit_test(test_seam_sharing),
         cmocka_unit_test(test_refuse_degenerate),
+        cmocka_unit_test(test_relit_bounded),
     };
     rc = cmocka_run_group_tests(tests, NULL, NULL);
     return rc | cmocka_run_group_tests_name("synth end to end", e2e, e2e_setup,
