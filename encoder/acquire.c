@@ -725,7 +725,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                      size, size, r.extent, r.near, r.far,
                      go.specular ? "on" : "off", go.exponent,
                      go.shadows ? "on" : "off", go.shadow_size,
-                     cfg->seam_margin, PTM_RELIT_SEAM_WEIGHT, PTM_RELIT_RIDGE,
+                     cfg->seam_margin, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge,
                      r.tau, m->uv_mode, go.uv_scale);
             nmeta = 0;
             meta[nmeta].key = "producer";

@@ -82,9 +82,7 @@ int ptm_relit_init(ptm_relit_fit *f, const double (*dir)[3], uint32_t n,
     f->n = n;
     f->rows = rows;
     f->tau = tau;
-    /* the Gram matrix sums over lights: keep the ridge's weight against
-     * it from 42 lights up (fewer lights keep the full ridge) */
-    f->ridge = PTM_RELIT_RIDGE * (n > 42 ? n / 42.0 : 1.0);
+    f->ridge = PTM_RELIT_RIDGE;
     f->iterations = PTM_RELIT_ITERATIONS;
     for (i = 0, r = 0; i < n; i++) {
         double m[6], a = back_weight(tau, dir[i][2]);
@@ -135,12 +133,13 @@ int ptm_relit_init(ptm_relit_fit *f, const double (*dir)[3], uint32_t n,
     return 0;
 }
 
-void ptm_relit_apply(const ptm_relit_fit *f, const double *lum,
-                     double front[6], double back[6], double *work)
+/* The censored fit with the given ridge into c. */
+static void fit_ridge(const ptm_relit_fit *f, const double *lum, double ridge,
+                      double c[12], double *work)
 {
     uint32_t n = f->rows, i;
     uint8_t *act = (uint8_t *)(work + n); /* rows bytes */
-    double rhs[12] = {0}, c[12], t[12], g[78];
+    double rhs[12] = {0}, t[12], g[78];
     int it, k;
     for (i = 0; i < n; i++) {
         for (k = 0; k < 12; k++)
@@ -148,8 +147,8 @@ void ptm_relit_apply(const ptm_relit_fit *f, const double *lum,
                 rhs[k] += f->row[i][k] * f->wt[i] * lum[f->light[i]];
         act[i] = 1;
     }
-    if (solve(f->all, f->ridge, rhs, c) != 0)
-        memset(c, 0, sizeof c);
+    if (solve(f->all, ridge, rhs, c) != 0)
+        memset(c, 0, 12 * sizeof *c);
     for (it = 0; it < f->iterations; it++) {
         int changed = 0;
         for (i = 0; i < n; i++) {
@@ -170,9 +169,24 @@ void ptm_relit_apply(const ptm_relit_fit *f, const double *lum,
                 for (k = 0; k < 78; k++)
                     g[k] -= f->outer[i][k];
         /* lum = 0 at the censored lights: rhs unchanged */
-        if (solve(g, f->ridge, rhs, t) != 0)
+        if (solve(g, ridge, rhs, t) != 0)
             break;
-        memcpy(c, t, sizeof c);
+        memcpy(c, t, sizeof t);
+    }
+}
+
+void ptm_relit_apply(const ptm_relit_fit *f, const double *lum,
+                     double front[6], double back[6], double *work)
+{
+    double c[12], ridge = f->ridge, big;
+    int k, tries;
+    for (tries = 0;; tries++) {
+        fit_ridge(f, lum, ridge, c, work);
+        for (big = 0, k = 0; k < 12; k++)
+            big = fmax(big, fabs(c[k]));
+        if (big <= PTM_RELIT_BOUND || tries == PTM_RELIT_BOUND_TRIES)
+            break;
+        ridge *= 4;
     }
     for (k = 0; k < 6; k++) {
         front[k] = c[k];

@@ -39,11 +39,18 @@
  *     ridge, which matters when censoring leaves a hemisphere with too
  *     few lights to pin its six coefficients (it pulls them towards 0
  *     instead of letting one pixel blow up its plane's quantisation
- *     range). The normal equations sum over the lights, so above 42
- *     lights the ridge grows with their count: with 162 lights a fixed
- *     one let coefficients pass the format's |a| <= 8 and planes clamp
- *     (luminance rms 11.7 grey levels fitted, 13.4 quantised; now 11.7
- *     both, and +1.0 dB at novel lights, bench/mesh_budget.c).
+ *     range);
+ *   - a pixel with a coefficient beyond |a| = PTM_RELIT_BOUND is
+ *     fitted again with 4 times the ridge until all are inside (at most
+ *     PTM_RELIT_BOUND_TRIES times). Rule C5 lets a coefficient plane of
+ *     both signs span only about hi + 2|lo| <= 8 (quantize.h), so one
+ *     pixel beyond about 2.7 makes the plane clamp and every pixel of it
+ *     lose precision: with 162 lights the torus's planes clamped
+ *     (luminance rms 11.7 grey levels fitted, 13.4 quantised; bounded:
+ *     11.7 both, +1.0 dB at novel lights, bench/mesh_budget.c). Pixels
+ *     inside the bound (98-99% on the torus and the bust) are fitted as
+ *     before (a ridge grown for every pixel biased exact fits:
+ *     test_acquire_quad).
  * The weights were chosen on the built-in scene (bench/acq_budget.c,
  * novel lights) and the seam continuity test.
  */
@@ -59,6 +66,10 @@
 #define PTM_RELIT_SEAM_WEIGHT 0.1
 #define PTM_RELIT_CONTINUITY 0.01
 #define PTM_RELIT_RING 16
+#endif
+#ifndef PTM_RELIT_BOUND /* |a| a fit may reach before its ridge grows */
+#define PTM_RELIT_BOUND 2.5
+#define PTM_RELIT_BOUND_TRIES 6
 #endif
 
 typedef struct ptm_relit_fit {

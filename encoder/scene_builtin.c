@@ -772,7 +772,7 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
              r.camera_count, r.cam_sphere.level, SYNTH_CAMERA_RADIUS,
              r.light_count, r.light_sphere.level, size, size, r.extent,
              r.near, r.far, SCENE_RADIUS, SCENE_RELIEF, KD, KS, SHININESS,
-             PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, PTM_RELIT_RIDGE, r.tau);
+             PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge, r.tau);
     meta[0].key = "producer";
     meta[0].value = (const uint8_t *)"ptlf synth";
     meta[1].key = "object";

@@ -148,12 +148,13 @@ static void test_seam_sharing(void **st)
     }
 }
 
-/* The relit fit (acquisition's) keeps every coefficient inside the
- * format's range (|a| <= 8, QUANT_LIMIT) however few lights light the
- * pixel: random Lambert pixels (any normal, albedo 0.2 .. 1) in the cast
- * shadow of a random half-space, on 12, 42 and 162 icosphere lights.
- * (A ridge that did not grow with the light count let 162-light fits
- * reach 8.7 here, and planes of real acquisitions clamp.) */
+/* The relit fit (acquisition's) keeps every coefficient plane
+ * quantisable without clamping (rule C5 allows about hi + 2|lo| <= 8 for
+ * a plane of both signs, quantize.h) however few lights light a pixel:
+ * random Lambert pixels (any normal, albedo 0.2 .. 1) in the cast shadow
+ * of a random half-space, on 12, 42 and 162 icosphere lights. (The fixed
+ * ridge alone let 162-light fits reach |a| = 8.5 here, and planes of real
+ * acquisitions clamped: the whole plane then loses precision.) */
 static void test_relit_bounded(void **st)
 {
     int lvl;
@@ -161,9 +162,10 @@ static void test_relit_bounded(void **st)
     for (lvl = 0; lvl <= 2; lvl++) {
         icosphere s;
         ptm_relit_fit f;
+        quant_range r[12];
         char err[256];
         double *lum, *work, worst = 0;
-        int t;
+        int t, k, clamped = 0;
         assert_int_equal(icosphere_build(lvl, &s), 0);
         if (ptm_relit_init(&f, (const double(*)[3])s.v, s.vertex_count, 0.15,
                            PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, err,
@@ -173,10 +175,11 @@ static void test_relit_bounded(void **st)
         work = malloc(PTM_RELIT_WORK(s.vertex_count) * sizeof *work);
         assert_non_null(lum);
         assert_non_null(work);
+        for (k = 0; k < 12; k++)
+            quant_range_init(&r[k]);
         for (t = 0; t < 20000; t++) {
-            double n[3], sh[3], c, albedo, nn, fr[6], bk[6];
+            double n[3], sh[3], c, albedo, nn, fb[12];
             uint32_t i;
-            int k;
             for (k = 0; k < 3; k++) {
                 n[k] = urand() * 2 - 1;
                 sh[k] = urand() * 2 - 1;
@@ -192,13 +195,19 @@ static void test_relit_bounded(void **st)
                        e = sh[0] * l[0] + sh[1] * l[1] + sh[2] * l[2];
                 lum[i] = d > 0 && e > c ? albedo * d : 0;
             }
-            ptm_relit_apply(&f, lum, fr, bk, work);
-            for (k = 0; k < 6; k++)
-                worst = fmax(worst, fmax(fabs(fr[k]), fabs(bk[k])));
+            ptm_relit_apply(&f, lum, fb, fb + 6, work);
+            for (k = 0; k < 12; k++) {
+                quant_range_add(&r[k], fb[k]);
+                worst = fmax(worst, fabs(fb[k]));
+            }
         }
-        printf("relit fit, %u lights: largest |coefficient| %.2f\n",
-               s.vertex_count, worst);
-        assert_true(worst < QUANT_LIMIT);
+        for (k = 0; k < 12; k++) {
+            quant_param q;
+            clamped += quant_choose(r[k].lo, r[k].hi, &q, NULL, NULL);
+        }
+        printf("relit fit, %u lights: largest |coefficient| %.2f, %d of 12 "
+               "planes clamped\n", s.vertex_count, worst, clamped);
+        assert_int_equal(clamped, 0);
         free(lum);
         free(work);
         ptm_relit_free(&f);
