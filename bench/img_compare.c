@@ -7,7 +7,14 @@
  * SSIM: 8x8 windows with stride 4 on luma (BT.601), C1 = (0.01*255)^2,
  * C2 = (0.03*255)^2, averaged over windows that touch the object.
  *
- * usage: img_compare A.png B.png [R,G,B]   prints "psnr ssim pixels"
+ * --magnify: A is smaller than B by an integer factor and is first
+ * magnified to B's size bilinearly over its object pixels (a pixel whose
+ * nearest source pixel is background stays background): what the ground
+ * truth rendered at a light field's camera resolution loses by
+ * magnification alone.
+ *
+ * usage: img_compare [--magnify] A.png B.png [R,G,B]
+ * prints "psnr ssim pixels"
  */
 #include <math.h>
 #include <stdio.h>
@@ -21,6 +28,50 @@ static double luma(const uint8_t *p)
     return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
 }
 
+/* a (w x h, background bg) magnified f times, bilinear over the object. */
+static int magnify(rgb_image *a, uint32_t f, const unsigned bg[3])
+{
+    uint32_t w = a->width, h = a->height, W = w * f, H = h * f, x, y;
+    uint8_t *o = malloc((size_t)W * H * 3);
+    if (!o)
+        return -1;
+    for (y = 0; y < H; y++)
+        for (x = 0; x < W; x++) {
+            double fx = (x + 0.5) / f - 0.5, fy = (y + 0.5) / f - 0.5;
+            long x0 = (long)floor(fx), y0 = (long)floor(fy);
+            const uint8_t *np = a->rgb + 3 * ((size_t)(y / f) * w + x / f);
+            uint8_t *d = o + 3 * ((size_t)y * W + x);
+            int k, i, j, is_bg = np[0] == bg[0] && np[1] == bg[1] && np[2] == bg[2];
+            double s[3] = {0, 0, 0}, ws = 0;
+            if (is_bg) {
+                memcpy(d, np, 3);
+                continue;
+            }
+            for (j = 0; j < 2; j++)
+                for (i = 0; i < 2; i++) {
+                    long sx = x0 + i, sy = y0 + j;
+                    const uint8_t *p;
+                    double wt = (i ? fx - x0 : 1 - (fx - x0)) *
+                                (j ? fy - y0 : 1 - (fy - y0));
+                    sx = sx < 0 ? 0 : (sx >= (long)w ? (long)w - 1 : sx);
+                    sy = sy < 0 ? 0 : (sy >= (long)h ? (long)h - 1 : sy);
+                    p = a->rgb + 3 * ((size_t)sy * w + (size_t)sx);
+                    if (p[0] == bg[0] && p[1] == bg[1] && p[2] == bg[2])
+                        continue;
+                    for (k = 0; k < 3; k++)
+                        s[k] += wt * p[k];
+                    ws += wt;
+                }
+            for (k = 0; k < 3; k++)
+                d[k] = (uint8_t)floor(s[k] / ws + 0.5); /* ws > 0: np is object */
+        }
+    free(a->rgb);
+    a->rgb = o;
+    a->width = W;
+    a->height = H;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     rgb_image a, b;
@@ -30,8 +81,11 @@ int main(int argc, char **argv)
     size_t n, i;
     double sse = 0, cnt = 0, ss = 0, sn = 0;
     uint32_t x, y, u, v;
+    int mag = argc > 1 && !strcmp(argv[1], "--magnify");
+    argv += mag;
+    argc -= mag;
     if (argc < 3) {
-        fprintf(stderr, "usage: img_compare A.png B.png [R,G,B]\n");
+        fprintf(stderr, "usage: img_compare [--magnify] A.png B.png [R,G,B]\n");
         return 2;
     }
     if (argc > 3 && sscanf(argv[3], "%u,%u,%u", &bg[0], &bg[1], &bg[2]) != 3) {
@@ -41,6 +95,11 @@ int main(int argc, char **argv)
     if (image_read(argv[1], 1u << 26, &a, err, sizeof err) ||
         image_read(argv[2], 1u << 26, &b, err, sizeof err)) {
         fprintf(stderr, "img_compare: %s\n", err);
+        return 1;
+    }
+    if (mag && (a.width == 0 || b.width % a.width || b.width / a.width != b.height / a.height ||
+                b.height % a.height || magnify(&a, b.width / a.width, bg) != 0)) {
+        fprintf(stderr, "img_compare: --magnify needs B an integer multiple of A\n");
         return 1;
     }
     if (a.width != b.width || a.height != b.height) {
