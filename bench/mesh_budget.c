@@ -105,7 +105,6 @@ int main(int argc, char **argv)
     size_t size = 0, px, need;
     acc tr[3], te[3], all_tr = {0, 0}, all_te = {0, 0};
     uint32_t c, every = 1;
-    double rad = 0;
     int i, a;
     const char *names[3] = {"front", "seam band", "back"};
 
@@ -174,18 +173,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "mesh_budget: cannot open the light field\n");
         return 1;
     }
-    /* the rig and shadow maps acquire_run used (acquire.c) */
-    for (i = 0; i < (int)m.vertex_count; i++)
-        rad = fmax(rad, sqrt((double)m.pos[i][0] * m.pos[i][0] +
-                             (double)m.pos[i][1] * m.pos[i][1] +
-                             (double)m.pos[i][2] * m.pos[i][2]));
-    if (acq_rig_init(&rig, &cfg, rad * 1.0001 + 1e-6, err, sizeof err) != 0) {
+    /* the rig and shadow maps acquire_run used */
+    if (acq_rig_init(&rig, &cfg, acq_object_radius(&m), err, sizeof err) != 0) {
         fprintf(stderr, "mesh_budget: %s\n", err);
         return 1;
     }
-    go = cfg.gl;
-    if (!go.shadow_size)
-        go.shadow_size = cfg.size < 256 ? 256 : (cfg.size > 2048 ? 2048 : cfg.size);
+    go = acq_render_options(&cfg);
     if (render_session_init(&rs, &m, &mat, &go, cfg.threads, err, sizeof err) != 0) {
         fprintf(stderr, "mesh_budget: %s\n", err);
         return 1;

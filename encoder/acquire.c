@@ -53,6 +53,25 @@ void acq_rig_free(acq_rig *r)
     memset(r, 0, sizeof *r);
 }
 
+double acq_object_radius(const mesh *m)
+{
+    double rad = 0;
+    uint32_t i;
+    for (i = 0; i < m->vertex_count; i++)
+        rad = fmax(rad, sqrt((double)m->pos[i][0] * m->pos[i][0] +
+                             (double)m->pos[i][1] * m->pos[i][1] +
+                             (double)m->pos[i][2] * m->pos[i][2]));
+    return rad * 1.0001 + 1e-6;
+}
+
+gl_ptm_options acq_render_options(const acquire_config *c)
+{
+    gl_ptm_options o = c->gl;
+    if (!o.shadow_size)
+        o.shadow_size = c->size < 256 ? 256 : (c->size > 2048 ? 2048 : c->size);
+    return o;
+}
+
 int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
                  char *err, size_t cap)
 {
@@ -619,7 +638,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
      * works on camera c */
     float *dist[2] = {NULL, NULL}, *chroma[2] = {NULL, NULL}, *lum[2] = {NULL, NULL};
     uint8_t *ray_ok = NULL, *planes = NULL;
-    double (*lw)[3] = NULL, t0 = now(), t, rad = 0;
+    double (*lw)[3] = NULL, t0 = now(), t;
     uint32_t c, k, size, i, j, nmeta;
     size_t px, rec; /* pixels; bytes of a camera's planes in memory */
     int rc = -1, have_ctx = 0, pass, b;
@@ -636,11 +655,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
         msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", cfg->zstd_level);
         return -1;
     }
-    for (i = 0; i < m->vertex_count; i++)
-        rad = fmax(rad, sqrt((double)m->pos[i][0] * m->pos[i][0] +
-                             (double)m->pos[i][1] * m->pos[i][1] +
-                             (double)m->pos[i][2] * m->pos[i][2]));
-    if (acq_rig_init(&r, cfg, rad * 1.0001 + 1e-6, err, cap) != 0)
+    if (acq_rig_init(&r, cfg, acq_object_radius(m), err, cap) != 0)
         return -1;
     if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
         goto out;
@@ -695,9 +710,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
         goto out;
     have_ctx = 1;
-    go = cfg->gl;
-    if (!go.shadow_size)
-        go.shadow_size = size < 256 ? 256 : (size > 2048 ? 2048 : size);
+    go = acq_render_options(cfg);
     g = gl_ptm_create(m, mat, &go, err, cap);
     if (!g)
         goto out;

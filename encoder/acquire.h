@@ -109,6 +109,13 @@ typedef struct acq_rig {
     double tau, extent, near, far, camera_radius, object_radius;
 } acq_rig;
 
+/* The bounding radius acquire_run gives the rig for mesh m: its farthest
+ * vertex from the origin, a hair larger. */
+double acq_object_radius(const mesh *m);
+/* The 3D PTM renderer's options acquire_run renders with: c->gl, with a
+ * shadow map of the image size (256 .. 2048) where it says 0. */
+gl_ptm_options acq_render_options(const acquire_config *c);
+
 int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
                  char *err, size_t cap);
 void acq_rig_free(acq_rig *r);

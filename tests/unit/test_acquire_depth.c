@@ -37,7 +37,7 @@ static void check_depth(const mesh *m, const material *mat, const char *tag,
     acq_rig rig;
     ta_file f;
     char err[2048], path[256];
-    double max_in = 0, max_all = 0, sum = 0, step, rad = 0;
+    double max_in = 0, max_all = 0, sum = 0, step;
     size_t n_in = 0, n_all = 0, miss = 0, extra = 0, fg = 0;
     uint32_t i, j;
     int ci;
@@ -49,11 +49,7 @@ static void check_depth(const mesh *m, const material *mat, const char *tag,
     cfg.gl.shadows = 0; /* depth only matters here */
     ts_temp_path(path, sizeof path, tag);
     assert_int_equal(acquire_run(m, mat, &cfg, path, &st, err, sizeof err), 0);
-    for (i = 0; i < m->vertex_count; i++)
-        rad = fmax(rad, sqrt((double)m->pos[i][0] * m->pos[i][0] +
-                             (double)m->pos[i][1] * m->pos[i][1] +
-                             (double)m->pos[i][2] * m->pos[i][2]));
-    assert_int_equal(acq_rig_init(&rig, &cfg, rad * 1.0001 + 1e-6, err, sizeof err), 0);
+    assert_int_equal(acq_rig_init(&rig, &cfg, acq_object_radius(m), err, sizeof err), 0);
     assert_int_equal(ta_open(&f, path), 0);
     step = (rig.far - rig.near) / 65534;
     for (ci = 0; ci < ncams; ci++) {
