@@ -20,13 +20,9 @@ void rig_camera_frame(const double z[3], double x[3], double y[3])
         up[1] = 0;
         up[2] = 1;
     }
-    x[0] = up[1] * z[2] - up[2] * z[1];
-    x[1] = up[2] * z[0] - up[0] * z[2];
-    x[2] = up[0] * z[1] - up[1] * z[0];
+    cross3(up, z, x);
     normalize3(x);
-    y[0] = z[1] * x[2] - z[2] * x[1];
-    y[1] = z[2] * x[0] - z[0] * x[2];
-    y[2] = z[0] * x[1] - z[1] * x[0];
+    cross3(z, x, y);
 }
 
 double rig_extent(double rb, double D, double fill)
@@ -116,7 +112,7 @@ int rig_lights_q14(const double (*in)[3], uint32_t n, ptlfw_light *rec,
         double v[3] = {in[i][0], in[i][1], in[i][2]};
         int a;
         normalize3(v);
-        if (!(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] > 0.5))
+        if (!(dot3(v, v) > 0.5))
             return -1;
         memset(&rec[i], 0, sizeof rec[i]);
         for (a = 0; a < 3; a++) {

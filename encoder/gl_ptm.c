@@ -58,12 +58,12 @@ int gl_view_look_at(gl_view *v, const double eye[3], const double target[3],
     memset(v, 0, sizeof *v);
     for (k = 0; k < 3; k++)
         z[k] = eye[k] - target[k];
-    d = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+    d = sqrt(dot3(z, z));
     if (!(d > 0) || !(fov_deg > 0 && fov_deg < 179) || !width || !height)
         return -1;
     normalize3(z);
     cross3(up, z, x);
-    if (!(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) > 1e-9))
+    if (!(sqrt(dot3(x, x)) > 1e-9))
         return -1; /* up parallel to the view direction */
     normalize3(x);
     cross3(z, x, y);
@@ -76,7 +76,7 @@ int gl_view_look_at(gl_view *v, const double eye[3], const double target[3],
     }
     v->tan_half_fov = tan(fov_deg * 3.14159265358979323846 / 360);
     {
-        double de = sqrt(eye[0] * eye[0] + eye[1] * eye[1] + eye[2] * eye[2]);
+        double de = sqrt(dot3(eye, eye));
         v->near = fmax(1e-3 * (de + radius), de - radius * 1.01);
         v->far = de + radius * 1.01;
     }
