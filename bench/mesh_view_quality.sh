@@ -28,38 +28,44 @@ MAG=$((OUT / SIZE))
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 echo "novel views of $MESH ($OPTS), $VIEWS views ${OUT}x${OUT}, cameras ${SIZE}x${SIZE}, $LIGHTS lights"
+# PSNR of the summed squared error of img_compare lines (not the mean of
+# per-view PSNRs), and their mean SSIM
+POOL='{ px += $3; sse += $3 * 3 * 65025 / exp(log(10) * $1 / 10); ss += $2; k++ }
+    END { printf "%.2f %.4f\n", 10 * log(65025 / (sse / (3 * px))) / log(10), ss / k }'
+# The views and their ground truth, the same for every camera count: eyes
+# on a sphere of radius 4.2 (outside the cameras' 3.0), lights all around,
+# golden-angle spirals, so none is an acquisition one. Magenta background:
+# black is a legitimate shadow colour, so the object mask must not be "not
+# black". With MAG > 1, also the ground truth at 1/MAG of the view size,
+# magnified back: what magnifying the cameras costs on its own.
+i=0
+while [ $i -lt "$VIEWS" ]; do
+    eye=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=0.6*(1-2*(i+0.5)/n); r=sqrt(1-z*z); a=i*2.39996323+0.3; printf "%.5f,%.5f,%.5f", 4.2*r*cos(a), 4.2*z, 4.2*r*sin(a)}')
+    light=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=1-2*(i+0.5)/n; r=sqrt(1-z*z); a=i*2.39996323+1.9; printf "%.5f,%.5f,%.5f", r*cos(a), z, r*sin(a)}')
+    echo "$eye $light" >>"$T/views"
+    "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt$i.png" >/dev/null 2>&1
+    if [ "$MAG" -gt 1 ]; then
+        "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size $((OUT / MAG)) --background 255,0,255 -o "$T/gt-small.png" >/dev/null 2>&1
+        "$B/bench/img_compare" --magnify "$T/gt-small.png" "$T/gt$i.png" 255,0,255 >>"$T/mag"
+    fi
+    i=$((i + 1))
+done
 printf '%8s %10s %9s %8s %10s\n' cameras "file MB" "PSNR dB" SSIM "ms/view"
 for n in $COUNTS; do
     "$B/ptlf" encode "$MESH" $OPTS --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
-    psnr_sum=0
-    sse_list=""
     i=0
-    while [ $i -lt "$VIEWS" ]; do
-        # eyes on a sphere of radius 4.2 (outside the cameras' 3.0), lights
-        # all around: golden-angle spirals, so none is an acquisition one
-        eye=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=0.6*(1-2*(i+0.5)/n); r=sqrt(1-z*z); a=i*2.39996323+0.3; printf "%.5f,%.5f,%.5f", 4.2*r*cos(a), 4.2*z, 4.2*r*sin(a)}')
-        light=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=1-2*(i+0.5)/n; r=sqrt(1-z*z); a=i*2.39996323+1.9; printf "%.5f,%.5f,%.5f", r*cos(a), z, r*sin(a)}')
-        # magenta background on both: black is a legitimate shadow colour,
-        # so the object mask must not be "not black"
-        "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt.png" >/dev/null 2>&1
+    while read -r eye light; do
         "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
-        "$B/bench/img_compare" "$T/lf.png" "$T/gt.png" 255,0,255 >>"$T/scores"
-        # once per mesh: the ground truth itself at 1/MAG of the view size,
-        # magnified back (what magnifying the cameras costs on its own)
-        if [ "$MAG" -gt 1 ] && [ ! -f "$T/mag.done" ]; then
-            "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size $((OUT / MAG)) --background 255,0,255 -o "$T/gt-small.png" >/dev/null 2>&1
-            "$B/bench/img_compare" --magnify "$T/gt-small.png" "$T/gt.png" 255,0,255 >>"$T/mag"
-        fi
+        "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
         sed -n 's/.* \([0-9.]*\) ms per frame.*/\1/p' "$T/view.log" >>"$T/ms"
         i=$((i + 1))
-    done
-    # PSNR of the summed squared error (not the mean of per-view PSNRs)
-    awk -v n="$n" -v mb="$(wc -c <"$T/lf.ptlf")" 'NR==FNR { px += $3; sse += $3 * 3 * 65025 / exp(log(10) * $1 / 10); ss += $2; k++; next } { ms += $1; m++ }
-        END { printf "%8d %10.2f %9.2f %8.4f %10.1f\n", n, mb/1e6, 10*log(65025/(sse/(3*px)))/log(10), ss/k, ms/m }' "$T/scores" "$T/ms"
+    done <"$T/views"
+    set -- $(awk "$POOL" "$T/scores") $(awk '{ s += $1 } END { print s / NR }' "$T/ms")
+    awk -v n="$n" -v mb="$(wc -c <"$T/lf.ptlf")" -v p="$1" -v ss="$2" -v ms="$3" \
+        'BEGIN { printf "%8d %10.2f %9.2f %8.4f %10.1f\n", n, mb / 1e6, p, ss, ms }'
     rm -f "$T/scores" "$T/ms"
-    [ "$MAG" -gt 1 ] && touch "$T/mag.done"
 done
 if [ "$MAG" -gt 1 ]; then
-    awk -v s=$((OUT / MAG)) -v o="$OUT" '{ px += $3; sse += $3 * 3 * 65025 / exp(log(10) * $1 / 10); ss += $2; k++ }
-        END { printf "ground truth rendered %dx%d, magnified to %dx%d: %.2f dB, SSIM %.4f (the magnification alone)\n", s, s, o, o, 10*log(65025/(sse/(3*px)))/log(10), ss/k }' "$T/mag"
+    set -- $(awk "$POOL" "$T/mag")
+    echo "ground truth rendered $((OUT / MAG))x$((OUT / MAG)), magnified to ${OUT}x${OUT}: $1 dB, SSIM $2 (the magnification alone)"
 fi
