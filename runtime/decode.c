@@ -79,9 +79,23 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         if (s != PTLF_OK)
             return ptlf_fail(d, s, c->index);
     } else {
-        s = ptlf_zstd_decode(d, c, out);
+#ifdef PTLF_NO_ZSTD
+        return PTLF_E_UNSUPPORTED; /* not reached: use_zstd is 0 */
+#else
+        /* §7: the header and the walk (R28), the block headers (R29),
+         * then the blocks themselves. */
+        ptlf_zstd_frame f;
+        ptlf_status fault;
+        s = ptlf_zstd_walk(d, c, &f, &fault);
+        if (s == PTLF_OK)
+            s = fault;
+        if (s == PTLF_OK)
+            s = ptlf_zstd_decode(d, c, &f, out);
+        if (s == PTLF_E_WORKSPACE)
+            return s; /* the caller's, not the file's: not sticky */
         if (s != PTLF_OK)
-            return s;
+            return ptlf_fail(d, s, c->index);
+#endif
     }
     if (c->filter == PTLF_FILTER_ROW_DELTA) {
         uint32_t width;
@@ -212,12 +226,10 @@ ptlf_status ptlf_verify(ptlf_decoder *d)
         if (crc != c.crc)
             return ptlf_fail(d, PTLF_E_CHUNK_CRC, i);
         if (c.codec == PTLF_CODEC_ZSTD) {
-            uint8_t head[18];
-            size_t n = c.stored_length < sizeof head ? (size_t)c.stored_length
-                                                     : sizeof head;
-            s = ptlf_read(d, c.offset, head, n);
-            if (s == PTLF_OK)
-                s = ptlf_zstd_check_header(head, n, c.raw_length);
+            /* Step 1 of §7 only: block faults are R29, the third pass. */
+            ptlf_zstd_frame f;
+            ptlf_status fault;
+            s = ptlf_zstd_walk(d, &c, &f, &fault);
             if (s != PTLF_OK)
                 return ptlf_fail(d, s, i);
         }

@@ -199,14 +199,31 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 #define PTLF_RELIGHT_PIXEL ptlf_relight_pixel
 #endif
 
+/* A zstd frame as its header describes it (zstd_frame.c, spec §7). */
+typedef struct {
+    uint32_t header_size; /* bytes of the frame header, 6..18 */
+    uint32_t block_max;   /* Block_Maximum_Size: min(Window_Size, 128 KiB) */
+    uint8_t checksum;     /* Content_Checksum_Flag */
+} ptlf_zstd_frame;
+
+/* The header rules of §7 step 1 (R28) from the frame's first bytes. */
+ptlf_status ptlf_zstd_parse_header(const uint8_t *head, size_t head_len,
+                                   uint64_t stored_length, uint64_t raw_length,
+                                   ptlf_zstd_frame *f);
+/* §7 step 1 for a chunk: the header and the block walk W1-W5; returns
+ * PTLF_E_ZSTD_FRAME (or a read error) when they fail. *block_fault gets
+ * step 2's block-header faults (reserved type, Block_Size over
+ * Block_Maximum_Size: PTLF_E_ZSTD_DATA), which are reported only after the
+ * whole walk has passed. */
+ptlf_status ptlf_zstd_walk(ptlf_decoder *d, const ptlf_chunk *c,
+                           ptlf_zstd_frame *f, ptlf_status *block_fault);
+
 /* Zstd glue (zstd_glue.c): workspace bytes for zstd, 0 when compiled out. */
 size_t ptlf_zstd_workspace_size(void);
-/* Check the frame header rules (R28) from the first bytes of the frame. */
-ptlf_status ptlf_zstd_check_header(const uint8_t *head, size_t head_len,
-                                   uint64_t raw_length);
-/* Decompress a chunk of the file into dst (raw_length bytes). */
+/* Decompress a chunk whose walk passed into dst (raw_length bytes): the
+ * rest of §7 step 2 (R29). */
 ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
-                             uint8_t *dst);
+                             const ptlf_zstd_frame *f, uint8_t *dst);
 
 /* Where the zstd context lives in the workspace: after the staging block. */
 static inline size_t ptlf_ws_zstd_offset(const ptlf_limits *lim)
