@@ -13,7 +13,8 @@
 #     libgcc helpers included (what the device carries).
 #
 # Features: decode = container globals decode crc32c status arith; relight =
-# relight; relight_modes = relight_modes; render = render; zstd glue =
+# relight; relight_modes = relight_modes; render = render; zstd frame
+# check = zstd_frame (R28, linked by verify and by zstd decoding); zstd glue =
 # zstd_glue.
 set -eu
 check=0
@@ -33,7 +34,8 @@ targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-siz
            ("ppc", "powerpc-linux-gnu-size")]
 features = [("decode", ["container", "globals", "decode", "crc32c", "status", "arith"]),
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
-            ("render", ["render"]), ("zstd glue", ["zstd_glue"])]
+            ("render", ["render"]), ("zstd frame check", ["zstd_frame"]),
+            ("zstd glue", ["zstd_glue"])]
 failures = []
 
 def obj_sizes(t, size_tool):
