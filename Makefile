@@ -17,17 +17,23 @@ PYTHON  ?= python3
 
 RT_WARN   := -std=c99 -pedantic -Wall -Wextra -Wconversion -Werror
 RT_CFLAGS := $(RT_WARN) -O3 -fPIC -Iruntime
-ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -Iencoder/cli
+# The encoder's folders are the acquisition pipeline's stages (README,
+# "How it fits together"); every folder is on the include path, so files
+# include each other by name ("writer.h").
+ENC_DIRS  := encoder/common encoder/mesh encoder/render encoder/acquire \
+             encoder/ptm encoder/container encoder/image
+ENC_INC   := -Iruntime $(ENC_DIRS:%=-I%)
+ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g $(ENC_INC) -Iencoder/cli
 ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++ -lpthread
 
 RT_SRC  := $(sort $(wildcard runtime/*.c))
 RT_HDR  := $(wildcard runtime/*.h)
 RT_OBJ  := $(RT_SRC:%.c=$(B)/%.o)
-ENC_SRC := $(sort $(wildcard encoder/*.c))
-ENC_OBJ := $(ENC_SRC:%.c=$(B)/%.o) $(patsubst %.cc,$(B)/%.o,$(sort $(wildcard encoder/*.cc)))
+ENC_SRC := $(sort $(wildcard $(ENC_DIRS:%=%/*.c)))
+ENC_OBJ := $(ENC_SRC:%.c=$(B)/%.o) $(patsubst %.cc,$(B)/%.o,$(sort $(wildcard $(ENC_DIRS:%=%/*.cc))))
 CLI_SRC := $(sort $(wildcard encoder/cli/*.c))
 CLI_OBJ := $(CLI_SRC:%.c=$(B)/%.o)
-ENC_HDR := $(wildcard encoder/*.h encoder/cli/*.h)
+ENC_HDR := $(wildcard $(ENC_DIRS:%=%/*.h) encoder/cli/*.h)
 
 .PHONY: all deps test demo fuzz install clean bench
 all: $(B)/libptlf.a $(B)/libptlf.so $(B)/libptlf_encoder.a $(B)/ptlf
@@ -45,7 +51,7 @@ $(B)/encoder/%.o: encoder/%.c $(RT_HDR) $(ENC_HDR)
 
 $(B)/encoder/%.o: encoder/%.cc $(RT_HDR) $(ENC_HDR)
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g -Iruntime -Iencoder -c $< -o $@
+	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g $(ENC_INC) -c $< -o $@
 
 $(B)/libptlf.a: $(RT_OBJ)
 	rm -f $@ && ar rcs $@ $^

@@ -43,7 +43,7 @@ bench-relight: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
 
 # Novel views against the analytic ground truth, and their speed.
 $(B)/bench/view_quality: bench/view_quality.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
-	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_quality.c \
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/view_quality.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 
 .PHONY: bench-view
@@ -53,10 +53,10 @@ bench-view: $(B)/bench/view_quality
 	@$(B)/bench/view_quality --views 20 --size 128 --out 256
 
 $(B)/bench/view_speed: bench/view_speed.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
-	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/view_speed.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 $(B)/bench/view_speed_generic: bench/view_speed.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC)
-	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/view_speed.c \
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/view_speed.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_GENERIC) $(ENC_LIBS) -lpthread
 # 512x512 views of 12, 42 and 162 camera light fields (128x128 cameras,
 # raw planes used in place): frames per second on one and two threads,
@@ -83,7 +83,7 @@ bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic 
 	done
 
 $(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
-	$(CC) -std=c11 -O2 -Iencoder -Iruntime -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
+	$(CC) -std=c11 -O2 $(ENC_INC) -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
 
 # Novel views of acquired meshes against OSMesa renders of the meshes.
 MESHES ?= ../shared/data/meshes
@@ -104,7 +104,7 @@ bench-view-vs: $(B)/ptlf $(B)/libptlf_encoder.a
 
 # Error budget at the acquisition cameras (no view synthesis).
 $(B)/bench/acq_budget: bench/acq_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
-	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/acq_budget.c \
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/acq_budget.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 
 .PHONY: bench-budget
@@ -114,7 +114,7 @@ bench-budget: $(B)/bench/acq_budget
 # The ceiling of a mesh light field's novel views: each acquisition camera
 # relit against the direct render of that camera (no view synthesis).
 $(B)/bench/mesh_budget: bench/mesh_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
-	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o $@ bench/mesh_budget.c \
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/mesh_budget.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 
 .PHONY: bench-mesh-budget

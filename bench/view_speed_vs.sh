@@ -13,6 +13,8 @@ N=${2:-42}
 CC=${CC:-cc}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# every encoder folder is on the include path (the top Makefile's ENC_INC)
+ENC_INC=$(for d in encoder/*/; do printf -- '-I%s ' "${d%/}"; done)
 LIBS="-lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++ -lpthread"
 LF=$B/bench/speed-$N.ptlf
 if [ ! -s "$LF" ]; then
@@ -28,9 +30,9 @@ for f in runtime/*.c; do
     $CC -std=c99 -O3 -march=native -Iruntime -c "$f" -o "$T/new/$(basename "$f" .c).o"
 done
 # the harness against each runtime's own header (struct layouts differ)
-$CC -std=c11 -O2 -D_GNU_SOURCE -I"$T/old/src/runtime" -Iencoder -o "$T/old/vs" \
+$CC -std=c11 -O2 -D_GNU_SOURCE -I"$T/old/src/runtime" $ENC_INC-o "$T/old/vs" \
     bench/view_speed.c "$B/libptlf_encoder.a" "$T"/old/*.o $LIBS
-$CC -std=c11 -O2 -D_GNU_SOURCE -Iruntime -Iencoder -o "$T/new/vs" \
+$CC -std=c11 -O2 -D_GNU_SOURCE -Iruntime $ENC_INC-o "$T/new/vs" \
     bench/view_speed.c "$B/libptlf_encoder.a" "$T"/new/*.o $LIBS
 for i in 1 2 3; do
     printf '%-10s ' "$REV"; "$T/old/vs" "$LF" --size 512 | sed 's/;.*//'

@@ -1,5 +1,5 @@
 /*
- * fuzz_mesh.c - libFuzzer target for the mesh shim (encoder/mesh.h): the
+ * fuzz_mesh.c - libFuzzer target for the mesh shim (encoder/mesh/mesh.h): the
  * bytes go to a temporary file whose extension comes from the first byte
  * (.drc, .obj, .ply; draco reads by path), then mesh_read_draco and
  * mesh_prepare with UV generation modes from the second byte. Whatever

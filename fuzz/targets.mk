@@ -6,9 +6,9 @@
 
 FUZZ_TARGET_SECONDS ?= 60
 FUZZ_XSAN := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
-FUZZ_XFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Iruntime -Iencoder -Ifuzz
-FUZZ_PARSER_SRC := encoder/hp_ptm.c encoder/ptm_convert.c encoder/quantize.c encoder/diag.c \
-                   encoder/atomic_file.c encoder/writer.c
+FUZZ_XFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror $(ENC_INC) -Ifuzz
+FUZZ_PARSER_SRC := encoder/ptm/hp_ptm.c encoder/ptm/ptm_convert.c encoder/container/quantize.c \
+                   encoder/common/diag.c encoder/container/atomic_file.c encoder/container/writer.c
 FUZZ_XDEPS := $(RT_SRC) $(wildcard runtime/*.h) fuzz/fuzz_common.c fuzz/fuzz_common.h \
               fuzz/targets.mk $(FUZZ_PARSER_SRC)
 
@@ -27,24 +27,24 @@ fuzz_x_src_lp := fuzz/fuzz_parsers.c
 fuzz_x_def_ptm := -DFUZZ_PARSER_PTM
 fuzz_x_def_lp := -DFUZZ_PARSER_LP
 fuzz_x_extra_ptm := $(FUZZ_PARSER_SRC)
-fuzz_x_extra_lp := encoder/lp_file.c
+fuzz_x_extra_lp := encoder/ptm/lp_file.c
 fuzz_x_seeds_render := $(wildcard tests/conformance/valid tests/crashers/render)
 fuzz_x_seeds_ptm := $(wildcard fuzz/corpus-ptm tests/crashers/ptm)
 fuzz_x_seeds_lp := $(wildcard fuzz/corpus-lp tests/crashers/lp)
 fuzz_x_src_mesh := fuzz/fuzz_mesh.c
-fuzz_x_extra_mesh = encoder/acquire_mesh.c encoder/mesh_uv.c encoder/diag.c encoder/mesh_obj_check.c encoder/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
+fuzz_x_extra_mesh = encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/common/diag.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
 fuzz_x_seeds_mesh := $(wildcard fuzz/corpus-mesh tests/crashers/mesh)
 
 # The draco shim is C++: compiled with the matching C++ compiler and the
 # same sanitizers, linked with draco and the C++ runtime.
-$(FUZZ_DIR)/gcc/mesh_draco.o: encoder/mesh_draco.cc encoder/mesh.h
+$(FUZZ_DIR)/gcc/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h
 	@mkdir -p $(dir $@)
-	g++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -Iencoder -c $< -o $@
-$(FUZZ_DIR)/clang/mesh_draco.o $(FUZZ_DIR)/libfuzzer/mesh_draco.o: encoder/mesh_draco.cc encoder/mesh.h
+	g++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr $(ENC_INC) -c $< -o $@
+$(FUZZ_DIR)/clang/mesh_draco.o $(FUZZ_DIR)/libfuzzer/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h
 	@mkdir -p $(dir $@)
-	clang++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -Iencoder -c $< -o $@
+	clang++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr $(ENC_INC) -c $< -o $@
 
-FUZZ_XSRCS := fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/fuzz_mesh.c encoder/lp_file.c encoder/acquire_mesh.c encoder/mesh_uv.c encoder/mesh_obj_check.c encoder/mesh_isolated.c
+FUZZ_XSRCS := fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/fuzz_mesh.c encoder/ptm/lp_file.c encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c
 FUZZ_MESH_LIBS = $(if $(filter mesh,$*),-ldraco -lstdc++)
 
 $(FUZZ_DIR)/gcc/replay-%: $(FUZZ_XDEPS) $(FUZZ_XSRCS) fuzz/replay_main.c $(FUZZ_DIR)/gcc/mesh_draco.o

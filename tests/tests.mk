@@ -7,7 +7,7 @@
 
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BIN := $(UNIT_SRC:tests/unit/%.c=$(B)/tests/%)
-TEST_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O1 -g -Iruntime -Iencoder -Iencoder/cli -Itests/unit
+TEST_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O1 -g $(ENC_INC) -Iencoder/cli -Itests/unit
 TEST_LIBS := $(B)/libptlf_encoder.a $(B)/libptlf.a -lcmocka $(ENC_LIBS)
 
 $(B)/tests/test_%: tests/unit/test_%.c $(wildcard tests/unit/*.h) $(B)/libptlf_encoder.a $(B)/libptlf.a
