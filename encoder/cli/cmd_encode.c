@@ -15,6 +15,7 @@
 #include "diag.h"
 #include "cli_args.h"
 #include "commands.h"
+#include "file_name.h"
 #include "scene_args.h"
 #include "render_mesh.h"
 
@@ -230,9 +231,9 @@ int cmd_encode(int argc, char **argv)
         return 1;
     }
     snprintf(source, sizeof source, "mesh %s (%u vertices, %u triangles, UVs %s); texture %s",
-             src.mesh_path ? src.mesh_path : "builtin torus", m.vertex_count,
+             src.mesh_path ? file_name_of(src.mesh_path) : "builtin torus", m.vertex_count,
              m.triangle_count, m.uv_mode, mat.source);
-    cfg.object = src.mesh_path ? src.mesh_path : "builtin-torus";
+    cfg.object = src.mesh_path ? file_name_of(src.mesh_path) : "builtin-torus";
     cfg.source = source;
     if (!quiet) {
         ps.tty = isatty(2);

@@ -8,13 +8,8 @@
 #include <string.h>
 
 #include "commands.h"
+#include "file_name.h"
 #include "ptm_convert.h"
-
-static const char *basename_of(const char *p)
-{
-    const char *s = strrchr(p, '/');
-    return s ? s + 1 : p;
-}
 
 int cmd_import(int argc, char **argv)
 {
@@ -72,8 +67,8 @@ int cmd_import(int argc, char **argv)
         meta[0].value = (const uint8_t *)"ptlf import";
         meta[0].value_len = strlen("ptlf import");
         meta[1].key = "source";
-        meta[1].value = (const uint8_t *)basename_of(in);
-        meta[1].value_len = strlen(basename_of(in));
+        meta[1].value = (const uint8_t *)file_name_of(in);
+        meta[1].value_len = strlen(file_name_of(in));
         meta[2].key = "x-hp-format";
         meta[2].value = (const uint8_t *)fmt;
         meta[2].value_len = strlen(fmt);

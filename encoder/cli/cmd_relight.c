@@ -15,12 +15,26 @@
 
 
 /* A direction as the runtime's integer light: unit length times 2^24. */
-static int to_light(const double v[3], int32_t l[3])
+/* The light for the runtime: integer components of at most 2^24 as they
+ * are (spec §9.1 normalises any scale, so `--light 1000,-2000,-60000`
+ * relights exactly as a conformance vector's light of those integers),
+ * anything else scaled to length 2^24. */
+static int to_light(const double v[3], int exact, int32_t l[3])
 {
     double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     int i;
     if (!(n > 1e-12))
         return -1;
+    if (exact) {
+        for (i = 0; i < 3; i++)
+            if (v[i] != floor(v[i]) || fabs(v[i]) > 16777216.0)
+                break;
+        if (i == 3) {
+            for (i = 0; i < 3; i++)
+                l[i] = (int32_t)v[i];
+            return 0;
+        }
+    }
     for (i = 0; i < 3; i++)
         l[i] = (int32_t)lround(v[i] / n * 16777216.0);
     return 0;
@@ -32,17 +46,21 @@ typedef struct relight_job {
     ptlf_mode_params mode;
     ptlf_info info;
     int world;
+    int mask;               /* --background given */
+    uint8_t background[3];  /* for pixels whose depth is the sentinel */
 } relight_job;
 
-/* Relight into rgb (w*h*3); background pixels of a camera with depth get
- * a neutral grey so the object stands out. */
+/* Relight into rgb (w*h*3): exactly the bytes of spec §9, in which depth
+ * plays no part, so every conformance CRC can be reproduced from the PNG.
+ * With --background, pixels of a camera with depth that see no surface
+ * (depth 0xFFFF) are painted over. */
 static int render(relight_job *j, const double light[3], uint8_t *rgb)
 {
     ptlf_relight_setup s;
     int32_t l[3], lc[3];
     ptlf_status st;
     size_t px = (size_t)j->cam.width * j->cam.height, i;
-    if (to_light(light, l) != 0)
+    if (to_light(light, !j->world, l) != 0)
         return -1;
     if (j->world) {
         int32_t q16[3] = {l[0] >> 8, l[1] >> 8, l[2] >> 8};
@@ -60,11 +78,11 @@ static int render(relight_job *j, const double light[3], uint8_t *rgb)
         fprintf(stderr, "ptlf relight: %s\n", ptlf_status_message(st));
         return -1;
     }
-    if (j->planes.depth_le)
+    if (j->mask && j->planes.depth_le)
         for (i = 0; i < px; i++)
             if (j->planes.depth_le[2 * i] == 0xff &&
                 j->planes.depth_le[2 * i + 1] == 0xff)
-                rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = 40;
+                memcpy(rgb + 3 * i, j->background, 3);
     return 0;
 }
 
@@ -73,7 +91,11 @@ static int usage(void)
     fprintf(stderr,
             "usage: ptlf relight FILE (--light X,Y,Z | --light-sweep N) -o OUT.png\n"
             "       [--camera N] [--world] [--mode default|diffuse-gain|specular|normals]\n"
-            "       [--gain G] [--kd KD] [--ks KS] [--exponent E]\n");
+            "       [--gain G] [--kd KD] [--ks KS] [--exponent E]\n"
+            "       [--background R,G,B]\n"
+            "Writes the relit pixels exactly as spec section 9 defines them; a\n"
+            "light field's background pixels (depth 0xFFFF) are relit like any\n"
+            "other unless --background paints them in that colour.\n");
     return 2;
 }
 
@@ -113,7 +135,11 @@ int cmd_relight(int argc, char **argv)
         i++;
         if (!strcmp(a, "-o"))
             out = v;
-        else if (!strcmp(a, "--light")) {
+        else if (!strcmp(a, "--background")) {
+            if (cli_parse_rgb("relight", a, v, j.background))
+                return 2;
+            j.mask = 1;
+        } else if (!strcmp(a, "--light")) {
             if (parse_vec3(v, light) != 0 ||
                 sqrt(light[0] * light[0] + light[1] * light[1] +
                      light[2] * light[2]) < 1e-9) {

@@ -37,7 +37,7 @@ static void usage(FILE *f)
             "  --light X,Y,Z       direction towards the light (default 1,1,1)\n"
             "  --size WxH | N      image size (default 512x512)\n"
             "  --background R,G,B  colour of pixels that see no surface\n"
-            "                      (default black, like a full shadow)\n"
+            "                      (default 40,40,40, the same as ptlf view)\n"
             "  --uv MODE           generate UVs: spherical, cylindrical, box\n"
             "                      (needed for meshes without UVs)\n"
             "  --force-uv          generate UVs even if the mesh has some\n"

@@ -23,7 +23,8 @@ static int usage(void)
     fprintf(stderr,
             "usage: ptlf view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png\n"
             "       [--target X,Y,Z] [--up X,Y,Z] [--fov DEG] [--size WxH]\n"
-            "       [--background R,G,B]\n"
+            "       [--background R,G,B]  (pixels that see no surface; default\n"
+            "       40,40,40, the same as ptlf render-mesh)\n"
             "       [--turntable N | --light-orbit N]  (OUT gets -NNN.png frames and a\n"
             "       contact sheet OUT)  [--gif ANIM.gif] [--slots N]\n");
     return 2;

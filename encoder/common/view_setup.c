@@ -18,7 +18,8 @@ void view_params_default(view_params *v)
     v->light[2] = 0.7;
     v->fov_deg = 40;
     v->width = v->height = 256;
-    v->background[0] = v->background[1] = v->background[2] = 40;
+    v->background[0] = v->background[1] = v->background[2] =
+        VIEW_BACKGROUND_DEFAULT;
 }
 
 void view_rotate_y(const double p[3], double a, double out[3])

@@ -8,6 +8,12 @@
 #include <stddef.h>
 #include "ptlf.h"
 
+/* The one default background of `ptlf view` and `ptlf render-mesh`, and
+ * so of every light field view and its ground truth: dark grey, so that the
+ * two compare pixel for pixel as they are, and black shadows stay apart
+ * from the background. */
+#define VIEW_BACKGROUND_DEFAULT 40
+
 typedef struct view_params {
     double eye[3], target[3], up[3], light[3];
     double fov_deg;
@@ -16,7 +22,7 @@ typedef struct view_params {
 } view_params;
 
 /* eye (0, 0.4, 3.2) looking at the origin, light (0.4, 0.6, 0.7), 40
- * degrees, 256x256, dark grey background. */
+ * degrees, 256x256, background VIEW_BACKGROUND_DEFAULT grey. */
 void view_params_default(view_params *v);
 /* Rotate p about the y axis by angle (radians) into out. */
 void view_rotate_y(const double p[3], double angle, double out[3]);

@@ -5,6 +5,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "material.h"
 #include "diag.h"
+#include "file_name.h"
 
 #include <errno.h>
 #include <pthread.h>
@@ -102,7 +103,8 @@ int material_load(const char *path, material *m, char *err, size_t cap)
             return -1;
         }
         ptm2d_free(&p);
-        snprintf(m->source, sizeof m->source, "%s (HP PTM, %ux%u)", path,
+        snprintf(m->source, sizeof m->source, "%s (HP PTM, %ux%u)",
+                 file_name_of(path),
                  m->width, m->height);
         return 0;
     }
@@ -126,7 +128,8 @@ int material_load(const char *path, material *m, char *err, size_t cap)
             return -1;
         }
         ptm2d_free(&p);
-        snprintf(m->source, sizeof m->source, "%s (PTM_2D, %ux%u)", path,
+        snprintf(m->source, sizeof m->source, "%s (PTM_2D, %ux%u)",
+                 file_name_of(path),
                  m->width, m->height);
         return 0;
     }

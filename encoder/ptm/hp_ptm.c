@@ -212,6 +212,12 @@ static int parse_jpeg_payload(cursor *c, hp_ptm *p, int nplanes, char *err,
         }
         pos[k + 1] = pos[k] + (size_t)sizes[k] + (size_t)side[k];
     }
+    if (pos[nplanes] != c->n) {
+        msg(err, cap, "JPEG payload is %zu bytes, but the header's plane "
+                      "and side-info sizes add up to %zu",
+            c->n - pos[0], pos[nplanes] - pos[0]);
+        return -1;
+    }
     for (k = 0; k < nplanes; k++) {
         int s = seq[k];
         uint8_t *dst = p->planes + (size_t)s * plane;
@@ -324,10 +330,14 @@ int hp_ptm_parse(const uint8_t *data, size_t size, hp_ptm *p, char *err,
             goto fail;
         }
         need = plane * (size_t)nplanes;
-        if (c.n - c.pos < need) {
-            msg(err, cap, "payload truncated: %zu bytes, the header "
-                          "promises %zu",
-                c.n - c.pos, need);
+        /* Exactly: a header whose size disagrees with its payload (an
+         * edited width, a file cut or glued to another) would otherwise
+         * import as a sheared image. */
+        if (c.n - c.pos != need) {
+            msg(err, cap, "payload is %zu bytes, but the header's %ux%u "
+                          "%s implies %zu (%u bytes per pixel)",
+                c.n - c.pos, p->width, p->height, p->format, need,
+                (unsigned)nplanes);
             goto fail;
         }
         s = c.p + c.pos;

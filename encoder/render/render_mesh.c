@@ -3,6 +3,7 @@
  */
 #include "render_mesh.h"
 #include "diag.h"
+#include "view_setup.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -50,6 +51,9 @@ void render_mesh_defaults(render_mesh_params *p)
     p->fov_deg = 40;
     p->width = p->height = 512;
     p->light[0] = p->light[1] = p->light[2] = 1;
+    p->has_background = 1; /* the same background as `ptlf view` */
+    p->background[0] = p->background[1] = p->background[2] =
+        VIEW_BACKGROUND_DEFAULT;
     gl_ptm_options_default(&p->gl);
 }
 

@@ -46,13 +46,14 @@ typedef struct render_mesh_params {
     gl_ptm_options gl;
     int threads; /* llvmpipe threads for the first context (0: default) */
     /* 1: pixels that see no surface get `background` (else black, which
-     * cannot be told from a shadow) */
+     * cannot be told from a shadow); the defaults set it, with the grey
+     * of `ptlf view` (VIEW_BACKGROUND_DEFAULT) */
     int has_background;
     uint8_t background[3];
 } render_mesh_params;
 
 /* eye (0, 0, 3), target 0, up (0, 1, 0), fov 40, 512x512, light (1, 1, 1),
- * gl_ptm_options_default. */
+ * background VIEW_BACKGROUND_DEFAULT grey, gl_ptm_options_default. */
 void render_mesh_defaults(render_mesh_params *p);
 
 /* A context with mesh and material uploaded, for many renders. */
