@@ -134,7 +134,7 @@ def zstd_compress(data, level=19, check=False, stream_size=True):
 def zstd_decompress(data):
     """Decode with the zstd tool; returns bytes or None on failure. The
     content checksum is not checked here (--no-check): the reference checker
-    verifies it itself with xxh64 (zstd_content_check)."""
+    verifies it itself with xxh64 (zstd_step2)."""
     r = subprocess.run([ZSTD, "-d", "-q", "-c", "--no-check"], input=bytes(data),
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     if r.returncode != 0:
@@ -324,44 +324,96 @@ def zblock(btype, content, last, rle_size=None):
     return (((bsize << 3) | (btype << 1) | (1 if last else 0))).to_bytes(3, "little") + content
 
 
-def zstd_frame_check(stored, raw_length):
-    """Spec section 7 frame rules, in the order header, extent, block
-    content. Returns None or ('R28'|'R29', reason). The content checks here
-    (reserved block type, Block_Size over Block_Maximum_Size) come before the
-    caller decodes; the content checksum is checked by zstd_content_check."""
+def zstd_step1(stored, raw_length):
+    """Spec section 7 step 1 (R28, PTLF_E_ZSTD_FRAME): the header rules, then
+    the block walk W1-W5 (zstd_parse walks every block header first, a
+    reserved-type block with its Block_Size as length). Returns (reject or
+    None, parsed frame or None). Nothing here looks inside a block."""
     try:
         f = zstd_parse(stored)
     except ZFrameError as e:
-        return ("R28", str(e))
+        return ("R28", str(e)), None
     if f["fcs"] is None:
-        return ("R28", "no Frame_Content_Size")
+        return ("R28", "no Frame_Content_Size"), f
     if f["dictid"] != 0:
-        return ("R28", "dictionary")
+        return ("R28", "dictionary"), f
     if f["window"] > (1 << 23):
-        return ("R28", "window too large")
+        return ("R28", "window too large"), f
     if f["fcs"] != raw_length:
-        return ("R28", "content size differs from raw_length")
-    if f["extent_error"]:
-        return ("R28", f["extent_error"])
-    if f["end"] != len(stored):
-        return ("R28", "frame does not end at stored_length")
+        return ("R28", "content size differs from raw_length"), f
+    if f["extent_error"]:                   # W1, W2, W4: cut short
+        return ("R28", f["extent_error"]), f
+    if f["end"] != len(stored):             # W5: bytes left over
+        return ("R28", "frame does not end at stored_length"), f
+    return None, f
+
+
+_prefix_cache = {}
+
+
+def zstd_prefix_length(stored, f, k):
+    """Decoded length of the frame's blocks 0..k (the oracle for the size of a
+    compressed block): those blocks, block k marked last, behind a header
+    with no content size, no checksum and a 2^23 window, decoded by the zstd
+    tool. None when it fails to decode."""
+    key = (bytes(stored), k)
+    if key not in _prefix_cache:
+        end = f["blocks"][k + 1][2] if k + 1 < len(f["blocks"]) else f["blocks_end"]
+        blocks = bytearray(stored[f["hdr_end"]:end])
+        blocks[f["blocks"][k][2] - f["hdr_end"]] |= 1     # Last_Block
+        fr = struct.pack("<IBB", ZMAGIC, 0x00, 0x68) + bytes(blocks)
+        d = zstd_decompress(fr)
+        _prefix_cache[key] = None if d is None else len(d)
+    return _prefix_cache[key]
+
+
+def zstd_step2(stored, raw_length, f):
+    """Spec section 7 step 2 (R29, PTLF_E_ZSTD_DATA), for a frame that passed
+    step 1, in frame order: reserved block type; Block_Size over
+    Block_Maximum_Size = min(Window_Size, 131072) (an RLE block's Block_Size
+    is its regenerated size); a compressed block that fails to decode, whose
+    decompressed size is over Block_Maximum_Size or not greater than its
+    Block_Size; content beyond raw_length; a total other than raw_length; a
+    wrong content checksum. Returns (reject or None, content or None)."""
     bmax = min(f["window"], 1 << 17)
-    for btype, bsize, _ in f["blocks"]:
+    total = 0
+    for k, (btype, bsize, _) in enumerate(f["blocks"]):
         if btype == 3:
-            return ("R29", "reserved block type")
+            return ("R29", "reserved block type"), None
         if bsize > bmax:
-            return ("R29", "Block_Size over Block_Maximum_Size")
-    return None
-
-
-def zstd_content_check(stored, content):
-    """R29 for a decoded frame: content checksum (when present)."""
-    f = zstd_parse(stored)
+            return ("R29", "Block_Size over Block_Maximum_Size"), None
+        if btype == 2:
+            n = zstd_prefix_length(stored, f, k)
+            if n is None:
+                return ("R29", "compressed block fails to decode"), None
+            n -= total
+            if n > bmax:
+                return ("R29", "compressed block decompresses over Block_Maximum_Size"), None
+            if n <= bsize:
+                return ("R29", "compressed block not smaller than its content"), None
+        else:
+            n = bsize
+        total += n
+        if total > raw_length:
+            return ("R29", "content beyond raw_length"), None
+    if total != raw_length:
+        return ("R29", "blocks decode to a length other than raw_length"), None
+    d = zstd_decompress(stored)
+    if d is None or len(d) != raw_length:
+        return ("R29", "zstd data"), None
     if f["checksum"]:
         want = int.from_bytes(f["checksum_bytes"], "little")
-        if xxh64(content) & 0xFFFFFFFF != want:
-            return ("R29", "content checksum")
-    return None
+        if xxh64(d) & 0xFFFFFFFF != want:
+            return ("R29", "content checksum"), None
+    return None, d
+
+
+def zstd_frame_check(stored, raw_length):
+    """Both steps of section 7; None or ('R28'|'R29', reason)."""
+    r, f = zstd_step1(stored, raw_length)
+    if r:
+        return r
+    return zstd_step2(stored, raw_length, f)[0]
 
 
 def zstd_assert_legal(stored, raw_length):
@@ -372,7 +424,6 @@ def zstd_assert_legal(stored, raw_length):
     assert len(stored) <= raw_length + raw_length // 256 + 1024
     d = zstd_decompress(stored)
     assert d is not None and len(d) == raw_length
-    assert zstd_content_check(stored, d) is None
 
 # ---------------------------------------------------------------------------
 # filters
@@ -602,8 +653,9 @@ def c5_ok(scales, biases):
     return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
 
 
-def check_file(data):
-    """Returns a dict describing the decoded file, or raises Reject."""
+def open_file(data):
+    """spec section 10 phases A-C (open): returns the opened file's context,
+    or raises Reject"""
     # Phase A
     if len(data) < 64:
         raise Reject("R1", "short")
@@ -742,12 +794,15 @@ def check_file(data):
     if len(lb) < 8:
         raise Reject("R23", "LGHT short")
     tau, lres, nl = struct.unpack_from("<HHI", lb, 0)
+    # L0: light_count <= 65536, and raw_length = 8 + 8*light_count computed
+    # without overflow (Python integers do not wrap; a 32-bit sum would for
+    # light_count >= 2^29 - 1)
+    if nl > 65536:
+        raise Reject("R23", "L0 light_count over 65536")
     if len(lb) != 8 + 8 * nl:
-        raise Reject("R23", "LGHT length")
+        raise Reject("R23", "L0 raw_length != 8 + 8*light_count")
     if lres:
         raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
-    if nl > 65536:
-        raise Reject("R23", "light_count")
     if tau >= 16384 or (profile == PTM_2D and tau != 0):
         raise Reject("R23", "L1 tau")
     lights = []
@@ -816,42 +871,98 @@ def check_file(data):
                 raise Reject("R26", "plane length")
         elif e["filter"] == 1 and e["raw_length"] % c["width"]:
             raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
-    # Phase D
+    return dict(data=data, profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam,
+                nch=nch, fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
+                ents=ents)
+
+
+def _chunk(ctx, e):
+    return ctx["data"][e["offset"]:e["offset"] + e["stored_length"]]
+
+
+def chunk_r27(ctx, e):
+    if crc32c(_chunk(ctx, e)) != e["crc"]:
+        raise Reject("R27", "chunk crc")
+
+
+def chunk_r28(ctx, e):
+    if e["codec"] == 1:
+        r, _ = zstd_step1(_chunk(ctx, e), e["raw_length"])
+        if r:
+            raise Reject(r[0], r[1])
+
+
+def chunk_r29(ctx, e):
+    """decode one per-camera chunk that passed R28: returns its raw bytes"""
+    s = _chunk(ctx, e)
+    if e["codec"] == 1:
+        _, f = zstd_step1(s, e["raw_length"])
+        r, d = zstd_step2(s, e["raw_length"], f)
+        if r:
+            raise Reject(r[0], r[1])
+    else:
+        d = s
+    if e["filter"] == 1:
+        w = ctx["cams"][e["camera"]]["width"]
+        ss = 2 if e["type"] == fourcc(b"DPTH") else 1
+        assert len(d) % (w * ss) == 0   # R26 (and R29: decoded length = raw_length)
+        d = row_undelta(d, w, ss)
+    return d
+
+
+def per_camera(ctx):
+    return [e for e in ctx["ents"] if e["camera"] != GLOBAL]
+
+
+def decode_all(ctx):
+    """stage decode: every per-camera chunk in index order, each with R27,
+    R28 and R29 in that order (spec section 10, phase D)"""
     planes = {}
-    for e in ents:
-        if e["camera"] == GLOBAL:
-            continue
-        tb = e["type"].to_bytes(4, "little")
-        s = chunk(e)
-        if crc32c(s) != e["crc"]:
-            raise Reject("R27", "chunk crc")
-        if e["codec"] == 1:
-            r = zstd_frame_check(s, e["raw_length"])
-            if r:
-                raise Reject(r[0], r[1])
-            d = zstd_decompress(s)
-            if d is None or len(d) != e["raw_length"]:
-                raise Reject("R29", "zstd data")
-            r = zstd_content_check(s, d)
-            if r:
-                raise Reject(r[0], r[1])
-        else:
-            d = s
-        if e["filter"] == 1:
-            w = cams[e["camera"]]["width"]
-            ss = 2 if tb == b"DPTH" else 1
-            assert len(d) % (w * ss) == 0   # R26 (and R29: decoded length = raw_length)
-            d = row_undelta(d, w, ss)
-        planes[(e["camera"], tb)] = d
-    # Phase E
+    for e in per_camera(ctx):
+        chunk_r27(ctx, e)
+        chunk_r28(ctx, e)
+        planes[(e["camera"], e["type"].to_bytes(4, "little"))] = chunk_r29(ctx, e)
+    return planes
+
+
+def padding_r30(ctx):
+    data, ents, nch = ctx["data"], ctx["ents"], ctx["nch"]
     ends = [align64(64 + 40 * nch)] + [e["offset"] for e in ents]
     starts = [64 + 40 * nch] + [e["offset"] + e["stored_length"] for e in ents]
     for a, b in zip(starts, ends[1:]):
         if any(data[a:b]):
             raise Reject("R30", "padding")
-    return dict(profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam, nch=nch,
-                fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
-                planes=planes, ents=ents)
+
+
+def verify_all(ctx):
+    """verify's three passes of spec section 10 on an opened file: (1) R27
+    then R28 per chunk, entry by entry in index order; (2) R30 in file order;
+    (3) R29, every per-camera chunk decoded in index order"""
+    for e in per_camera(ctx):
+        chunk_r27(ctx, e)
+        chunk_r28(ctx, e)
+    padding_r30(ctx)
+    for e in per_camera(ctx):
+        chunk_r29(ctx, e)
+
+
+def check_file(data):
+    """open, decode every per-camera chunk, verify: returns a dict describing
+    the decoded file, or raises Reject (the first of the three stages to
+    fail)"""
+    ctx = open_file(data)
+    ctx["planes"] = decode_all(ctx)
+    verify_all(ctx)
+    return ctx
+
+
+def verify_status(data):
+    """the status verify gives (None for success); verify opens the file first"""
+    try:
+        verify_all(open_file(data))
+    except Reject as r:
+        return r.status
+    return None
 
 # ---------------------------------------------------------------------------
 # relight (spec section 9), integer and float64
@@ -1732,8 +1843,12 @@ def invalid_vectors():
     Z = bad_frame_mutations()
     V = []
 
-    def add(name, rule, desc, data, status=None):
-        V.append((name, rule, status or STATUS[rule], desc, data))
+    def add(name, rule, desc, data, status=None, why=None, verify=None):
+        """why: a substring the checker's reason must contain (the clause
+        the vector is for); verify: the status verify gives when it differs
+        from status (the two-fault ordering vectors of section 10)"""
+        V.append(dict(name=name, rule=rule, status=status or STATUS[rule], desc=desc, mk=data,
+                      why=why, verify=verify))
 
     add("r01_empty", "R1", "empty file", lambda: b"")
     add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
@@ -2069,10 +2184,11 @@ def generate(outdir):
             f.write(exp)
         table.append(("valid/" + name, "valid", desc, len(data)))
     names = set()
-    for name, rule, status, desc, mk in invalid_vectors():
+    for v in invalid_vectors():
+        name, rule, status, desc = v["name"], v["rule"], v["status"], v["desc"]
         assert name not in names, name
         names.add(name)
-        data = mk()
+        data = v["mk"]()
         stage = stage_of(rule)
         try:
             check_file(data)
@@ -2080,12 +2196,23 @@ def generate(outdir):
         except Reject as r:
             got = (r.rule, r.status, stage_of(r.rule) if r.rule.startswith("R") else "?")
             assert got == (rule, status, stage), (name, got, (rule, status, stage), r.why)
+            assert v["why"] is None or v["why"] in r.why, (name, r.why, v["why"])
+        # verify (section 10's three passes) gives the same status unless the
+        # vector says otherwise; only a decode-stage vector can differ
+        vs = verify_status(data)
+        assert vs == (v["verify"] or status), (name, vs, v["verify"] or status)
+        assert v["verify"] is None or (stage == "decode" and v["verify"] != status), name
         with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
             f.write("# %s: %s\nexpect invalid\nrule %s\nstatus %s\nstage %s\n" %
                     (name, desc, rule, status, stage))
-        table.append(("invalid/" + name, "%s %s (%s)" % (rule, status, stage), desc, len(data)))
+            if v["verify"]:
+                f.write("verify_status %s\n" % v["verify"])
+        ex = "%s %s (%s)" % (rule, status, stage)
+        if v["verify"]:
+            ex += "; verify %s" % v["verify"]
+        table.append(("invalid/" + name, ex, desc, len(data)))
     return table
 
 
