@@ -324,6 +324,35 @@ def zblock(btype, content, last, rle_size=None):
     return (((bsize << 3) | (btype << 1) | (1 if last else 0))).to_bytes(3, "little") + content
 
 
+def raw_literals(data):
+    """Literals_Section of Literals_Block_Type Raw (RFC 8878 3.1.1.3.1.1)"""
+    n = len(data)
+    if n < 32:
+        h = bytes([n << 3])                                  # Size_Format 00, 5-bit size
+    elif n < 4096:
+        h = ((n << 4) | (1 << 2)).to_bytes(2, "little")     # Size_Format 01, 12 bits
+    else:
+        h = ((n << 4) | (3 << 2)).to_bytes(3, "little")     # Size_Format 11, 20 bits
+    return h + bytes(data)
+
+
+def rle_literals(byte, n):
+    """Literals_Section of Literals_Block_Type RLE: byte repeated n times"""
+    if n < 32:
+        h = bytes([(n << 3) | 1])
+    elif n < 4096:
+        h = ((n << 4) | (1 << 2) | 1).to_bytes(2, "little")
+    else:
+        h = ((n << 4) | (3 << 2) | 1).to_bytes(3, "little")
+    return h + bytes([byte])
+
+
+def literals_only_block(literals, last):
+    """a Compressed_Block of a literals section and Number_of_Sequences 0:
+    it decodes to the literals"""
+    return zblock(2, literals + b"\x00", last)
+
+
 def zstd_step1(stored, raw_length):
     """Spec section 7 step 1 (R28, PTLF_E_ZSTD_FRAME): the header rules, then
     the block walk W1-W5 (zstd_parse walks every block header first, a
@@ -1517,6 +1546,77 @@ def v_zstd_frames():
                "FHD unused bit set (camera 2 LUMF)")
 
 
+def big_ptm2d(seed):
+    """PTM_2D 3x7282: a LUMF plane of 131076 bytes (4 more than 128 KiB) and a
+    CHRM plane of 65538; the codes follow a pattern (cheap to store in git)"""
+    w, h = 3, 7282
+    m = ptm2d_model(1, 1, seed, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    c = m["cams"][0]
+    c["width"], c["height"] = w, h
+    n = w * h
+    lumf = bytearray(6 * n)
+    chrm = bytearray(3 * n)
+    for p in range(n):
+        i, j = p % w, p // w
+        for k in range(6):
+            lumf[k * n + p] = (96 + 23 * k + 37 * i + (5 * j) % 61 + (j // 61) % 7) & 0xFF
+        for k in range(3):
+            chrm[k * n + p] = 40 + (11 * k + 29 * i + (3 * j) % 150) % 200
+    c["planes"] = {b"LUMF": bytes(lumf), b"CHRM": bytes(chrm)}
+    assert len(lumf) == 131076 and len(chrm) == 65538
+    return m
+
+
+def blocks_at_1k_limits(n):
+    """content and blocks of n bytes for a 1 KiB window (Block_Maximum_Size
+    1024), each block kind at its limit: a compressed block decoding to one
+    byte more than its Block_Size (RLE literals of 4, Block_Size 3), a raw
+    block of 1024, an RLE block of 1024, a compressed block decoding to 1024
+    (RLE literals, Block_Size 4), then RLE blocks of 1024 and a shorter last
+    one"""
+    content, blocks = bytearray(), bytearray()
+
+    def put(b, data):
+        blocks.extend(b)
+        content.extend(data)
+    put(literals_only_block(rle_literals(77, 4), False), bytes([77]) * 4)
+    raw = bytes(40 + (7 * i) % 200 for i in range(1024))
+    put(zblock(0, raw, False), raw)
+    put(zblock(1, bytes([150]), False, rle_size=1024), bytes([150]) * 1024)
+    put(literals_only_block(rle_literals(201, 1024), False), bytes([201]) * 1024)
+    k = 0
+    while len(content) < n:
+        size = min(1024, n - len(content))
+        v = 40 + (37 * k) % 200
+        put(zblock(1, bytes([v]), len(content) + size == n, rle_size=size), bytes([v]) * size)
+        k += 1
+    return bytes(content), bytes(blocks)
+
+
+def v_zstd_block_limits():
+    m = big_ptm2d(0x100E)
+    c = m["cams"][0]
+    lumf = c["planes"][b"LUMF"]
+    # LUMF: single-segment, Window_Size = 131076, Block_Maximum_Size 131072:
+    # a raw block of exactly 131072 bytes, then one of 4
+    fr = zstd_frame(zblock(0, lumf[:131072], False) + zblock(0, lumf[131072:], True), len(lumf),
+                    fcs_size=4)
+    # CHRM: 1 KiB window (Window_Descriptor 0x00), every block at a limit, checksum
+    chrm, blocks = blocks_at_1k_limits(len(c["planes"][b"CHRM"]))
+    c["planes"][b"CHRM"] = chrm
+    fc = zstd_frame(blocks, len(chrm), single=False, wdesc=0x00, fcs_size=4,
+                    checksum_bytes=struct.pack("<I", xxh64(chrm) & 0xFFFFFFFF))
+    for f, raw in ((fr, lumf), (fc, chrm)):
+        zstd_assert_legal(f, len(raw))
+        assert zstd_decompress(f) == raw
+    c["frames"] = {b"LUMF": fr, b"CHRM": fc}
+    m["subset_only"] = True
+    return m, ("zstd blocks at their size limits (spec 1.0.1 section 7): PTM_2D 3x7282; LUMF single-segment "
+               "(window 131076) with a raw block of exactly 131072 bytes (Block_Maximum_Size = 128 KiB) and one "
+               "of 4; CHRM in a 1 KiB window: raw and RLE blocks of exactly 1024, a compressed block decoding "
+               "to 1024 and one decoding to Block_Size + 1, content checksum")
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1531,6 +1631,7 @@ VALID = [
     ("v11_lf_mixed_sizes", v_lf_mixed),
     ("v12_lf_blend_band", v_lf_blend),
     ("v13_zstd_frame_variants", v_zstd_frames),
+    ("v14_zstd_block_limits", v_zstd_block_limits),
 ]
 
 
@@ -1631,12 +1732,26 @@ def _LFN():
                     lights=[(0, 0, 16384, 1), (16384, 0, 0, 1)])
 
 
+def _P25():
+    # PTM_2D 25x10, LUMF (1500 bytes: 400 varied, then 1100 bytes of 0x80) and
+    # CHRM zstd: the base of the block-size vectors
+    m = ptm2d_model(25, 10, 0x3007, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    c = m["cams"][0]
+    c["planes"][b"LUMF"] = c["planes"][b"LUMF"][:400] + bytes([0x80]) * 1100
+    return m
+
+
+def _P131():
+    return big_ptm2d(0x3008)
+
+
 _BASES = {}
 
 
 def base(name):
     if name not in _BASES:
-        _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN}[name]()
+        _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN, "P25": _P25,
+                        "P131": _P131}[name]()
     return copy.deepcopy(_BASES[name])
 
 
@@ -1805,6 +1920,37 @@ def short_frame(raw):
 def long_frame(raw):
     f = zstd_parse(zstd_compress(raw + b"\x00"))
     return zstd_frame(f["block_bytes"], len(raw))
+
+
+W1K = dict(single=False, wdesc=0x00, fcs_size=2)   # Window_Size 1 KiB: Block_Maximum_Size 1024
+
+
+def lumf25(make):
+    """a frame for the P25 LUMF (1500 bytes: raw[400:] is 1100 bytes of 0x80)"""
+    def mk(raw):
+        assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+        return make(raw)
+    return mk
+
+
+def set_block_size(k, delta):
+    """change the Block_Size field of block k of a frame by delta (one change)"""
+    def fn(fr):
+        f = zstd_parse(fr)
+        pos = f["blocks"][k][2]
+        bh = int.from_bytes(fr[pos:pos + 3], "little")
+        bh = (bh & 7) | (((bh >> 3) + delta) << 3)
+        return fr[:pos] + bh.to_bytes(3, "little") + fr[pos + 3:]
+    return fn
+
+
+def two_raw(raw):
+    return zstd_frame(zblock(0, raw[:400], False) + zblock(0, raw[400:], True), len(raw))
+
+
+def raw_rle(raw, **kw):
+    return zstd_frame(zblock(0, raw[:400], False) + zblock(1, raw[400:401], True, rle_size=1100),
+                      len(raw), **kw)
 
 
 def window_frame(wdesc):
@@ -2068,6 +2214,14 @@ def invalid_vectors():
         lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1, 1)])), "PTLF_E_RESERVED")
     add("r23_lght_reserved", "R23", "LGHT reserved u16 = 1",
         lambda: B("P2", mut=lambda m: m.update(lght_res=1)), "PTLF_E_RESERVED")
+    assert (8 + 8 * (2 ** 29 + 1)) & 0xFFFFFFFF == 16
+    add("r23_light_count_wraps_32bit", "R23",
+        "light_count 2^29+1 with raw_length 16 (one record): 8 + 8*light_count wraps to 16 in 32 bits (L0)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1)], light_count=2 ** 29 + 1)),
+        why="L0 light_count")
+    add("r23_light_count_65537", "R23",
+        "light_count 65537 with 65537 legal records, raw_length 524304 = 8 + 8*65537 (L0: light_count <= 65536)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1)] * 65537)), why="L0 light_count")
 
     def tris(t, count=None):
         def fn(m):
@@ -2160,6 +2314,111 @@ def invalid_vectors():
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["bad_checksum"])))
     add("r29_decodes_long", "R29", "LUMF frame with content size raw_length whose blocks give raw_length+1 bytes",
         lambda: B("P2Z", mut=set_frame(b"LUMF", long_frame)))
+
+    # spec 1.0.1 section 7 step 2: Block_Maximum_Size = min(Window_Size, 131072)
+    add("r29_raw_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window (Window_Descriptor 0x00, not single-segment, content size 1500) "
+        "whose one raw block holds 1500 bytes (Block_Maximum_Size 1024; libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(zblock(0, raw, True), 1500, **W1K)))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_rle_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window: a raw block of 400 bytes, then an RLE block of 1100 regenerated "
+        "bytes (its Block_Size, over Block_Maximum_Size 1024, though it stores 1 byte; libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: raw_rle(raw, **W1K)))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_raw_block_over_128k", "R29",
+        "PTM_2D 3x7282: single-segment LUMF frame (window 131076) whose one raw block holds all 131076 bytes, "
+        "over the absolute Block_Maximum_Size 131072",
+        lambda: B("P131", mut=set_frame(b"LUMF", lambda raw: zstd_frame(zblock(0, raw, True), len(raw), fcs_size=4))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_compressed_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window: a raw block of 400, then a compressed block of Block_Size 4 "
+        "(RLE literals section of 1100 bytes, 0 sequences) that decompresses to 1100 > 1024",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 1100), True), 1500, **W1K)))),
+        why="decompresses over Block_Maximum_Size")
+    add("r29_compressed_block_not_smaller", "R29",
+        "LUMF single-segment frame: a compressed block of a raw literals section of 400 bytes and 0 "
+        "sequences (Block_Size 403 for 400 bytes), then an RLE block of 1100 (libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            literals_only_block(raw_literals(raw[:400]), False) + zblock(1, b"\x80", True, rle_size=1100),
+            1500)))),
+        why="not smaller")
+    add("r29_compressed_block_equal_size", "R29",
+        "LUMF single-segment frame: raw block of 400, a compressed block of Block_Size 3 decoding to 3 bytes "
+        "(RLE literals, 0 sequences: not greater than its Block_Size), RLE block of 1097",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
+            zblock(1, b"\x80", True, rle_size=1097), 1500)))),
+        why="not smaller")
+    # the walk (step 1) after a changed Block_Size
+    add("r28_block_size_last_minus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1099: the walk ends one byte "
+        "before stored_length (W5), though the blocks would also decode to 1499 bytes",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, -1)(two_raw(raw))))),
+        why="does not end at stored_length")
+    add("r28_block_size_last_plus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1101: the block does not fit "
+        "before stored_length (W2)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, 1)(two_raw(raw))))),
+        why="truncated block")
+    add("r28_block_size_first_minus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose first Block_Size reads 399: the walk reads its next "
+        "block header from the last content byte and the real header, a raw block too long to fit (W2)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(0, -1)(two_raw(raw))))),
+        why="truncated block")
+    add("r29_rle_block_size_minus_1", "R29",
+        "LUMF frame of a raw block of 400 and an RLE block whose Block_Size reads 1099: the walk is unchanged "
+        "(an RLE block stores 1 byte), the blocks decode to 1499 bytes for raw_length 1500",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, -1)(raw_rle(raw))))),
+        why="other than raw_length")
+    # two faults in one frame: every step-1 fault before any step-2 fault
+    add("r28_order_reserved_then_trailing", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame whose first block has the reserved Block_Type 3 "
+        "(step 2), followed after its last block by 2 bytes (W5, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(3, raw[:400], False) + zblock(1, b"\x80", True, rle_size=1100), 1500) + b"\x00\x00"))),
+        why="does not end at stored_length")
+    add("r28_order_corrupt_then_cut", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame whose first block is a corrupt compressed block (raw "
+        "literals claim 5 bytes, it holds 2; step 2) and whose last raw block is cut 1 byte short (W2, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(2, bytes([5 << 3, 0x41, 0x42]), False) + zblock(0, raw[:400], True), 1500)[:-1]))),
+        why="truncated block")
+    add("r28_order_oversized_then_checksum_cut", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame with a 1 KiB window whose RLE block of 1100 is oversized "
+        "(step 2) and whose Content_Checksum has 2 of its 4 bytes (W4, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: raw_rle(
+            raw, checksum_bytes=struct.pack("<I", xxh64(raw) & 0xFFFFFFFF), **W1K)[:-2]))),
+        why="truncated checksum")
+    # two faults in two places: decode (chunk by chunk) and verify (three passes) differ
+    add("r29_order_verify_padding", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF frame with a corrupt compressed block (decode: "
+        "PTLF_E_ZSTD_DATA) and the padding byte after LUMF = 0x01 (verify: R30 before R29)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", lit_overrun), post=lambda d: patch(
+            next(e["offset"] + e["stored_length"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")),
+            b"\x01")(d)),
+        why="fails to decode", verify="PTLF_E_PADDING")
+    add("r29_order_verify_chunk_crc", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF (chunk 2) frame with a corrupt compressed block and CHRM "
+        "(chunk 3) index crc wrong: decode stops at LUMF (PTLF_E_ZSTD_DATA), verify's pass 1 finds R27 first",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", lit_overrun),
+                  ents=lambda es: es[-1].update(crc=crc32c(es[-1]["stored"]) ^ 0x40)),
+        why="fails to decode", verify="PTLF_E_CHUNK_CRC")
+    add("r29_order_verify_frame", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF (chunk 2) frame with a corrupt compressed block and CHRM "
+        "(chunk 3) frame followed by 3 garbage bytes: decode gives PTLF_E_ZSTD_DATA, verify's pass 1 R28",
+        lambda: B("P2Z", mut=seq(set_frame(b"LUMF", lit_overrun), set_frame(b"CHRM", Z["trailing"]))),
+        why="fails to decode", verify="PTLF_E_ZSTD_FRAME")
+    add("r27_order_crc_before_padding", "R27",
+        "TWO FAULTS (ordering, section 10): padding byte after the index = 0x01 and one LUMF byte changed "
+        "(crc left): decode and verify (pass 1 before pass 2) both PTLF_E_CHUNK_CRC",
+        lambda: B("P2", post=seq(patch(230, b"\x01"), flip_chunk_byte(b"LUMF", 0, 5))), why="chunk crc")
+    add("r28_order_frame_before_padding", "R28",
+        "TWO FAULTS (ordering, section 10): padding byte after the index = 0x01 and the CHRM frame followed "
+        "by 3 garbage bytes: decode and verify (pass 1 before pass 2) both PTLF_E_ZSTD_FRAME",
+        lambda: B("P2Z", mut=set_frame(b"CHRM", Z["trailing"]), post=patch(230, b"\x01")),
+        why="does not end at stored_length")
     add("r30_pad_after_index", "R30", "padding byte between index and first chunk = 0x01",
         lambda: B("P2", post=patch(230, b"\x01")))
     add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk = 0x80",
