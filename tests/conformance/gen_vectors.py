@@ -2310,7 +2310,7 @@ def invalid_vectors():
     add("r29_reserved_block_type", "R29",
         "LUMF frame whose only block has the reserved Block_Type 3 (its Block_Size ends the frame at stored_length)",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["reserved_block"])))
-    add("r29_content_checksum", "R29", "LUMF frame with a wrong Content_Checksum (SHOULD-level: section 7)",
+    add("r29_content_checksum", "R29", "LUMF frame with a wrong Content_Checksum (decoders MUST verify it: section 7, 1.0.1)",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["bad_checksum"])))
     add("r29_decodes_long", "R29", "LUMF frame with content size raw_length whose blocks give raw_length+1 bytes",
         lambda: B("P2Z", mut=set_frame(b"LUMF", long_frame)))
