@@ -1999,6 +1999,9 @@ def invalid_vectors():
     add("r01_empty", "R1", "empty file", lambda: b"")
     add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
     add("r01_truncated_63", "R1", "valid PTM_2D cut to 63 bytes", lambda: B("P2")[:63])
+    add("r01_truncated_11", "R1",
+        "valid PTM_2D cut to 11 bytes, inside the identifier (R1 before the identifier is looked at, section 4)",
+        lambda: B("P2")[:11])
     add("r02_first_byte", "R2", "identifier byte 0 is 0xAC instead of 0xAB", lambda: B("P2", post=patch(0, b"\xac")))
     add("r02_crlf_to_lf", "R2", "text-mode damage CR LF -> LF over the whole file",
         lambda: B("P2", post=text_mode(b"\r\n", b"\n")))
