@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Independent conformance-vector generator for the .ptlf container.
 
-Written from spec/ptlf-format.md alone (no C code of the project was read).
+Written from spec/ptlf-format.md alone (document revision 1.0.1; no C code of
+the project was read).
 Python 3 standard library only; zstd frames are produced by the `zstd`
 command line tool (v1.5.4 was used to make the checked-in vectors).
 
