@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Independent conformance-vector generator for the .ptlf container.
 
-Written from spec/ptlf-format.md alone (no C code of the project was read).
+Written from spec/ptlf-format.md alone (document revision 1.0.1; no C code of
+the project was read).
 Python 3 standard library only; zstd frames are produced by the `zstd`
 command line tool (v1.5.4 was used to make the checked-in vectors).
 
@@ -134,7 +135,7 @@ def zstd_compress(data, level=19, check=False, stream_size=True):
 def zstd_decompress(data):
     """Decode with the zstd tool; returns bytes or None on failure. The
     content checksum is not checked here (--no-check): the reference checker
-    verifies it itself with xxh64 (zstd_content_check)."""
+    verifies it itself with xxh64 (zstd_step2)."""
     r = subprocess.run([ZSTD, "-d", "-q", "-c", "--no-check"], input=bytes(data),
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     if r.returncode != 0:
@@ -324,44 +325,125 @@ def zblock(btype, content, last, rle_size=None):
     return (((bsize << 3) | (btype << 1) | (1 if last else 0))).to_bytes(3, "little") + content
 
 
-def zstd_frame_check(stored, raw_length):
-    """Spec section 7 frame rules, in the order header, extent, block
-    content. Returns None or ('R28'|'R29', reason). The content checks here
-    (reserved block type, Block_Size over Block_Maximum_Size) come before the
-    caller decodes; the content checksum is checked by zstd_content_check."""
+def raw_literals(data):
+    """Literals_Section of Literals_Block_Type Raw (RFC 8878 3.1.1.3.1.1)"""
+    n = len(data)
+    if n < 32:
+        h = bytes([n << 3])                                  # Size_Format 00, 5-bit size
+    elif n < 4096:
+        h = ((n << 4) | (1 << 2)).to_bytes(2, "little")     # Size_Format 01, 12 bits
+    else:
+        h = ((n << 4) | (3 << 2)).to_bytes(3, "little")     # Size_Format 11, 20 bits
+    return h + bytes(data)
+
+
+def rle_literals(byte, n):
+    """Literals_Section of Literals_Block_Type RLE: byte repeated n times"""
+    if n < 32:
+        h = bytes([(n << 3) | 1])
+    elif n < 4096:
+        h = ((n << 4) | (1 << 2) | 1).to_bytes(2, "little")
+    else:
+        h = ((n << 4) | (3 << 2) | 1).to_bytes(3, "little")
+    return h + bytes([byte])
+
+
+def literals_only_block(literals, last):
+    """a Compressed_Block of a literals section and Number_of_Sequences 0:
+    it decodes to the literals"""
+    return zblock(2, literals + b"\x00", last)
+
+
+def zstd_step1(stored, raw_length):
+    """Spec section 7 step 1 (R28, PTLF_E_ZSTD_FRAME): the header rules, then
+    the block walk W1-W5 (zstd_parse walks every block header first, a
+    reserved-type block with its Block_Size as length). Returns (reject or
+    None, parsed frame or None). Nothing here looks inside a block."""
     try:
         f = zstd_parse(stored)
     except ZFrameError as e:
-        return ("R28", str(e))
+        return ("R28", str(e)), None
     if f["fcs"] is None:
-        return ("R28", "no Frame_Content_Size")
+        return ("R28", "no Frame_Content_Size"), f
     if f["dictid"] != 0:
-        return ("R28", "dictionary")
+        return ("R28", "dictionary"), f
     if f["window"] > (1 << 23):
-        return ("R28", "window too large")
+        return ("R28", "window too large"), f
     if f["fcs"] != raw_length:
-        return ("R28", "content size differs from raw_length")
-    if f["extent_error"]:
-        return ("R28", f["extent_error"])
-    if f["end"] != len(stored):
-        return ("R28", "frame does not end at stored_length")
+        return ("R28", "content size differs from raw_length"), f
+    if f["extent_error"]:                   # W1, W2, W4: cut short
+        return ("R28", f["extent_error"]), f
+    if f["end"] != len(stored):             # W5: bytes left over
+        return ("R28", "frame does not end at stored_length"), f
+    return None, f
+
+
+_prefix_cache = {}
+
+
+def zstd_prefix_length(stored, f, k):
+    """Decoded length of the frame's blocks 0..k (the oracle for the size of a
+    compressed block): those blocks, block k marked last, behind a header
+    with no content size, no checksum and a 2^23 window, decoded by the zstd
+    tool. None when it fails to decode."""
+    key = (bytes(stored), k)
+    if key not in _prefix_cache:
+        end = f["blocks"][k + 1][2] if k + 1 < len(f["blocks"]) else f["blocks_end"]
+        blocks = bytearray(stored[f["hdr_end"]:end])
+        blocks[f["blocks"][k][2] - f["hdr_end"]] |= 1     # Last_Block
+        fr = struct.pack("<IBB", ZMAGIC, 0x00, 0x68) + bytes(blocks)
+        d = zstd_decompress(fr)
+        _prefix_cache[key] = None if d is None else len(d)
+    return _prefix_cache[key]
+
+
+def zstd_step2(stored, raw_length, f):
+    """Spec section 7 step 2 (R29, PTLF_E_ZSTD_DATA), for a frame that passed
+    step 1, in frame order: reserved block type; Block_Size over
+    Block_Maximum_Size = min(Window_Size, 131072) (an RLE block's Block_Size
+    is its regenerated size); a compressed block that fails to decode, whose
+    decompressed size is over Block_Maximum_Size or not greater than its
+    Block_Size; content beyond raw_length; a total other than raw_length; a
+    wrong content checksum. Returns (reject or None, content or None)."""
     bmax = min(f["window"], 1 << 17)
-    for btype, bsize, _ in f["blocks"]:
+    total = 0
+    for k, (btype, bsize, _) in enumerate(f["blocks"]):
         if btype == 3:
-            return ("R29", "reserved block type")
+            return ("R29", "reserved block type"), None
         if bsize > bmax:
-            return ("R29", "Block_Size over Block_Maximum_Size")
-    return None
-
-
-def zstd_content_check(stored, content):
-    """R29 for a decoded frame: content checksum (when present)."""
-    f = zstd_parse(stored)
+            return ("R29", "Block_Size over Block_Maximum_Size"), None
+        if btype == 2:
+            n = zstd_prefix_length(stored, f, k)
+            if n is None:
+                return ("R29", "compressed block fails to decode"), None
+            n -= total
+            if n > bmax:
+                return ("R29", "compressed block decompresses over Block_Maximum_Size"), None
+            if n <= bsize:
+                return ("R29", "compressed block not smaller than its content"), None
+        else:
+            n = bsize
+        total += n
+        if total > raw_length:
+            return ("R29", "content beyond raw_length"), None
+    if total != raw_length:
+        return ("R29", "blocks decode to a length other than raw_length"), None
+    d = zstd_decompress(stored)
+    if d is None or len(d) != raw_length:
+        return ("R29", "zstd data"), None
     if f["checksum"]:
         want = int.from_bytes(f["checksum_bytes"], "little")
-        if xxh64(content) & 0xFFFFFFFF != want:
-            return ("R29", "content checksum")
-    return None
+        if xxh64(d) & 0xFFFFFFFF != want:
+            return ("R29", "content checksum"), None
+    return None, d
+
+
+def zstd_frame_check(stored, raw_length):
+    """Both steps of section 7; None or ('R28'|'R29', reason)."""
+    r, f = zstd_step1(stored, raw_length)
+    if r:
+        return r
+    return zstd_step2(stored, raw_length, f)[0]
 
 
 def zstd_assert_legal(stored, raw_length):
@@ -372,7 +454,6 @@ def zstd_assert_legal(stored, raw_length):
     assert len(stored) <= raw_length + raw_length // 256 + 1024
     d = zstd_decompress(stored)
     assert d is not None and len(d) == raw_length
-    assert zstd_content_check(stored, d) is None
 
 # ---------------------------------------------------------------------------
 # filters
@@ -602,8 +683,9 @@ def c5_ok(scales, biases):
     return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
 
 
-def check_file(data):
-    """Returns a dict describing the decoded file, or raises Reject."""
+def open_file(data):
+    """spec section 10 phases A-C (open): returns the opened file's context,
+    or raises Reject"""
     # Phase A
     if len(data) < 64:
         raise Reject("R1", "short")
@@ -742,12 +824,15 @@ def check_file(data):
     if len(lb) < 8:
         raise Reject("R23", "LGHT short")
     tau, lres, nl = struct.unpack_from("<HHI", lb, 0)
+    # L0: light_count <= 65536, and raw_length = 8 + 8*light_count computed
+    # without overflow (Python integers do not wrap; a 32-bit sum would for
+    # light_count >= 2^29 - 1)
+    if nl > 65536:
+        raise Reject("R23", "L0 light_count over 65536")
     if len(lb) != 8 + 8 * nl:
-        raise Reject("R23", "LGHT length")
+        raise Reject("R23", "L0 raw_length != 8 + 8*light_count")
     if lres:
         raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
-    if nl > 65536:
-        raise Reject("R23", "light_count")
     if tau >= 16384 or (profile == PTM_2D and tau != 0):
         raise Reject("R23", "L1 tau")
     lights = []
@@ -816,42 +901,98 @@ def check_file(data):
                 raise Reject("R26", "plane length")
         elif e["filter"] == 1 and e["raw_length"] % c["width"]:
             raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
-    # Phase D
+    return dict(data=data, profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam,
+                nch=nch, fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
+                ents=ents)
+
+
+def _chunk(ctx, e):
+    return ctx["data"][e["offset"]:e["offset"] + e["stored_length"]]
+
+
+def chunk_r27(ctx, e):
+    if crc32c(_chunk(ctx, e)) != e["crc"]:
+        raise Reject("R27", "chunk crc")
+
+
+def chunk_r28(ctx, e):
+    if e["codec"] == 1:
+        r, _ = zstd_step1(_chunk(ctx, e), e["raw_length"])
+        if r:
+            raise Reject(r[0], r[1])
+
+
+def chunk_r29(ctx, e):
+    """decode one per-camera chunk that passed R28: returns its raw bytes"""
+    s = _chunk(ctx, e)
+    if e["codec"] == 1:
+        _, f = zstd_step1(s, e["raw_length"])
+        r, d = zstd_step2(s, e["raw_length"], f)
+        if r:
+            raise Reject(r[0], r[1])
+    else:
+        d = s
+    if e["filter"] == 1:
+        w = ctx["cams"][e["camera"]]["width"]
+        ss = 2 if e["type"] == fourcc(b"DPTH") else 1
+        assert len(d) % (w * ss) == 0   # R26 (and R29: decoded length = raw_length)
+        d = row_undelta(d, w, ss)
+    return d
+
+
+def per_camera(ctx):
+    return [e for e in ctx["ents"] if e["camera"] != GLOBAL]
+
+
+def decode_all(ctx):
+    """stage decode: every per-camera chunk in index order, each with R27,
+    R28 and R29 in that order (spec section 10, phase D)"""
     planes = {}
-    for e in ents:
-        if e["camera"] == GLOBAL:
-            continue
-        tb = e["type"].to_bytes(4, "little")
-        s = chunk(e)
-        if crc32c(s) != e["crc"]:
-            raise Reject("R27", "chunk crc")
-        if e["codec"] == 1:
-            r = zstd_frame_check(s, e["raw_length"])
-            if r:
-                raise Reject(r[0], r[1])
-            d = zstd_decompress(s)
-            if d is None or len(d) != e["raw_length"]:
-                raise Reject("R29", "zstd data")
-            r = zstd_content_check(s, d)
-            if r:
-                raise Reject(r[0], r[1])
-        else:
-            d = s
-        if e["filter"] == 1:
-            w = cams[e["camera"]]["width"]
-            ss = 2 if tb == b"DPTH" else 1
-            assert len(d) % (w * ss) == 0   # R26 (and R29: decoded length = raw_length)
-            d = row_undelta(d, w, ss)
-        planes[(e["camera"], tb)] = d
-    # Phase E
+    for e in per_camera(ctx):
+        chunk_r27(ctx, e)
+        chunk_r28(ctx, e)
+        planes[(e["camera"], e["type"].to_bytes(4, "little"))] = chunk_r29(ctx, e)
+    return planes
+
+
+def padding_r30(ctx):
+    data, ents, nch = ctx["data"], ctx["ents"], ctx["nch"]
     ends = [align64(64 + 40 * nch)] + [e["offset"] for e in ents]
     starts = [64 + 40 * nch] + [e["offset"] + e["stored_length"] for e in ents]
     for a, b in zip(starts, ends[1:]):
         if any(data[a:b]):
             raise Reject("R30", "padding")
-    return dict(profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam, nch=nch,
-                fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
-                planes=planes, ents=ents)
+
+
+def verify_all(ctx):
+    """verify's three passes of spec section 10 on an opened file: (1) R27
+    then R28 per chunk, entry by entry in index order; (2) R30 in file order;
+    (3) R29, every per-camera chunk decoded in index order"""
+    for e in per_camera(ctx):
+        chunk_r27(ctx, e)
+        chunk_r28(ctx, e)
+    padding_r30(ctx)
+    for e in per_camera(ctx):
+        chunk_r29(ctx, e)
+
+
+def check_file(data):
+    """open, decode every per-camera chunk, verify: returns a dict describing
+    the decoded file, or raises Reject (the first of the three stages to
+    fail)"""
+    ctx = open_file(data)
+    ctx["planes"] = decode_all(ctx)
+    verify_all(ctx)
+    return ctx
+
+
+def verify_status(data):
+    """the status verify gives (None for success); verify opens the file first"""
+    try:
+        verify_all(open_file(data))
+    except Reject as r:
+        return r.status
+    return None
 
 # ---------------------------------------------------------------------------
 # relight (spec section 9), integer and float64
@@ -1406,6 +1547,77 @@ def v_zstd_frames():
                "FHD unused bit set (camera 2 LUMF)")
 
 
+def big_ptm2d(seed):
+    """PTM_2D 3x7282: a LUMF plane of 131076 bytes (4 more than 128 KiB) and a
+    CHRM plane of 65538; the codes follow a pattern (cheap to store in git)"""
+    w, h = 3, 7282
+    m = ptm2d_model(1, 1, seed, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    c = m["cams"][0]
+    c["width"], c["height"] = w, h
+    n = w * h
+    lumf = bytearray(6 * n)
+    chrm = bytearray(3 * n)
+    for p in range(n):
+        i, j = p % w, p // w
+        for k in range(6):
+            lumf[k * n + p] = (96 + 23 * k + 37 * i + (5 * j) % 61 + (j // 61) % 7) & 0xFF
+        for k in range(3):
+            chrm[k * n + p] = 40 + (11 * k + 29 * i + (3 * j) % 150) % 200
+    c["planes"] = {b"LUMF": bytes(lumf), b"CHRM": bytes(chrm)}
+    assert len(lumf) == 131076 and len(chrm) == 65538
+    return m
+
+
+def blocks_at_1k_limits(n):
+    """content and blocks of n bytes for a 1 KiB window (Block_Maximum_Size
+    1024), each block kind at its limit: a compressed block decoding to one
+    byte more than its Block_Size (RLE literals of 4, Block_Size 3), a raw
+    block of 1024, an RLE block of 1024, a compressed block decoding to 1024
+    (RLE literals, Block_Size 4), then RLE blocks of 1024 and a shorter last
+    one"""
+    content, blocks = bytearray(), bytearray()
+
+    def put(b, data):
+        blocks.extend(b)
+        content.extend(data)
+    put(literals_only_block(rle_literals(77, 4), False), bytes([77]) * 4)
+    raw = bytes(40 + (7 * i) % 200 for i in range(1024))
+    put(zblock(0, raw, False), raw)
+    put(zblock(1, bytes([150]), False, rle_size=1024), bytes([150]) * 1024)
+    put(literals_only_block(rle_literals(201, 1024), False), bytes([201]) * 1024)
+    k = 0
+    while len(content) < n:
+        size = min(1024, n - len(content))
+        v = 40 + (37 * k) % 200
+        put(zblock(1, bytes([v]), len(content) + size == n, rle_size=size), bytes([v]) * size)
+        k += 1
+    return bytes(content), bytes(blocks)
+
+
+def v_zstd_block_limits():
+    m = big_ptm2d(0x100E)
+    c = m["cams"][0]
+    lumf = c["planes"][b"LUMF"]
+    # LUMF: single-segment, Window_Size = 131076, Block_Maximum_Size 131072:
+    # a raw block of exactly 131072 bytes, then one of 4
+    fr = zstd_frame(zblock(0, lumf[:131072], False) + zblock(0, lumf[131072:], True), len(lumf),
+                    fcs_size=4)
+    # CHRM: 1 KiB window (Window_Descriptor 0x00), every block at a limit, checksum
+    chrm, blocks = blocks_at_1k_limits(len(c["planes"][b"CHRM"]))
+    c["planes"][b"CHRM"] = chrm
+    fc = zstd_frame(blocks, len(chrm), single=False, wdesc=0x00, fcs_size=4,
+                    checksum_bytes=struct.pack("<I", xxh64(chrm) & 0xFFFFFFFF))
+    for f, raw in ((fr, lumf), (fc, chrm)):
+        zstd_assert_legal(f, len(raw))
+        assert zstd_decompress(f) == raw
+    c["frames"] = {b"LUMF": fr, b"CHRM": fc}
+    m["subset_only"] = True
+    return m, ("zstd blocks at their size limits (spec 1.0.1 section 7): PTM_2D 3x7282; LUMF single-segment "
+               "(window 131076) with a raw block of exactly 131072 bytes (Block_Maximum_Size = 128 KiB) and one "
+               "of 4; CHRM in a 1 KiB window: raw and RLE blocks of exactly 1024, a compressed block decoding "
+               "to 1024 and one decoding to Block_Size + 1, content checksum")
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1420,6 +1632,7 @@ VALID = [
     ("v11_lf_mixed_sizes", v_lf_mixed),
     ("v12_lf_blend_band", v_lf_blend),
     ("v13_zstd_frame_variants", v_zstd_frames),
+    ("v14_zstd_block_limits", v_zstd_block_limits),
 ]
 
 
@@ -1520,12 +1733,26 @@ def _LFN():
                     lights=[(0, 0, 16384, 1), (16384, 0, 0, 1)])
 
 
+def _P25():
+    # PTM_2D 25x10, LUMF (1500 bytes: 400 varied, then 1100 bytes of 0x80) and
+    # CHRM zstd: the base of the block-size vectors
+    m = ptm2d_model(25, 10, 0x3007, lights=[(0, 0, 16384, 1)], cf=(1, 0))
+    c = m["cams"][0]
+    c["planes"][b"LUMF"] = c["planes"][b"LUMF"][:400] + bytes([0x80]) * 1100
+    return m
+
+
+def _P131():
+    return big_ptm2d(0x3008)
+
+
 _BASES = {}
 
 
 def base(name):
     if name not in _BASES:
-        _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN}[name]()
+        _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN, "P25": _P25,
+                        "P131": _P131}[name]()
     return copy.deepcopy(_BASES[name])
 
 
@@ -1696,6 +1923,37 @@ def long_frame(raw):
     return zstd_frame(f["block_bytes"], len(raw))
 
 
+W1K = dict(single=False, wdesc=0x00, fcs_size=2)   # Window_Size 1 KiB: Block_Maximum_Size 1024
+
+
+def lumf25(make):
+    """a frame for the P25 LUMF (1500 bytes: raw[400:] is 1100 bytes of 0x80)"""
+    def mk(raw):
+        assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+        return make(raw)
+    return mk
+
+
+def set_block_size(k, delta):
+    """change the Block_Size field of block k of a frame by delta (one change)"""
+    def fn(fr):
+        f = zstd_parse(fr)
+        pos = f["blocks"][k][2]
+        bh = int.from_bytes(fr[pos:pos + 3], "little")
+        bh = (bh & 7) | (((bh >> 3) + delta) << 3)
+        return fr[:pos] + bh.to_bytes(3, "little") + fr[pos + 3:]
+    return fn
+
+
+def two_raw(raw):
+    return zstd_frame(zblock(0, raw[:400], False) + zblock(0, raw[400:], True), len(raw))
+
+
+def raw_rle(raw, **kw):
+    return zstd_frame(zblock(0, raw[:400], False) + zblock(1, raw[400:401], True, rle_size=1100),
+                      len(raw), **kw)
+
+
 def window_frame(wdesc):
     def mk(raw):
         f = zstd_parse(zstd_compress(raw))
@@ -1732,12 +1990,19 @@ def invalid_vectors():
     Z = bad_frame_mutations()
     V = []
 
-    def add(name, rule, desc, data, status=None):
-        V.append((name, rule, status or STATUS[rule], desc, data))
+    def add(name, rule, desc, data, status=None, why=None, verify=None):
+        """why: a substring the checker's reason must contain (the clause
+        the vector is for); verify: the status verify gives when it differs
+        from status (the two-fault ordering vectors of section 10)"""
+        V.append(dict(name=name, rule=rule, status=status or STATUS[rule], desc=desc, mk=data,
+                      why=why, verify=verify))
 
     add("r01_empty", "R1", "empty file", lambda: b"")
     add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
     add("r01_truncated_63", "R1", "valid PTM_2D cut to 63 bytes", lambda: B("P2")[:63])
+    add("r01_truncated_11", "R1",
+        "valid PTM_2D cut to 11 bytes, inside the identifier (R1 before the identifier is looked at, section 4)",
+        lambda: B("P2")[:11])
     add("r02_first_byte", "R2", "identifier byte 0 is 0xAC instead of 0xAB", lambda: B("P2", post=patch(0, b"\xac")))
     add("r02_crlf_to_lf", "R2", "text-mode damage CR LF -> LF over the whole file",
         lambda: B("P2", post=text_mode(b"\r\n", b"\n")))
@@ -1953,6 +2218,14 @@ def invalid_vectors():
         lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1, 1)])), "PTLF_E_RESERVED")
     add("r23_lght_reserved", "R23", "LGHT reserved u16 = 1",
         lambda: B("P2", mut=lambda m: m.update(lght_res=1)), "PTLF_E_RESERVED")
+    assert (8 + 8 * (2 ** 29 + 1)) & 0xFFFFFFFF == 16
+    add("r23_light_count_wraps_32bit", "R23",
+        "light_count 2^29+1 with raw_length 16 (one record): 8 + 8*light_count wraps to 16 in 32 bits (L0)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1)], light_count=2 ** 29 + 1)),
+        why="L0 light_count")
+    add("r23_light_count_65537", "R23",
+        "light_count 65537 with 65537 legal records, raw_length 524304 = 8 + 8*65537 (L0: light_count <= 65536)",
+        lambda: B("P2", mut=lambda m: m.update(lights=[(0, 0, 16384, 1)] * 65537)), why="L0 light_count")
 
     def tris(t, count=None):
         def fn(m):
@@ -2041,10 +2314,115 @@ def invalid_vectors():
     add("r29_reserved_block_type", "R29",
         "LUMF frame whose only block has the reserved Block_Type 3 (its Block_Size ends the frame at stored_length)",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["reserved_block"])))
-    add("r29_content_checksum", "R29", "LUMF frame with a wrong Content_Checksum (SHOULD-level: section 7)",
+    add("r29_content_checksum", "R29", "LUMF frame with a wrong Content_Checksum (decoders MUST verify it: section 7, 1.0.1)",
         lambda: B("P2Z", mut=set_frame(b"LUMF", Z["bad_checksum"])))
     add("r29_decodes_long", "R29", "LUMF frame with content size raw_length whose blocks give raw_length+1 bytes",
         lambda: B("P2Z", mut=set_frame(b"LUMF", long_frame)))
+
+    # spec 1.0.1 section 7 step 2: Block_Maximum_Size = min(Window_Size, 131072)
+    add("r29_raw_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window (Window_Descriptor 0x00, not single-segment, content size 1500) "
+        "whose one raw block holds 1500 bytes (Block_Maximum_Size 1024; libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(zblock(0, raw, True), 1500, **W1K)))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_rle_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window: a raw block of 400 bytes, then an RLE block of 1100 regenerated "
+        "bytes (its Block_Size, over Block_Maximum_Size 1024, though it stores 1 byte; libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: raw_rle(raw, **W1K)))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_raw_block_over_128k", "R29",
+        "PTM_2D 3x7282: single-segment LUMF frame (window 131076) whose one raw block holds all 131076 bytes, "
+        "over the absolute Block_Maximum_Size 131072",
+        lambda: B("P131", mut=set_frame(b"LUMF", lambda raw: zstd_frame(zblock(0, raw, True), len(raw), fcs_size=4))),
+        why="Block_Size over Block_Maximum_Size")
+    add("r29_compressed_block_over_window", "R29",
+        "LUMF frame with a 1 KiB window: a raw block of 400, then a compressed block of Block_Size 4 "
+        "(RLE literals section of 1100 bytes, 0 sequences) that decompresses to 1100 > 1024",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 1100), True), 1500, **W1K)))),
+        why="decompresses over Block_Maximum_Size")
+    add("r29_compressed_block_not_smaller", "R29",
+        "LUMF single-segment frame: a compressed block of a raw literals section of 400 bytes and 0 "
+        "sequences (Block_Size 403 for 400 bytes), then an RLE block of 1100 (libzstd 1.5.4 accepts it)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            literals_only_block(raw_literals(raw[:400]), False) + zblock(1, b"\x80", True, rle_size=1100),
+            1500)))),
+        why="not smaller")
+    add("r29_compressed_block_equal_size", "R29",
+        "LUMF single-segment frame: raw block of 400, a compressed block of Block_Size 3 decoding to 3 bytes "
+        "(RLE literals, 0 sequences: not greater than its Block_Size), RLE block of 1097",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
+            zblock(1, b"\x80", True, rle_size=1097), 1500)))),
+        why="not smaller")
+    # the walk (step 1) after a changed Block_Size
+    add("r28_block_size_last_minus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1099: the walk ends one byte "
+        "before stored_length (W5), though the blocks would also decode to 1499 bytes",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, -1)(two_raw(raw))))),
+        why="does not end at stored_length")
+    add("r28_block_size_last_plus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1101: the block does not fit "
+        "before stored_length (W2)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, 1)(two_raw(raw))))),
+        why="truncated block")
+    add("r28_block_size_first_minus_1", "R28",
+        "LUMF frame of two raw blocks (400, 1100) whose first Block_Size reads 399: the walk reads its next "
+        "block header from the last content byte and the real header, a raw block too long to fit (W2)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(0, -1)(two_raw(raw))))),
+        why="truncated block")
+    add("r29_rle_block_size_minus_1", "R29",
+        "LUMF frame of a raw block of 400 and an RLE block whose Block_Size reads 1099: the walk is unchanged "
+        "(an RLE block stores 1 byte), the blocks decode to 1499 bytes for raw_length 1500",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: set_block_size(1, -1)(raw_rle(raw))))),
+        why="other than raw_length")
+    # two faults in one frame: every step-1 fault before any step-2 fault
+    add("r28_order_reserved_then_trailing", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame whose first block has the reserved Block_Type 3 "
+        "(step 2), followed after its last block by 2 bytes (W5, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(3, raw[:400], False) + zblock(1, b"\x80", True, rle_size=1100), 1500) + b"\x00\x00"))),
+        why="does not end at stored_length")
+    add("r28_order_corrupt_then_cut", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame whose first block is a corrupt compressed block (raw "
+        "literals claim 5 bytes, it holds 2; step 2) and whose last raw block is cut 1 byte short (W2, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
+            zblock(2, bytes([5 << 3, 0x41, 0x42]), False) + zblock(0, raw[:400], True), 1500)[:-1]))),
+        why="truncated block")
+    add("r28_order_oversized_then_checksum_cut", "R28",
+        "TWO FAULTS (ordering, section 7): LUMF frame with a 1 KiB window whose RLE block of 1100 is oversized "
+        "(step 2) and whose Content_Checksum has 2 of its 4 bytes (W4, step 1)",
+        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: raw_rle(
+            raw, checksum_bytes=struct.pack("<I", xxh64(raw) & 0xFFFFFFFF), **W1K)[:-2]))),
+        why="truncated checksum")
+    # two faults in two places: decode (chunk by chunk) and verify (three passes) differ
+    add("r29_order_verify_padding", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF frame with a corrupt compressed block (decode: "
+        "PTLF_E_ZSTD_DATA) and the padding byte after LUMF = 0x01 (verify: R30 before R29)",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", lit_overrun), post=lambda d: patch(
+            next(e["offset"] + e["stored_length"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")),
+            b"\x01")(d)),
+        why="fails to decode", verify="PTLF_E_PADDING")
+    add("r29_order_verify_chunk_crc", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF (chunk 2) frame with a corrupt compressed block and CHRM "
+        "(chunk 3) index crc wrong: decode stops at LUMF (PTLF_E_ZSTD_DATA), verify's pass 1 finds R27 first",
+        lambda: B("P2Z", mut=set_frame(b"LUMF", lit_overrun),
+                  ents=lambda es: es[-1].update(crc=crc32c(es[-1]["stored"]) ^ 0x40)),
+        why="fails to decode", verify="PTLF_E_CHUNK_CRC")
+    add("r29_order_verify_frame", "R29",
+        "TWO FAULTS (ordering, section 10): LUMF (chunk 2) frame with a corrupt compressed block and CHRM "
+        "(chunk 3) frame followed by 3 garbage bytes: decode gives PTLF_E_ZSTD_DATA, verify's pass 1 R28",
+        lambda: B("P2Z", mut=seq(set_frame(b"LUMF", lit_overrun), set_frame(b"CHRM", Z["trailing"]))),
+        why="fails to decode", verify="PTLF_E_ZSTD_FRAME")
+    add("r27_order_crc_before_padding", "R27",
+        "TWO FAULTS (ordering, section 10): padding byte after the index = 0x01 and one LUMF byte changed "
+        "(crc left): decode and verify (pass 1 before pass 2) both PTLF_E_CHUNK_CRC",
+        lambda: B("P2", post=seq(patch(230, b"\x01"), flip_chunk_byte(b"LUMF", 0, 5))), why="chunk crc")
+    add("r28_order_frame_before_padding", "R28",
+        "TWO FAULTS (ordering, section 10): padding byte after the index = 0x01 and the CHRM frame followed "
+        "by 3 garbage bytes: decode and verify (pass 1 before pass 2) both PTLF_E_ZSTD_FRAME",
+        lambda: B("P2Z", mut=set_frame(b"CHRM", Z["trailing"]), post=patch(230, b"\x01")),
+        why="does not end at stored_length")
     add("r30_pad_after_index", "R30", "padding byte between index and first chunk = 0x01",
         lambda: B("P2", post=patch(230, b"\x01")))
     add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk = 0x80",
@@ -2069,10 +2447,11 @@ def generate(outdir):
             f.write(exp)
         table.append(("valid/" + name, "valid", desc, len(data)))
     names = set()
-    for name, rule, status, desc, mk in invalid_vectors():
+    for v in invalid_vectors():
+        name, rule, status, desc = v["name"], v["rule"], v["status"], v["desc"]
         assert name not in names, name
         names.add(name)
-        data = mk()
+        data = v["mk"]()
         stage = stage_of(rule)
         try:
             check_file(data)
@@ -2080,12 +2459,23 @@ def generate(outdir):
         except Reject as r:
             got = (r.rule, r.status, stage_of(r.rule) if r.rule.startswith("R") else "?")
             assert got == (rule, status, stage), (name, got, (rule, status, stage), r.why)
+            assert v["why"] is None or v["why"] in r.why, (name, r.why, v["why"])
+        # verify (section 10's three passes) gives the same status unless the
+        # vector says otherwise; only a decode-stage vector can differ
+        vs = verify_status(data)
+        assert vs == (v["verify"] or status), (name, vs, v["verify"] or status)
+        assert v["verify"] is None or (stage == "decode" and v["verify"] != status), name
         with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
             f.write("# %s: %s\nexpect invalid\nrule %s\nstatus %s\nstage %s\n" %
                     (name, desc, rule, status, stage))
-        table.append(("invalid/" + name, "%s %s (%s)" % (rule, status, stage), desc, len(data)))
+            if v["verify"]:
+                f.write("verify_status %s\n" % v["verify"])
+        ex = "%s %s (%s)" % (rule, status, stage)
+        if v["verify"]:
+            ex += "; verify %s" % v["verify"]
+        table.append(("invalid/" + name, ex, desc, len(data)))
     return table
 
 
