@@ -2,7 +2,8 @@
  * zstd_frame.c - the first step of checking a ZSTD chunk (spec §7, R28):
  * the frame header rules and the walk over the block headers (W1-W5), and
  * the block-header faults of the second step (R29: reserved block type,
- * Block_Size over Block_Maximum_Size) found on the way.
+ * Block_Size over Block_Maximum_Size, a compressed block of 128 KiB) found
+ * on the way.
  *
  * It reads only headers, never block contents, and needs no zstd library:
  * `verify` checks R28 for every chunk before it decodes any (spec §10), a
@@ -98,7 +99,9 @@ ptlf_status ptlf_zstd_walk(ptlf_decoder *d, const ptlf_chunk *c,
         if (stored - p - 3 < len)
             return PTLF_E_ZSTD_FRAME; /* W2: the block runs past the chunk */
         /* Step 2's header faults wait until the walk has passed (§7). */
-        if (*block_fault == PTLF_OK && (type == 3 || bsize > f->block_max))
+        if (*block_fault == PTLF_OK &&
+            (type == 3 || bsize > f->block_max ||
+             (type == 2 && bsize >= ZSTD_BLOCK_ABS_MAX)))
             *block_fault = PTLF_E_ZSTD_DATA;
         p += 3u + len; /* W3 */
         if (bh & 1u)

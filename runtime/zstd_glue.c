@@ -7,8 +7,8 @@
  * block of input (at most 128 KiB, as the walk has checked).
  *
  * Block by block because §7 step 2 judges each block: libzstd does not
- * check a compressed block's output against Block_Maximum_Size, nor that it
- * got smaller than its Block_Size. The header and the walk (step 1) are
+ * check a compressed block's output against Block_Maximum_Size when it
+ * writes into a buffer of the whole content. The header and the walk (step 1) are
  * zstd_frame.c's and have passed before this runs. Define PTLF_NO_ZSTD to
  * build without zstd.
  */
@@ -53,7 +53,7 @@ ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
     uint8_t *stage = zws + dctx_bytes();
     size_t out = 0, raw = (size_t)c->raw_length;
     uint64_t pos = 0;
-    uint32_t block_type = 0, block_size = 0;
+    uint32_t block_type = 0;
     ZSTD_DCtx *z;
 
     if (zsize < ptlf_zstd_workspace_size())
@@ -79,17 +79,13 @@ ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
                 return s;
             src = stage;
         }
-        if (t == ZSTDnit_blockHeader && n == 3) {
-            uint32_t bh = (uint32_t)src[0] | (uint32_t)src[1] << 8 |
-                          (uint32_t)src[2] << 16;
-            block_type = bh >> 1 & 3u;
-            block_size = bh >> 3;
-        }
+        if (t == ZSTDnit_blockHeader && n == 3)
+            block_type = (uint32_t)src[0] >> 1 & 3u;
         r = ZSTD_decompressContinue(z, dst + out, raw - out, src, n);
         if (ZSTD_isError(r))
             return PTLF_E_ZSTD_DATA; /* R29 */
-        if ((t == ZSTDnit_block || t == ZSTDnit_lastBlock) && block_type == 2 &&
-            (r > f->block_max || r <= block_size))
+        if ((t == ZSTDnit_block || t == ZSTDnit_lastBlock) &&
+            block_type == 2 && r > f->block_max)
             return PTLF_E_ZSTD_DATA; /* R29 */
         out += r;
         pos += n;

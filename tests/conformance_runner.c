@@ -241,7 +241,7 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
 static void run_vector(const char *dir, const char *name)
 {
     char path[4096], expath[4096], line[512], want_status[64] = "",
-         want_stage[64] = "", kind[64] = "";
+         want_stage[64] = "", kind[64] = "", want_verify[64] = "";
     size_t size = 0;
     uint8_t *data;
     FILE *ex;
@@ -264,7 +264,11 @@ static void run_vector(const char *dir, const char *name)
             snprintf(want_status, sizeof want_status, "%s", b);
         else if (!strcmp(a, "stage"))
             snprintf(want_stage, sizeof want_stage, "%s", b);
+        else if (!strcmp(a, "verify_status"))
+            snprintf(want_verify, sizeof want_verify, "%s", b);
     }
+    if (!want_verify[0])
+        snprintf(want_verify, sizeof want_verify, "%s", want_status);
     data = read_all(path, &size);
     if (!data) {
         fail(name, "-", "%s: unreadable", path, 0, 0);
@@ -311,14 +315,36 @@ static void run_vector(const char *dir, const char *name)
             }
             checks++;
             if (s == PTLF_OK)
-                fail(name, mname, "accepted; expected %s at %s", want_status,
-                     0, 0);
+            {
+                char want[160];
+                snprintf(want, sizeof want, "%s at %s", want_status, want_stage);
+                fail(name, mname, "accepted; expected %s", want, 0, 0);
+            }
             else if (strcmp(ptlf_status_name(s), want_status) != 0 ||
                      strcmp(stage, want_stage) != 0) {
                 char got[300];
                 snprintf(got, sizeof got, "%s at %s (expected %s at %s)",
                          ptlf_status_name(s), stage, want_status, want_stage);
                 fail(name, mname, "%s", got, 0, 0);
+            }
+            if (strcmp(want_stage, "open") != 0) {
+                /* A whole-file check on a fresh open (errors are sticky):
+                 * verify's three passes of spec §10, the third being the
+                 * decode of every per-camera chunk. */
+                ptlf_decoder v;
+                checks++;
+                s = mode ? ptlf_open_reader(&v, read_cb, &sr, size, &lim, ws, wsn)
+                         : ptlf_open_memory(&v, data, size, &lim, ws, wsn);
+                if (s == PTLF_OK)
+                    s = ptlf_verify(&v);
+                if (s == PTLF_OK)
+                    s = decode_all(&v);
+                if (strcmp(ptlf_status_name(s), want_verify) != 0) {
+                    char got[300];
+                    snprintf(got, sizeof got, "verify of a fresh open: %s "
+                             "(expected %s)", ptlf_status_name(s), want_verify);
+                    fail(name, mname, "%s", got, 0, 0);
+                }
             }
         }
         free(ws);

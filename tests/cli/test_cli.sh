@@ -48,7 +48,10 @@ for f in "$V"/*.ptlf; do
 done
 for f in "$I"/*.ptlf; do
     [ -e "$f" ] || { no "no invalid vectors in $I"; break; }
-    status=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
+    # verify's status: verify_status where its passes (spec §10) find
+    # another fault first than decoding does, else status
+    status=$(sed -n 's/^verify_status //p' "${f%.ptlf}.expect")
+    [ -n "$status" ] || status=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
     expect 1 "$PTLF" verify "$f"
     grep -q "$status" "$T/err" && ok || no "verify $f: message lacks $status: $(cat "$T/err")"
 done
