@@ -213,8 +213,8 @@ static int parse_jpeg_payload(cursor *c, hp_ptm *p, int nplanes, char *err,
         pos[k + 1] = pos[k] + (size_t)sizes[k] + (size_t)side[k];
     }
     if (pos[nplanes] != c->n) {
-        msg(err, cap, "JPEG payload is %zu bytes, but the header's plane "
-                      "and side-info sizes add up to %zu",
+        msg(err, cap, "JPEG payload too long: %zu bytes, but the header's "
+                      "plane and side-info sizes add up to %zu",
             c->n - pos[0], pos[nplanes] - pos[0]);
         return -1;
     }
@@ -334,10 +334,10 @@ int hp_ptm_parse(const uint8_t *data, size_t size, hp_ptm *p, char *err,
          * edited width, a file cut or glued to another) would otherwise
          * import as a sheared image. */
         if (c.n - c.pos != need) {
-            msg(err, cap, "payload is %zu bytes, but the header's %ux%u "
+            msg(err, cap, "payload %s: %zu bytes, but the header's %ux%u "
                           "%s implies %zu (%u bytes per pixel)",
-                c.n - c.pos, p->width, p->height, p->format, need,
-                (unsigned)nplanes);
+                c.n - c.pos < need ? "truncated" : "too long", c.n - c.pos,
+                p->width, p->height, p->format, need, (unsigned)nplanes);
             goto fail;
         }
         s = c.p + c.pos;

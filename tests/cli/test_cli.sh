@@ -153,7 +153,7 @@ lines[2], lines[3] = w.encode(), h.encode()
 open(dst, "wb").write(b"\n".join(lines))
 PY
     expect 1 "$PTLF" import "$T/bad.ptm" -o "$T/bad.ptlf"
-    grep -q "payload is [0-9]* bytes.*implies [0-9]*" "$T/err" && ok || no "import of a ${dims} header: no sizes in '$(cat "$T/err")'"
+    grep -q "payload [a-z ]*: [0-9]* bytes.*implies [0-9]*" "$T/err" && ok || no "import of a ${dims} header: no sizes in '$(cat "$T/err")'"
     [ ! -e "$T/bad.ptlf" ] && ok || no "refused import wrote a file"
 done
 expect 0 "$PTLF" import "$T/e.ptm" -o "$T/e.ptlf"
