@@ -401,10 +401,13 @@ def zstd_step2(stored, raw_length, f):
     """Spec section 7 step 2 (R29, PTLF_E_ZSTD_DATA), for a frame that passed
     step 1, in frame order: reserved block type; Block_Size over
     Block_Maximum_Size = min(Window_Size, 131072) (an RLE block's Block_Size
-    is its regenerated size); a compressed block that fails to decode, whose
-    decompressed size is over Block_Maximum_Size or not greater than its
-    Block_Size; content beyond raw_length; a total other than raw_length; a
-    wrong content checksum. Returns (reject or None, content or None)."""
+    is its regenerated size); a compressed block of Block_Size 131072 (1.0.1:
+    checked here, not left to zstd -d, which since libzstd 1.5.4 decodes
+    it); a compressed block that fails to decode or whose decompressed size
+    is over Block_Maximum_Size (one that is not smaller than its Block_Size
+    is legal: RFC 8878 erratum 5786, spec 1.0.1 section 7); content beyond
+    raw_length; a total other than raw_length; a wrong content checksum.
+    Returns (reject or None, content or None)."""
     bmax = min(f["window"], 1 << 17)
     total = 0
     for k, (btype, bsize, _) in enumerate(f["blocks"]):
@@ -412,6 +415,8 @@ def zstd_step2(stored, raw_length, f):
             return ("R29", "reserved block type"), None
         if bsize > bmax:
             return ("R29", "Block_Size over Block_Maximum_Size"), None
+        if btype == 2 and bsize == 1 << 17:
+            return ("R29", "compressed block of Block_Size 131072"), None
         if btype == 2:
             n = zstd_prefix_length(stored, f, k)
             if n is None:
@@ -419,8 +424,6 @@ def zstd_step2(stored, raw_length, f):
             n -= total
             if n > bmax:
                 return ("R29", "compressed block decompresses over Block_Maximum_Size"), None
-            if n <= bsize:
-                return ("R29", "compressed block not smaller than its content"), None
         else:
             n = bsize
         total += n
@@ -2341,20 +2344,6 @@ def invalid_vectors():
         lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
             zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 1100), True), 1500, **W1K)))),
         why="decompresses over Block_Maximum_Size")
-    add("r29_compressed_block_not_smaller", "R29",
-        "LUMF single-segment frame: a compressed block of a raw literals section of 400 bytes and 0 "
-        "sequences (Block_Size 403 for 400 bytes), then an RLE block of 1100 (libzstd 1.5.4 accepts it)",
-        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
-            literals_only_block(raw_literals(raw[:400]), False) + zblock(1, b"\x80", True, rle_size=1100),
-            1500)))),
-        why="not smaller")
-    add("r29_compressed_block_equal_size", "R29",
-        "LUMF single-segment frame: raw block of 400, a compressed block of Block_Size 3 decoding to 3 bytes "
-        "(RLE literals, 0 sequences: not greater than its Block_Size), RLE block of 1097",
-        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
-            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
-            zblock(1, b"\x80", True, rle_size=1097), 1500)))),
-        why="not smaller")
     # the walk (step 1) after a changed Block_Size
     add("r28_block_size_last_minus_1", "R28",
         "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1099: the walk ends one byte "
