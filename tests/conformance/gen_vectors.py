@@ -1621,6 +1621,71 @@ def v_zstd_block_limits():
                "to 1024 and one decoding to Block_Size + 1, content checksum")
 
 
+def frame_not_smaller(raw):
+    """a frame for the P25 LUMF content: a compressed block of a raw literals
+    section of 400 bytes and 0 sequences (Block_Size 403 for 400 bytes), then
+    an RLE block of 1100 (until spec 1.0.1's answer to Q22 the invalid vector
+    r29_compressed_block_not_smaller; same bytes)"""
+    assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+    return zstd_frame(literals_only_block(raw_literals(raw[:400]), False) +
+                      zblock(1, b"\x80", True, rle_size=1100), 1500)
+
+
+def frame_equal_size(raw):
+    """a frame for the P25 LUMF content: a raw block of 400, a compressed
+    block of Block_Size 3 decoding to 3 bytes (RLE literals, 0 sequences),
+    an RLE block of 1097 (formerly r29_compressed_block_equal_size; same
+    bytes)"""
+    assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+    return zstd_frame(zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
+                      zblock(1, b"\x80", True, rle_size=1097), 1500)
+
+
+def v_zstd_compressed_not_smaller():
+    # spec 1.0.1 section 7: "A compressed block need not be smaller than its
+    # content" (RFC 8878 erratum 5786)
+    m = lf_model(triangle_ring, [(25, 10)], 0x100F, tau=4096, cf=(1, 0))
+    c = m["cams"]
+    p25 = base("P25")["cams"][0]["planes"][b"LUMF"]
+    frames = []
+    # camera 0: LUMF and LUMB hold the P25 content (non-zero codes in background pixels)
+    c[0]["planes"][b"LUMF"] = p25
+    c[0]["planes"][b"LUMB"] = p25
+    frames.append((0, b"LUMF", frame_not_smaller(p25)))
+    frames.append((0, b"LUMB", frame_equal_size(p25)))
+    # camera 1 LUMF: raw block of 750, an empty compressed block (Block_Size 2:
+    # a raw literals section of 0 bytes, 0 sequences), raw block of 750
+    raw = c[1]["planes"][b"LUMF"]
+    frames.append((1, b"LUMF", zstd_frame(zblock(0, raw[:750], False) +
+                                          literals_only_block(raw_literals(b""), False) +
+                                          zblock(0, raw[750:], True), len(raw))))
+    # camera 2 LUMF (single-segment: Block_Maximum_Size = content size 1500):
+    # a compressed block of raw literals of 1497 bytes, Block_Size 1500 =
+    # Block_Maximum_Size (only 131072 is refused), then a raw block of 3,
+    # content checksum
+    raw = c[2]["planes"][b"LUMF"]
+    blk = literals_only_block(raw_literals(raw[:1497]), False)
+    assert len(blk) == 3 + 1500 == 3 + len(raw)
+    frames.append((2, b"LUMF", zstd_frame(blk + zblock(0, raw[1497:], True), len(raw),
+                                          checksum_bytes=struct.pack("<I", xxh64(raw) & 0xFFFFFFFF))))
+    for ci, t, fr in frames:
+        raw = c[ci]["planes"][t]
+        zstd_assert_legal(fr, len(raw))
+        assert zstd_decompress(fr) == raw
+        f = zstd_parse(fr)
+        assert any(bt == 2 and bs >= zstd_prefix_length(fr, f, k) - (
+            zstd_prefix_length(fr, f, k - 1) if k else 0) for k, (bt, bs, _) in enumerate(f["blocks"]))
+        c[ci].setdefault("frames", {})[t] = fr
+    m["subset_only"] = True
+    return m, ("compressed blocks not smaller than their content are valid (spec 1.0.1 section 7, RFC 8878 "
+               "erratum 5786): LIGHT_FIELD ring of 3 cameras 25x10; camera 0 LUMF a compressed block of "
+               "Block_Size 403 decoding to 400, LUMB one of Block_Size 3 decoding to 3 (the frames of the "
+               "former r29_compressed_block_not_smaller and r29_compressed_block_equal_size); camera 1 LUMF "
+               "an empty compressed block (Block_Size 2) between two raw blocks; camera 2 LUMF (single-segment, "
+               "content size 1500) a compressed block of Block_Size 1500 = Block_Maximum_Size decoding to "
+               "1497, then a raw block of 3, content checksum")
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1636,6 +1701,7 @@ VALID = [
     ("v12_lf_blend_band", v_lf_blend),
     ("v13_zstd_frame_variants", v_zstd_frames),
     ("v14_zstd_block_limits", v_zstd_block_limits),
+    ("v15_zstd_compressed_not_smaller", v_zstd_compressed_not_smaller),
 ]
 
 
