@@ -2014,6 +2014,21 @@ def set_block_size(k, delta):
     return fn
 
 
+def compressed_128k(raw):
+    """a compressed block of Block_Size exactly 131072 (spec 1.0.1 section 7
+    step 2: PTLF_E_ZSTD_DATA) in a frame whose Block_Maximum_Size is 131072,
+    then a raw block; every other part of the frame is legal"""
+    assert len(raw) == 131076
+    blk = literals_only_block(raw_literals(raw[:131068]), False)
+    assert len(blk) == 3 + (1 << 17)
+    fr = zstd_frame(blk + zblock(0, raw[131068:], True), len(raw), fcs_size=4)
+    f = zstd_parse(fr)
+    assert f["window"] == 131076 and [b[:2] for b in f["blocks"]] == [(2, 1 << 17), (0, 8)]
+    d = zstd_decompress(fr)   # libzstd >= 1.5.4 decodes it; older ones refuse it
+    assert d is None or d == raw
+    return fr
+
+
 def two_raw(raw):
     return zstd_frame(zblock(0, raw[:400], False) + zblock(0, raw[400:], True), len(raw))
 
@@ -2410,6 +2425,12 @@ def invalid_vectors():
         lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
             zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 1100), True), 1500, **W1K)))),
         why="decompresses over Block_Maximum_Size")
+    add("r29_compressed_block_128k", "R29",
+        "PTM_2D 3x7282: single-segment LUMF frame (window 131076, Block_Maximum_Size 131072) whose first "
+        "block is a compressed block of Block_Size 131072 (raw literals section of 131068 bytes, 0 "
+        "sequences; it decodes to 131068), then a raw block of 8 (spec 1.0.1: DATA; libzstd 1.5.4 decodes it)",
+        lambda: B("P131", mut=set_frame(b"LUMF", compressed_128k)),
+        why="Block_Size 131072")
     # the walk (step 1) after a changed Block_Size
     add("r28_block_size_last_minus_1", "R28",
         "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1099: the walk ends one byte "
