@@ -401,10 +401,13 @@ def zstd_step2(stored, raw_length, f):
     """Spec section 7 step 2 (R29, PTLF_E_ZSTD_DATA), for a frame that passed
     step 1, in frame order: reserved block type; Block_Size over
     Block_Maximum_Size = min(Window_Size, 131072) (an RLE block's Block_Size
-    is its regenerated size); a compressed block that fails to decode, whose
-    decompressed size is over Block_Maximum_Size or not greater than its
-    Block_Size; content beyond raw_length; a total other than raw_length; a
-    wrong content checksum. Returns (reject or None, content or None)."""
+    is its regenerated size); a compressed block of Block_Size 131072 (1.0.1:
+    checked here, not left to zstd -d, which since libzstd 1.5.4 decodes
+    it); a compressed block that fails to decode or whose decompressed size
+    is over Block_Maximum_Size (one that is not smaller than its Block_Size
+    is legal: RFC 8878 erratum 5786, spec 1.0.1 section 7); content beyond
+    raw_length; a total other than raw_length; a wrong content checksum.
+    Returns (reject or None, content or None)."""
     bmax = min(f["window"], 1 << 17)
     total = 0
     for k, (btype, bsize, _) in enumerate(f["blocks"]):
@@ -412,6 +415,8 @@ def zstd_step2(stored, raw_length, f):
             return ("R29", "reserved block type"), None
         if bsize > bmax:
             return ("R29", "Block_Size over Block_Maximum_Size"), None
+        if btype == 2 and bsize == 1 << 17:
+            return ("R29", "compressed block of Block_Size 131072"), None
         if btype == 2:
             n = zstd_prefix_length(stored, f, k)
             if n is None:
@@ -419,8 +424,6 @@ def zstd_step2(stored, raw_length, f):
             n -= total
             if n > bmax:
                 return ("R29", "compressed block decompresses over Block_Maximum_Size"), None
-            if n <= bsize:
-                return ("R29", "compressed block not smaller than its content"), None
         else:
             n = bsize
         total += n
@@ -1618,6 +1621,71 @@ def v_zstd_block_limits():
                "to 1024 and one decoding to Block_Size + 1, content checksum")
 
 
+def frame_not_smaller(raw):
+    """a frame for the P25 LUMF content: a compressed block of a raw literals
+    section of 400 bytes and 0 sequences (Block_Size 403 for 400 bytes), then
+    an RLE block of 1100 (until spec 1.0.1's answer to Q22 the invalid vector
+    r29_compressed_block_not_smaller; same bytes)"""
+    assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+    return zstd_frame(literals_only_block(raw_literals(raw[:400]), False) +
+                      zblock(1, b"\x80", True, rle_size=1100), 1500)
+
+
+def frame_equal_size(raw):
+    """a frame for the P25 LUMF content: a raw block of 400, a compressed
+    block of Block_Size 3 decoding to 3 bytes (RLE literals, 0 sequences),
+    an RLE block of 1097 (formerly r29_compressed_block_equal_size; same
+    bytes)"""
+    assert len(raw) == 1500 and raw[400:] == bytes([0x80]) * 1100
+    return zstd_frame(zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
+                      zblock(1, b"\x80", True, rle_size=1097), 1500)
+
+
+def v_zstd_compressed_not_smaller():
+    # spec 1.0.1 section 7: "A compressed block need not be smaller than its
+    # content" (RFC 8878 erratum 5786)
+    m = lf_model(triangle_ring, [(25, 10)], 0x100F, tau=4096, cf=(1, 0))
+    c = m["cams"]
+    p25 = base("P25")["cams"][0]["planes"][b"LUMF"]
+    frames = []
+    # camera 0: LUMF and LUMB hold the P25 content (non-zero codes in background pixels)
+    c[0]["planes"][b"LUMF"] = p25
+    c[0]["planes"][b"LUMB"] = p25
+    frames.append((0, b"LUMF", frame_not_smaller(p25)))
+    frames.append((0, b"LUMB", frame_equal_size(p25)))
+    # camera 1 LUMF: raw block of 750, an empty compressed block (Block_Size 2:
+    # a raw literals section of 0 bytes, 0 sequences), raw block of 750
+    raw = c[1]["planes"][b"LUMF"]
+    frames.append((1, b"LUMF", zstd_frame(zblock(0, raw[:750], False) +
+                                          literals_only_block(raw_literals(b""), False) +
+                                          zblock(0, raw[750:], True), len(raw))))
+    # camera 2 LUMF (single-segment: Block_Maximum_Size = content size 1500):
+    # a compressed block of raw literals of 1497 bytes, Block_Size 1500 =
+    # Block_Maximum_Size (only 131072 is refused), then a raw block of 3,
+    # content checksum
+    raw = c[2]["planes"][b"LUMF"]
+    blk = literals_only_block(raw_literals(raw[:1497]), False)
+    assert len(blk) == 3 + 1500 == 3 + len(raw)
+    frames.append((2, b"LUMF", zstd_frame(blk + zblock(0, raw[1497:], True), len(raw),
+                                          checksum_bytes=struct.pack("<I", xxh64(raw) & 0xFFFFFFFF))))
+    for ci, t, fr in frames:
+        raw = c[ci]["planes"][t]
+        zstd_assert_legal(fr, len(raw))
+        assert zstd_decompress(fr) == raw
+        f = zstd_parse(fr)
+        assert any(bt == 2 and bs >= zstd_prefix_length(fr, f, k) - (
+            zstd_prefix_length(fr, f, k - 1) if k else 0) for k, (bt, bs, _) in enumerate(f["blocks"]))
+        c[ci].setdefault("frames", {})[t] = fr
+    m["subset_only"] = True
+    return m, ("compressed blocks not smaller than their content are valid (spec 1.0.1 section 7, RFC 8878 "
+               "erratum 5786): LIGHT_FIELD ring of 3 cameras 25x10; camera 0 LUMF a compressed block of "
+               "Block_Size 403 decoding to 400, LUMB one of Block_Size 3 decoding to 3 (the frames of the "
+               "former r29_compressed_block_not_smaller and r29_compressed_block_equal_size); camera 1 LUMF "
+               "an empty compressed block (Block_Size 2) between two raw blocks; camera 2 LUMF (single-segment, "
+               "content size 1500) a compressed block of Block_Size 1500 = Block_Maximum_Size decoding to "
+               "1497, then a raw block of 3, content checksum")
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1633,6 +1701,7 @@ VALID = [
     ("v12_lf_blend_band", v_lf_blend),
     ("v13_zstd_frame_variants", v_zstd_frames),
     ("v14_zstd_block_limits", v_zstd_block_limits),
+    ("v15_zstd_compressed_not_smaller", v_zstd_compressed_not_smaller),
 ]
 
 
@@ -1943,6 +2012,21 @@ def set_block_size(k, delta):
         bh = (bh & 7) | (((bh >> 3) + delta) << 3)
         return fr[:pos] + bh.to_bytes(3, "little") + fr[pos + 3:]
     return fn
+
+
+def compressed_128k(raw):
+    """a compressed block of Block_Size exactly 131072 (spec 1.0.1 section 7
+    step 2: PTLF_E_ZSTD_DATA) in a frame whose Block_Maximum_Size is 131072,
+    then a raw block; every other part of the frame is legal"""
+    assert len(raw) == 131076
+    blk = literals_only_block(raw_literals(raw[:131068]), False)
+    assert len(blk) == 3 + (1 << 17)
+    fr = zstd_frame(blk + zblock(0, raw[131068:], True), len(raw), fcs_size=4)
+    f = zstd_parse(fr)
+    assert f["window"] == 131076 and [b[:2] for b in f["blocks"]] == [(2, 1 << 17), (0, 8)]
+    d = zstd_decompress(fr)   # libzstd >= 1.5.4 decodes it; older ones refuse it
+    assert d is None or d == raw
+    return fr
 
 
 def two_raw(raw):
@@ -2341,20 +2425,12 @@ def invalid_vectors():
         lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
             zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 1100), True), 1500, **W1K)))),
         why="decompresses over Block_Maximum_Size")
-    add("r29_compressed_block_not_smaller", "R29",
-        "LUMF single-segment frame: a compressed block of a raw literals section of 400 bytes and 0 "
-        "sequences (Block_Size 403 for 400 bytes), then an RLE block of 1100 (libzstd 1.5.4 accepts it)",
-        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
-            literals_only_block(raw_literals(raw[:400]), False) + zblock(1, b"\x80", True, rle_size=1100),
-            1500)))),
-        why="not smaller")
-    add("r29_compressed_block_equal_size", "R29",
-        "LUMF single-segment frame: raw block of 400, a compressed block of Block_Size 3 decoding to 3 bytes "
-        "(RLE literals, 0 sequences: not greater than its Block_Size), RLE block of 1097",
-        lambda: B("P25", mut=set_frame(b"LUMF", lumf25(lambda raw: zstd_frame(
-            zblock(0, raw[:400], False) + literals_only_block(rle_literals(0x80, 3), False) +
-            zblock(1, b"\x80", True, rle_size=1097), 1500)))),
-        why="not smaller")
+    add("r29_compressed_block_128k", "R29",
+        "PTM_2D 3x7282: single-segment LUMF frame (window 131076, Block_Maximum_Size 131072) whose first "
+        "block is a compressed block of Block_Size 131072 (raw literals section of 131068 bytes, 0 "
+        "sequences; it decodes to 131068), then a raw block of 8 (spec 1.0.1: DATA; libzstd 1.5.4 decodes it)",
+        lambda: B("P131", mut=set_frame(b"LUMF", compressed_128k)),
+        why="Block_Size 131072")
     # the walk (step 1) after a changed Block_Size
     add("r28_block_size_last_minus_1", "R28",
         "LUMF frame of two raw blocks (400, 1100) whose last Block_Size reads 1099: the walk ends one byte "
