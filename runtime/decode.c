@@ -32,6 +32,29 @@ static ptlf_status camera_width(ptlf_decoder *d, uint32_t camera,
     return s;
 }
 
+#if PTLF_ZSTD_HOOK
+#define ZSTD_HOOKED(d) ((d)->zstd_fn != 0)
+#else
+#define ZSTD_HOOKED(d) 0
+#endif
+
+ptlf_status ptlf_set_zstd_hook(ptlf_decoder *d, ptlf_zstd_fn fn, void *user)
+{
+#if PTLF_ZSTD_HOOK
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    d->zstd_fn = fn;
+    d->zstd_user = user;
+    return PTLF_OK;
+#else
+    (void)d;
+    (void)fn;
+    (void)user;
+    return PTLF_E_UNSUPPORTED;
+#endif
+}
+
 typedef char ptlf_chunk_has_no_padding[sizeof(ptlf_chunk) == 6 * 4 + 3 * 8 ? 1 : -1];
 
 static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
@@ -64,7 +87,7 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         return s;
     if (!dst || (uint64_t)dst_size < c->raw_length)
         return PTLF_E_BUFFER;
-    if (c->codec == PTLF_CODEC_ZSTD && !d->lim.use_zstd)
+    if (c->codec == PTLF_CODEC_ZSTD && !d->lim.use_zstd && !ZSTD_HOOKED(d))
         return PTLF_E_UNSUPPORTED;
     if (!(flags & PTLF_DECODE_NO_CRC)) {
         uint32_t crc;
@@ -79,7 +102,12 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         if (s != PTLF_OK)
             return ptlf_fail(d, s, c->index);
     } else {
+#if PTLF_ZSTD_HOOK
+        s = d->zstd_fn ? ptlf_zstd_hook_decode(d, c, out, dst_size)
+                       : ptlf_zstd_decode(d, c, out);
+#else
         s = ptlf_zstd_decode(d, c, out);
+#endif
         if (s != PTLF_OK)
             return s;
     }
@@ -145,6 +173,9 @@ ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
             return s;
         /* Keep every plane 64-byte aligned inside the buffer. */
         total += ptlf_align64(c.raw_length);
+        /* A hooked reader-opened file stages the frame in the buffer. */
+        if (ZSTD_HOOKED(d) && !d->mem && c.codec == PTLF_CODEC_ZSTD)
+            total += ptlf_align64(c.stored_length);
     }
     if (total > (uint64_t)(size_t)-1)
         return PTLF_E_LIMIT;
@@ -193,6 +224,20 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
     return PTLF_OK;
 }
 
+/* R28's header rules by whichever zstd decodes the chunks. */
+static ptlf_status check_frame_header(const ptlf_decoder *d,
+                                      const uint8_t *head, size_t n,
+                                      uint64_t raw_length)
+{
+#if PTLF_ZSTD_HOOK
+    if (d->zstd_fn)
+        return ptlf_zstd_hook_check_header(head, n, raw_length);
+#else
+    (void)d;
+#endif
+    return ptlf_zstd_check_header(head, n, raw_length);
+}
+
 ptlf_status ptlf_verify(ptlf_decoder *d)
 {
     uint32_t i;
@@ -217,7 +262,7 @@ ptlf_status ptlf_verify(ptlf_decoder *d)
                                                      : sizeof head;
             s = ptlf_read(d, c.offset, head, n);
             if (s == PTLF_OK)
-                s = ptlf_zstd_check_header(head, n, c.raw_length);
+                s = check_frame_header(d, head, n, c.raw_length);
             if (s != PTLF_OK)
                 return ptlf_fail(d, s, i);
         }

@@ -12,7 +12,11 @@
  * again until the decoder is opened anew.
  *
  * Build options: define PTLF_NO_ZSTD to compile out zstd decoding (chunks
- * stored with codec ZSTD then give PTLF_E_UNSUPPORTED).
+ * stored with codec ZSTD then give PTLF_E_UNSUPPORTED, unless the caller
+ * supplies a decompressor with ptlf_set_zstd_hook). PTLF_ZSTD_HOOK=1 or 0
+ * compiles the hook in or out; the default is 1, and 0 with PTLF_NO_ZSTD
+ * (devices without zstd pay nothing; the browser build uses
+ * -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1).
  */
 #ifndef PTLF_H
 #define PTLF_H
@@ -123,6 +127,15 @@ size_t ptlf_workspace_size(const ptlf_limits *lim);
  * offset into dst; return 0 on success, anything else on failure. */
 typedef int (*ptlf_read_fn)(void *user, uint64_t offset, void *dst, size_t len);
 
+/* A zstd frame decompressor supplied by the caller (see ptlf_set_zstd_hook):
+ * decompress the one zstd frame frame[0 .. frame_len) into dst, which has
+ * room for exactly raw_length bytes. Return 0 only when the frame decoded to
+ * exactly raw_length bytes (and its content checksum matched, if it has
+ * one); anything else is a failure. It must not keep frame or dst. */
+typedef int (*ptlf_zstd_fn)(void *user, const uint8_t *frame,
+                            size_t frame_len, uint8_t *dst,
+                            size_t raw_length);
+
 /* The decoder object: place it anywhere (static, stack). Its fields are
  * private; use the functions below. */
 typedef struct ptlf_decoder {
@@ -143,6 +156,8 @@ typedef struct ptlf_decoder {
     uint64_t meta_length;
     uint32_t light_count, triangle_count, meta_count;
     uint16_t tau_q14;
+    ptlf_zstd_fn zstd_fn; /* ptlf_set_zstd_hook */
+    void *zstd_user;
 } ptlf_decoder;
 
 /* Open a file held in memory (memory-mapped, or in execute-in-place
@@ -155,6 +170,22 @@ ptlf_status ptlf_open_memory(ptlf_decoder *d, const uint8_t *data, size_t size,
 ptlf_status ptlf_open_reader(ptlf_decoder *d, ptlf_read_fn read, void *user,
                              uint64_t size, const ptlf_limits *lim, void *ws,
                              size_t ws_size);
+
+/* Decompress ZSTD chunks with fn (called as fn(user, ...)) instead of the
+ * built-in zstd: a hardware decoder, the device's own zstd, or JavaScript
+ * in a browser. Call it after a successful open (open clears it); fn NULL
+ * goes back to the built-in zstd. With a hook set the runtime still checks
+ * every frame rule of spec §7 itself before calling fn (R28: header, and a
+ * walk of the block headers that must end exactly at stored_length;
+ * reserved block types and oversized blocks are R29), so statuses do not
+ * depend on the hook; a hook failure is PTLF_E_ZSTD_DATA (R29, sticky).
+ * The hook works whatever lim.use_zstd says and needs no workspace. The
+ * frame: for ptlf_open_memory files, the stored bytes in place; for
+ * ptlf_open_reader files, read into the end of the caller's buffer, so
+ * ptlf_decode_chunk's dst_size must then be at least raw_length +
+ * stored_length (ptlf_camera_buffer_size counts this). PTLF_E_UNSUPPORTED
+ * when the hook is compiled out (PTLF_ZSTD_HOOK=0). */
+ptlf_status ptlf_set_zstd_hook(ptlf_decoder *d, ptlf_zstd_fn fn, void *user);
 
 /* Where the last file error was found: index entry number, or PTLF_GLOBAL
  * when it was not in an index entry or chunk. */

@@ -208,6 +208,26 @@ ptlf_status ptlf_zstd_check_header(const uint8_t *head, size_t head_len,
 ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
                              uint8_t *dst);
 
+/* The caller's zstd decompressor (ptlf_set_zstd_hook, zstd_hook.c): on by
+ * default, off by default without zstd (the device builds). */
+#ifndef PTLF_ZSTD_HOOK
+#ifdef PTLF_NO_ZSTD
+#define PTLF_ZSTD_HOOK 0
+#else
+#define PTLF_ZSTD_HOOK 1
+#endif
+#endif
+#if PTLF_ZSTD_HOOK
+/* The frame header rules (R28) from the first bytes of the frame, checked
+ * by the runtime itself (not by libzstd) for hooked decoders. */
+ptlf_status ptlf_zstd_hook_check_header(const uint8_t *head, size_t head_len,
+                                        uint64_t raw_length);
+/* Check the frame rules of §7 (R28, and R29's block headers), then
+ * decompress through d->zstd_fn into dst (raw_length bytes). */
+ptlf_status ptlf_zstd_hook_decode(ptlf_decoder *d, const ptlf_chunk *c,
+                                  uint8_t *dst, size_t dst_size);
+#endif
+
 /* Where the zstd context lives in the workspace: after the staging block. */
 static inline size_t ptlf_ws_zstd_offset(const ptlf_limits *lim)
 {

@@ -14,7 +14,8 @@
 #
 # Features: decode = container globals decode crc32c status arith; relight =
 # relight; relight_modes = relight_modes; render = render; zstd glue =
-# zstd_glue.
+# zstd_glue; zstd hook = zstd_hook (empty here: PTLF_ZSTD_HOOK is 0
+# without zstd).
 set -eu
 check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
@@ -33,7 +34,8 @@ targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-siz
            ("ppc", "powerpc-linux-gnu-size")]
 features = [("decode", ["container", "globals", "decode", "crc32c", "status", "arith"]),
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
-            ("render", ["render"]), ("zstd glue", ["zstd_glue"])]
+            ("render", ["render"]), ("zstd glue", ["zstd_glue"]),
+            ("zstd hook", ["zstd_hook"])]
 failures = []
 
 def obj_sizes(t, size_tool):
