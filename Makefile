@@ -65,6 +65,7 @@ include tests/tests.mk
 -include bench/bench.mk
 -include bench/acquire.mk
 -include cross/cross.mk
+-include web/web.mk
 
 demo: deps all $(B)/bench/view_quality
 	@sh tools/demo.sh
