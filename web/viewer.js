@@ -1,0 +1,304 @@
+// viewer.js - the ptlf page: open a file (picker, drag and drop, ?src=URL),
+// relight a 2D PTM by dragging the light, orbit a light field. All pixels
+// come from the runtime in ptlf.wasm; this file handles input and timing.
+import { loadPtlf, lightQ24, PROFILE_PTM_2D } from './ptlf.js';
+import { ZSTDDecoder } from './zstddec.mjs';
+
+const $ = (id) => document.getElementById(id);
+const canvas = $('view');
+const ctx = canvas.getContext('2d');
+const low = document.createElement('canvas'); // half-resolution frames while moving
+const lowCtx = low.getContext('2d');
+
+const DEFAULT_VIEW = { eye: [0, 0.6, 3.1], target: [0, 0, 0], up: [0, 1, 0],
+  light: [0.5, 0.6, 0.6], fov: 28, width: 512, height: 512, background: [40, 40, 40] };
+
+const st = {
+  ptlf: null, open: false, profile: 0, info: null,
+  light2d: [0, 0, 1], mode: 0, camera: 0,
+  view: structuredClone(DEFAULT_VIEW),
+  moving: false, stillTimer: 0, pending: false,
+  frames: [], lastMs: 0, decodeMs: 0, openMs: 0, firstImageMs: 0, t0: 0,
+  image: null, lowImage: null,
+};
+
+function setStatus(text, error = false) {
+  $('status').textContent = text;
+  $('status').classList.toggle('error', error);
+}
+
+function showStatusError(what, s) {
+  const p = st.ptlf;
+  setStatus(`${what}: ${p.statusName(s)}: ${p.statusMessage(s)}`, true);
+}
+
+function stats() {
+  const now = performance.now();
+  st.frames = st.frames.filter((t) => now - t < 1000);
+  const i = st.info;
+  const lines = [];
+  if (i) {
+    lines.push(i.profile === PROFILE_PTM_2D ? `2D PTM ${i.width}x${i.height}`
+      : `light field: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
+    lines.push(`file ${(i.fileSize / 1048576).toFixed(2)} MiB, open ${st.openMs.toFixed(1)} ms`);
+  }
+  lines.push(`decode ${st.decodeMs.toFixed(1)} ms (zstd ${st.ptlf ? st.ptlf.zstdMs.toFixed(1) : 0} ms)`);
+  lines.push(`frame ${st.lastMs.toFixed(1)} ms, ${st.frames.length} frames/s`);
+  if (st.firstImageMs) lines.push(`first image ${st.firstImageMs.toFixed(0)} ms after load start`);
+  $('stats').textContent = lines.join('\n');
+}
+
+// ---- drawing ----
+
+function image(w, h, lowRes) {
+  const key = lowRes ? 'lowImage' : 'image';
+  if (!st[key] || st[key].width !== w || st[key].height !== h) st[key] = new ImageData(w, h);
+  return st[key];
+}
+
+function draw() {
+  st.pending = false;
+  if (!st.open) return 0;
+  const t = performance.now();
+  let s;
+  if (st.profile === PROFILE_PTM_2D) {
+    const img = image(st.info.width, st.info.height, false);
+    s = st.ptlf.relight(st.camera, lightQ24(st.light2d), img.data, st.mode);
+    if (s === 0) ctx.putImageData(img, 0, 0);
+  } else {
+    const v = st.view;
+    const lowRes = st.moving;
+    const w = lowRes ? v.width >> 1 : v.width, h = lowRes ? v.height >> 1 : v.height;
+    const img = image(w, h, lowRes);
+    s = st.ptlf.render({ ...v, width: w, height: h,
+      tanHalfFov: Math.tan(v.fov * Math.PI / 360) }, img.data);
+    if (s === 0) {
+      if (lowRes) {
+        low.width = w; low.height = h;
+        lowCtx.putImageData(img, 0, 0);
+        ctx.imageSmoothingEnabled = true;
+        ctx.drawImage(low, 0, 0, v.width, v.height);
+      } else {
+        ctx.putImageData(img, 0, 0);
+      }
+    }
+  }
+  st.lastMs = performance.now() - t;
+  st.frames.push(performance.now());
+  if (s !== 0) showStatusError('render', s);
+  else if (!st.firstImageMs && st.t0) st.firstImageMs = performance.now() - st.t0;
+  stats();
+  return s;
+}
+
+function request() {
+  if (!st.pending) { st.pending = true; requestAnimationFrame(() => safe(draw)); }
+}
+
+// Moving: half resolution; 150 ms after the last change, full resolution.
+function moved() {
+  st.moving = true;
+  clearTimeout(st.stillTimer);
+  st.stillTimer = setTimeout(() => { st.moving = false; request(); }, 150);
+  request();
+}
+
+function safe(fn) {
+  try { return fn(); } catch (e) { setStatus(`error: ${e.message}`, true); return -1; }
+}
+
+// ---- opening ----
+
+async function openBytes(bytes, name) {
+  const p = st.ptlf;
+  st.open = false;
+  const t = performance.now();
+  p.zstdMs = 0;
+  let s = p.open(bytes);
+  st.openMs = performance.now() - t;
+  if (s !== 0) { st.info = null; showStatusError(`${name}`, s); stats(); return s; }
+  st.info = p.info();
+  st.profile = st.info.profile;
+  $('mode-box').classList.toggle('hidden', st.profile !== PROFILE_PTM_2D);
+  const td = performance.now();
+  if (st.profile === PROFILE_PTM_2D) {
+    canvas.width = st.info.width; canvas.height = st.info.height;
+    s = p.x.web_relight(0, 0, 0, 1 << 24, 0, 0, 0, 0, 0, p.scratch(st.info.width * st.info.height * 4));
+  } else {
+    canvas.width = st.view.width; canvas.height = st.view.height;
+    s = p.renderInit();
+  }
+  st.decodeMs = performance.now() - td;
+  if (s !== 0) { showStatusError(`${name}`, s); stats(); return s; }
+  st.open = true;
+  setStatus(`${name}: ${st.profile === PROFILE_PTM_2D ? '2D PTM' : 'light field'}, version ${st.info.versionMajor}.${st.info.versionMinor}`);
+  return draw();
+}
+
+async function openUrl(url) {
+  st.t0 = performance.now();
+  st.firstImageMs = 0;
+  setStatus(`loading ${url} ...`);
+  const r = await fetch(url);
+  if (!r.ok) { setStatus(`${url}: HTTP ${r.status}`, true); return -1; }
+  return openBytes(new Uint8Array(await r.arrayBuffer()), url);
+}
+
+async function openFile(f) {
+  st.t0 = performance.now();
+  st.firstImageMs = 0;
+  return openBytes(new Uint8Array(await f.arrayBuffer()), f.name);
+}
+
+// ---- input ----
+
+function diskLight(ev) {
+  const r = canvas.getBoundingClientRect();
+  let x = 2 * (ev.clientX - r.left) / r.width - 1;
+  let y = 1 - 2 * (ev.clientY - r.top) / r.height;
+  const d = x * x + y * y;
+  if (d > 1) { const n = Math.sqrt(d); x /= n; y /= n; }
+  st.light2d = [x, y, Math.sqrt(Math.max(0, 1 - x * x - y * y))];
+}
+
+function rotateAbout(v, axis, a) { // Rodrigues: v rotated by a about a unit axis
+  const [x, y, z] = axis, c = Math.cos(a), s = Math.sin(a), d = v[0] * x + v[1] * y + v[2] * z;
+  return [v[0] * c + (y * v[2] - z * v[1]) * s + x * d * (1 - c),
+    v[1] * c + (z * v[0] - x * v[2]) * s + y * d * (1 - c),
+    v[2] * c + (x * v[1] - y * v[0]) * s + z * d * (1 - c)];
+}
+
+function orbit(vec, dx, dy) { // yaw about world up, pitch about the view's right
+  let v = rotateAbout(vec, [0, 1, 0], -dx);
+  const len = Math.hypot(...v);
+  const right = [v[2], 0, -v[0]];
+  const rl = Math.hypot(...right);
+  if (rl > 1e-6) {
+    const w = rotateAbout(v, right.map((c) => c / rl), dy);
+    if (Math.abs(w[1]) / len < 0.98) v = w; // stay off the poles
+  }
+  return v;
+}
+
+function orbitEye(dx, dy) { st.view.eye = orbit(st.view.eye, dx, dy); moved(); }
+function moveLight(dx, dy) { st.view.light = orbit(st.view.light, dx, dy); moved(); }
+function zoom(f) {
+  const old = st.view.eye;
+  st.view.eye = old.map((c) => c * f);
+  if (Math.hypot(...st.view.eye) > 60) st.view.eye = old;
+  moved();
+  // the runtime refuses an eye inside the camera sphere: step back
+  setTimeout(() => { if ($('status').classList.contains('error') && f < 1) { st.view.eye = old; request(); } }, 0);
+}
+
+let drag = null;
+canvas.addEventListener('pointerdown', (ev) => {
+  if (!st.open) return;
+  canvas.setPointerCapture(ev.pointerId);
+  drag = { x: ev.clientX, y: ev.clientY };
+  if (st.profile === PROFILE_PTM_2D) { diskLight(ev); moved(); }
+});
+canvas.addEventListener('pointermove', (ev) => {
+  if (!drag) return;
+  if (st.profile === PROFILE_PTM_2D) { diskLight(ev); moved(); return; }
+  const dx = (ev.clientX - drag.x) * 0.01, dy = (ev.clientY - drag.y) * 0.01;
+  drag = { x: ev.clientX, y: ev.clientY };
+  if (ev.shiftKey) moveLight(dx, dy); else orbitEye(dx, dy);
+});
+canvas.addEventListener('pointerup', () => { drag = null; });
+canvas.addEventListener('wheel', (ev) => {
+  if (!st.open || st.profile === PROFILE_PTM_2D) return;
+  ev.preventDefault();
+  zoom(ev.deltaY > 0 ? 1.08 : 1 / 1.08);
+}, { passive: false });
+
+window.addEventListener('keydown', (ev) => safe(() => {
+  if (!st.open || ev.target.tagName === 'SELECT') return;
+  const k = ev.key, step = 0.08;
+  const arrows = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
+  if (arrows[k]) {
+    ev.preventDefault();
+    const [dx, dy] = arrows[k];
+    if (st.profile === PROFILE_PTM_2D) {
+      let [x, y] = st.light2d;
+      x += dx; y -= dy;
+      const d = Math.hypot(x, y);
+      if (d > 1) { x /= d; y /= d; }
+      st.light2d = [x, y, Math.sqrt(Math.max(0, 1 - x * x - y * y))];
+      moved();
+    } else if (ev.shiftKey) moveLight(dx, dy); else orbitEye(dx, dy);
+  } else if (k === '+' || k === '=') zoom(1 / 1.08);
+  else if (k === '-' || k === '_') zoom(1.08);
+  else if (k === 'm' && st.profile === PROFILE_PTM_2D) {
+    st.mode = (st.mode + 1) % 4; $('mode').value = String(st.mode); request();
+  } else if (k === 'r') {
+    st.view = structuredClone(DEFAULT_VIEW); st.light2d = [0, 0, 1]; request();
+  }
+}));
+
+$('mode').addEventListener('change', () => { st.mode = Number($('mode').value); request(); });
+$('file').addEventListener('change', (ev) => {
+  const f = ev.target.files[0];
+  if (f) openFile(f).catch((e) => setStatus(`error: ${e.message}`, true));
+});
+const stage = $('stage');
+stage.addEventListener('dragover', (ev) => { ev.preventDefault(); stage.classList.add('drop'); });
+stage.addEventListener('dragleave', () => stage.classList.remove('drop'));
+stage.addEventListener('drop', (ev) => {
+  ev.preventDefault();
+  stage.classList.remove('drop');
+  const f = ev.dataTransfer.files[0];
+  if (f) openFile(f).catch((e) => setStatus(`error: ${e.message}`, true));
+});
+
+// ---- the API the tests and benchmarks drive (window.ptlfViewer) ----
+
+function pixels() { // the canvas as RGB bytes, base64
+  const d = ctx.getImageData(0, 0, canvas.width, canvas.height).data;
+  const rgb = new Uint8Array(canvas.width * canvas.height * 3);
+  for (let i = 0, j = 0; i < d.length; i += 4, j += 3) { rgb[j] = d[i]; rgb[j + 1] = d[i + 1]; rgb[j + 2] = d[i + 2]; }
+  let s = '';
+  for (let i = 0; i < rgb.length; i += 0x8000) s += String.fromCharCode(...rgb.subarray(i, i + 0x8000));
+  return { width: canvas.width, height: canvas.height, rgb: btoa(s) };
+}
+
+async function init() {
+  const zd = new ZSTDDecoder();
+  await zd.init();
+  const q = new URLSearchParams(location.search);
+  const simd = q.has('simd') ? q.get('simd') === '1' : undefined;
+  st.ptlf = await loadPtlf({ simd, zstd: (frame, raw) => zd.decode(frame, raw) });
+  $('build').textContent = st.ptlf.simd ? 'WebAssembly SIMD128 build' : 'WebAssembly scalar build';
+  window.ptlfViewer = {
+    simd: st.ptlf.simd,
+    openUrl: (u) => openUrl(u),
+    // set { eye, light, fov, width, height, light2d, mode } and draw at full resolution
+    show(o) {
+      Object.assign(st.view, Object.fromEntries(Object.entries(o).filter(([k]) => k in DEFAULT_VIEW)));
+      if (o.light2d) st.light2d = o.light2d;
+      if (o.mode !== undefined) st.mode = o.mode;
+      if (st.profile !== PROFILE_PTM_2D && st.open) { canvas.width = st.view.width; canvas.height = st.view.height; }
+      st.moving = false;
+      return draw();
+    },
+    // n frames as fast as possible (moving the eye or the light a little each)
+    bench(n, moveLight2d) {
+      const t = performance.now();
+      for (let i = 0; i < n; i++) {
+        if (st.profile === PROFILE_PTM_2D) { const a = i * 0.1; st.light2d = lightAt(a, moveLight2d); }
+        else st.view.eye = rotateAbout(st.view.eye, [0, 1, 0], 0.01);
+        if (draw() !== 0) return -1;
+      }
+      return n / ((performance.now() - t) / 1000);
+    },
+    pixels,
+    status: () => ({ text: $('status').textContent, error: $('status').classList.contains('error') }),
+    stats: () => ({ firstImageMs: st.firstImageMs, openMs: st.openMs, decodeMs: st.decodeMs,
+      zstdMs: st.ptlf.zstdMs }),
+  };
+  function lightAt(a) { const x = 0.5 * Math.cos(a), y = 0.5 * Math.sin(a); return [x, y, Math.sqrt(1 - x * x - y * y)]; }
+  const src = q.get('src');
+  if (src) await openUrl(src);
+}
+
+init().catch((e) => setStatus(`error: ${e.message}`, true));
