@@ -67,7 +67,7 @@ include tests/tests.mk
 -include cross/cross.mk
 -include web/web.mk
 
-demo: deps all $(B)/bench/view_quality
+demo: deps all $(B)/bench/view_quality web
 	@sh tools/demo.sh
 
 install: $(B)/libptlf.a $(B)/libptlf.so $(B)/ptlf

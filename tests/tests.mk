@@ -25,6 +25,7 @@ test: deps
 	@$(MAKE) --no-print-directory test-corruption test-msan test-crash-safety test-install
 	@$(MAKE) --no-print-directory fuzz-replay
 	@$(MAKE) --no-print-directory test-cross
+	@$(MAKE) --no-print-directory test-web
 	@echo "make test: all test groups passed"
 
 test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner

@@ -47,3 +47,9 @@ echo "acquisition:   ${t_acq} s"
 echo "turntable:     ${t_turn} s for 24 frames ($OUT/turntable.png, turntable.gif, turntable-NNN.png)"
 echo "light orbit:   ${t_orbit} s for 24 frames ($OUT/light-orbit.png, light-orbit.gif)"
 echo "demo total:    $(secs "$t0" "$(now)") s"
+if [ -f "$B/web/index.html" ]; then
+    echo "== in the browser (make web; the same runtime compiled to WebAssembly)"
+    echo "serve:         (cd $B && python3 -m http.server 8000)"
+    echo "open:          http://localhost:8000/web/index.html?src=../${OUT#$B/}/scene.ptlf"
+    echo "               drag to orbit, shift-drag for the light, wheel to zoom"
+fi

@@ -271,6 +271,7 @@ async function init() {
   $('build').textContent = st.ptlf.simd ? 'WebAssembly SIMD128 build' : 'WebAssembly scalar build';
   window.ptlfViewer = {
     simd: st.ptlf.simd,
+    ptlf: st.ptlf,
     openUrl: (u) => openUrl(u),
     // set { eye, light, fov, width, height, light2d, mode } and draw at full resolution
     show(o) {

@@ -1,0 +1,139 @@
+// bench_web.mjs - `make bench-web`: the runtime in headless chromium
+// against the native runtime on this machine, in one run (the machine is
+// shared and noisy): 2D relight 512x512 and novel views 512x512 of the
+// 42-camera benchmark light field (bench/bench_views.h's views), both
+// WebAssembly builds; the module sizes, raw and gzipped; the time to the
+// first image of the demo light field (build/demo/scene.ptlf) from a local
+// server. Figures, not tests: nothing here fails on a slow machine.
+import fs from 'node:fs';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import { execFileSync } from 'node:child_process';
+import puppeteer from 'puppeteer-core';
+import { serve } from '../test/serve.mjs';
+
+const B = path.resolve(process.env.B || '../build');
+const WEB = path.resolve(process.env.PTLF_WEB || path.join(B, 'web'));
+const PTLF = path.resolve(process.env.PTLF || path.join(B, 'ptlf'));
+const DATA = path.join(WEB, 'bench-data');
+const VIEWS = 20, PASSES = 3;
+fs.mkdirSync(DATA, { recursive: true });
+const run = (cmd, ...a) => execFileSync(cmd, a, { encoding: 'utf8' });
+
+// A 512x512 HP PTM of pseudo-random coefficients (relight_bench.c's scales
+// and biases), imported as a 2D PTM.
+function ptm512() {
+  const out = path.join(DATA, 'ptm512.ptlf');
+  if (fs.existsSync(out)) return out;
+  const w = 512, h = 512;
+  const head = `PTM_1.2\nPTM_FORMAT_LRGB\n${w}\n${h}\n${'1.215820 '.repeat(6)}\n${'128 '.repeat(5)}0 \n`;
+  const body = Buffer.alloc(9 * w * h);
+  let x = 12345;
+  for (let i = 0; i < body.length; i++) {
+    x ^= x << 13; x >>>= 0; x ^= x >>> 17; x ^= x << 5; x >>>= 0;
+    body[i] = i >= 6 * w * h ? (i * 31) & 255 : x & 255;
+  }
+  fs.writeFileSync(path.join(DATA, 'ptm512.ptm'), Buffer.concat([Buffer.from(head), body]));
+  run(PTLF, 'import', path.join(DATA, 'ptm512.ptm'), '-o', out);
+  return out;
+}
+
+const lf = path.join(B, 'bench/speed-42.ptlf');
+fs.copyFileSync(lf, path.join(DATA, 'speed-42.ptlf'));
+ptm512();
+
+console.log('== native (bench/relight_bench.c, bench/view_speed.c; runtime -O3 -march=native)');
+const nr = run(path.join(B, 'bench/relight_bench_native'));
+const nativeRelight = Number(/(\d+) frames\/s/.exec(nr)[1]);
+const nv = run(path.join(B, 'bench/view_speed'), lf, '--size', '512', '--views', String(VIEWS), '--passes', String(PASSES));
+const nativeView = Number(/([\d.]+) fps 1 thread/.exec(nv)[1]);
+process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n' + nv);
+
+const srv = await serve(B); // build/: the page at web/, the demo at demo/
+const browser = await puppeteer.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true, args: ['--no-sandbox', '--disable-dev-shm-usage'] });
+const rows = [];
+for (const simd of [true, false]) {
+  const page = await browser.newPage();
+  await page.goto(`${srv.url}web/index.html?simd=${simd ? 1 : 0}`);
+  await page.waitForFunction(() => window.ptlfViewer !== undefined);
+  const r = await page.evaluate(async (views, passes) => {
+    const V = window.ptlfViewer, p = V.ptlf;
+    const out = {};
+    // 2D relight: the runtime's relight of the 512x512 camera into the
+    // module's RGBA buffer (web_relight), a light moving each frame
+    if (await V.openUrl('bench-data/ptm512.ptlf') !== 0) return { error: V.status().text };
+    const buf = p.scratch(512 * 512 * 4);
+    const lq = [3000000, -2000000, 14000000];
+    let best = Infinity;
+    for (let k = 0; k < 15; k++) {
+      const t = performance.now();
+      for (let f = 0; f < 10; f++) p.x.web_relight(0, lq[0] + f, lq[1], lq[2], 0, 0, 0, 0, 0, buf);
+      best = Math.min(best, (performance.now() - t) / 10);
+    }
+    out.relight = 1000 / best;
+    // the page's own frames (relight + canvas), for reference
+    out.relightPage = V.bench(60);
+    // novel views: bench_views.h's eyes and lights, 30 degrees, 512x512
+    if (await V.openUrl('bench-data/speed-42.ptlf') !== 0) return { error: V.status().text };
+    const rgba = new Uint8ClampedArray(512 * 512 * 4);
+    const view = (v) => {
+      const az = 0.7 + 2.39996 * v, el = -0.5 + 1.0 * (v % 7) / 6;
+      const laz = 2.0 + 1.7 * v, lel = -0.3 + 0.9 * (v % 5) / 4;
+      return { eye: [3 * Math.cos(el) * Math.sin(az), 3 * Math.sin(el), 3 * Math.cos(el) * Math.cos(az)],
+        target: [0, 0, 0], up: [0, 1, 0],
+        light: [Math.cos(lel) * Math.sin(laz), Math.sin(lel), Math.cos(lel) * Math.cos(laz)],
+        tanHalfFov: Math.tan(30 * Math.PI / 360), width: 512, height: 512, background: [0, 0, 0] };
+    };
+    const pass = () => {
+      const t = performance.now();
+      for (let v = 0; v < views; v++) if (p.render(view(v), rgba) !== 0) return -1;
+      return (performance.now() - t) / 1000;
+    };
+    pass(); // warm-up, as view_speed
+    let tb = Infinity;
+    for (let k = 0; k < passes; k++) tb = Math.min(tb, pass());
+    out.view = views / tb;
+    out.viewPage = V.bench(20);
+    return out;
+  }, VIEWS, PASSES);
+  if (r.error) throw new Error(r.error);
+  rows.push({ simd, ...r });
+  await page.close();
+}
+
+console.log('== headless chromium', (await browser.version()));
+for (const r of rows) {
+  console.log(`${r.simd ? 'ptlf-simd.wasm' : 'ptlf.wasm     '}: relight 512x512 ${r.relight.toFixed(0)} frames/s ` +
+    `(${(r.relight / nativeRelight).toFixed(2)}x native; page with canvas ${r.relightPage.toFixed(0)}), ` +
+    `views 512x512 42 cameras ${r.view.toFixed(1)} frames/s (${(r.view / nativeView).toFixed(2)}x native; ` +
+    `page with canvas ${r.viewPage.toFixed(1)})`);
+}
+
+for (const f of ['ptlf.wasm', 'ptlf-simd.wasm']) {
+  const b = fs.readFileSync(path.join(WEB, f));
+  console.log(`${f}: ${b.length} bytes, ${zlib.gzipSync(b, { level: 9 }).length} gzipped`);
+}
+
+// Time to first image: navigation to the demo light field's first frame.
+const demo = path.join(B, 'demo/scene.ptlf');
+if (fs.existsSync(demo)) {
+  const size = fs.statSync(demo).size;
+  for (let k = 0; k < 2; k++) {
+    const page = await browser.newPage();
+    await page.setCacheEnabled(false);
+    const t0 = Date.now();
+    await page.goto(`${srv.url}web/index.html?src=../demo/scene.ptlf`);
+    await page.waitForFunction(() => window.ptlfViewer && window.ptlfViewer.stats().firstImageMs > 0,
+      { timeout: 60000 });
+    const t1 = Date.now();
+    const s = await page.evaluate(() => window.ptlfViewer.stats());
+    console.log(`time to first image, demo (${(size / 1048576).toFixed(1)} MiB, zstd): ${t1 - t0} ms from navigation; ` +
+      `${s.firstImageMs.toFixed(0)} ms from fetch start (open ${s.openMs.toFixed(1)} ms, zstd ${s.zstdMs.toFixed(0)} ms)`);
+    await page.close();
+  }
+} else {
+  console.log(`time to first image: ${demo} absent (make demo)`);
+}
+await browser.close();
+srv.server.close();
