@@ -42,7 +42,8 @@ function stats() {
       : `light field: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
     lines.push(`file ${(i.fileSize / 1048576).toFixed(2)} MiB, open ${st.openMs.toFixed(1)} ms`);
   }
-  lines.push(`decode ${st.decodeMs.toFixed(1)} ms (zstd ${st.ptlf ? st.ptlf.zstdMs.toFixed(1) : 0} ms)`);
+  if (i) lines.push(`${i.profile === PROFILE_PTM_2D ? 'decode planes' : 'renderer set-up'} ${st.decodeMs.toFixed(1)} ms, ` +
+    `zstd so far ${st.ptlf.zstdMs.toFixed(1)} ms`);
   lines.push(`frame ${st.lastMs.toFixed(1)} ms, ${st.frames.length} frames/s`);
   if (st.firstImageMs) lines.push(`first image ${st.firstImageMs.toFixed(0)} ms after load start`);
   $('stats').textContent = lines.join('\n');
