@@ -32,6 +32,29 @@ static ptlf_status camera_width(ptlf_decoder *d, uint32_t camera,
     return s;
 }
 
+#if PTLF_ZSTD_HOOK
+#define ZSTD_HOOKED(d) ((d)->zstd_fn != 0)
+#else
+#define ZSTD_HOOKED(d) 0
+#endif
+
+ptlf_status ptlf_set_zstd_hook(ptlf_decoder *d, ptlf_zstd_fn fn, void *user)
+{
+#if PTLF_ZSTD_HOOK
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    d->zstd_fn = fn;
+    d->zstd_user = user;
+    return PTLF_OK;
+#else
+    (void)d;
+    (void)fn;
+    (void)user;
+    return PTLF_E_UNSUPPORTED;
+#endif
+}
+
 typedef char ptlf_chunk_has_no_padding[sizeof(ptlf_chunk) == 6 * 4 + 3 * 8 ? 1 : -1];
 
 static ptlf_status check_chunk_arg(ptlf_decoder *d, const ptlf_chunk *c)
@@ -64,7 +87,7 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         return s;
     if (!dst || (uint64_t)dst_size < c->raw_length)
         return PTLF_E_BUFFER;
-    if (c->codec == PTLF_CODEC_ZSTD && !d->lim.use_zstd)
+    if (c->codec == PTLF_CODEC_ZSTD && !d->lim.use_zstd && !ZSTD_HOOKED(d))
         return PTLF_E_UNSUPPORTED;
     if (!(flags & PTLF_DECODE_NO_CRC)) {
         uint32_t crc;
@@ -79,19 +102,24 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
         if (s != PTLF_OK)
             return ptlf_fail(d, s, c->index);
     } else {
-#ifdef PTLF_NO_ZSTD
+#if defined(PTLF_NO_ZSTD) && !PTLF_ZSTD_HOOK
         return PTLF_E_UNSUPPORTED; /* not reached: use_zstd is 0 */
 #else
         /* §7: the header and the walk (R28), the block headers (R29),
-         * then the blocks themselves. */
+         * then the blocks themselves, by libzstd or the caller's hook. */
         ptlf_zstd_frame f;
         ptlf_status fault;
         s = ptlf_zstd_walk(d, c, &f, &fault);
         if (s == PTLF_OK)
             s = fault;
+#if PTLF_ZSTD_HOOK
+        if (s == PTLF_OK && d->zstd_fn)
+            s = ptlf_zstd_hook_decode(d, c, out, dst_size);
+        else
+#endif
         if (s == PTLF_OK)
             s = ptlf_zstd_decode(d, c, &f, out);
-        if (s == PTLF_E_WORKSPACE)
+        if (s == PTLF_E_WORKSPACE || s == PTLF_E_BUFFER)
             return s; /* the caller's, not the file's: not sticky */
         if (s != PTLF_OK)
             return ptlf_fail(d, s, c->index);
@@ -159,6 +187,9 @@ ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
             return s;
         /* Keep every plane 64-byte aligned inside the buffer. */
         total += ptlf_align64(c.raw_length);
+        /* A hooked reader-opened file stages the frame in the buffer. */
+        if (ZSTD_HOOKED(d) && !d->mem && c.codec == PTLF_CODEC_ZSTD)
+            total += ptlf_align64(c.stored_length);
     }
     if (total > (uint64_t)(size_t)-1)
         return PTLF_E_LIMIT;

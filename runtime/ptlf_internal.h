@@ -225,6 +225,23 @@ size_t ptlf_zstd_workspace_size(void);
 ptlf_status ptlf_zstd_decode(ptlf_decoder *d, const ptlf_chunk *c,
                              const ptlf_zstd_frame *f, uint8_t *dst);
 
+/* The caller's zstd decompressor (ptlf_set_zstd_hook, zstd_hook.c): on by
+ * default, off by default without zstd (the device builds). */
+#ifndef PTLF_ZSTD_HOOK
+#ifdef PTLF_NO_ZSTD
+#define PTLF_ZSTD_HOOK 0
+#else
+#define PTLF_ZSTD_HOOK 1
+#endif
+#endif
+#if PTLF_ZSTD_HOOK
+/* Decompress a chunk whose walk passed through d->zstd_fn into dst
+ * (raw_length bytes); the frame is staged after the plane in dst for files
+ * read through a callback. */
+ptlf_status ptlf_zstd_hook_decode(ptlf_decoder *d, const ptlf_chunk *c,
+                                  uint8_t *dst, size_t dst_size);
+#endif
+
 /* Where the zstd context lives in the workspace: after the staging block. */
 static inline size_t ptlf_ws_zstd_offset(const ptlf_limits *lim)
 {
