@@ -135,9 +135,8 @@ typedef int (*ptlf_read_fn)(void *user, uint64_t offset, void *dst, size_t len);
  * header, the block walk and every block header first (spec §7); the hook
  * must refuse the faults inside compressed blocks: corrupt contents, and a
  * block that decodes to more than the frame's Block_Maximum_Size
- * (min(window, 128 KiB); libzstd 1.5.6 and later check it, a whole-frame
- * decoder can check it by decoding prefixes). It must not keep frame or
- * dst. */
+ * (min(window, 128 KiB); a whole-frame decoder can check it by decoding
+ * growing prefixes of the frame). It must not keep frame or dst. */
 typedef int (*ptlf_zstd_fn)(void *user, const uint8_t *frame,
                             size_t frame_len, uint8_t *dst,
                             size_t raw_length);
