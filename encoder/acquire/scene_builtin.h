@@ -37,6 +37,9 @@
  * for the blended and clamped model the relight evaluates
  * (ptm_fit_relit.h: censored where the pixel is black, lights of |lz| <=
  * 0.2 also in each hemisphere alone at weight 0.1).
+ *
+ * scene_builtin.c holds the object, synth.c the rig, the renders and the
+ * acquisition.
  */
 #ifndef PTLF_SCENE_BUILTIN_H
 #define PTLF_SCENE_BUILTIN_H
@@ -55,6 +58,10 @@
 #define SCENE_RADIUS 0.6
 #define SCENE_RELIEF 0.03 /* max |h| */
 #define SCENE_HORIZON_DIRS 8
+/* the shading of scene_shade: Lambert kd + Blinn-Phong ks, exponent n */
+#define SCENE_KD 0.85
+#define SCENE_KS 0.25
+#define SCENE_SHININESS 32.0
 
 typedef struct scene_hit {
     double t;                          /* distance along the ray */

@@ -1,0 +1,84 @@
+/*
+ * camera_pass.c - see camera_pass.h.
+ */
+#include "camera_pass.h"
+
+#include <pthread.h>
+#include <string.h>
+
+void cam_pass_run(void *job, uint32_t nthreads, void *(*rows)(void *))
+{
+    cam_pass_worker wk[CAM_PASS_MAX_THREADS];
+    pthread_t th[CAM_PASS_MAX_THREADS];
+    int started[CAM_PASS_MAX_THREADS] = {0};
+    uint32_t t;
+    for (t = 0; t < nthreads; t++) {
+        wk[t].job = job;
+        wk[t].tid = t;
+    }
+    for (t = 1; t < nthreads; t++)
+        started[t] = pthread_create(&th[t], NULL, rows, &wk[t]) == 0;
+    rows(&wk[0]);
+    for (t = 1; t < nthreads; t++) {
+        if (started[t])
+            pthread_join(th[t], NULL);
+        else
+            rows(&wk[t]); /* could not start a thread: do its rows here */
+    }
+}
+
+uint32_t cam_pass_choose(const quant_range (*range)[12], uint32_t n,
+                         ptlf_camera *cam)
+{
+    uint32_t k, i, clamped = 0;
+    for (k = 0; k < 12; k++) {
+        quant_range all;
+        quant_param q;
+        quant_range_init(&all);
+        for (i = 0; i < n; i++)
+            quant_range_merge(&all, &range[i][k]);
+        clamped += (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
+        cam->scale_q24[k / 6][k % 6] = q.scale_q24;
+        cam->bias[k / 6][k % 6] = q.bias;
+    }
+    return clamped;
+}
+
+void cam_pass_params(const ptlf_camera *cam, quant_param qp[12])
+{
+    int k;
+    for (k = 0; k < 12; k++) {
+        qp[k].scale_q24 = cam->scale_q24[k / 6][k % 6];
+        qp[k].bias = cam->bias[k / 6][k % 6];
+    }
+}
+
+ptlfw_writer *cam_pass_open(const char *path, const ptlf_camera *cams,
+                            uint32_t camera_count, uint16_t tau_q14,
+                            const ptlfw_light *lights, uint32_t light_count,
+                            const icosphere *cam_sphere, ptlfw_meta *meta,
+                            uint32_t meta_count, int zstd_level, char *err,
+                            size_t cap)
+{
+    ptlfw_desc desc;
+    ptlfw_options opt;
+    uint32_t k;
+    for (k = 0; k < meta_count; k++)
+        meta[k].value_len = strlen((const char *)meta[k].value);
+    memset(&desc, 0, sizeof desc);
+    desc.profile = PTLF_PROFILE_LIGHT_FIELD;
+    desc.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
+    desc.camera_count = camera_count;
+    desc.cameras = cams;
+    desc.tau_q14 = tau_q14;
+    desc.light_count = light_count;
+    desc.lights = lights;
+    desc.triangle_count = cam_sphere->triangle_count;
+    desc.triangles = (const uint16_t(*)[3])cam_sphere->tri;
+    desc.meta_count = meta_count;
+    desc.meta = meta;
+    memset(&opt, 0, sizeof opt);
+    opt.zstd_level = zstd_level;
+    opt.filter = PTLFW_FILTER_AUTO;
+    return ptlfw_open(path, &desc, &opt, err, cap);
+}
