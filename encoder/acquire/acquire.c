@@ -17,11 +17,12 @@
 #include <unistd.h>
 
 #include "acquire_spool.h"
+#include "camera_pass.h"
 #include "gl_context.h"
 #include "quantize.h"
 
 #define LUMA(r, g, b) (0.299 * (r) + 0.587 * (g) + 0.114 * (b))
-#define MAX_THREADS 64
+#define MAX_THREADS CAM_PASS_MAX_THREADS
 
 
 /* ---- Per-camera CPU work ---- */
@@ -46,11 +47,6 @@ typedef struct cam_work {
     uint64_t fg[MAX_THREADS], fg_err[MAX_THREADS];
     int oom;
 } cam_work;
-
-typedef struct worker {
-    cam_work *w;
-    uint32_t tid;
-} worker;
 
 static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
                       double *ef, int measure)
@@ -115,8 +111,8 @@ static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq,
 
 static void *work_rows(void *arg)
 {
-    worker *wk = arg;
-    cam_work *w = wk->w;
+    cam_pass_worker *wk = arg;
+    cam_work *w = wk->job;
     const acq_rig *r = w->r;
     uint32_t size = r->size, row, i;
     size_t px = (size_t)size * size;
@@ -166,24 +162,8 @@ static void *work_rows(void *arg)
 
 static void run_rows(cam_work *w, int phase)
 {
-    worker wk[MAX_THREADS];
-    pthread_t th[MAX_THREADS];
-    int started[MAX_THREADS] = {0};
-    uint32_t t;
     w->phase = phase;
-    for (t = 0; t < w->nthreads; t++) {
-        wk[t].w = w;
-        wk[t].tid = t;
-    }
-    for (t = 1; t < w->nthreads; t++)
-        started[t] = pthread_create(&th[t], NULL, work_rows, &wk[t]) == 0;
-    work_rows(&wk[0]);
-    for (t = 1; t < w->nthreads; t++) {
-        if (started[t])
-            pthread_join(th[t], NULL);
-        else
-            work_rows(&wk[t]);
-    }
+    cam_pass_run(w, w->nthreads, work_rows);
 }
 
 /* Render camera c: geometry and all lights. */
@@ -207,30 +187,6 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
 
 
 /* ---- The acquisition ---- */
-
-static void choose_params(cam_work *w, ptlf_camera *cam, uint32_t *clamped)
-{
-    uint32_t k, th;
-    for (k = 0; k < 12; k++) {
-        quant_range all;
-        quant_param q;
-        quant_range_init(&all);
-        for (th = 0; th < w->nthreads; th++)
-            quant_range_merge(&all, &w->range[th][k]);
-        *clamped += (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
-        cam->scale_q24[k / 6][k % 6] = q.scale_q24;
-        cam->bias[k / 6][k % 6] = q.bias;
-    }
-}
-
-static void use_params(cam_work *w, const ptlf_camera *cam)
-{
-    int k;
-    for (k = 0; k < 12; k++) {
-        w->qp[k].scale_q24 = cam->scale_q24[k / 6][k % 6];
-        w->qp[k].bias = cam->bias[k / 6][k % 6];
-    }
-}
 
 /* The CPU side of one camera, after its rendering: fit, quantisation
  * parameters, quantisation, then the spool or the writer. It runs in its
@@ -275,7 +231,8 @@ static void *camera_cpu(void *arg)
     }
     if (pass == 1) {
         t = now();
-        choose_params(w, &j->r->cams[c], &st->clamped_planes);
+        st->clamped_planes += cam_pass_choose(
+            (const quant_range(*)[12])w->range, w->nthreads, &j->r->cams[c]);
         st->t_quant += now() - t;
         for (th = 0; th < w->nthreads; th++) {
             j->sum_f += w->err_fit[th];
@@ -285,7 +242,7 @@ static void *camera_cpu(void *arg)
     }
     if ((pass == 1 && !two) || (pass == 2 && two)) {
         t = now();
-        use_params(w, &j->r->cams[c]);
+        cam_pass_params(&j->r->cams[c], w->qp);
         run_rows(w, 2);
         if (w->oom) {
             msg(j->err, sizeof j->err, "out of memory");
@@ -334,8 +291,6 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     int job_running = 0;
     spool sp;
     ptlfw_writer *wr = NULL;
-    ptlfw_desc desc;
-    ptlfw_options wopt;
     ptlfw_meta meta[6];
     char acq[2048], norm[256], dir[4096];
     /* renderer output, double-buffered: camera c+1 renders while the job
@@ -343,7 +298,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     float *dist[2] = {NULL, NULL}, *chroma[2] = {NULL, NULL}, *lum[2] = {NULL, NULL};
     uint8_t *ray_ok = NULL, *planes = NULL;
     double (*lw)[3] = NULL, t0 = now(), t;
-    uint32_t c, k, size, i, j, nmeta;
+    uint32_t c, size, i, j, nmeta;
     size_t px, rec; /* pixels; bytes of a camera's planes in memory */
     int rc = -1, have_ctx = 0, pass, b;
     memset(st, 0, sizeof *st);
@@ -460,25 +415,10 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 meta[nmeta].key = "source";
                 meta[nmeta++].value = (const uint8_t *)cfg->source;
             }
-            for (k = 0; k < nmeta; k++)
-                meta[k].value_len = strlen((const char *)meta[k].value);
-            memset(&desc, 0, sizeof desc);
-            desc.profile = PTLF_PROFILE_LIGHT_FIELD;
-            desc.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
-            desc.camera_count = r.camera_count;
-            desc.cameras = r.cams;
-            desc.tau_q14 = r.tau_q14;
-            desc.light_count = r.light_count;
-            desc.lights = r.lght;
-            desc.triangle_count = r.cam_sphere.triangle_count;
-            desc.triangles = (const uint16_t(*)[3])r.cam_sphere.tri;
-            desc.meta_count = nmeta;
-            desc.meta = meta;
-            memset(&wopt, 0, sizeof wopt);
-            wopt.zstd_level = cfg->zstd_level;
-            wopt.filter = PTLFW_FILTER_AUTO;
             t = now();
-            wr = ptlfw_open(path, &desc, &wopt, err, cap);
+            wr = cam_pass_open(path, r.cams, r.camera_count, r.tau_q14, r.lght,
+                               r.light_count, &r.cam_sphere, meta, nmeta,
+                               cfg->zstd_level, err, cap);
             st->t_writer += now() - t;
             if (!wr)
                 goto out;

@@ -7,14 +7,13 @@
 #include "vec3.h"
 #include "acquire_rig.h"
 #include "atomic_file.h"
+#include "camera_pass.h"
 #include "diag.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "quantize.h"
 
@@ -233,11 +232,6 @@ typedef struct cam_job {
     int oom;
 } cam_job;
 
-typedef struct worker {
-    cam_job *job;
-    uint32_t tid;
-} worker;
-
 double synth_model_lum(const synth_rig *r, double lx, double ly, double lz,
                        const double cf[6], const double cb[6])
 {
@@ -329,7 +323,7 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
 
 static void *work(void *arg)
 {
-    worker *wk = arg;
+    cam_pass_worker *wk = arg;
     cam_job *jb = wk->job;
     const synth_rig *r = jb->r;
     uint32_t n = r->light_count, size = r->size, row, i, l;
@@ -388,34 +382,6 @@ static void *work(void *arg)
     return NULL;
 }
 
-static void run_camera(cam_job *jb)
-{
-    worker wk[64];
-    pthread_t th[64];
-    int started[64] = {0};
-    uint32_t t, nt = jb->nthreads;
-    for (t = 0; t < nt; t++) {
-        wk[t].job = jb;
-        wk[t].tid = t;
-    }
-    for (t = 1; t < nt; t++)
-        started[t] = pthread_create(&th[t], NULL, work, &wk[t]) == 0;
-    work(&wk[0]);
-    for (t = 1; t < nt; t++) {
-        if (started[t])
-            pthread_join(th[t], NULL);
-        else
-            work(&wk[t]); /* could not start a thread: do its rows here */
-    }
-}
-
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 
 int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
               char *err, size_t cap)
@@ -423,18 +389,17 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     synth_rig r;
     cam_job jb;
     ptlfw_writer *w = NULL;
-    ptlfw_desc desc;
-    ptlfw_options opt;
     ptlfw_meta meta[4];
     char acq[1024], dir[4096];
-    double t0 = now_seconds(), sum_f = 0, sum_q = 0;
-    uint32_t c, row, k, size;
+    double t0 = now(), sum_f = 0, sum_q = 0;
+    uint32_t c, row, size;
     size_t plane;
     int rc = -1;
     memset(st, 0, sizeof *st);
     memset(&jb, 0, sizeof jb);
-    if (cfg->threads < 1 || cfg->threads > 64) {
-        msg(err, cap, "--threads %d: must be 1 .. 64", cfg->threads);
+    if (cfg->threads < 1 || cfg->threads > CAM_PASS_MAX_THREADS) {
+        msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads,
+            CAM_PASS_MAX_THREADS);
         return -1;
     }
     if (cfg->zstd_level < 0 || cfg->zstd_level > 22) {
@@ -468,29 +433,18 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
 
     /* Pass 1: each plane's coefficient range, hence scale and bias. */
     for (c = 0; c < r.camera_count; c++) {
-        quant_range all[12];
         jb.cam = c;
         jb.pass = 1;
-        run_camera(&jb);
+        cam_pass_run(&jb, jb.nthreads, work);
         if (jb.oom) {
             msg(err, cap, "out of memory");
             goto out;
         }
-        for (k = 0; k < 12; k++)
-            quant_range_init(&all[k]);
-        for (row = 0; row < size; row++) {
-            for (k = 0; k < 12; k++)
-                quant_range_merge(&all[k], &jb.range[row][k]);
+        for (row = 0; row < size; row++)
             if (jb.maxc[row] > st->max_coef)
                 st->max_coef = jb.maxc[row];
-        }
-        for (k = 0; k < 12; k++) {
-            quant_param q;
-            st->clamped_planes +=
-                (uint32_t)quant_choose(all[k].lo, all[k].hi, &q, NULL, NULL);
-            r.cams[c].scale_q24[k / 6][k % 6] = q.scale_q24;
-            r.cams[c].bias[k / 6][k % 6] = q.bias;
-        }
+        st->clamped_planes += cam_pass_choose(
+            (const quant_range(*)[12])jb.range, size, &r.cams[c]);
         if (cfg->progress)
             cfg->progress(cfg->user, 1, c + 1, r.camera_count);
     }
@@ -517,24 +471,9 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     meta[2].value = (const uint8_t *)"unit";
     meta[3].key = "acquisition";
     meta[3].value = (const uint8_t *)acq;
-    for (k = 0; k < 4; k++)
-        meta[k].value_len = strlen((const char *)meta[k].value);
-    memset(&desc, 0, sizeof desc);
-    desc.profile = PTLF_PROFILE_LIGHT_FIELD;
-    desc.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
-    desc.camera_count = r.camera_count;
-    desc.cameras = r.cams;
-    desc.tau_q14 = r.tau_q14;
-    desc.light_count = r.light_count;
-    desc.lights = r.lght;
-    desc.triangle_count = r.cam_sphere.triangle_count;
-    desc.triangles = (const uint16_t(*)[3])r.cam_sphere.tri;
-    desc.meta_count = 4;
-    desc.meta = meta;
-    memset(&opt, 0, sizeof opt);
-    opt.zstd_level = cfg->zstd_level;
-    opt.filter = PTLFW_FILTER_AUTO;
-    w = ptlfw_open(path, &desc, &opt, err, cap);
+    w = cam_pass_open(path, r.cams, r.camera_count, r.tau_q14, r.lght,
+                      r.light_count, &r.cam_sphere, meta, 4, cfg->zstd_level,
+                      err, cap);
     if (!w)
         goto out;
 
@@ -542,11 +481,8 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     for (c = 0; c < r.camera_count; c++) {
         jb.cam = c;
         jb.pass = 2;
-        for (k = 0; k < 12; k++) {
-            jb.qp[k].scale_q24 = r.cams[c].scale_q24[k / 6][k % 6];
-            jb.qp[k].bias = r.cams[c].bias[k / 6][k % 6];
-        }
-        run_camera(&jb);
+        cam_pass_params(&r.cams[c], jb.qp);
+        cam_pass_run(&jb, jb.nthreads, work);
         if (jb.oom) {
             msg(err, cap, "out of memory");
             goto out;
@@ -576,7 +512,7 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
         st->rms_fit = sqrt(sum_f / cnt) * 255;
         st->rms_quant = sqrt(sum_q / cnt) * 255;
     }
-    st->seconds = now_seconds() - t0;
+    st->seconds = now() - t0;
     rc = 0;
 out:
     if (w)
