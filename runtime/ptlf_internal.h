@@ -190,7 +190,7 @@ static inline void ptlf_relight_pixel(const ptlf_relight_setup *s,
 }
 
 /* Builds for size keep one out-of-line copy of it (relight.c), which
- * relight.c and render.c share; other builds inline it. */
+ * relight.c and render_rows.c share; other builds inline it. */
 #ifdef __OPTIMIZE_SIZE__
 void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
                               const ptlf_planes *p, size_t q, uint32_t out[3]);

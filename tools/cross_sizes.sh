@@ -13,8 +13,8 @@
 #     libgcc helpers included (what the device carries).
 #
 # Features: decode = container globals decode crc32c status arith; relight =
-# relight; relight_modes = relight_modes; render = render; zstd glue =
-# zstd_glue.
+# relight; relight_modes = relight_modes; render = render render_depth
+# render_rows; zstd glue = zstd_glue.
 set -eu
 check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
@@ -33,7 +33,7 @@ targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-siz
            ("ppc", "powerpc-linux-gnu-size")]
 features = [("decode", ["container", "globals", "decode", "crc32c", "status", "arith"]),
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
-            ("render", ["render"]), ("zstd glue", ["zstd_glue"])]
+            ("render", ["render", "render_depth", "render_rows"]), ("zstd glue", ["zstd_glue"])]
 failures = []
 
 def obj_sizes(t, size_tool):
@@ -58,7 +58,8 @@ for t, tool in targets:
     sizes[t] = obj_sizes(t, tool)
 hdr = "%-22s" % "feature" + "".join("%17s" % t for t, _ in targets)
 print(hdr)
-for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "arith", "relight", "render"]),
+for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "arith", "relight", "render",
+                                                          "render_depth", "render_rows"]),
                               ("all", None)]:
     row = "%-22s" % name
     for t, _ in targets:

@@ -196,7 +196,7 @@ static inline void ref_relight_pixel(const ref_scene *s, const ref_cam *c,
         o[k] = fmin(255, L * c->pl.chroma[k * plane + q]);
 }
 
-/* The runtime's refinement (render.c refine()): t -> g(t) through the
+/* The runtime's refinement (render_depth.c ptlf_refine_hit()): t -> g(t) through the
  * main camera's depth, secant steps on g(t) - t after the first. */
 static inline int ref_refine(const ref_cam *const cs[3], int mc,
                              const double eye[3], const double d[3], double t0,
@@ -233,7 +233,7 @@ static inline int ref_refine(const ref_cam *const cs[3], int mc,
     return 0;
 }
 
-/* The runtime's free-space test (render.c is_free()). */
+/* The runtime's free-space test (render_depth.c ptlf_ray_is_free()). */
 static inline int ref_is_free(const ref_cam *const cs[3], int mc,
                               const double bw[3], double tol,
                               const double eye[3], const double d[3], double t)
