@@ -18,8 +18,8 @@ FUZZ_FLAGS   ?=
 
 FUZZ_DIR     := $(B)/fuzz
 FUZZ_RT_HDR  := $(wildcard runtime/*.h)
-FUZZ_HSRC    := fuzz/fuzz_container.c fuzz/fuzz_common.c
-FUZZ_HDR     := fuzz/fuzz_common.h
+FUZZ_HSRC    := $(sort $(wildcard fuzz/fuzz_container*.c)) fuzz/fuzz_common.c
+FUZZ_HDR     := fuzz/fuzz_common.h fuzz/fuzz_container.h
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 FUZZ_HWARN   := -std=c11 -Wall -Wextra -Wpedantic -Werror
 FUZZ_INC     := -Iruntime -Ifuzz
