@@ -30,6 +30,7 @@
 #include "bench_common.h"
 #include "ptlf.h"
 #include "render_mesh.h"
+#include "view_setup.h"
 
 #define NTEST 20
 
@@ -56,18 +57,8 @@ static void test_light(int i, double l[3])
 static int relight(const ptlf_info *info, const ptlf_camera *cam,
                    const ptlf_planes *pl, const double l[3], uint8_t *rgb)
 {
-    ptlf_relight_setup s;
-    int32_t q[3];
-    int k;
-    for (k = 0; k < 3; k++)
-        q[k] = (int32_t)lround(l[k] * 65536);
-    if (ptlf_relight_prepare(cam, info->flags & PTLF_FLAG_HAS_BACK,
-                             info->tau_q14, q, &s) != PTLF_OK)
-        return -1;
-    return ptlf_relight_rows(&s, pl, 0, cam->height, PTLF_RGB888, rgb,
-                             3 * (size_t)cam->width) == PTLF_OK
-               ? 0
-               : -1;
+    return view_relight_camera(cam, pl, info->flags & PTLF_FLAG_HAS_BACK,
+                               info->tau_q14, l, rgb);
 }
 
 static void compare(const uint8_t *a, const uint8_t *b, const uint8_t *depth,

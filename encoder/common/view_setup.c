@@ -78,3 +78,20 @@ int view_to_runtime(const view_params *in, ptlf_view *out, char *err,
     out->height = in->height;
     return 0;
 }
+
+int view_relight_camera(const ptlf_camera *cam, const ptlf_planes *pl,
+                        int has_back, uint16_t tau_q14, const double l[3],
+                        uint8_t *rgb)
+{
+    ptlf_relight_setup s;
+    int32_t q[3];
+    int k;
+    for (k = 0; k < 3; k++)
+        q[k] = (int32_t)lround(l[k] * 65536);
+    if (ptlf_relight_prepare(cam, has_back, tau_q14, q, &s) != PTLF_OK)
+        return -1;
+    return ptlf_relight_rows(&s, pl, 0, cam->height, PTLF_RGB888, rgb,
+                             3 * (size_t)cam->width) == PTLF_OK
+               ? 0
+               : -1;
+}

@@ -1,6 +1,7 @@
 /*
  * view_setup.h - views in real numbers (tools, tests, benchmarks) and
- * their conversion to the runtime's integer ptlf_view.
+ * their conversion to the runtime's integer ptlf_view; a camera relit
+ * under a light in real numbers.
  */
 #ifndef PTLF_VIEW_SETUP_H
 #define PTLF_VIEW_SETUP_H
@@ -23,5 +24,12 @@ void view_rotate_y(const double p[3], double angle, double out[3]);
 /* 0, or -1 with a message (coordinates out of the runtime's range). */
 int view_to_runtime(const view_params *in, ptlf_view *out, char *err,
                     size_t cap);
+/* The runtime's relight of decoded camera cam (planes pl) under the
+ * camera-frame light l (any scale; rounded to q16) into rgb, RGB888 rows
+ * of 3 * width bytes; has_back and tau_q14 as ptlf_relight_prepare takes
+ * them. 0, or -1 when the runtime refuses. */
+int view_relight_camera(const ptlf_camera *cam, const ptlf_planes *pl,
+                        int has_back, uint16_t tau_q14, const double l[3],
+                        uint8_t *rgb);
 
 #endif

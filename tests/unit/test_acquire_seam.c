@@ -26,16 +26,8 @@
 static int relight_tau(ta_file *f, const double l[3], uint16_t tau,
                        uint8_t *rgb)
 {
-    ptlf_relight_setup s;
-    int32_t q[3];
-    int k;
-    for (k = 0; k < 3; k++)
-        q[k] = (int32_t)lround(l[k] * 65536);
-    if (ptlf_relight_prepare(&f->cam, f->info.flags & PTLF_FLAG_HAS_BACK, tau, q,
-                             &s) != PTLF_OK)
-        return -1;
-    return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888, rgb,
-                             3 * (size_t)f->cam.width) == PTLF_OK ? 0 : -1;
+    return view_relight_camera(&f->cam, &f->pl,
+                               f->info.flags & PTLF_FLAG_HAS_BACK, tau, l, rgb);
 }
 
 static void test_seam_continuity(void **state)

@@ -19,6 +19,7 @@
 #include "ptlf.h"
 #include "render_mesh.h"
 #include "test_support.h"
+#include "view_setup.h"
 
 static inline void ta_env(void)
 {
@@ -89,18 +90,9 @@ static inline void ta_close(ta_file *f)
 /* Relight the decoded camera under a camera-frame light (any scale). */
 static inline int ta_relight(ta_file *f, const double l[3], uint8_t *rgb)
 {
-    ptlf_relight_setup s;
-    int32_t q[3];
-    int k;
-    for (k = 0; k < 3; k++)
-        q[k] = (int32_t)lround(l[k] * 65536);
-    if (ptlf_relight_prepare(&f->cam, f->info.flags & PTLF_FLAG_HAS_BACK,
-                             f->info.tau_q14, q, &s) != PTLF_OK)
-        return -1;
-    return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888, rgb,
-                             3 * (size_t)f->cam.width) == PTLF_OK
-               ? 0
-               : -1;
+    return view_relight_camera(&f->cam, &f->pl,
+                               f->info.flags & PTLF_FLAG_HAS_BACK,
+                               f->info.tau_q14, l, rgb);
 }
 
 /* Depth code of pixel q (little-endian plane). */
