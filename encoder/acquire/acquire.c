@@ -306,14 +306,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     memset(&job, 0, sizeof job);
     memset(&sp, 0, sizeof sp);
     sp.fd = -1;
-    if (cfg->threads < 1 || cfg->threads > MAX_THREADS) {
-        msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads, MAX_THREADS);
+    if (cam_pass_check(cfg->threads, cfg->zstd_level, err, cap) != 0)
         return -1;
-    }
-    if (cfg->zstd_level < 0 || cfg->zstd_level > 22) {
-        msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", cfg->zstd_level);
-        return -1;
-    }
     if (acq_rig_init(&r, cfg, acq_object_radius(m), err, cap) != 0)
         return -1;
     if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
@@ -321,9 +315,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     size = r.size;
     px = (size_t)size * size;
     w.r = &r;
-    w.nthreads = (uint32_t)cfg->threads;
-    if (w.nthreads > size)
-        w.nthreads = size;
+    w.nthreads = cam_pass_threads(cfg->threads, size);
     for (b = 0; b < 2; b++) {
         dist[b] = malloc(px * sizeof *dist[b]);
         chroma[b] = malloc(3 * px * sizeof *chroma[b]);

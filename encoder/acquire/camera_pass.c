@@ -2,9 +2,30 @@
  * camera_pass.c - see camera_pass.h.
  */
 #include "camera_pass.h"
+#include "diag.h"
 
 #include <pthread.h>
 #include <string.h>
+
+int cam_pass_check(int threads, int zstd_level, char *err, size_t cap)
+{
+    if (threads < 1 || threads > CAM_PASS_MAX_THREADS) {
+        msg(err, cap, "--threads %d: must be 1 .. %d", threads,
+            CAM_PASS_MAX_THREADS);
+        return -1;
+    }
+    if (zstd_level < 0 || zstd_level > 22) {
+        msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", zstd_level);
+        return -1;
+    }
+    return 0;
+}
+
+uint32_t cam_pass_threads(int threads, uint32_t size)
+{
+    uint32_t n = (uint32_t)threads;
+    return n > size ? size : n;
+}
 
 void cam_pass_run(void *job, uint32_t nthreads, void *(*rows)(void *))
 {

@@ -29,6 +29,13 @@ typedef struct cam_pass_worker {
     uint32_t tid;
 } cam_pass_worker;
 
+/* The settings both acquisitions check first: threads 1 ..
+ * CAM_PASS_MAX_THREADS, zstd level 0 .. 22. 0, or -1 with the message. */
+int cam_pass_check(int threads, int zstd_level, char *err, size_t cap);
+
+/* Threads a camera of size rows uses: threads, at most one a row. */
+uint32_t cam_pass_threads(int threads, uint32_t size);
+
 /* rows(worker) for tid 0 .. nthreads-1 (1 .. CAM_PASS_MAX_THREADS), tid 0
  * on the calling thread; a thread that cannot be started has its rows
  * done on the calling thread. Returns when all are done. */

@@ -397,15 +397,8 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     int rc = -1;
     memset(st, 0, sizeof *st);
     memset(&jb, 0, sizeof jb);
-    if (cfg->threads < 1 || cfg->threads > CAM_PASS_MAX_THREADS) {
-        msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads,
-            CAM_PASS_MAX_THREADS);
+    if (cam_pass_check(cfg->threads, cfg->zstd_level, err, cap) != 0)
         return -1;
-    }
-    if (cfg->zstd_level < 0 || cfg->zstd_level > 22) {
-        msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", cfg->zstd_level);
-        return -1;
-    }
     if (synth_rig_init(&r, cfg, err, cap) != 0)
         return -1;
     if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
@@ -413,9 +406,7 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     size = r.size;
     plane = (size_t)size * size;
     jb.r = &r;
-    jb.nthreads = (uint32_t)cfg->threads;
-    if (jb.nthreads > size)
-        jb.nthreads = size;
+    jb.nthreads = cam_pass_threads(cfg->threads, size);
     jb.range = malloc(size * sizeof *jb.range);
     jb.err_fit = calloc(size, sizeof *jb.err_fit);
     jb.err_q = calloc(size, sizeof *jb.err_q);
