@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int parse_vec3(const char *s, double v[3])
 {
@@ -56,4 +57,12 @@ int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
     rgb[1] = (unsigned char)g;
     rgb[2] = (unsigned char)b;
     return 0;
+}
+
+const cli_opt *cli_find(const cli_opt *table, const char *a)
+{
+    for (; table->name; table++)
+        if (!strcmp(a, table->name) || (table->alias && !strcmp(a, table->alias)))
+            return table;
+    return NULL;
 }

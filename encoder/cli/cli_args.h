@@ -17,4 +17,17 @@ int cli_parse_num(const char *cmd, const char *opt, const char *s, double lo,
 int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
                   unsigned char rgb[3]);
 
+/* One option of a command, for a table the command declares once: its
+ * spellings, whether it takes a value, and the id the command's switch
+ * handles. A table ends with an entry whose name is NULL. */
+typedef struct cli_opt {
+    const char *name;  /* "--output" */
+    const char *alias; /* "-o", or NULL */
+    int id;
+    int takes_value;
+} cli_opt;
+
+/* The entry of table spelled a, or NULL. */
+const cli_opt *cli_find(const cli_opt *table, const char *a);
+
 #endif

@@ -109,6 +109,17 @@ static void progress(void *user, int pass, uint32_t cam, uint32_t n)
     p->last_pass = pass;
 }
 
+enum { O_HELP, O_QUIET, O_TWO_PASS, O_OUTPUT, O_CAMERAS, O_LIGHTS,
+       O_LIGHTS_FILE, O_SIZE, O_ZSTD, O_THREADS };
+/* and the scene options (scene_args.h) */
+static const cli_opt encode_opts[] = {
+    {"--help", "-h", O_HELP, 0},           {"--quiet", "-q", O_QUIET, 0},
+    {"--two-pass", NULL, O_TWO_PASS, 0},   {"--output", "-o", O_OUTPUT, 1},
+    {"--cameras", NULL, O_CAMERAS, 1},     {"--lights", NULL, O_LIGHTS, 1},
+    {"--lights-file", NULL, O_LIGHTS_FILE, 1}, {"--size", NULL, O_SIZE, 1},
+    {"--zstd", NULL, O_ZSTD, 1},           {"--threads", NULL, O_THREADS, 1},
+    {NULL, NULL, 0, 0}};
+
 int cmd_encode(int argc, char **argv)
 {
     acquire_config cfg;
@@ -133,15 +144,16 @@ int cmd_encode(int argc, char **argv)
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+        const cli_opt *o = cli_find(encode_opts, a);
+        if (o && o->id == O_HELP) {
             usage(stdout);
             return 0;
         }
-        if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+        if (o && o->id == O_QUIET) {
             quiet = 1;
             continue;
         }
-        if (!strcmp(a, "--two-pass")) {
+        if (o && o->id == O_TWO_PASS) {
             cfg.two_pass = 1;
             continue;
         }
@@ -156,11 +168,7 @@ int cmd_encode(int argc, char **argv)
             src.mesh_path = a;
             continue;
         }
-        if (!scene_takes_value(a) && strcmp(a, "-o") && strcmp(a, "--output") &&
-            strcmp(a, "--cameras") && strcmp(a, "--lights") &&
-            strcmp(a, "--lights-file") && strcmp(a, "--size") &&
-            strcmp(a, "--zstd") &&
-            strcmp(a, "--threads")) {
+        if (!scene_takes_value(a) && !o) {
             fprintf(stderr, "ptlf encode: unknown option '%s'\n", a);
             usage(stderr);
             return 2;
@@ -173,14 +181,14 @@ int cmd_encode(int argc, char **argv)
         if (scene_takes_value(a)) {
             if (scene_value("encode", a, val, 0, &src, &cfg.gl))
                 return 2;
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+        } else if (o->id == O_OUTPUT) {
             out = val;
-        } else if (!strcmp(a, "--lights-file")) {
+        } else if (o->id == O_LIGHTS_FILE) {
             lights_file = val;
         } else {
             if (parse_num(a, val, -1e9, 1e9, &v))
                 return 2;
-            if (!strcmp(a, "--cameras")) {
+            if (o->id == O_CAMERAS) {
                 if (v != 12 && v != 42 && v != 162 && v != 642) {
                     fprintf(stderr, "ptlf encode: --cameras %s: must be 12, "
                                     "42, 162 or 642 (icosphere levels 0..3)\n",
@@ -188,18 +196,18 @@ int cmd_encode(int argc, char **argv)
                     return 2;
                 }
                 cfg.cameras = (uint32_t)v;
-            } else if (!strcmp(a, "--lights")) {
+            } else if (o->id == O_LIGHTS) {
                 if (v != 12 && v != 42 && v != 162) {
                     fprintf(stderr, "ptlf encode: --lights %s: must be 12, 42 "
                                     "or 162 (or use --lights-file)\n", val);
                     return 2;
                 }
                 cfg.lights = (uint32_t)v;
-            } else if (!strcmp(a, "--size")) {
+            } else if (o->id == O_SIZE) {
                 if (parse_num(a, val, 8, 4096, &v) || v != floor(v))
                     return 2;
                 cfg.size = (uint32_t)v;
-            } else if (!strcmp(a, "--zstd")) {
+            } else if (o->id == O_ZSTD) {
                 if (parse_num(a, val, 0, 22, &v))
                     return 2;
                 cfg.zstd_level = (int)v;

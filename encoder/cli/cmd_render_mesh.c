@@ -112,6 +112,17 @@ bad:
     return -1;
 }
 
+enum { O_HELP, O_OUTPUT, O_EYE, O_TARGET, O_UP, O_FOV, O_LIGHT, O_SIZE,
+       O_THREADS, O_BACKGROUND };
+/* and the scene options (scene_args.h) */
+static const cli_opt render_mesh_opts[] = {
+    {"--help", "-h", O_HELP, 0},         {"--output", "-o", O_OUTPUT, 1},
+    {"--eye", NULL, O_EYE, 1},           {"--target", NULL, O_TARGET, 1},
+    {"--up", NULL, O_UP, 1},             {"--fov", NULL, O_FOV, 1},
+    {"--light", NULL, O_LIGHT, 1},       {"--size", NULL, O_SIZE, 1},
+    {"--threads", NULL, O_THREADS, 1},   {"--background", NULL, O_BACKGROUND, 1},
+    {NULL, NULL, 0, 0}};
+
 int cmd_render_mesh(int argc, char **argv)
 {
     render_mesh_params p;
@@ -128,7 +139,8 @@ int cmd_render_mesh(int argc, char **argv)
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+        const cli_opt *o = cli_find(render_mesh_opts, a);
+        if (o && o->id == O_HELP) {
             usage(stdout);
             return 0;
         }
@@ -143,10 +155,7 @@ int cmd_render_mesh(int argc, char **argv)
             src.mesh_path = a;
             continue;
         }
-        if (!scene_takes_value(a) && strcmp(a, "-o") && strcmp(a, "--output") &&
-            strcmp(a, "--eye") && strcmp(a, "--target") && strcmp(a, "--up") &&
-            strcmp(a, "--fov") && strcmp(a, "--light") && strcmp(a, "--size") &&
-            strcmp(a, "--threads") && strcmp(a, "--background")) {
+        if (!scene_takes_value(a) && !o) {
             fprintf(stderr, "ptlf render-mesh: unknown option '%s'\n", a);
             usage(stderr);
             return 2;
@@ -159,27 +168,27 @@ int cmd_render_mesh(int argc, char **argv)
         if (scene_takes_value(a)) {
             if (scene_value("render-mesh", a, val, 1, &src, &p.gl))
                 return 2;
-        } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+        } else if (o->id == O_OUTPUT) {
             out = val;
-        } else if (!strcmp(a, "--eye")) {
+        } else if (o->id == O_EYE) {
             if (parse_vec(a, val, p.eye))
                 return 2;
-        } else if (!strcmp(a, "--target")) {
+        } else if (o->id == O_TARGET) {
             if (parse_vec(a, val, p.target))
                 return 2;
-        } else if (!strcmp(a, "--up")) {
+        } else if (o->id == O_UP) {
             if (parse_vec(a, val, p.up))
                 return 2;
-        } else if (!strcmp(a, "--light")) {
+        } else if (o->id == O_LIGHT) {
             if (parse_vec(a, val, p.light))
                 return 2;
-        } else if (!strcmp(a, "--fov")) {
+        } else if (o->id == O_FOV) {
             if (parse_num(a, val, 0.01, 179, &p.fov_deg))
                 return 2;
-        } else if (!strcmp(a, "--size")) {
+        } else if (o->id == O_SIZE) {
             if (parse_size(val, &p.width, &p.height))
                 return 2;
-        } else if (!strcmp(a, "--background")) {
+        } else if (o->id == O_BACKGROUND) {
             if (cli_parse_rgb("render-mesh", a, val, p.background))
                 return 2;
             p.has_background = 1;

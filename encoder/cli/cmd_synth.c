@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "scene_builtin.h"
 
@@ -68,6 +69,14 @@ static void progress(void *user, int pass, uint32_t cam, uint32_t n)
     p->last_pass = pass;
 }
 
+enum { O_HELP, O_QUIET, O_OUTPUT, O_CAMERAS, O_LIGHTS, O_SIZE, O_ZSTD, O_THREADS };
+static const cli_opt synth_opts[] = {
+    {"--help", "-h", O_HELP, 0},       {"--quiet", "-q", O_QUIET, 0},
+    {"--output", "-o", O_OUTPUT, 1},   {"--cameras", NULL, O_CAMERAS, 1},
+    {"--lights", NULL, O_LIGHTS, 1},   {"--size", NULL, O_SIZE, 1},
+    {"--zstd", NULL, O_ZSTD, 1},       {"--threads", NULL, O_THREADS, 1},
+    {NULL, NULL, 0, 0}};
+
 int cmd_synth(int argc, char **argv)
 {
     synth_config cfg;
@@ -82,17 +91,16 @@ int cmd_synth(int argc, char **argv)
     cfg.threads = ncpu < 1 ? 1 : (ncpu > 8 ? 8 : (int)ncpu);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
+        const cli_opt *o = cli_find(synth_opts, a);
         int has_val = i + 1 < argc;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+        if (o && o->id == O_HELP) {
             usage(stdout);
             return 0;
-        } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
+        } else if (o && o->id == O_QUIET) {
             quiet = 1;
             continue;
         }
-        if (strcmp(a, "-o") && strcmp(a, "--output") && strcmp(a, "--cameras") &&
-            strcmp(a, "--lights") && strcmp(a, "--size") && strcmp(a, "--zstd") &&
-            strcmp(a, "--threads")) {
+        if (!o) {
             fprintf(stderr, "ptlf synth: unknown option '%s'\n", a);
             usage(stderr);
             return 2;
@@ -102,9 +110,9 @@ int cmd_synth(int argc, char **argv)
             return 2;
         }
         i++;
-        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+        if (o->id == O_OUTPUT) {
             out = argv[i];
-        } else if (!strcmp(a, "--cameras")) {
+        } else if (o->id == O_CAMERAS) {
             if (parse_int(a, argv[i], 1, INT_MAX, &v))
                 return 2;
             if (v != 12 && v != 42 && v != 162 && v != 642) {
@@ -113,7 +121,7 @@ int cmd_synth(int argc, char **argv)
                 return 2;
             }
             cfg.cameras = (uint32_t)v;
-        } else if (!strcmp(a, "--lights")) {
+        } else if (o->id == O_LIGHTS) {
             if (parse_int(a, argv[i], 1, INT_MAX, &v))
                 return 2;
             if (v != 12 && v != 42 && v != 162) {
@@ -122,11 +130,11 @@ int cmd_synth(int argc, char **argv)
                 return 2;
             }
             cfg.lights = (uint32_t)v;
-        } else if (!strcmp(a, "--size")) {
+        } else if (o->id == O_SIZE) {
             if (parse_int(a, argv[i], 4, 4096, &v))
                 return 2;
             cfg.size = (uint32_t)v;
-        } else if (!strcmp(a, "--zstd")) {
+        } else if (o->id == O_ZSTD) {
             if (parse_int(a, argv[i], 0, 22, &v))
                 return 2;
             cfg.zstd_level = (int)v;
