@@ -66,3 +66,10 @@ const cli_opt *cli_find(const cli_opt *table, const char *a)
             return table;
     return NULL;
 }
+
+const cli_opt *cli_find_value(const cli_opt *table, int argc, char **argv,
+                              int i)
+{
+    const cli_opt *o = cli_find(table, argv[i]);
+    return o && o->takes_value && i + 1 >= argc ? NULL : o;
+}

@@ -30,4 +30,10 @@ typedef struct cli_opt {
 /* The entry of table spelled a, or NULL. */
 const cli_opt *cli_find(const cli_opt *table, const char *a);
 
+/* The entry of table spelled argv[i], or NULL also when it takes a value
+ * and argv[i] is the last argument (commands that report a missing value
+ * as an unknown option). */
+const cli_opt *cli_find_value(const cli_opt *table, int argc, char **argv,
+                              int i);
+
 #endif

@@ -8,8 +8,16 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "ptm_fit_images.h"
+
+enum { O_LP, O_OUTPUT, O_JSON, O_VERBOSE, O_ZSTD, O_HELP };
+static const cli_opt fit_opts[] = {
+    {"--lp", NULL, O_LP, 1},           {"-o", NULL, O_OUTPUT, 1},
+    {"--json", NULL, O_JSON, 0},       {"--verbose", "-v", O_VERBOSE, 0},
+    {"--zstd", NULL, O_ZSTD, 1},       {"--help", "-h", O_HELP, 0},
+    {NULL, NULL, 0, 0}};
 
 int cmd_fit(int argc, char **argv)
 {
@@ -21,22 +29,25 @@ int cmd_fit(int argc, char **argv)
     fit_report rep;
     char err[1024];
     for (i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--lp") && i + 1 < argc)
+        /* a value option without its value counts as unknown */
+        const cli_opt *o = cli_find_value(fit_opts, argc, argv, i);
+        int id = o ? o->id : -1;
+        if (id == O_LP)
             lp_path = argv[++i];
-        else if (!strcmp(argv[i], "-o") && i + 1 < argc)
+        else if (id == O_OUTPUT)
             out = argv[++i];
-        else if (!strcmp(argv[i], "--json"))
+        else if (id == O_JSON)
             json = 1;
-        else if (!strcmp(argv[i], "--verbose") || !strcmp(argv[i], "-v"))
+        else if (id == O_VERBOSE)
             verbose = 1;
-        else if (!strcmp(argv[i], "--zstd") && i + 1 < argc) {
+        else if (id == O_ZSTD) {
             char *end;
             opt.zstd_level = (int)strtol(argv[++i], &end, 10);
             if (*end || opt.zstd_level < 0 || opt.zstd_level > 22) {
                 fprintf(stderr, "ptlf fit: --zstd takes 0 (raw) to 22\n");
                 return 2;
             }
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+        } else if (id == O_HELP) {
             printf("usage: ptlf fit --lp CAPTURES.lp -o OUT.ptlf [--zstd N] "
                    "[--json] [--verbose]\n"
                    "Fit a PTM to PNG or JPEG captures; the .lp file has a "

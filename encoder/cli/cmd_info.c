@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "open_container.h"
 
@@ -179,15 +180,22 @@ static int print_info(container *c, int json)
     return 0;
 }
 
+enum { O_JSON, O_HELP };
+static const cli_opt info_opts[] = {{"--json", NULL, O_JSON, 0},
+                                    {"--help", "-h", O_HELP, 0},
+                                    {NULL, NULL, 0, 0}};
+
 int cmd_info(int argc, char **argv)
 {
     const char *path = NULL;
     int json = 0, i, rc;
     container c;
     for (i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--json"))
+        const cli_opt *o = cli_find(info_opts, argv[i]);
+        int id = o ? o->id : -1;
+        if (id == O_JSON)
             json = 1;
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+        else if (id == O_HELP) {
             printf("usage: ptlf info FILE [--json]\n"
                    "Print the header, cameras, metadata and chunk index.\n");
             return 0;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "ptm_convert.h"
 
@@ -15,6 +16,12 @@ static const char *basename_of(const char *p)
     const char *s = strrchr(p, '/');
     return s ? s + 1 : p;
 }
+
+enum { IM_HELP, IM_OUTPUT, IM_ZSTD };
+static const cli_opt import_opts[] = {{"--help", "-h", IM_HELP, 0},
+                                      {"-o", NULL, IM_OUTPUT, 1},
+                                      {"--zstd", NULL, IM_ZSTD, 1},
+                                      {NULL, NULL, 0, 0}};
 
 int cmd_import(int argc, char **argv)
 {
@@ -25,16 +32,19 @@ int cmd_import(int argc, char **argv)
     ptm2d p;
     int i;
     for (i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc)
+        /* a value option without its value counts as unknown */
+        const cli_opt *o = cli_find_value(import_opts, argc, argv, i);
+        int id = o ? o->id : -1;
+        if (id == IM_OUTPUT)
             out = argv[++i];
-        else if (!strcmp(argv[i], "--zstd") && i + 1 < argc) {
+        else if (id == IM_ZSTD) {
             char *end;
             opt.zstd_level = (int)strtol(argv[++i], &end, 10);
             if (*end || opt.zstd_level < 0 || opt.zstd_level > 22) {
                 fprintf(stderr, "ptlf import: --zstd takes 0 (raw) to 22\n");
                 return 2;
             }
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+        } else if (id == IM_HELP) {
             printf("usage: ptlf import IN.ptm -o OUT.ptlf [--zstd LEVEL]\n"
                    "Convert an HP PTM (PTM_1.2/1.1 LRGB or RGB, JPEG_LRGB, "
                    "JPEG_RGB) into a PTM_2D container.\n");
@@ -91,6 +101,12 @@ int cmd_import(int argc, char **argv)
     return 0;
 }
 
+enum { EX_HELP, EX_OUTPUT, EX_CAMERA };
+static const cli_opt export_opts[] = {{"--help", "-h", EX_HELP, 0},
+                                      {"-o", NULL, EX_OUTPUT, 1},
+                                      {"--camera", NULL, EX_CAMERA, 1},
+                                      {NULL, NULL, 0, 0}};
+
 int cmd_export(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
@@ -100,9 +116,11 @@ int cmd_export(int argc, char **argv)
     hp_ptm hp;
     int i;
     for (i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "-o") && i + 1 < argc)
+        const cli_opt *o = cli_find_value(export_opts, argc, argv, i);
+        int id = o ? o->id : -1;
+        if (id == EX_OUTPUT)
             out = argv[++i];
-        else if (!strcmp(argv[i], "--camera") && i + 1 < argc) {
+        else if (id == EX_CAMERA) {
             char *end;
             camera = strtoul(argv[++i], &end, 10);
             if (*end || camera > PTLF_MAX_CAMERAS) {
@@ -110,7 +128,7 @@ int cmd_export(int argc, char **argv)
                                 "number\n");
                 return 2;
             }
-        } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+        } else if (id == EX_HELP) {
             printf("usage: ptlf export IN.ptlf [--camera N] -o OUT.ptm\n"
                    "Write one camera's front-hemisphere PTM as HP PTM_1.2 "
                    "LRGB (rows bottom to top, as RTIViewer reads them).\n");

@@ -77,6 +77,16 @@ static int usage(void)
     return 2;
 }
 
+enum { O_HELP, O_WORLD, O_OUTPUT, O_LIGHT, O_LIGHT_SWEEP, O_CAMERA, O_MODE,
+       O_GAIN, O_KD, O_KS, O_EXPONENT };
+static const cli_opt relight_opts[] = {
+    {"--help", "-h", O_HELP, 0},             {"--world", NULL, O_WORLD, 0},
+    {"-o", NULL, O_OUTPUT, 1},               {"--light", NULL, O_LIGHT, 1},
+    {"--light-sweep", NULL, O_LIGHT_SWEEP, 1}, {"--camera", NULL, O_CAMERA, 1},
+    {"--mode", NULL, O_MODE, 1},             {"--gain", NULL, O_GAIN, 1},
+    {"--kd", NULL, O_KD, 1},                 {"--ks", NULL, O_KS, 1},
+    {"--exponent", NULL, O_EXPONENT, 1},     {NULL, NULL, 0, 0}};
+
 int cmd_relight(int argc, char **argv)
 {
     const char *path = NULL, *out = NULL;
@@ -92,11 +102,13 @@ int cmd_relight(int argc, char **argv)
     ptlf_mode_defaults(&j.mode);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const cli_opt *o = cli_find(relight_opts, a);
+        int id = o ? o->id : -1;
         char *end = NULL;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+        if (id == O_HELP) {
             usage();
             return 0;
-        } else if (!strcmp(a, "--world")) {
+        } else if (id == O_WORLD) {
             j.world = 1;
             continue;
         }
@@ -111,9 +123,9 @@ int cmd_relight(int argc, char **argv)
             return 2;
         }
         i++;
-        if (!strcmp(a, "-o"))
+        if (id == O_OUTPUT)
             out = v;
-        else if (!strcmp(a, "--light")) {
+        else if (id == O_LIGHT) {
             if (parse_vec3(v, light) != 0 ||
                 sqrt(light[0] * light[0] + light[1] * light[1] +
                      light[2] * light[2]) < 1e-9) {
@@ -122,19 +134,19 @@ int cmd_relight(int argc, char **argv)
                 return 2;
             }
             have_light = 1;
-        } else if (!strcmp(a, "--light-sweep")) {
+        } else if (id == O_LIGHT_SWEEP) {
             sweep = strtoul(v, &end, 10);
             if (*end || sweep < 1 || sweep > 256) {
                 fprintf(stderr, "ptlf relight: --light-sweep takes 1..256\n");
                 return 2;
             }
-        } else if (!strcmp(a, "--camera")) {
+        } else if (id == O_CAMERA) {
             camera = strtoul(v, &end, 10);
             if (*end) {
                 fprintf(stderr, "ptlf relight: --camera takes a number\n");
                 return 2;
             }
-        } else if (!strcmp(a, "--mode")) {
+        } else if (id == O_MODE) {
             if (!strcmp(v, "default"))
                 j.mode.mode = PTLF_MODE_DEFAULT;
             else if (!strcmp(v, "diffuse-gain"))
@@ -147,20 +159,20 @@ int cmd_relight(int argc, char **argv)
                 fprintf(stderr, "ptlf relight: unknown mode '%s'\n", v);
                 return 2;
             }
-        } else if (!strcmp(a, "--gain") || !strcmp(a, "--kd") ||
-                   !strcmp(a, "--ks") || !strcmp(a, "--exponent")) {
+        } else if (id == O_GAIN || id == O_KD || id == O_KS ||
+                   id == O_EXPONENT) {
             double x = strtod(v, &end);
             if (*end || !isfinite(x)) {
                 fprintf(stderr, "ptlf relight: %s takes a number\n", a);
                 return 2;
             }
-            if (!strcmp(a, "--gain") && x >= 1 && x <= 10)
+            if (id == O_GAIN && x >= 1 && x <= 10)
                 j.mode.gain_q8 = (uint32_t)lround(x * 256);
-            else if (!strcmp(a, "--kd") && x >= 0 && x <= 1)
+            else if (id == O_KD && x >= 0 && x <= 1)
                 j.mode.kd_q14 = (uint32_t)lround(x * 16384);
-            else if (!strcmp(a, "--ks") && x >= 0 && x <= 1)
+            else if (id == O_KS && x >= 0 && x <= 1)
                 j.mode.ks_q14 = (uint32_t)lround(x * 16384);
-            else if (!strcmp(a, "--exponent") && x >= 1 && x <= 1000)
+            else if (id == O_EXPONENT && x >= 1 && x <= 1000)
                 j.mode.exponent = (uint32_t)lround(x);
             else {
                 fprintf(stderr, "ptlf relight: %s out of range (gain 1..10, "

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_args.h"
 #include "commands.h"
 #include "open_container.h"
 
@@ -53,13 +54,20 @@ static int verify(container *c, int quiet)
     return 0;
 }
 
+enum { O_QUIET, O_HELP };
+static const cli_opt verify_opts[] = {{"--quiet", "-q", O_QUIET, 0},
+                                      {"--help", "-h", O_HELP, 0},
+                                      {NULL, NULL, 0, 0}};
+
 int cmd_verify(int argc, char **argv)
 {
     int quiet = 0, i, rc = 0, files = 0;
     for (i = 0; i < argc; i++) {
-        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q"))
+        const cli_opt *o = cli_find(verify_opts, argv[i]);
+        int id = o ? o->id : -1;
+        if (id == O_QUIET)
             quiet = 1;
-        else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+        else if (id == O_HELP) {
             printf("usage: ptlf verify [--quiet] FILE...\n"
                    "Check every rule of the format; exit 0 when all files "
                    "are valid, 1 otherwise.\n");

@@ -37,6 +37,17 @@ static void frame_name(const char *out, unsigned k, char *buf, size_t cap)
     snprintf(buf, cap, "%.*s-%03u.png", n, out, k);
 }
 
+enum { O_HELP, O_OUTPUT, O_GIF, O_EYE, O_LIGHT, O_TARGET, O_UP,
+       O_BACKGROUND, O_FOV, O_SIZE, O_TURNTABLE, O_LIGHT_ORBIT, O_SLOTS };
+static const cli_opt view_opts[] = {
+    {"--help", "-h", O_HELP, 0},           {"-o", NULL, O_OUTPUT, 1},
+    {"--gif", NULL, O_GIF, 1},             {"--eye", NULL, O_EYE, 1},
+    {"--light", NULL, O_LIGHT, 1},         {"--target", NULL, O_TARGET, 1},
+    {"--up", NULL, O_UP, 1},               {"--background", NULL, O_BACKGROUND, 1},
+    {"--fov", NULL, O_FOV, 1},             {"--size", NULL, O_SIZE, 1},
+    {"--turntable", NULL, O_TURNTABLE, 1}, {"--light-orbit", NULL, O_LIGHT_ORBIT, 1},
+    {"--slots", NULL, O_SLOTS, 1},         {NULL, NULL, 0, 0}};
+
 int cmd_view(int argc, char **argv)
 {
     const char *path = NULL, *out = NULL, *gif = NULL;
@@ -51,8 +62,10 @@ int cmd_view(int argc, char **argv)
     view_params_default(&vp);
     for (i = 0; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const cli_opt *o = cli_find(view_opts, a);
+        int id = o ? o->id : -1;
         char *end;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+        if (id == O_HELP) {
             usage();
             return 0;
         }
@@ -67,33 +80,32 @@ int cmd_view(int argc, char **argv)
             return 2;
         }
         i++;
-        if (!strcmp(a, "-o"))
+        if (id == O_OUTPUT)
             out = v;
-        else if (!strcmp(a, "--gif"))
+        else if (id == O_GIF)
             gif = v;
-        else if (!strcmp(a, "--eye") || !strcmp(a, "--light") ||
-                 !strcmp(a, "--target") || !strcmp(a, "--up")) {
+        else if (id == O_EYE || id == O_LIGHT || id == O_TARGET || id == O_UP) {
             double t[3];
             if (parse_vec3(v, t) != 0) {
                 fprintf(stderr, "ptlf view: %s takes X,Y,Z\n", a);
                 return 2;
             }
-            memcpy(!strcmp(a, "--eye")     ? vp.eye
-                   : !strcmp(a, "--light") ? vp.light
-                   : !strcmp(a, "--target") ? vp.target
-                                            : vp.up,
+            memcpy(id == O_EYE      ? vp.eye
+                   : id == O_LIGHT  ? vp.light
+                   : id == O_TARGET ? vp.target
+                                    : vp.up,
                    t, sizeof t);
-        } else if (!strcmp(a, "--background")) {
+        } else if (id == O_BACKGROUND) {
             if (cli_parse_rgb("view", a, v, vp.background))
                 return 2;
-        } else if (!strcmp(a, "--fov")) {
+        } else if (id == O_FOV) {
             vp.fov_deg = strtod(v, &end);
             /* the runtime's range: tan(fov / 2) in [0.01, 100] */
             if (*end || !(vp.fov_deg >= 1.2 && vp.fov_deg <= 178.8)) {
                 fprintf(stderr, "ptlf view: --fov takes 1.2..178.8 degrees\n");
                 return 2;
             }
-        } else if (!strcmp(a, "--size")) {
+        } else if (id == O_SIZE) {
             unsigned long w, h;
             if (sscanf(v, "%lux%lu", &w, &h) != 2 || w < 1 || h < 1 ||
                 w > PTLF_MAX_DIMENSION || h > PTLF_MAX_DIMENSION) {
@@ -103,17 +115,17 @@ int cmd_view(int argc, char **argv)
             }
             vp.width = (uint32_t)w;
             vp.height = (uint32_t)h;
-        } else if (!strcmp(a, "--turntable") || !strcmp(a, "--light-orbit")) {
+        } else if (id == O_TURNTABLE || id == O_LIGHT_ORBIT) {
             unsigned long n = strtoul(v, &end, 10);
             if (*end || n < 1 || n > 720) {
                 fprintf(stderr, "ptlf view: %s takes 1..720 frames\n", a);
                 return 2;
             }
-            if (!strcmp(a, "--turntable"))
+            if (id == O_TURNTABLE)
                 turn = n;
             else
                 orbit = n;
-        } else if (!strcmp(a, "--slots")) {
+        } else if (id == O_SLOTS) {
             slots = strtoul(v, &end, 10);
             if (*end || slots < 3 || slots > 4096) {
                 fprintf(stderr, "ptlf view: --slots takes 3..4096\n");
