@@ -73,3 +73,11 @@ const cli_opt *cli_find_value(const cli_opt *table, int argc, char **argv,
     const cli_opt *o = cli_find(table, argv[i]);
     return o && o->takes_value && i + 1 >= argc ? NULL : o;
 }
+
+int cli_need_value(const char *cmd, const char *opt, const char *val)
+{
+    if (val)
+        return 0;
+    fprintf(stderr, "ptlf %s: %s needs a value\n", cmd, opt);
+    return -1;
+}

@@ -17,6 +17,10 @@ int cli_parse_num(const char *cmd, const char *opt, const char *s, double lo,
 int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
                   unsigned char rgb[3]);
 
+/* 0 when val (the argument after option opt) exists; otherwise prints
+ * "ptlf CMD: OPT needs a value" and returns -1. */
+int cli_need_value(const char *cmd, const char *opt, const char *val);
+
 /* One option of a command, for a table the command declares once: its
  * spellings, whether it takes a value, and the id the command's switch
  * handles. A table ends with an entry whose name is NULL. */

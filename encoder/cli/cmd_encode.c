@@ -173,10 +173,8 @@ int cmd_encode(int argc, char **argv)
             usage(stderr);
             return 2;
         }
-        if (!val) {
-            fprintf(stderr, "ptlf encode: %s needs a value\n", a);
+        if (cli_need_value("encode", a, val))
             return 2;
-        }
         i++;
         if (scene_takes_value(a)) {
             if (scene_value("encode", a, val, 0, &src, &cfg.gl))

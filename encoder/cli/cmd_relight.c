@@ -118,10 +118,8 @@ int cmd_relight(int argc, char **argv)
             path = a;
             continue;
         }
-        if (!v) {
-            fprintf(stderr, "ptlf relight: %s needs a value\n", a);
+        if (cli_need_value("relight", a, v))
             return 2;
-        }
         i++;
         if (id == O_OUTPUT)
             out = v;

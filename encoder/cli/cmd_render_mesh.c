@@ -160,10 +160,8 @@ int cmd_render_mesh(int argc, char **argv)
             usage(stderr);
             return 2;
         }
-        if (!val) {
-            fprintf(stderr, "ptlf render-mesh: %s needs a value\n", a);
+        if (cli_need_value("render-mesh", a, val))
             return 2;
-        }
         i++;
         if (scene_takes_value(a)) {
             if (scene_value("render-mesh", a, val, 1, &src, &p.gl))

@@ -92,7 +92,6 @@ int cmd_synth(int argc, char **argv)
     for (i = 0; i < argc; i++) {
         const char *a = argv[i];
         const cli_opt *o = cli_find(synth_opts, a);
-        int has_val = i + 1 < argc;
         if (o && o->id == O_HELP) {
             usage(stdout);
             return 0;
@@ -105,10 +104,8 @@ int cmd_synth(int argc, char **argv)
             usage(stderr);
             return 2;
         }
-        if (!has_val) {
-            fprintf(stderr, "ptlf synth: %s needs a value\n", a);
+        if (cli_need_value("synth", a, i + 1 < argc ? argv[i + 1] : NULL))
             return 2;
-        }
         i++;
         if (o->id == O_OUTPUT) {
             out = argv[i];

@@ -75,10 +75,8 @@ int cmd_view(int argc, char **argv)
             path = a;
             continue;
         }
-        if (!v) {
-            fprintf(stderr, "ptlf view: %s needs a value\n", a);
+        if (cli_need_value("view", a, v))
             return 2;
-        }
         i++;
         if (id == O_OUTPUT)
             out = v;
