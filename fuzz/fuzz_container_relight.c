@@ -137,6 +137,28 @@ static int mode_params_valid(const ptlf_mode_params *mp)
 /* ptlf_relight_rows_mode (informative, not bit-exact): exact statuses, no
  * writes outside the rows, memory and reader planes alike, and the
  * DEFAULT mode the same bytes as ptlf_relight_rows (plain, when given). */
+/* The status ptlf_relight_rows (mode_ok 1) or ptlf_relight_rows_mode
+ * (mode_ok: its parameters are valid) must give rows row0.. of planes pm
+ * (height h, width w) in format fmt at stride, in the order the runtime
+ * checks them. */
+static ptlf_status want_rows(ptlf_pixel_format fmt, int use_back,
+                             const ptlf_planes *pm, int mode_ok,
+                             uint32_t row0, uint32_t rows, uint32_t h,
+                             uint32_t w, size_t bpp, size_t stride)
+{
+    if (fmt != PTLF_RGB888 && fmt != PTLF_RGB565)
+        return PTLF_E_ARGUMENT;
+    if (use_back && !pm->lum_back)
+        return PTLF_E_ARGUMENT;
+    if (!mode_ok)
+        return PTLF_E_ARGUMENT;
+    if (row0 > h || rows > h - row0)
+        return PTLF_E_ARGUMENT;
+    if (stride < (size_t)w * bpp)
+        return PTLF_E_BUFFER;
+    return PTLF_OK;
+}
+
 static void check_modes(ctx *c, const ptlf_relight_setup *s,
                         const ptlf_camera *cam, const ptlf_planes *pm,
                         const ptlf_planes *pr, uint32_t row0, uint32_t rows,
@@ -159,18 +181,8 @@ static void check_modes(ctx *c, const ptlf_relight_setup *s,
         ptlf_status st, sr, want;
         fz_buf a, b;
         size_t nrows;
-        if (fmt != PTLF_RGB888 && fmt != PTLF_RGB565)
-            want = PTLF_E_ARGUMENT;
-        else if (s->use_back && !pm->lum_back)
-            want = PTLF_E_ARGUMENT;
-        else if (!mode_params_valid(mp))
-            want = PTLF_E_ARGUMENT;
-        else if (row0 > h || rows > h - row0)
-            want = PTLF_E_ARGUMENT;
-        else if (stride < (size_t)w * bpp)
-            want = PTLF_E_BUFFER;
-        else
-            want = PTLF_OK;
+        want = want_rows(fmt, s->use_back, pm, mode_params_valid(mp), row0,
+                         rows, h, w, bpp, stride);
         nrows = want == PTLF_OK ? rows : 1u;
         fz_buf_init(&a, stride * nrows, 0);
         fz_buf_init(&b, stride * nrows, 0);
@@ -331,16 +343,8 @@ static void relight_camera(ctx *c, uint32_t ci, const ptlf_camera *cam,
         stride = (size_t)w * bpp + c->p.stride_slack;
         if ((c->p.relight_bits & R_SHORT_STRIDE) && stride > 0)
             stride = (size_t)w * bpp - 1u;
-        if (fmt != PTLF_RGB888 && fmt != PTLF_RGB565)
-            want = PTLF_E_ARGUMENT;
-        else if (s.use_back && !pm->lum_back)
-            want = PTLF_E_ARGUMENT;
-        else if (row0 > h || rows > h - row0)
-            want = PTLF_E_ARGUMENT;
-        else if (stride < (size_t)w * bpp)
-            want = PTLF_E_BUFFER;
-        else
-            want = PTLF_OK;
+        want = want_rows(fmt, s.use_back, pm, 1, row0, rows, h, w, bpp,
+                         stride);
         nrows = want == PTLF_OK ? rows : 1u;
         fz_buf_init(&out, stride * nrows, 0);
         st = fz_status(ptlf_relight_rows(&s, pm, row0, rows, fmt, out.data,
