@@ -13,10 +13,10 @@
 #     libgcc helpers included (what the device carries).
 #
 # Features: decode = container globals decode crc32c status arith; relight =
-# relight; relight_modes = relight_modes; render = render; zstd frame
-# check = zstd_frame (R28, linked by verify and by zstd decoding); zstd glue =
-# zstd_glue; zstd hook = zstd_hook (empty here: PTLF_ZSTD_HOOK is 0
-# without zstd).
+# relight; relight_modes = relight_modes; render = render render_depth
+# render_rows; zstd frame check = zstd_frame (R28, linked by verify and by
+# zstd decoding); zstd glue = zstd_glue; zstd hook = zstd_hook (empty here:
+# PTLF_ZSTD_HOOK is 0 without zstd).
 set -eu
 check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
@@ -35,7 +35,8 @@ targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-siz
            ("ppc", "powerpc-linux-gnu-size")]
 features = [("decode", ["container", "globals", "decode", "crc32c", "status", "arith"]),
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
-            ("render", ["render"]), ("zstd frame check", ["zstd_frame"]),
+            ("render", ["render", "render_depth", "render_rows"]),
+            ("zstd frame check", ["zstd_frame"]),
             ("zstd glue", ["zstd_glue"]), ("zstd hook", ["zstd_hook"])]
 failures = []
 
@@ -61,7 +62,8 @@ for t, tool in targets:
     sizes[t] = obj_sizes(t, tool)
 hdr = "%-22s" % "feature" + "".join("%17s" % t for t, _ in targets)
 print(hdr)
-for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "arith", "relight", "render"]),
+for name, objs in features + [("decode+relight+render", ["container", "globals", "decode", "crc32c", "status", "arith", "relight", "render",
+                                                          "render_depth", "render_rows"]),
                               ("all", None)]:
     row = "%-22s" % name
     for t, _ in targets:

@@ -16,209 +16,14 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "acquire_spool.h"
+#include "camera_pass.h"
 #include "gl_context.h"
 #include "quantize.h"
 
-#include <zstd.h>
-
 #define LUMA(r, g, b) (0.299 * (r) + 0.587 * (g) + 0.114 * (b))
-#define MAX_THREADS 64
+#define MAX_THREADS CAM_PASS_MAX_THREADS
 
-void acquire_config_default(acquire_config *c)
-{
-    memset(c, 0, sizeof *c);
-    c->cameras = 12;
-    c->lights = 42;
-    c->size = 256;
-    c->zstd_level = 3;
-    c->threads = 1;
-    c->camera_radius = ACQ_CAMERA_RADIUS;
-    c->tau = ACQ_TAU;
-    c->seam_margin = PTM_FIT_SEAM_MARGIN;
-    gl_ptm_options_default(&c->gl);
-    c->gl.shadow_size = 0;
-}
-
-/* ---- Rig ---- */
-
-void acq_rig_free(acq_rig *r)
-{
-    icosphere_free(&r->cam_sphere);
-    free(r->cams);
-    free(r->frame);
-    free(r->light);
-    free(r->lght);
-    ptm_hemi_free(&r->fit);
-    ptm_relit_free(&r->relit);
-    memset(r, 0, sizeof *r);
-}
-
-double acq_object_radius(const mesh *m)
-{
-    double rad = 0;
-    uint32_t i;
-    for (i = 0; i < m->vertex_count; i++)
-        rad = fmax(rad, sqrt((double)m->pos[i][0] * m->pos[i][0] +
-                             (double)m->pos[i][1] * m->pos[i][1] +
-                             (double)m->pos[i][2] * m->pos[i][2]));
-    return rad * 1.0001 + 1e-6;
-}
-
-gl_ptm_options acq_render_options(const acquire_config *c)
-{
-    gl_ptm_options o = c->gl;
-    if (!o.shadow_size)
-        o.shadow_size = c->size < 256 ? 256 : (c->size > 2048 ? 2048 : c->size);
-    return o;
-}
-
-int acq_rig_init(acq_rig *r, const acquire_config *c, double object_radius,
-                 char *err, size_t cap)
-{
-    int lc = icosphere_level_for_count(c->cameras);
-    uint32_t i, n;
-    char sub[512];
-    double (*in)[3] = NULL;
-    icosphere ls;
-    memset(r, 0, sizeof *r);
-    memset(&ls, 0, sizeof ls);
-    if (lc < 0 || lc > 3) {
-        msg(err, cap, "%u cameras: must be 12, 42, 162 or 642 (icosphere "
-                      "levels 0..3)", c->cameras);
-        return -1;
-    }
-    if (c->size < 8 || c->size > 4096) {
-        msg(err, cap, "image size %u: must be 8 .. 4096", c->size);
-        return -1;
-    }
-    if (!(object_radius > 0) || !(c->camera_radius > object_radius * 1.05)) {
-        msg(err, cap, "camera radius %g must exceed the object's radius %g",
-            c->camera_radius, object_radius);
-        return -1;
-    }
-    if (!(c->tau >= 0 && c->tau < 1) || !(c->seam_margin >= 0 && c->seam_margin < 1)) {
-        msg(err, cap, "tau and seam margin must be in [0, 1)");
-        return -1;
-    }
-    if (c->light_list) {
-        n = c->light_list_count;
-        in = (double(*)[3])c->light_list;
-        if (n < 1 || n > 65536) {
-            msg(err, cap, "%u lights: must be 1 .. 65536", n);
-            return -1;
-        }
-    } else {
-        int ll = icosphere_level_for_count(c->lights);
-        if (ll < 0 || ll > 2) {
-            msg(err, cap, "%u lights: must be 12, 42 or 162 (icosphere "
-                          "levels 0..2), or a list (--lights-file)", c->lights);
-            return -1;
-        }
-        if (icosphere_build(ll, &ls) != 0) {
-            msg(err, cap, "out of memory");
-            return -1;
-        }
-        n = ls.vertex_count;
-        in = ls.v;
-    }
-    if (icosphere_build(lc, &r->cam_sphere) != 0) {
-        icosphere_free(&ls);
-        msg(err, cap, "out of memory");
-        return -1;
-    }
-    r->camera_count = r->cam_sphere.vertex_count;
-    r->light_count = n;
-    r->size = c->size;
-    r->camera_radius = c->camera_radius;
-    r->object_radius = object_radius;
-    r->cams = calloc(r->camera_count, sizeof *r->cams);
-    r->frame = calloc(r->camera_count, sizeof *r->frame);
-    r->light = calloc(n, sizeof *r->light);
-    r->lght = calloc(n, sizeof *r->lght);
-    if (!r->cams || !r->frame || !r->light || !r->lght) {
-        icosphere_free(&ls);
-        msg(err, cap, "out of memory");
-        goto fail;
-    }
-    if (rig_lights_q14((const double(*)[3])in, n, r->lght, r->light) != 0) {
-        icosphere_free(&ls);
-        msg(err, cap, "a light direction is zero");
-        goto fail;
-    }
-    icosphere_free(&ls);
-    if (ptm_hemi_init(&r->fit, (const double(*)[3])r->light, n, c->seam_margin,
-                      sub, sizeof sub) != 0) {
-        uint32_t nf = 0, nb = 0;
-        for (i = 0; i < n; i++) {
-            nf += r->light[i][2] >= -c->seam_margin;
-            nb += r->light[i][2] <= c->seam_margin;
-        }
-        if (nf < 6 || nb < 6)
-            msg(err, cap, "too few lights per hemisphere: %u lights, %u in "
-                          "the front fit and %u in the back fit (lights with "
-                          "|lz| < %.2f count for both); each fit needs at "
-                          "least 6 well-spread lights", n, nf, nb,
-                c->seam_margin);
-        else
-            msg(err, cap, "%u lights (%u front, %u back): %s", n, nf, nb, sub);
-        goto fail;
-    }
-    r->tau_q14 = (uint16_t)lround(c->tau * 16384);
-    r->tau = r->tau_q14 / 16384.0;
-    if (ptm_relit_init(&r->relit, (const double(*)[3])r->light, n, r->tau,
-                       c->seam_margin, PTM_RELIT_SEAM_WEIGHT, sub,
-                       sizeof sub) != 0) {
-        msg(err, cap, "%u lights: %s", n, sub);
-        goto fail;
-    }
-    for (i = 0; i < n; i++)
-        r->lght[i].use = r->relit.use[i];
-    r->extent = rig_extent(object_radius, r->camera_radius, RIG_FILL);
-    rig_depth_bracket(object_radius, r->camera_radius, &r->near, &r->far);
-    for (i = 0; i < r->camera_count; i++)
-        rig_camera_record(&r->cams[i], r->cam_sphere.v[i], r->camera_radius, r->extent,
-                          r->size, r->near, r->far, r->frame[i]);
-    return 0;
-fail:
-    acq_rig_free(r);
-    return -1;
-}
-
-void acq_rig_view(const acq_rig *r, uint32_t c, gl_view *v)
-{
-    int a, k;
-    memset(v, 0, sizeof *v);
-    v->projection = GL_VIEW_PARABOLIC;
-    for (a = 0; a < 3; a++) {
-        v->centre[a] = r->frame[c][0][a];
-        for (k = 0; k < 3; k++)
-            v->axis[k][a] = r->frame[c][1 + k][a];
-    }
-    v->extent = r->extent;
-    v->near = r->near;
-    v->far = r->far;
-    v->width = v->height = r->size;
-}
-
-void acq_rig_light_world(const acq_rig *r, uint32_t c, uint32_t i,
-                         double w[3])
-{
-    rig_to_world((const double(*)[3])r->frame[c], r->light[i], w);
-}
-
-double acq_model_lum(double tau, double lx, double ly, double lz,
-                     const double cf[6], const double cb[6])
-{
-    double f = ptm_eval(cf, lx, ly), b = ptm_eval(cb, lx, ly), a;
-    if (lz >= tau && (tau > 0 || lz >= 0))
-        a = 0;
-    else if ((tau > 0 && lz <= -tau) || (tau == 0 && lz < 0))
-        a = 1;
-    else
-        a = (tau - lz) / (2 * tau);
-    f = (1 - a) * f + a * b;
-    return f > 0 ? f : 0;
-}
 
 /* ---- Per-camera CPU work ---- */
 
@@ -242,11 +47,6 @@ typedef struct cam_work {
     uint64_t fg[MAX_THREADS], fg_err[MAX_THREADS];
     int oom;
 } cam_work;
-
-typedef struct worker {
-    cam_work *w;
-    uint32_t tid;
-} worker;
 
 static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
                       double *ef, int measure)
@@ -311,8 +111,8 @@ static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq,
 
 static void *work_rows(void *arg)
 {
-    worker *wk = arg;
-    cam_work *w = wk->w;
+    cam_pass_worker *wk = arg;
+    cam_work *w = wk->job;
     const acq_rig *r = w->r;
     uint32_t size = r->size, row, i;
     size_t px = (size_t)size * size;
@@ -362,24 +162,8 @@ static void *work_rows(void *arg)
 
 static void run_rows(cam_work *w, int phase)
 {
-    worker wk[MAX_THREADS];
-    pthread_t th[MAX_THREADS];
-    int started[MAX_THREADS] = {0};
-    uint32_t t;
     w->phase = phase;
-    for (t = 0; t < w->nthreads; t++) {
-        wk[t].w = w;
-        wk[t].tid = t;
-    }
-    for (t = 1; t < w->nthreads; t++)
-        started[t] = pthread_create(&th[t], NULL, work_rows, &wk[t]) == 0;
-    work_rows(&wk[0]);
-    for (t = 1; t < w->nthreads; t++) {
-        if (started[t])
-            pthread_join(th[t], NULL);
-        else
-            work_rows(&wk[t]);
-    }
+    cam_pass_run(w, w->nthreads, work_rows);
 }
 
 /* Render camera c: geometry and all lights. */
@@ -401,132 +185,8 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
 }
 
 
-/* ---- The spool: finished cameras, zstd level 1, in an unlinked file
- * beside the destination. ---- */
-
-typedef struct spool {
-    int fd;
-    uint64_t end;
-    uint64_t (*at)[2]; /* per camera offset, compressed size */
-    ZSTD_CCtx *cc;
-    ZSTD_DCtx *dc;
-    uint8_t *buf;
-    size_t buf_cap;
-} spool;
-
-static int spool_open(spool *s, const char *dir, uint32_t cameras,
-                      size_t raw, char *err, size_t cap)
-{
-    char path[4200];
-    memset(s, 0, sizeof *s);
-    s->fd = -1;
-    snprintf(path, sizeof path, "%s/.ptlf-spool-XXXXXX", dir);
-    s->fd = mkstemp(path);
-    if (s->fd < 0) {
-        msg(err, cap, "cannot create a temporary file in %s: %s", dir,
-            strerror(errno));
-        return -1;
-    }
-    unlink(path); /* nothing stays behind, whatever happens */
-    s->at = calloc(cameras, sizeof *s->at);
-    s->cc = ZSTD_createCCtx();
-    s->dc = ZSTD_createDCtx();
-    s->buf_cap = ZSTD_compressBound(raw);
-    s->buf = malloc(s->buf_cap);
-    if (!s->at || !s->cc || !s->dc || !s->buf) {
-        msg(err, cap, "out of memory (spool)");
-        return -1;
-    }
-    return 0;
-}
-
-static void spool_close(spool *s)
-{
-    if (s->fd >= 0)
-        close(s->fd);
-    free(s->at);
-    ZSTD_freeCCtx(s->cc);
-    ZSTD_freeDCtx(s->dc);
-    free(s->buf);
-    memset(s, 0, sizeof *s);
-    s->fd = -1;
-}
-
-static int spool_put(spool *s, uint32_t c, const uint8_t *raw, size_t len,
-                     char *err, size_t cap)
-{
-    size_t z = ZSTD_compressCCtx(s->cc, s->buf, s->buf_cap, raw, len, 1), done = 0;
-    if (ZSTD_isError(z)) {
-        msg(err, cap, "spool compression failed");
-        return -1;
-    }
-    while (done < z) {
-        ssize_t k = pwrite(s->fd, s->buf + done, z - done,
-                           (off_t)(s->end + done));
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0) {
-            msg(err, cap, "writing the temporary spool failed: %s",
-                k < 0 ? strerror(errno) : "short write");
-            return -1;
-        }
-        done += (size_t)k;
-    }
-    s->at[c][0] = s->end;
-    s->at[c][1] = z;
-    s->end += z;
-    return 0;
-}
-
-static int spool_get(spool *s, uint32_t c, uint8_t *raw, size_t len, char *err,
-                     size_t cap)
-{
-    size_t z = (size_t)s->at[c][1], done = 0, d;
-    while (done < z) {
-        ssize_t k = pread(s->fd, s->buf + done, z - done,
-                          (off_t)(s->at[c][0] + done));
-        if (k < 0 && errno == EINTR)
-            continue;
-        if (k <= 0) {
-            msg(err, cap, "reading the temporary spool failed: %s",
-                k < 0 ? strerror(errno) : "short read");
-            return -1;
-        }
-        done += (size_t)k;
-    }
-    d = ZSTD_decompressDCtx(s->dc, raw, len, s->buf, z);
-    if (ZSTD_isError(d) || d != len) {
-        msg(err, cap, "the temporary spool is corrupt");
-        return -1;
-    }
-    return 0;
-}
 
 /* ---- The acquisition ---- */
-
-static void choose_params(cam_work *w, ptlf_camera *cam, uint32_t *clamped)
-{
-    uint32_t k, th;
-    for (k = 0; k < 12; k++) {
-        quant_range all;
-        quant_param q;
-        quant_range_init(&all);
-        for (th = 0; th < w->nthreads; th++)
-            quant_range_merge(&all, &w->range[th][k]);
-        *clamped += (uint32_t)quant_choose(all.lo, all.hi, &q, NULL, NULL);
-        cam->scale_q24[k / 6][k % 6] = q.scale_q24;
-        cam->bias[k / 6][k % 6] = q.bias;
-    }
-}
-
-static void use_params(cam_work *w, const ptlf_camera *cam)
-{
-    int k;
-    for (k = 0; k < 12; k++) {
-        w->qp[k].scale_q24 = cam->scale_q24[k / 6][k % 6];
-        w->qp[k].bias = cam->bias[k / 6][k % 6];
-    }
-}
 
 /* The CPU side of one camera, after its rendering: fit, quantisation
  * parameters, quantisation, then the spool or the writer. It runs in its
@@ -571,7 +231,8 @@ static void *camera_cpu(void *arg)
     }
     if (pass == 1) {
         t = now();
-        choose_params(w, &j->r->cams[c], &st->clamped_planes);
+        st->clamped_planes += cam_pass_choose(
+            (const quant_range(*)[12])w->range, w->nthreads, &j->r->cams[c]);
         st->t_quant += now() - t;
         for (th = 0; th < w->nthreads; th++) {
             j->sum_f += w->err_fit[th];
@@ -581,7 +242,7 @@ static void *camera_cpu(void *arg)
     }
     if ((pass == 1 && !two) || (pass == 2 && two)) {
         t = now();
-        use_params(w, &j->r->cams[c]);
+        cam_pass_params(&j->r->cams[c], w->qp);
         run_rows(w, 2);
         if (w->oom) {
             msg(j->err, sizeof j->err, "out of memory");
@@ -630,8 +291,6 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     int job_running = 0;
     spool sp;
     ptlfw_writer *wr = NULL;
-    ptlfw_desc desc;
-    ptlfw_options wopt;
     ptlfw_meta meta[6];
     char acq[2048], norm[256], dir[4096];
     /* renderer output, double-buffered: camera c+1 renders while the job
@@ -639,7 +298,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     float *dist[2] = {NULL, NULL}, *chroma[2] = {NULL, NULL}, *lum[2] = {NULL, NULL};
     uint8_t *ray_ok = NULL, *planes = NULL;
     double (*lw)[3] = NULL, t0 = now(), t;
-    uint32_t c, k, size, i, j, nmeta;
+    uint32_t c, size, i, j, nmeta;
     size_t px, rec; /* pixels; bytes of a camera's planes in memory */
     int rc = -1, have_ctx = 0, pass, b;
     memset(st, 0, sizeof *st);
@@ -647,14 +306,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     memset(&job, 0, sizeof job);
     memset(&sp, 0, sizeof sp);
     sp.fd = -1;
-    if (cfg->threads < 1 || cfg->threads > MAX_THREADS) {
-        msg(err, cap, "--threads %d: must be 1 .. %d", cfg->threads, MAX_THREADS);
+    if (cam_pass_check(cfg->threads, cfg->zstd_level, err, cap) != 0)
         return -1;
-    }
-    if (cfg->zstd_level < 0 || cfg->zstd_level > 22) {
-        msg(err, cap, "--zstd %d: must be 0 (raw) .. 22", cfg->zstd_level);
-        return -1;
-    }
     if (acq_rig_init(&r, cfg, acq_object_radius(m), err, cap) != 0)
         return -1;
     if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
@@ -662,9 +315,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     size = r.size;
     px = (size_t)size * size;
     w.r = &r;
-    w.nthreads = (uint32_t)cfg->threads;
-    if (w.nthreads > size)
-        w.nthreads = size;
+    w.nthreads = cam_pass_threads(cfg->threads, size);
     for (b = 0; b < 2; b++) {
         dist[b] = malloc(px * sizeof *dist[b]);
         chroma[b] = malloc(3 * px * sizeof *chroma[b]);
@@ -756,25 +407,10 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 meta[nmeta].key = "source";
                 meta[nmeta++].value = (const uint8_t *)cfg->source;
             }
-            for (k = 0; k < nmeta; k++)
-                meta[k].value_len = strlen((const char *)meta[k].value);
-            memset(&desc, 0, sizeof desc);
-            desc.profile = PTLF_PROFILE_LIGHT_FIELD;
-            desc.flags = PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH;
-            desc.camera_count = r.camera_count;
-            desc.cameras = r.cams;
-            desc.tau_q14 = r.tau_q14;
-            desc.light_count = r.light_count;
-            desc.lights = r.lght;
-            desc.triangle_count = r.cam_sphere.triangle_count;
-            desc.triangles = (const uint16_t(*)[3])r.cam_sphere.tri;
-            desc.meta_count = nmeta;
-            desc.meta = meta;
-            memset(&wopt, 0, sizeof wopt);
-            wopt.zstd_level = cfg->zstd_level;
-            wopt.filter = PTLFW_FILTER_AUTO;
             t = now();
-            wr = ptlfw_open(path, &desc, &wopt, err, cap);
+            wr = cam_pass_open(path, r.cams, r.camera_count, r.tau_q14, r.lght,
+                               r.light_count, &r.cam_sphere, meta, nmeta,
+                               cfg->zstd_level, err, cap);
             st->t_writer += now() - t;
             if (!wr)
                 goto out;

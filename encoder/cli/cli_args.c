@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int parse_vec3(const char *s, double v[3])
 {
@@ -56,4 +57,27 @@ int cli_parse_rgb(const char *cmd, const char *opt, const char *s,
     rgb[1] = (unsigned char)g;
     rgb[2] = (unsigned char)b;
     return 0;
+}
+
+const cli_opt *cli_find(const cli_opt *table, const char *a)
+{
+    for (; table->name; table++)
+        if (!strcmp(a, table->name) || (table->alias && !strcmp(a, table->alias)))
+            return table;
+    return NULL;
+}
+
+const cli_opt *cli_find_value(const cli_opt *table, int argc, char **argv,
+                              int i)
+{
+    const cli_opt *o = cli_find(table, argv[i]);
+    return o && o->takes_value && i + 1 >= argc ? NULL : o;
+}
+
+int cli_need_value(const char *cmd, const char *opt, const char *val)
+{
+    if (val)
+        return 0;
+    fprintf(stderr, "ptlf %s: %s needs a value\n", cmd, opt);
+    return -1;
 }
