@@ -17,15 +17,56 @@
 /* ------------------------------------------------------------------ */
 /* Chunk decoding, with a reference decoder.                           */
 
-/* REF_HEADER: the frame header breaks §7 (exactly PTLF_E_ZSTD_FRAME);
- * REF_BAD: cut short, followed by bytes, or corrupt inside: FRAME or DATA
- * (spec §10: several faults at once may give either). */
-typedef enum ref_result { REF_OK, REF_HEADER, REF_BAD, REF_SKIP } ref_result;
+/* REF_FRAME: §7 step 1 (header, block walk) fails: exactly
+ * PTLF_E_ZSTD_FRAME. REF_DATA: step 2 (the blocks) fails: exactly
+ * PTLF_E_ZSTD_DATA. REF_MAYBE: libzstd decoded the frame whole, but it has
+ * a compressed block in a frame whose Block_Maximum_Size is under 128 KiB,
+ * and a whole-frame decode cannot see whether that block's output exceeds
+ * it: PTLF_OK (with the reference's bytes) or PTLF_E_ZSTD_DATA. */
+typedef enum ref_result { REF_OK, REF_FRAME, REF_DATA, REF_MAYBE, REF_SKIP } ref_result;
+
+#ifndef PTLF_NO_ZSTD
+/* Step 1's walk over the block headers and step 2's block-header faults,
+ * as §7 words them (written from the spec, not from zstd_frame.c). */
+static ref_result ref_walk(const uint8_t *f, uint64_t n, uint64_t pos,
+                           uint64_t block_max, int checksum, int *compressed)
+{
+    int data = 0, last = 0;
+    *compressed = 0;
+    while (!last) {
+        uint32_t h, type, size;
+        uint64_t len;
+        if (n - pos < 3)
+            return REF_FRAME;
+        h = f[pos] | (uint32_t)f[pos + 1] << 8 | (uint32_t)f[pos + 2] << 16;
+        last = (int)(h & 1u);
+        type = (h >> 1) & 3u;
+        size = h >> 3;
+        len = type == 1 ? 1 : size;
+        if (n - pos - 3 < len)
+            return REF_FRAME;
+        if (type == 3 || size > block_max || (type == 2 && size == 131072u))
+            data = 1;
+        if (type == 2)
+            *compressed = 1;
+        pos += 3 + len;
+    }
+    if (checksum) {
+        if (n - pos < 4)
+            return REF_FRAME;
+        pos += 4;
+    }
+    if (pos != n)
+        return REF_FRAME;
+    return data ? REF_DATA : REF_OK;
+}
+#endif
 
 /* Decode chunk ch from the file bytes as the spec says (§7), into out. */
 static ref_result ref_decode(const ctx *c, const ptlf_chunk *ch, uint8_t *out)
 {
     const uint8_t *src = c->file + ch->offset;
+    ref_result rr = REF_OK;
     if (ch->codec == PTLF_CODEC_RAW) {
         memcpy(out, src, (size_t)ch->raw_length);
     } else {
@@ -34,17 +75,23 @@ static ref_result ref_decode(const ctx *c, const ptlf_chunk *ch, uint8_t *out)
 #else
         ZSTD_frameHeader fh;
         size_t r = ZSTD_getFrameHeader(&fh, src, (size_t)ch->stored_length);
-        size_t fsz;
+        uint64_t block_max;
+        int compressed;
         if (ZSTD_isError(r) || r != 0 || fh.frameType != ZSTD_frame ||
             fh.dictID != 0 || fh.frameContentSize != ch->raw_length ||
             fh.windowSize > ((unsigned long long)1 << 23))
-            return REF_HEADER;
-        fsz = ZSTD_findFrameCompressedSize(src, (size_t)ch->stored_length);
-        if (ZSTD_isError(fsz) || fsz != ch->stored_length)
-            return REF_BAD; /* cut short, bad block header, bytes after */
-        r = ZSTD_decompress(out, (size_t)ch->raw_length, src, fsz);
+            return REF_FRAME;
+        block_max = fh.windowSize < 131072u ? fh.windowSize : 131072u;
+        rr = ref_walk(src, ch->stored_length, fh.headerSize, block_max,
+                      (int)fh.checksumFlag, &compressed);
+        if (rr != REF_OK)
+            return rr;
+        r = ZSTD_decompress(out, (size_t)ch->raw_length, src,
+                            (size_t)ch->stored_length);
         if (ZSTD_isError(r) || r != ch->raw_length)
-            return REF_BAD;
+            return REF_DATA;
+        if (compressed && block_max < 131072u)
+            rr = REF_MAYBE;
 #endif
     }
     if (ch->filter == PTLF_FILTER_ROW_DELTA) {
@@ -66,7 +113,7 @@ static ref_result ref_decode(const ctx *c, const ptlf_chunk *ch, uint8_t *out)
             }
         }
     }
-    return REF_OK;
+    return rr;
 }
 
 static void check_decode_one(ctx *c, const ptlf_chunk *ch)
@@ -135,20 +182,20 @@ static void check_decode_one(ctx *c, const ptlf_chunk *ch)
             want = PTLF_E_CHUNK_CRC;
         else {
             rr = ref_decode(c, ch, ref);
-            want = rr == REF_OK       ? PTLF_OK
-                   : rr == REF_HEADER ? PTLF_E_ZSTD_FRAME
-                                      : PTLF_E_ZSTD_DATA;
+            want = rr == REF_OK || rr == REF_MAYBE ? PTLF_OK
+                   : rr == REF_FRAME               ? PTLF_E_ZSTD_FRAME
+                                                   : PTLF_E_ZSTD_DATA;
         }
-        if (rr == REF_BAD)
-            FZ_ASSERT(sm == PTLF_E_ZSTD_DATA || sm == PTLF_E_ZSTD_FRAME,
-                      "decode_chunk %u: broken zstd frame gives %s", ch->index,
+        if (rr == REF_MAYBE)
+            FZ_ASSERT(sm == PTLF_OK || sm == PTLF_E_ZSTD_DATA,
+                      "decode_chunk %u: small-window frame gives %s", ch->index,
                       ptlf_status_name(sm));
         else if (rr != REF_SKIP || want != PTLF_OK)
             FZ_ASSERT(sm == want, "decode_chunk %u (codec %u filter %u): %s, "
                                   "reference says %s",
                       ch->index, ch->codec, ch->filter, ptlf_status_name(sm),
                       ptlf_status_name(want));
-        if (sm == PTLF_OK && rr == REF_OK)
+        if (sm == PTLF_OK && (rr == REF_OK || rr == REF_MAYBE))
             FZ_ASSERT(memcmp(bm.data, ref, raw) == 0,
                       "decode_chunk %u: bytes differ from the reference",
                       ch->index);
