@@ -51,5 +51,5 @@ test-web: web $(B)/ptlf
 	cd web && PTLF=../$(B)/ptlf PTLF_WEB=../$(WEB_B) PTLF_SHARED=$${PTLF_SHARED:-../../shared} \
 	    node --test --test-concurrency=1 test/
 
-bench-web: web $(B)/ptlf $(B)/bench/view_speed $(B)/bench/relight_bench_native $(B)/bench/speed-42.ptlf
+bench-web: web $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic $(B)/bench/speed-42.ptlf
 	cd web && PTLF=../$(B)/ptlf PTLF_WEB=../$(WEB_B) B=../$(B) node bench/bench_web.mjs

@@ -48,6 +48,16 @@ const nativeRelight = Number(/(\d+) frames\/s/.exec(nr)[1]);
 const nv = run(path.join(B, 'bench/view_speed'), lf, '--size', '512', '--views', String(VIEWS), '--passes', String(PASSES));
 const nativeView = Number(/([\d.]+) fps 1 thread/.exec(nv)[1]);
 process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n' + nv);
+// The library as `make` builds it (-O3, generic x86-64: SSE2), the build a
+// page's WebAssembly is most fairly set against; -march=native above uses
+// this machine's widest vectors (AVX-512 where present), which wasm's
+// 128-bit SIMD cannot.
+console.log('== native, generic x86-64 (runtime -O3, no -march)');
+const gr = run(path.join(B, 'bench/relight_bench_generic'));
+const genericRelight = Number(/(\d+) frames\/s/.exec(gr)[1]);
+const gv = run(path.join(B, 'bench/view_speed_generic'), lf, '--size', '512', '--views', String(VIEWS), '--passes', String(PASSES));
+const genericView = Number(/([\d.]+) fps 1 thread/.exec(gv)[1]);
+process.stdout.write(gr.split('\n').find((l) => l.startsWith('relight')) + '\n' + gv);
 
 const srv = await serve(B); // build/: the page at web/, the demo at demo/
 const browser = await puppeteer.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -105,8 +115,10 @@ for (const simd of [true, false]) {
 console.log('== headless chromium', (await browser.version()));
 for (const r of rows) {
   console.log(`${r.simd ? 'ptlf-simd.wasm' : 'ptlf.wasm     '}: relight 512x512 ${r.relight.toFixed(0)} frames/s ` +
-    `(${(r.relight / nativeRelight).toFixed(2)}x native; page with canvas ${r.relightPage.toFixed(0)}), ` +
-    `views 512x512 42 cameras ${r.view.toFixed(1)} frames/s (${(r.view / nativeView).toFixed(2)}x native; ` +
+    `(${(r.relight / nativeRelight).toFixed(2)}x native, ${(r.relight / genericRelight).toFixed(2)}x generic; ` +
+    `page with canvas ${r.relightPage.toFixed(0)}), ` +
+    `views 512x512 42 cameras ${r.view.toFixed(1)} frames/s (${(r.view / nativeView).toFixed(2)}x native, ` +
+    `${(r.view / genericView).toFixed(2)}x generic; ` +
     `page with canvas ${r.viewPage.toFixed(1)})`);
 }
 
