@@ -9,13 +9,17 @@
 #   make bench-web  frames/s in headless chromium against the native
 #                   runtime, module sizes, time to first image
 #
-# The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1:
+# The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1,
+# and linked with LTO: the module is one artifact, and calls between the
+# renderer's files (render.c, render_depth.c, render_rows.c) are real calls
+# in WebAssembly (novel views 5.1 -> 7.4 frames/s under node, one run).
+#
 # zstd frames are decompressed by zstddec (libzstd in WebAssembly) through
 # ptlf_set_zstd_hook. npm packages come from web/package-lock.json (npm ci).
 
 WEB_B := $(B)/web
 WASM_CC ?= $(CLANG)
-WASM_FLAGS := --target=wasm32 -ffreestanding -nostdlib -O3 -mbulk-memory \
+WASM_FLAGS := --target=wasm32 -ffreestanding -nostdlib -O3 -flto -mbulk-memory \
     $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -Iweb/include -Iruntime \
     -Wl,--no-entry -Wl,--strip-all -Wl,--gc-sections
 WEB_C := web/ptlf_web.c web/include/string.h
@@ -26,11 +30,11 @@ NPM_STAMP := web/node_modules/.ptlf-npm-ci
 
 web: $(WEB_B)/ptlf.wasm $(WEB_B)/ptlf-simd.wasm $(WEB_STATIC:web/%=$(WEB_B)/%) $(WEB_B)/zstddec.mjs
 
-$(WEB_B)/ptlf.wasm: $(RT_SRC) $(RT_HDR) $(WEB_C)
+$(WEB_B)/ptlf.wasm: $(RT_SRC) $(RT_HDR) $(WEB_C) web/web.mk
 	@mkdir -p $(dir $@)
 	$(WASM_CC) $(WASM_FLAGS) -o $@ $(RT_SRC) web/ptlf_web.c
 
-$(WEB_B)/ptlf-simd.wasm: $(RT_SRC) $(RT_HDR) $(WEB_C)
+$(WEB_B)/ptlf-simd.wasm: $(RT_SRC) $(RT_HDR) $(WEB_C) web/web.mk
 	@mkdir -p $(dir $@)
 	$(WASM_CC) $(WASM_FLAGS) -msimd128 -o $@ $(RT_SRC) web/ptlf_web.c
 
