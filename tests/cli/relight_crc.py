@@ -8,8 +8,9 @@ integer light (LX, LY, LZ). `ptlf relight --camera C --light LX,LY,LZ`
 passes integer lights to the runtime as they are and writes exactly the §9
 bytes (no background mask), so the PNG's pixels must have that CRC.
 
-Written from the spec and the .expect format alone: the PNG is decoded and
-the CRC computed here (standard library only), not by the code under test.
+Written from the spec and the .expect format alone: the PNG is decoded here and
+the CRC computed by the conformance generator's own CRC-32C (standard
+library only), not by the code under test.
 Prints "N passed, M failed" and exits 1 on any failure.
 """
 import os
@@ -20,25 +21,11 @@ import tempfile
 import zlib
 
 
-def crc32c_table():
-    t = []
-    for i in range(256):
-        c = i
-        for _ in range(8):
-            c = (c >> 1) ^ 0x82F63B78 if c & 1 else c >> 1
-        t.append(c)
-    return t
-
-
-TABLE = crc32c_table()
-
-
-def crc32c(data):
-    c = 0xFFFFFFFF
-    for b in data:
-        c = TABLE[(c ^ b) & 0xFF] ^ (c >> 8)
-    return c ^ 0xFFFFFFFF
-
+# The conformance generator's CRC-32C (written from the spec, like this
+# check): one table for both.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "conformance"))
+from gen_vectors import crc32c  # noqa: E402
 
 assert crc32c(b"123456789") == 0xE3069283
 
