@@ -51,7 +51,7 @@ $(B)/encoder/%.o: encoder/%.c $(RT_HDR) $(ENC_HDR)
 
 $(B)/encoder/%.o: encoder/%.cc $(RT_HDR) $(ENC_HDR)
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g $(ENC_INC) -c $< -o $@
+	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g -I/usr/include/eigen3 $(ENC_INC) -c $< -o $@
 
 $(B)/libptlf.a: $(RT_OBJ)
 	rm -f $@ && ar rcs $@ $^

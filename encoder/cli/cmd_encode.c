@@ -44,6 +44,12 @@ static void usage(FILE *f)
             "  --no-specular       no view-dependent specular correction\n"
             "  --exponent N        its exponent (default 32)\n"
             "  --texture-size N    size of the built-in texture (default 256)\n"
+            "  --base-color IMG    PNG/JPEG base colour (sRGB) for a mesh without\n"
+            "                      materials (.drc, .ply), or instead of the asset's\n"
+            "  --normal-map IMG    tangent-space normal map (with or without --base-color)\n"
+            "  --metallic M        metalness of that material, 0..1 (default 0)\n"
+            "  --roughness R       roughness of that material, 0..1 (default 1)\n"
+            "  --material-size N   largest converted material texture (default 1024)\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 6)\n"
             "  --two-pass          render every camera twice instead of keeping\n"
             "                      finished cameras in a temporary spool file\n"
@@ -126,6 +132,8 @@ int cmd_encode(int argc, char **argv)
     acquire_config cfg;
     acquire_stats st;
     scene_source src;
+    material_convert_stats conv = {0, 0};
+    double t_load;
     progress_state ps;
     mesh m;
     material mat;
@@ -136,6 +144,7 @@ int cmd_encode(int argc, char **argv)
     long ncpu;
     acquire_config_default(&cfg);
     scene_source_default(&src);
+    src.stats = &conv;
     cfg.cameras = 42;
     cfg.size = 512;
     cfg.zstd_level = 6; /* 5% smaller than 3 for about 1 s per 30 cameras */
@@ -231,14 +240,17 @@ int cmd_encode(int argc, char **argv)
         cfg.light_list = (const double(*)[3])ldir;
         cfg.light_list_count = (uint32_t)n;
     }
+    t_load = now();
     if (scene_load(&src, &m, &mat, err, sizeof err) != 0) {
         fprintf(stderr, "ptlf encode: %s\n", err);
         free(ldir);
         return 1;
     }
-    snprintf(source, sizeof source, "mesh %s (%u vertices, %u triangles, UVs %s); texture %s",
+    t_load = now() - t_load;
+    snprintf(source, sizeof source, "mesh %s (%u vertices, %u triangles, UVs %s%s%s); texture %s",
              src.mesh_path ? file_name_of(src.mesh_path) : "builtin torus", m.vertex_count,
-             m.triangle_count, m.uv_mode, mat.source);
+             m.triangle_count, m.uv_mode, m.units[0] ? ", units " : "", m.units,
+             mat.source);
     cfg.object = src.mesh_path ? file_name_of(src.mesh_path) : "builtin-torus";
     cfg.source = source;
     if (!quiet) {
@@ -273,5 +285,12 @@ int cmd_encode(int argc, char **argv)
                 st.t_render, st.t_fit, st.t_quant, st.t_writer + st.t_finish,
                 st.rms_fit, st.rms_quant,
                 st.clamped_planes ? "; some coefficient planes clamped" : "");
+    if (!quiet && conv.texels)
+        fprintf(stderr, "ptlf encode: materials: %llu texels converted in %.2f s "
+                        "(%.2f Mtexels/s), %.1f%% of the encode (%.1f s with "
+                        "loading)\n",
+                (unsigned long long)conv.texels, conv.seconds,
+                conv.seconds > 0 ? (double)conv.texels / conv.seconds / 1e6 : 0,
+                100 * conv.seconds / (st.seconds + t_load), st.seconds + t_load);
     return 0;
 }

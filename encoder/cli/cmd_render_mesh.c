@@ -48,6 +48,12 @@ static void usage(FILE *f)
             "  --no-specular       no view-dependent specular correction\n"
             "  --exponent N        specular exponent of the correction (default 32)\n"
             "  --texture-size N    size of the built-in texture (default 256)\n"
+            "  --base-color IMG    PNG/JPEG base colour (sRGB) for a mesh without\n"
+            "                      materials (.drc, .ply), or instead of the asset's\n"
+            "  --normal-map IMG    tangent-space normal map (with or without --base-color)\n"
+            "  --metallic M        metalness of that material, 0..1 (default 0)\n"
+            "  --roughness R       roughness of that material, 0..1 (default 1)\n"
+            "  --material-size N   largest converted material texture (default 1024)\n"
             "  --threads N         llvmpipe threads (default: all CPUs)\n"
             "  -o, --output FILE   PNG to write (atomically)\n");
 }

@@ -27,7 +27,10 @@ int scene_takes_value(const char *a)
 {
     static const char *const names[] = {"--ptm",         "--uv",
                                         "--ptm-scale",   "--shadow-size",
-                                        "--exponent",    "--texture-size"};
+                                        "--exponent",    "--texture-size",
+                                        "--base-color",  "--normal-map",
+                                        "--metallic",    "--roughness",
+                                        "--material-size"};
     size_t i;
     for (i = 0; i < sizeof names / sizeof names[0]; i++)
         if (!strcmp(a, names[i]))
@@ -57,6 +60,18 @@ int scene_value(const char *cmd, const char *a, const char *val,
         gl->shadow_size = (uint32_t)v;
     } else if (!strcmp(a, "--exponent")) {
         return cli_parse_num(cmd, a, val, 1, 1000, &gl->exponent);
+    } else if (!strcmp(a, "--base-color")) {
+        src->base_color_path = val;
+    } else if (!strcmp(a, "--normal-map")) {
+        src->normal_map_path = val;
+    } else if (!strcmp(a, "--metallic")) {
+        return cli_parse_num(cmd, a, val, 0, 1, &src->metallic);
+    } else if (!strcmp(a, "--roughness")) {
+        return cli_parse_num(cmd, a, val, 0, 1, &src->roughness);
+    } else if (!strcmp(a, "--material-size")) {
+        if (cli_parse_num(cmd, a, val, 1, 4096, &v))
+            return -1;
+        src->material_size = (uint32_t)v;
     } else if (!strcmp(a, "--texture-size")) {
         if (cli_parse_num(cmd, a, val, 16, 2048, &v))
             return -1;

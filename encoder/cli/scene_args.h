@@ -13,7 +13,8 @@
 int scene_flag(const char *a, scene_source *src, gl_ptm_options *gl);
 
 /* 1 when a is a scene option that takes a value: --ptm, --uv,
- * --ptm-scale, --shadow-size, --exponent, --texture-size. */
+ * --ptm-scale, --shadow-size, --exponent, --texture-size, --base-color,
+ * --normal-map, --metallic, --roughness, --material-size. */
 int scene_takes_value(const char *a);
 
 /* Apply one of those; -1 with a message (prefixed "ptlf CMD:") when the

@@ -122,6 +122,132 @@ int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
     return rc;
 }
 
+static int decode_png(const char *name, const uint8_t *data, size_t size,
+                      uint64_t max_pixels, rgb_image *img, char *err,
+                      size_t cap)
+{
+    png_image im;
+    uint8_t *rgba;
+    size_t i, px;
+    memset(&im, 0, sizeof im);
+    im.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_memory(&im, data, size)) {
+        snprintf(err, cap, "%s: PNG: %s", name, im.message);
+        return -1;
+    }
+    if ((uint64_t)im.width * im.height > max_pixels) {
+        snprintf(err, cap, "%s: %ux%u is too large", name, im.width,
+                 im.height);
+        png_image_free(&im);
+        return -1;
+    }
+    im.format = PNG_FORMAT_RGBA;
+    px = (size_t)im.width * im.height;
+    rgba = malloc(PNG_IMAGE_SIZE(im));
+    img->rgb = malloc(3 * px);
+    if (!rgba || !img->rgb) {
+        free(rgba);
+        image_free(img);
+        png_image_free(&im);
+        snprintf(err, cap, "%s: out of memory", name);
+        return -1;
+    }
+    if (!png_image_finish_read(&im, NULL, rgba, 0, NULL)) {
+        snprintf(err, cap, "%s: PNG: %s (the image data does not hold the "
+                           "%ux%u its header declares)", name, im.message,
+                 im.width, im.height);
+        free(rgba);
+        image_free(img);
+        png_image_free(&im);
+        return -1;
+    }
+    for (i = 0; i < px; i++)
+        memcpy(img->rgb + 3 * i, rgba + 4 * i, 3);
+    free(rgba);
+    img->width = im.width;
+    img->height = im.height;
+    return 0;
+}
+
+typedef struct jerr_warn {
+    struct jpeg_error_mgr mgr;
+    jmp_buf jump;
+    int warnings;
+} jerr_warn;
+
+static void jpeg_fail2(j_common_ptr ci) { longjmp(((jerr_warn *)ci->err)->jump, 1); }
+static void jpeg_warn(j_common_ptr ci, int level)
+{
+    if (level < 0)
+        ((jerr_warn *)ci->err)->warnings++;
+}
+
+static int decode_jpeg(const char *name, const uint8_t *data, size_t size,
+                       uint64_t max_pixels, rgb_image *img, char *err,
+                       size_t cap)
+{
+    struct jpeg_decompress_struct ci;
+    jerr_warn e;
+    char text[JMSG_LENGTH_MAX];
+    memset(&ci, 0, sizeof ci);
+    memset(&e, 0, sizeof e);
+    ci.err = jpeg_std_error(&e.mgr);
+    e.mgr.error_exit = jpeg_fail2;
+    e.mgr.emit_message = jpeg_warn;
+    if (setjmp(e.jump)) {
+        (*ci.err->format_message)((j_common_ptr)&ci, text);
+        snprintf(err, cap, "%s: JPEG: %s", name, text);
+        jpeg_destroy_decompress(&ci);
+        image_free(img);
+        return -1;
+    }
+    jpeg_create_decompress(&ci);
+    jpeg_mem_src(&ci, data, (unsigned long)size);
+    jpeg_read_header(&ci, TRUE);
+    if ((uint64_t)ci.image_width * ci.image_height > max_pixels) {
+        snprintf(err, cap, "%s: %ux%u is too large", name, ci.image_width,
+                 ci.image_height);
+        jpeg_destroy_decompress(&ci);
+        return -1;
+    }
+    ci.out_color_space = JCS_RGB;
+    jpeg_start_decompress(&ci);
+    img->width = ci.output_width;
+    img->height = ci.output_height;
+    img->rgb = malloc((size_t)img->width * img->height * 3);
+    if (!img->rgb) {
+        snprintf(err, cap, "%s: out of memory", name);
+        jpeg_destroy_decompress(&ci);
+        return -1;
+    }
+    while (ci.output_scanline < ci.output_height) {
+        JSAMPROW row = img->rgb + (size_t)ci.output_scanline * img->width * 3;
+        jpeg_read_scanlines(&ci, &row, 1);
+    }
+    jpeg_finish_decompress(&ci);
+    jpeg_destroy_decompress(&ci);
+    if (e.warnings) { /* libjpeg pads a truncated file with grey */
+        snprintf(err, cap, "%s: JPEG: the data ends before the %ux%u its "
+                           "header declares (or is corrupt)", name,
+                 img->width, img->height);
+        image_free(img);
+        return -1;
+    }
+    return 0;
+}
+
+int image_decode(const char *name, const uint8_t *data, size_t size,
+                 uint64_t max_pixels, rgb_image *img, char *err, size_t cap)
+{
+    memset(img, 0, sizeof *img);
+    if (size >= 8 && !png_sig_cmp(data, 0, 8))
+        return decode_png(name, data, size, max_pixels, img, err, cap);
+    if (size >= 3 && data[0] == 0xFF && data[1] == 0xD8)
+        return decode_jpeg(name, data, size, max_pixels, img, err, cap);
+    snprintf(err, cap, "%s: not a PNG or JPEG image", name);
+    return -1;
+}
+
 void image_free(rgb_image *img)
 {
     free(img->rgb);

@@ -17,6 +17,11 @@ typedef struct rgb_image {
  * max_pixels are refused. Returns 0, or -1 with a message. */
 int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
                char *err, size_t cap);
+/* The same from encoded bytes in memory (name for messages); alpha is
+ * dropped, not composited (glTF's opaque base colour). A file whose data
+ * ends before the size its header declares is refused. */
+int image_decode(const char *name, const uint8_t *data, size_t size,
+                 uint64_t max_pixels, rgb_image *img, char *err, size_t cap);
 void image_free(rgb_image *img);
 
 #endif

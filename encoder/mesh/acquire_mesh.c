@@ -44,6 +44,7 @@ void mesh_free(mesh *m)
     free(m->uv);
     free(m->tan);
     free(m->tri);
+    free(m->tri_mat);
     memset(m, 0, sizeof *m);
 }
 
@@ -222,6 +223,8 @@ int mesh_prepare(mesh *m, const mesh_prepare_options *opt, char *err,
             continue;
         area += 0.5 * sqrt(a2);
         memmove(m->tri[kept], m->tri[f], sizeof m->tri[0]);
+        if (m->tri_mat)
+            m->tri_mat[kept] = m->tri_mat[f];
         kept++;
     }
     free(used);

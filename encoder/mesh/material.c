@@ -28,6 +28,7 @@ void material_free(material *m)
     free(m->coef);
     free(m->chroma);
     free(m->spec);
+    free(m->exp_map);
     memset(m, 0, sizeof *m);
 }
 

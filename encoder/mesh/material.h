@@ -51,6 +51,14 @@ typedef struct material {
                       NULL until material_estimate_specular */
     double exponent; /* the n spec was estimated for */
     char source[512]; /* where it came from, for metadata */
+    /* Materials converted from an asset (material_convert.c): `layers`
+     * materials of width x height each, every array above layer after
+     * layer (layer L's coef at L*6*w*h, ...), spec set by the conversion
+     * (not estimated) and a per-texel exponent. The mesh's tri_mat picks
+     * the layer. 0 for the PTM materials above (one layer, spec estimated,
+     * one exponent). */
+    uint32_t layers;
+    float *exp_map; /* layers planes: the §4.2 exponent per texel */
 } material;
 
 /* A ptm2d (imported .ptm or PTM_2D camera) as a material. */
@@ -82,5 +90,39 @@ double material_lambert_ratio(void);
 int material_to_ptm2d(const material *m, ptm2d *out, char *err, size_t cap);
 
 void material_free(material *m);
+
+/* ---- material_convert.c: asset materials to 3D PTMs ---- */
+#include "material_src.h"
+
+/* Conversion settings: texture size limit, the light dome of the fit. */
+typedef struct material_convert_stats {
+    uint64_t texels;    /* converted (all layers) */
+    double seconds;     /* decoding, resampling and fitting */
+} material_convert_stats;
+
+/* The mapping of README "Materials": glTF roughness r (perceptual) and
+ * metalness m, base colour c (linear) to the §4.2 exponent, the diffuse
+ * and specular luminance weights and the chroma. */
+double material_exponent_of_roughness(double roughness);
+void material_pbr_weights(const double c[3], double metallic, double exponent,
+                          double *kd, double *ks, double chroma[3]);
+
+/* The luminance PTM of one texel: the least-squares biquadratic over the
+ * conversion's light dome of kd (n.l)+ + ks (n.l)+ (n.h0)+^e, h0 the
+ * halfway vector of l and the acquisition view (0, 0, 1). */
+void material_texel_ptm(const double n[3], double kd, double ks,
+                        double exponent, double a[6]);
+
+/* Every material of s as one layer of out (max_size: largest width and
+ * height, larger textures are box-filtered down). Errors name the asset,
+ * the material and the image. */
+int material_convert(const material_set_src *s, uint32_t max_size,
+                     material *out, material_convert_stats *st, char *err,
+                     size_t cap);
+
+/* MTL for an OBJ (material_mtl.c): fills s's items (which carry the names
+ * draco reported) from the MTL file mtl_path. */
+int material_mtl_read(const char *mtl_path, material_set_src *s, char *err,
+                      size_t cap);
 
 #endif

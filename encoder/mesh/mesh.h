@@ -30,6 +30,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "material_src.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -42,6 +44,12 @@ typedef struct mesh {
     float (*tan)[4];   /* tangent xyz (unit, orthogonal to nrm) and handedness
                           w = +-1 with b = w * cross(n, t); from mesh_prepare */
     uint32_t (*tri)[3];
+    /* Per triangle the index of its material (material_src.h, a layer of
+     * the converted material), or NULL: one material. Vertices are never
+     * shared by triangles of different materials. */
+    uint32_t *tri_mat;
+    uint32_t material_count; /* 0 when tri_mat is NULL */
+    char units[8];           /* "m" for glTF; "" when the file has none */
     /* Normalisation of mesh_prepare: p_normalised = (p_file - centre) * scale */
     double centre[3], scale;
     uint32_t dropped_triangles; /* zero-area triangles mesh_prepare removed */
@@ -54,8 +62,17 @@ typedef struct mesh {
  * child process (mesh_isolated.c): libdraco 1.5.5 reads out of bounds on
  * some malformed files, and a crash there must be an error message here. */
 int mesh_read_draco(const char *path, mesh *m, char *err, size_t cap);
-/* The same in this process (mesh_draco.cc), for the child. */
-int mesh_read_draco_direct(const char *path, mesh *m, char *err, size_t cap);
+/* The same with the asset's materials: a .gltf or .glb is read as a glTF
+ * scene (every mesh instance flattened with its node transform, positions
+ * in metres, m->tri_mat per primitive's material), an .obj with its
+ * usemtl names (mats->items get only names; material_mtl.c reads the MTL
+ * file). mats->count is 0 when the file declares no materials. */
+int mesh_read_asset(const char *path, mesh *m, material_set_src *mats,
+                    char *err, size_t cap);
+/* The same in this process (mesh_draco.cc), for the child; mats NULL:
+ * mesh_read_draco's reading. */
+int mesh_read_draco_direct(const char *path, mesh *m, material_set_src *mats,
+                           char *err, size_t cap);
 
 typedef enum mesh_uv_mode {
     MESH_UV_FILE = 0,       /* use the file's UVs; error when there are none */

@@ -166,9 +166,78 @@ static int upload_material(gl_ptm *r, const material *mat, char *err,
     return gl_check("texture upload", err, cap);
 }
 
+/* An asset's materials: one array layer each, the §4.2 planes and the
+ * per-texel exponent from the conversion (texture 3's w). */
+static int upload_layers(gl_ptm *r, const material *mat, char *err, size_t cap)
+{
+    uint32_t w = mat->width, h = mat->height, x, y, levels = 1, s, L;
+    size_t px = (size_t)w * h;
+    float *buf = malloc(4 * px * sizeof *buf);
+    double mx = 0;
+    int t, k;
+    if (!buf) {
+        msg(err, cap, "out of memory (texture upload)");
+        return -1;
+    }
+    for (s = w > h ? w : h; s > 1; s >>= 1)
+        levels++;
+    glGenTextures(4, r->tex);
+    for (t = 0; t < 4; t++) {
+        glBindTexture(GL_TEXTURE_2D_ARRAY, r->tex[t]);
+        glTexStorage3D(GL_TEXTURE_2D_ARRAY, (GLsizei)levels,
+                       t == 3 || px * mat->layers > ((size_t)1 << 21) ? GL_RGBA16F
+                                                                      : GL_RGBA32F,
+                       (GLsizei)w, (GLsizei)h, (GLsizei)mat->layers);
+        for (L = 0; L < mat->layers; L++) {
+            const float *coef = mat->coef + (size_t)L * 6 * px;
+            const float *chroma = mat->chroma + (size_t)L * 3 * px;
+            const float *spec = mat->spec + (size_t)L * 4 * px;
+            const float *ex = mat->exp_map + (size_t)L * px;
+            for (y = 0; y < h; y++)
+                for (x = 0; x < w; x++) {
+                    size_t src = (size_t)(h - 1 - y) * w + x, dst = 4 * ((size_t)y * w + x);
+                    float v[4] = {0, 0, 0, 0};
+                    switch (t) {
+                    case 0:
+                        for (k = 0; k < 4; k++)
+                            v[k] = coef[k * px + src];
+                        break;
+                    case 1:
+                        v[0] = coef[4 * px + src];
+                        v[1] = coef[5 * px + src];
+                        v[2] = spec[3 * px + src];
+                        mx = fmax(mx, v[2]);
+                        break;
+                    case 2:
+                        for (k = 0; k < 3; k++)
+                            v[k] = chroma[k * px + src];
+                        break;
+                    default:
+                        for (k = 0; k < 3; k++)
+                            v[k] = spec[k * px + src];
+                        v[3] = ex[src];
+                    }
+                    memcpy(buf + dst, v, sizeof v);
+                }
+            glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, (GLint)L, (GLsizei)w,
+                            (GLsizei)h, 1, GL_RGBA, GL_FLOAT, buf);
+        }
+        glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER,
+                        GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    }
+    r->spec_on = r->opt.specular && mx > 1e-6;
+    free(buf);
+    return gl_check("texture upload", err, cap);
+}
+
 static int upload_mesh(gl_ptm *r, const mesh *m, char *err, size_t cap)
 {
-    float *v = malloc((size_t)m->vertex_count * 12 * sizeof *v);
+    const int stride = r->layered ? 13 : 12;
+    float *v = malloc((size_t)m->vertex_count * (size_t)stride * sizeof *v);
     uint32_t i;
     if (!v) {
         msg(err, cap, "out of memory (mesh upload)");
@@ -176,7 +245,7 @@ static int upload_mesh(gl_ptm *r, const mesh *m, char *err, size_t cap)
     }
     r->radius = 0;
     for (i = 0; i < m->vertex_count; i++) {
-        float *o = v + 12 * (size_t)i;
+        float *o = v + (size_t)stride * i;
         memcpy(o, m->pos[i], 3 * sizeof(float));
         memcpy(o + 3, m->nrm[i], 3 * sizeof(float));
         memcpy(o + 6, m->uv[i], 2 * sizeof(float));
@@ -184,11 +253,17 @@ static int upload_mesh(gl_ptm *r, const mesh *m, char *err, size_t cap)
         r->radius = fmax(r->radius, sqrt((double)o[0] * o[0] + (double)o[1] * o[1] +
                                          (double)o[2] * o[2]));
     }
+    if (r->layered) /* the layer of every vertex from its triangles */
+        for (i = 0; i < m->triangle_count; i++)
+            for (int k = 0; k < 3; k++)
+                v[(size_t)stride * m->tri[i][k] + 12] =
+                    m->tri_mat ? (float)m->tri_mat[i] : 0.0f;
     glGenVertexArrays(1, &r->vao);
     glBindVertexArray(r->vao);
     glGenBuffers(1, &r->vbo);
     glBindBuffer(GL_ARRAY_BUFFER, r->vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)((size_t)m->vertex_count * 48), v,
+    glBufferData(GL_ARRAY_BUFFER,
+                 (GLsizeiptr)((size_t)m->vertex_count * 4 * (size_t)stride), v,
                  GL_STATIC_DRAW);
     glGenBuffers(1, &r->ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, r->ibo);
@@ -196,13 +271,17 @@ static int upload_mesh(gl_ptm *r, const mesh *m, char *err, size_t cap)
                  (GLsizeiptr)((size_t)m->triangle_count * 12), m->tri,
                  GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 48, (void *)0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * stride, (void *)0);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 48, (void *)12);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 4 * stride, (void *)12);
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 48, (void *)24);
+    glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 4 * stride, (void *)24);
     glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 48, (void *)32);
+    glVertexAttribPointer(3, 4, GL_FLOAT, GL_FALSE, 4 * stride, (void *)32);
+    if (r->layered) {
+        glEnableVertexAttribArray(4);
+        glVertexAttribPointer(4, 1, GL_FLOAT, GL_FALSE, 4 * stride, (void *)48);
+    }
     glBindVertexArray(0);
     r->index_count = (GLsizei)(m->triangle_count * 3);
     free(v);
@@ -244,11 +323,25 @@ gl_ptm *gl_ptm_create(const mesh *m, const material *mat,
         r->opt.horizon_fade = 1e-6;
     if (!(r->opt.tess_tolerance > 0))
         r->opt.tess_tolerance = 0.02;
-    r->prog_persp = gl_program(g->hdr, g->vs_geom, NULL, NULL, g->gs_persp,
-                               g->fs_geom, sub, sizeof sub);
+    r->layered = mat->layers > 0;
+    if (r->layered && (!mat->spec || !mat->exp_map)) {
+        msg(err, cap, "internal: a layered material without its §4.2 planes");
+        free(r);
+        return NULL;
+    }
+    if (r->layered && m->tri_mat && m->material_count > mat->layers) {
+        msg(err, cap, "internal: the mesh has %u materials, the texture %u layers",
+            m->material_count, mat->layers);
+        free(r);
+        return NULL;
+    }
+    r->prog_persp = gl_program(r->layered ? g->hdr_layers : g->hdr, g->vs_geom,
+                               NULL, NULL, g->gs_persp, g->fs_geom, sub,
+                               sizeof sub);
     if (r->prog_persp)
-        r->prog_para = gl_program(g->hdr, g->vs_geom, g->tcs_para, g->tes_para,
-                                  NULL, g->fs_geom, sub, sizeof sub);
+        r->prog_para = gl_program(r->layered ? g->hdr_layers : g->hdr,
+                                  g->vs_geom, g->tcs_para, g->tes_para, NULL,
+                                  g->fs_geom, sub, sizeof sub);
     if (r->prog_para)
         r->prog_shadow = gl_program(g->hdr, g->vs_shadow, NULL, NULL, NULL,
                                     g->fs_shadow, sub, sizeof sub);
@@ -257,7 +350,9 @@ gl_ptm *gl_ptm_create(const mesh *m, const material *mat,
         gl_ptm_destroy(r);
         return NULL;
     }
-    if (upload_mesh(r, m, err, cap) != 0 || upload_material(r, mat, err, cap) != 0) {
+    if (upload_mesh(r, m, err, cap) != 0 ||
+        (r->layered ? upload_layers(r, mat, err, cap)
+                    : upload_material(r, mat, err, cap)) != 0) {
         gl_ptm_destroy(r);
         return NULL;
     }
@@ -437,7 +532,7 @@ int gl_ptm_set_view(gl_ptm *r, const gl_view *v, char *err, size_t cap)
         char name[16];
         snprintf(name, sizeof name, "u_tex%d", i);
         glActiveTexture(GL_TEXTURE0 + (GLenum)i);
-        glBindTexture(GL_TEXTURE_2D, r->tex[i]);
+        glBindTexture(r->layered ? GL_TEXTURE_2D_ARRAY : GL_TEXTURE_2D, r->tex[i]);
         glUniform1i(glGetUniformLocation(p, name), i);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, r->gfbo);

@@ -27,6 +27,7 @@ struct gl_ptm {
     uint32_t w, h;  /* size of the G-buffer and light targets */
     int have_view;
     int spec_on;    /* the correction is on and some texel has ks > 0 */
+    int layered;    /* an asset's materials: array textures (LAYERS 1) */
     gl_view view;
     double radius;  /* of the mesh about the origin */
     float *readbuf; /* 4 * w * h */
@@ -35,7 +36,7 @@ struct gl_ptm {
 
 /* The shader sources (gl_ptm_shaders.c). */
 typedef struct gl_ptm_glsl {
-    const char *hdr, *vs_geom, *gs_persp, *tcs_para, *tes_para, *fs_geom,
+    const char *hdr, *hdr_layers, *vs_geom, *gs_persp, *tcs_para, *tes_para, *fs_geom,
         *vs_full, *vs_shadow, *fs_shadow;
 } gl_ptm_glsl;
 extern const gl_ptm_glsl gl_ptm_src;

@@ -103,7 +103,8 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         char src[16384], sub[2048];
         gl_ptm_light_source(variant, r->opt.shadows, r->spec_on, src, sizeof src);
         r->prog_light[variant] =
-            gl_program(gl_ptm_src.hdr, gl_ptm_src.vs_full, NULL, NULL, NULL,
+            gl_program(r->layered ? gl_ptm_src.hdr_layers : gl_ptm_src.hdr,
+                       gl_ptm_src.vs_full, NULL, NULL, NULL,
                        src, sub, sizeof sub);
         if (!r->prog_light[variant]) {
             msg(err, cap, "%s", sub);

@@ -7,34 +7,64 @@
 
 #include <stdio.h>
 
-static const char hdr[] =
-    "#version 450 core\n"
-    "uniform mat4 u_view;\n"    /* world -> camera frame */
-    "uniform int u_proj;\n"     /* 0 perspective, 1 parabolic */
-    "uniform vec2 u_tan;\n"
-    "uniform float u_extent;\n"
-    "uniform float u_near, u_far;\n"
-    "uniform vec2 u_size;\n"
-    "vec4 project(vec3 p) {\n"
-    "  if (u_proj == 0) {\n"
-    "    float a = (u_far + u_near) / (u_near - u_far);\n"
-    "    float b = 2.0 * u_far * u_near / (u_near - u_far);\n"
-    "    return vec4(p.x / u_tan.x, p.y / u_tan.y, a * p.z + b, -p.z);\n"
-    "  }\n"
-    "  float r = length(p);\n"
-    "  vec3 d = p / r;\n"
-    "  float k = 1.0 / ((1.0 - d.z) * u_extent);\n"
-    "  return vec4(d.x * k, d.y * k, (r - u_near) / (u_far - u_near) * 2.0 - 1.0, 1.0);\n"
-    "}\n";
+/* LAYERS 1: the materials of an asset (material.h `layers`): the textures
+ * are arrays with one layer per material, the vertex attribute 4 is the
+ * layer, and the §4.2 exponent comes per texel (texture 3's w), carried to
+ * the lighting pass in g2.w = handedness * (1 + exponent). With LAYERS 0
+ * the macros expand to the single-material program exactly. */
+#define HDR_LAYERS                                                             \
+    "#if LAYERS\n"                                                             \
+    "#define V_LAYER float layer;\n"                                           \
+    "#define T_LAYER flat float layer;\n"                                      \
+    "#define COPY_LAYER(d, s) d.layer = s.layer;\n"                            \
+    "#define TEX2D sampler2DArray\n"                                           \
+    "#define TC(uv) vec3(uv, tri.layer)\n"                                     \
+    "#define G2W(hand, e) ((hand) * (1.0 + (e)))\n"                            \
+    "#else\n"                                                                  \
+    "#define V_LAYER\n"                                                        \
+    "#define T_LAYER\n"                                                        \
+    "#define COPY_LAYER(d, s)\n"                                               \
+    "#define TEX2D sampler2D\n"                                                \
+    "#define TC(uv) uv\n"                                                      \
+    "#define G2W(hand, e) (hand)\n"                                            \
+    "#endif\n"
+#define HDR_BODY                                                               \
+    "uniform mat4 u_view;\n"    /* world -> camera frame */ \
+    "uniform int u_proj;\n"     /* 0 perspective, 1 parabolic */ \
+    "uniform vec2 u_tan;\n" \
+    "uniform float u_extent;\n" \
+    "uniform float u_near, u_far;\n" \
+    "uniform vec2 u_size;\n" \
+    "vec4 project(vec3 p) {\n" \
+    "  if (u_proj == 0) {\n" \
+    "    float a = (u_far + u_near) / (u_near - u_far);\n" \
+    "    float b = 2.0 * u_far * u_near / (u_near - u_far);\n" \
+    "    return vec4(p.x / u_tan.x, p.y / u_tan.y, a * p.z + b, -p.z);\n" \
+    "  }\n" \
+    "  float r = length(p);\n" \
+    "  vec3 d = p / r;\n" \
+    "  float k = 1.0 / ((1.0 - d.z) * u_extent);\n" \
+    "  return vec4(d.x * k, d.y * k, (r - u_near) / (u_far - u_near) * 2.0 - 1.0, 1.0);\n" \
+    "}\n"
+
+static const char hdr[] = "#version 450 core\n#define LAYERS 0\n" HDR_LAYERS HDR_BODY;
+static const char hdr_layers[] = "#version 450 core\n#define LAYERS 1\n" HDR_LAYERS HDR_BODY;
+
 
 static const char vs_geom[] =
     "layout(location = 0) in vec3 a_pos;\n"
     "layout(location = 1) in vec3 a_nrm;\n"
     "layout(location = 2) in vec2 a_uv;\n"
     "layout(location = 3) in vec4 a_tan;\n"
+    "#if LAYERS\n"
+    "layout(location = 4) in float a_layer;\n"
+    "#endif\n"
     "uniform float u_uv_scale;\n"
-    "out V { vec3 pc; vec3 n; vec2 uv; vec4 t; } vo;\n"
+    "out V { vec3 pc; vec3 n; vec2 uv; vec4 t; V_LAYER } vo;\n"
     "void main() {\n"
+    "#if LAYERS\n"
+    "  vo.layer = a_layer;\n"
+    "#endif\n"
     "  vo.pc = (u_view * vec4(a_pos, 1.0)).xyz;\n"
     "  vo.n = a_nrm; vo.uv = a_uv * u_uv_scale; vo.t = a_tan;\n"
     "  gl_Position = project(vo.pc);\n"
@@ -44,12 +74,12 @@ static const char vs_geom[] =
     "T { flat vec3 p0; flat vec3 p1; flat vec3 p2;"                            \
     " flat vec3 n0; flat vec3 n1; flat vec3 n2;"                               \
     " flat vec4 t0; flat vec4 t1; flat vec4 t2;"                               \
-    " flat vec2 uv0; flat vec2 uv1; flat vec2 uv2; }"
+    " flat vec2 uv0; flat vec2 uv1; flat vec2 uv2; T_LAYER }"
 
 static const char gs_persp[] =
     "layout(triangles) in;\n"
     "layout(triangle_strip, max_vertices = 3) out;\n"
-    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; } gi[];\n"
+    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; V_LAYER } gi[];\n"
     "out " TRI_BLOCK " to;\n"
     "void main() {\n"
     "  for (int i = 0; i < 3; i++) {\n"
@@ -57,6 +87,7 @@ static const char gs_persp[] =
     "    to.n0 = gi[0].n; to.n1 = gi[1].n; to.n2 = gi[2].n;\n"
     "    to.t0 = gi[0].t; to.t1 = gi[1].t; to.t2 = gi[2].t;\n"
     "    to.uv0 = gi[0].uv; to.uv1 = gi[1].uv; to.uv2 = gi[2].uv;\n"
+    "    COPY_LAYER(to, gi[0])\n"
     "    gl_Position = gl_in[i].gl_Position;\n"
     "    EmitVertex();\n"
     "  }\n"
@@ -65,8 +96,8 @@ static const char gs_persp[] =
 
 static const char tcs_para[] =
     "layout(vertices = 3) out;\n"
-    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; } ci[];\n"
-    "out V { vec3 pc; vec3 n; vec2 uv; vec4 t; } co[];\n"
+    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; V_LAYER } ci[];\n"
+    "out V { vec3 pc; vec3 n; vec2 uv; vec4 t; V_LAYER } co[];\n"
     "uniform float u_tess_tol;\n"
     /* Chord error of an edge: how far the image of a 3D point of the edge
      * is from the chord of its image. Splitting into k parts divides it by
@@ -89,6 +120,7 @@ static const char tcs_para[] =
     "  co[gl_InvocationID].n = ci[gl_InvocationID].n;\n"
     "  co[gl_InvocationID].uv = ci[gl_InvocationID].uv;\n"
     "  co[gl_InvocationID].t = ci[gl_InvocationID].t;\n"
+    "  COPY_LAYER(co[gl_InvocationID], ci[gl_InvocationID])\n"
     "  if (gl_InvocationID == 0) {\n"
     "    float e0 = level(ci[1].pc, ci[2].pc);\n"
     "    float e1 = level(ci[2].pc, ci[0].pc);\n"
@@ -101,7 +133,7 @@ static const char tcs_para[] =
 
 static const char tes_para[] =
     "layout(triangles, equal_spacing, ccw) in;\n"
-    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; } ei[];\n"
+    "in V { vec3 pc; vec3 n; vec2 uv; vec4 t; V_LAYER } ei[];\n"
     "out " TRI_BLOCK " to;\n"
     "void main() {\n"
     "  vec3 b = gl_TessCoord;\n"
@@ -110,13 +142,14 @@ static const char tes_para[] =
     "  to.n0 = ei[0].n; to.n1 = ei[1].n; to.n2 = ei[2].n;\n"
     "  to.t0 = ei[0].t; to.t1 = ei[1].t; to.t2 = ei[2].t;\n"
     "  to.uv0 = ei[0].uv; to.uv1 = ei[1].uv; to.uv2 = ei[2].uv;\n"
+    "  COPY_LAYER(to, ei[0])\n"
     "  gl_Position = project(pc);\n"
     "}\n";
 
 static const char fs_geom[] =
     "in " TRI_BLOCK " tri;\n"
     "uniform vec3 u_cam_pos;\n"
-    "uniform sampler2D u_tex0, u_tex1, u_tex2, u_tex3;\n"
+    "uniform TEX2D u_tex0, u_tex1, u_tex2, u_tex3;\n"
     "layout(location = 0) out vec4 g0;\n"
     "layout(location = 1) out vec4 g1;\n"
     "layout(location = 2) out vec4 g2;\n"
@@ -156,13 +189,13 @@ static const char fs_geom[] =
     "  vec3 t = t4.xyz - n * dot(n, t4.xyz);\n"
     "  float tl = length(t);\n"
     "  t = tl > 1e-6 ? t / tl : normalize(abs(n.x) < 0.9 ? cross(n, vec3(1,0,0)) : cross(n, vec3(0,1,0)));\n"
-    "  vec4 c0 = textureGrad(u_tex0, uv, dx, dy);\n"
-    "  vec4 c1 = textureGrad(u_tex1, uv, dx, dy);\n"
-    "  vec4 c2 = textureGrad(u_tex2, uv, dx, dy);\n"
-    "  vec4 c3 = textureGrad(u_tex3, uv, dx, dy);\n"
+    "  vec4 c0 = textureGrad(u_tex0, TC(uv), dx, dy);\n"
+    "  vec4 c1 = textureGrad(u_tex1, TC(uv), dx, dy);\n"
+    "  vec4 c2 = textureGrad(u_tex2, TC(uv), dx, dy);\n"
+    "  vec4 c3 = textureGrad(u_tex3, TC(uv), dx, dy);\n"
     "  g0 = vec4(pw, max(dot(pc, d), 1e-6));\n"
     "  g1 = vec4(n, c1.z);\n"
-    "  g2 = vec4(t, t4.w < 0.0 ? -1.0 : 1.0);\n"
+    "  g2 = vec4(t, G2W(t4.w < 0.0 ? -1.0 : 1.0, c3.w));\n"
     "  g3 = c0;\n"
     "  g4 = vec4(c1.xy, c2.xy);\n"
     "  g5 = vec4(c2.z, c3.xyz);\n"
@@ -188,10 +221,15 @@ static const char fs_light_common[] =
     "uniform float u_exp, u_fade, u_offset, u_bias;\n"
     "uniform vec3 u_cam_pos;\n"
     "vec3 P, N, T, B, V, PN; float A[6]; float RKS;\n"
+    "#if LAYERS\n"
+    "float EXP;\n"
+    "#else\n"
+    "#define EXP u_exp\n"
+    "#endif\n"
     "float spec(vec3 l, vec3 v) {\n"
     "  vec3 h = l + v; float hl = length(h);\n"
     "  if (hl < 1e-6) return 0.0;\n"
-    "  return RKS * max(dot(PN, l), 0.0) * pow(max(dot(PN, h / hl), 0.0), u_exp);\n"
+    "  return RKS * max(dot(PN, l), 0.0) * pow(max(dot(PN, h / hl), 0.0), EXP);\n"
     "}\n"
     "float shade(int i) {\n"
     "  if (i >= u_nl) return 0.0;\n"
@@ -219,7 +257,12 @@ static const char fs_light_common[] =
     "  vec4 g3 = texelFetch(u_g3, q, 0), g4 = texelFetch(u_g4, q, 0);\n"
     "  vec4 g5 = texelFetch(u_g5, q, 0);\n"
     "  P = g0.xyz; N = normalize(g1.xyz); RKS = g1.w;\n"
+    "#if LAYERS\n"
+    "  EXP = abs(g2.w) - 1.0;\n"
+    "  T = normalize(g2.xyz - N * dot(N, g2.xyz)); B = sign(g2.w) * cross(N, T);\n"
+    "#else\n"
     "  T = normalize(g2.xyz - N * dot(N, g2.xyz)); B = g2.w * cross(N, T);\n"
+    "#endif\n"
     "  A[0] = g3.x; A[1] = g3.y; A[2] = g3.z; A[3] = g3.w; A[4] = g4.x; A[5] = g4.y;\n"
     "  PN = g5.yzw; float pl = length(PN); PN = pl > 1e-6 ? PN / pl : vec3(0.0, 0.0, 1.0);\n"
     "  CHROMA = vec3(g4.zw, g5.x);\n"
@@ -266,4 +309,4 @@ static const char vs_shadow[] =
 
 static const char fs_shadow[] = "void main() { }\n";
 
-const gl_ptm_glsl gl_ptm_src = {hdr, vs_geom, gs_persp, tcs_para, tes_para, fs_geom, vs_full, vs_shadow, fs_shadow};
+const gl_ptm_glsl gl_ptm_src = {hdr, hdr_layers, vs_geom, gs_persp, tcs_para, tes_para, fs_geom, vs_full, vs_shadow, fs_shadow};

@@ -4,6 +4,7 @@
 #include "render_mesh.h"
 #include "diag.h"
 #include "view_setup.h"
+#include "file_name.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -16,19 +17,144 @@ void scene_source_default(scene_source *s)
     memset(s, 0, sizeof *s);
     mesh_prepare_defaults(&s->prep);
     s->builtin_texture_size = 256;
+    s->metallic = 0;
+    s->roughness = 1;
+    s->material_size = 1024;
+}
+
+static int path_has_suffix(const char *p, const char *suf)
+{
+    size_t n = strlen(p), k = strlen(suf), i;
+    if (n < k)
+        return 0;
+    for (i = 0; i < k; i++) {
+        char c = p[n - k + i];
+        if (c >= 'A' && c <= 'Z')
+            c = (char)(c - 'A' + 'a');
+        if (c != suf[i])
+            return 0;
+    }
+    return 1;
+}
+
+/* The --base-color / --normal-map material. */
+static int options_material(const scene_source *s, material_set_src *set,
+                            char *err, size_t cap)
+{
+    material_src *m;
+    memset(set, 0, sizeof *set);
+    if (!(set->items = calloc(1, sizeof *set->items))) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    set->count = 1;
+    m = &set->items[0];
+    material_src_default(m);
+    snprintf(m->name, sizeof m->name, "options");
+    snprintf(set->origin, sizeof set->origin, "options");
+    snprintf(set->asset, sizeof set->asset, "%s",
+             s->mesh_path ? file_name_of(s->mesh_path) : "builtin");
+    m->metallic = s->metallic;
+    m->roughness = s->roughness;
+    if (s->base_color_path) {
+        m->has_base = 1;
+        snprintf(m->base.path, sizeof m->base.path, "%s", s->base_color_path);
+        snprintf(m->base.name, sizeof m->base.name, "%s",
+                 file_name_of(s->base_color_path));
+    }
+    if (s->normal_map_path) {
+        m->has_normal = 1;
+        snprintf(m->normal.path, sizeof m->normal.path, "%s", s->normal_map_path);
+        snprintf(m->normal.name, sizeof m->normal.name, "%s",
+                 file_name_of(s->normal_map_path));
+    }
+    return 0;
+}
+
+static int load_asset_mesh(const scene_source *s, mesh *m,
+                           material_set_src *mats, char *err, size_t cap)
+{
+    char sub[768];
+    if (mesh_read_asset(s->mesh_path, m, mats, err, cap) != 0)
+        return -1;
+    if (mats->count && !strcmp(mats->origin, "MTL")) {
+        /* draco names the MTL file as the OBJ's mtllib line does */
+        char path[1536];
+        const char *slash = strrchr(s->mesh_path, '/');
+        if (mats->asset[0] == '/')
+            snprintf(path, sizeof path, "%s", mats->asset);
+        else
+            snprintf(path, sizeof path, "%.*s%s",
+                     slash ? (int)(slash - s->mesh_path + 1) : 0, s->mesh_path,
+                     mats->asset);
+        if (!mats->asset[0]) {
+            msg(err, cap, "%s: the OBJ uses materials (usemtl) but names no "
+                          "material library (mtllib)", s->mesh_path);
+            goto fail;
+        }
+        if (material_mtl_read(path, mats, err, cap) != 0)
+            goto fail;
+    }
+    if (mesh_prepare(m, &s->prep, sub, sizeof sub) != 0) {
+        msg(err, cap, "%s: %s", s->mesh_path, sub);
+        goto fail;
+    }
+    return 0;
+fail:
+    mesh_free(m);
+    material_set_src_free(mats);
+    return -1;
 }
 
 int scene_load(const scene_source *s, mesh *m, material *mat, char *err,
                size_t cap)
 {
+    material_set_src mats;
+    int asset = 0, own = s->base_color_path || s->normal_map_path;
     memset(m, 0, sizeof *m);
     memset(mat, 0, sizeof *mat);
+    memset(&mats, 0, sizeof mats);
+    if (s->mesh_path && strcmp(s->mesh_path, "builtin"))
+        asset = path_has_suffix(s->mesh_path, ".gltf") ||
+                path_has_suffix(s->mesh_path, ".glb") ||
+                (!s->ptm_path && !own && path_has_suffix(s->mesh_path, ".obj"));
     if (!s->mesh_path || !strcmp(s->mesh_path, "builtin")) {
         if (mesh_builtin_scene(m, err, cap) != 0)
+            return -1;
+    } else if (asset) {
+        if (load_asset_mesh(s, m, &mats, err, cap) != 0)
             return -1;
     } else if (mesh_load(s->mesh_path, &s->prep, m, err, cap) != 0) {
         return -1;
     }
+    if (!s->ptm_path && (own || mats.count)) {
+        char sub[1024];
+        if (own) {
+            material_set_src_free(&mats);
+            if (options_material(s, &mats, err, cap) != 0) {
+                mesh_free(m);
+                return -1;
+            }
+        }
+        if (material_convert(&mats, s->material_size, mat, s->stats, sub,
+                             sizeof sub) != 0) {
+            msg(err, cap, "%s", sub);
+            material_set_src_free(&mats);
+            mesh_free(m);
+            return -1;
+        }
+        if (own) { /* one material for every triangle */
+            free(m->tri_mat);
+            m->tri_mat = NULL;
+            m->material_count = 0;
+        }
+        material_set_src_free(&mats);
+        return 0;
+    }
+    material_set_src_free(&mats);
+    free(m->tri_mat); /* a PTM (or the built-in relief) textures every triangle */
+    m->tri_mat = NULL;
+    m->material_count = 0;
     if (s->ptm_path) {
         if (material_load(s->ptm_path, mat, err, cap) != 0) {
             mesh_free(m);

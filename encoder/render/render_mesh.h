@@ -31,10 +31,19 @@ typedef struct scene_source {
     const char *ptm_path;
     mesh_prepare_options prep;
     uint32_t builtin_texture_size; /* default 256 */
+    /* Materials (material_convert.c). A .gltf / .glb / .obj with materials
+     * is drawn with its own unless ptm_path or base_color_path /
+     * normal_map_path is set; those two texture a mesh as one material of
+     * metallic / roughness (default 0 and 1). */
+    const char *base_color_path, *normal_map_path;
+    double metallic, roughness;
+    uint32_t material_size;        /* largest converted texture side (1024) */
+    material_convert_stats *stats; /* NULL, or filled by the conversion */
 } scene_source;
 
 void scene_source_default(scene_source *s);
-/* Load mesh and material. Returns 0, or -1 with a message. */
+/* Load mesh and material. Returns 0, or -1 with a message. The mesh keeps
+ * tri_mat only when the material is an asset's (layered). */
 int scene_load(const scene_source *s, mesh *m, material *mat, char *err,
                size_t cap);
 
