@@ -24,7 +24,7 @@ ENC_DIRS  := encoder/common encoder/mesh encoder/render encoder/acquire \
              encoder/ptm encoder/container encoder/image
 ENC_INC   := -Iruntime $(ENC_DIRS:%=-I%)
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g $(ENC_INC) -Iencoder/cli
-ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++ -lpthread
+ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lcjson -lOSMesa -lstdc++ -lpthread
 
 RT_SRC  := $(sort $(wildcard runtime/*.c))
 RT_HDR  := $(wildcard runtime/*.h)

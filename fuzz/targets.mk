@@ -32,20 +32,23 @@ fuzz_x_seeds_render := $(wildcard tests/conformance/valid tests/crashers/render)
 fuzz_x_seeds_ptm := $(wildcard fuzz/corpus-ptm tests/crashers/ptm)
 fuzz_x_seeds_lp := $(wildcard fuzz/corpus-lp tests/crashers/lp)
 fuzz_x_src_mesh := fuzz/fuzz_mesh.c
-fuzz_x_extra_mesh = encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/common/diag.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c $(FUZZ_DIR)/$(1)/mesh_draco.o
+fuzz_x_extra_mesh = encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/common/diag.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c \
+    encoder/mesh/material_convert.c encoder/mesh/material_mtl.c encoder/mesh/gltf_check.c encoder/image/image_io.c encoder/ptm/ptm_fit.c \
+    $(FUZZ_DIR)/$(1)/mesh_draco.o
 fuzz_x_seeds_mesh := $(wildcard fuzz/corpus-mesh tests/crashers/mesh)
 
 # The draco shim is C++: compiled with the matching C++ compiler and the
 # same sanitizers, linked with draco and the C++ runtime.
-$(FUZZ_DIR)/gcc/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h
+$(FUZZ_DIR)/gcc/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h encoder/mesh/material_src.h
 	@mkdir -p $(dir $@)
-	g++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr $(ENC_INC) -c $< -o $@
-$(FUZZ_DIR)/clang/mesh_draco.o $(FUZZ_DIR)/libfuzzer/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h
+	g++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -I/usr/include/eigen3 $(ENC_INC) -c $< -o $@
+$(FUZZ_DIR)/clang/mesh_draco.o $(FUZZ_DIR)/libfuzzer/mesh_draco.o: encoder/mesh/mesh_draco.cc encoder/mesh/mesh.h encoder/mesh/material_src.h
 	@mkdir -p $(dir $@)
-	clang++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr $(ENC_INC) -c $< -o $@
+	clang++ -std=c++17 $(FUZZ_XSAN) -fno-sanitize=vptr -I/usr/include/eigen3 $(ENC_INC) -c $< -o $@
 
-FUZZ_XSRCS := fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/fuzz_mesh.c encoder/ptm/lp_file.c encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c
-FUZZ_MESH_LIBS = $(if $(filter mesh,$*),-ldraco -lstdc++)
+FUZZ_XSRCS := fuzz/fuzz_render.c fuzz/fuzz_parsers.c fuzz/fuzz_mesh.c encoder/ptm/lp_file.c encoder/mesh/acquire_mesh.c encoder/mesh/mesh_uv.c encoder/mesh/mesh_obj_check.c encoder/mesh/mesh_isolated.c \
+              encoder/mesh/material_convert.c encoder/mesh/material_mtl.c encoder/mesh/gltf_check.c
+FUZZ_MESH_LIBS = $(if $(filter mesh,$*),-ldraco -lcjson -lpng -llapacke -llapack -lpthread -lstdc++)
 
 $(FUZZ_DIR)/gcc/replay-%: $(FUZZ_XDEPS) $(FUZZ_XSRCS) fuzz/replay_main.c $(FUZZ_DIR)/gcc/mesh_draco.o
 	$(call fuzz_xbuild,$(CC),$@,$(FUZZ_XSAN),$(fuzz_x_src_$*) fuzz/replay_main.c,$(fuzz_x_def_$*),$(call fuzz_x_extra_$*,gcc) $(FUZZ_MESH_LIBS))

@@ -120,6 +120,13 @@ int material_convert(const material_set_src *s, uint32_t max_size,
                      material *out, material_convert_stats *st, char *err,
                      size_t cap);
 
+/* The checks of a .gltf / .glb before Draco reads it (gltf_check.c):
+ * extensionsRequired only of those ptlf supports (KHR_draco_mesh_compression,
+ * KHR_texture_transform, KHR_mesh_quantization), external buffers present
+ * and as long as declared, external images present and decodable, each
+ * error naming the file and the material that uses the image. */
+int gltf_check(const char *path, char *err, size_t cap);
+
 /* MTL for an OBJ (material_mtl.c): fills s's items (which carry the names
  * draco reported) from the MTL file mtl_path. */
 int material_mtl_read(const char *mtl_path, material_set_src *s, char *err,

@@ -381,6 +381,17 @@ fail:
     return -1;
 }
 
+/* material_free without material.c (so the mesh fuzz target links only
+ * the conversion). */
+static void layers_free(material *m)
+{
+    free(m->coef);
+    free(m->chroma);
+    free(m->spec);
+    free(m->exp_map);
+    memset(m, 0, sizeof *m);
+}
+
 int material_convert(const material_set_src *s, uint32_t max_size,
                      material *out, material_convert_stats *st, char *err,
                      size_t cap)
@@ -472,6 +483,6 @@ fail:
     for (L = 0; L < s->count; L++)
         layer_images_free(&li[L]);
     free(li);
-    material_free(out);
+    layers_free(out);
     return -1;
 }

@@ -75,6 +75,10 @@ static int load_asset_mesh(const scene_source *s, mesh *m,
                            material_set_src *mats, char *err, size_t cap)
 {
     char sub[768];
+    if ((path_has_suffix(s->mesh_path, ".gltf") ||
+         path_has_suffix(s->mesh_path, ".glb")) &&
+        gltf_check(s->mesh_path, err, cap) != 0)
+        return -1;
     if (mesh_read_asset(s->mesh_path, m, mats, err, cap) != 0)
         return -1;
     if (mats->count && !strcmp(mats->origin, "MTL")) {
