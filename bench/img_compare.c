@@ -13,6 +13,9 @@
  * truth rendered at a light field's camera resolution loses by
  * magnification alone.
  *
+ * PTLF_SHEET=OUT.png in the environment: also write B | A | 4 |A - B|
+ * side by side (truth | result | error, when A is the result).
+ *
  * usage: img_compare [--magnify] A.png B.png [R,G,B]
  * prints "psnr ssim pixels"
  */
@@ -22,6 +25,7 @@
 #include <string.h>
 
 #include "image_io.h"
+#include "png_out.h"
 
 static double luma(const uint8_t *p)
 {
@@ -107,6 +111,21 @@ int main(int argc, char **argv)
         return 1;
     }
     n = (size_t)a.width * a.height;
+    if (getenv("PTLF_SHEET")) {
+        uint8_t *sh = malloc(9 * n);
+        for (y = 0; sh && y < a.height; y++)
+            for (x = 0; x < a.width; x++)
+                for (u = 0; u < 3; u++) {
+                    size_t s0 = 3 * ((size_t)y * a.width + x) + u, row = (size_t)y * 3 * a.width;
+                    int d = 4 * abs((int)a.rgb[s0] - (int)b.rgb[s0]);
+                    sh[3 * (row + x) + u] = b.rgb[s0];
+                    sh[3 * (row + a.width + x) + u] = a.rgb[s0];
+                    sh[3 * (row + 2 * a.width + x) + u] = (uint8_t)(d > 255 ? 255 : d);
+                }
+        if (!sh || png_write_rgb(getenv("PTLF_SHEET"), sh, 3 * a.width, a.height, err, sizeof err))
+            fprintf(stderr, "img_compare: sheet: %s\n", sh ? err : "out of memory");
+        free(sh);
+    }
     mask = malloc(n);
     for (i = 0; i < n; i++) {
         int k, fa = 0, fb = 0;

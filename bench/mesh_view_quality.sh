@@ -10,7 +10,10 @@
 # alone costs: the ground truth rendered that much smaller and magnified.
 # usage: mesh_view_quality.sh MESH "ENCODE OPTIONS" [CAMERA COUNTS]
 # (environment: VIEWS 20, SIZE 128 camera pixels, OUT 256 view pixels,
-# LIGHTS 42 acquisition lights)
+# LIGHTS 42 acquisition lights; SHEETS DIR: truth | result | error sheets
+# of the first 4 views, render-mesh ones as sheet-gt-I.png (truth at the
+# view size | the same truth at 1/MAG, magnified | error) and light field
+# ones as sheet-lf-CAMERAS-I.png)
 set -eu
 B=${B:-build}
 MESH=$1
@@ -46,7 +49,11 @@ while [ $i -lt "$VIEWS" ]; do
     "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt$i.png" >/dev/null 2>&1
     if [ "$MAG" -gt 1 ]; then
         "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size $((OUT / MAG)) --background 255,0,255 -o "$T/gt-small.png" >/dev/null 2>&1
-        "$B/bench/img_compare" --magnify "$T/gt-small.png" "$T/gt$i.png" 255,0,255 >>"$T/mag"
+        if [ -n "${SHEETS:-}" ] && [ $i -lt 4 ]; then
+            PTLF_SHEET="$SHEETS/sheet-gt-$i.png" "$B/bench/img_compare" --magnify "$T/gt-small.png" "$T/gt$i.png" 255,0,255 >>"$T/mag"
+        else
+            "$B/bench/img_compare" --magnify "$T/gt-small.png" "$T/gt$i.png" 255,0,255 >>"$T/mag"
+        fi
     fi
     i=$((i + 1))
 done
@@ -56,7 +63,11 @@ for n in $COUNTS; do
     i=0
     while read -r eye light; do
         "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
-        "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
+        if [ -n "${SHEETS:-}" ] && [ $i -lt 4 ]; then
+            PTLF_SHEET="$SHEETS/sheet-lf-$n-$i.png" "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
+        else
+            "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
+        fi
         sed -n 's/.* \([0-9.]*\) ms per frame.*/\1/p' "$T/view.log" >>"$T/ms"
         i=$((i + 1))
     done <"$T/views"
