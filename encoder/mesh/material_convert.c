@@ -452,7 +452,7 @@ int material_convert(const material_set_src *s, uint32_t max_size,
             goto fail;
     {
         size_t n0 = 0;
-        n0 += (size_t)snprintf(out->source, sizeof out->source, "%s materials of %s:",
+        n0 += (size_t)snprintf(out->source, sizeof out->source, "%s %s:",
                                s->origin, s->asset);
         for (L = 0; L < s->count && n0 < sizeof out->source; L++) {
             const material_src *m = &s->items[L];

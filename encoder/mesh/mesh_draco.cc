@@ -288,7 +288,7 @@ static int read_scene(const char *path, mesh *m, material_set_src *mats,
         msg(err, cap, "%s: out of memory", path);
         return -1;
     }
-    mats->count = nm + 1;
+    mats->count = nm; // + 1 below when a primitive has no material
     std::snprintf(mats->origin, sizeof mats->origin, "glTF");
     std::snprintf(mats->asset, sizeof mats->asset, "%s", asset);
     for (uint32_t i = 0; i <= nm; i++) {
@@ -307,6 +307,9 @@ static int read_scene(const char *path, mesh *m, material_set_src *mats,
     bool all_nrm = true;
     for (draco::MeshInstanceIndex i(0); i < inst.size(); ++i) {
         const draco::Mesh &dm = sc->GetMesh(inst[i].mesh_index);
+        int mi = draco::SceneUtils::GetMeshInstanceMaterialIndex(*sc, inst[i]);
+        if (mi < 0 || (uint32_t)mi >= nm)
+            mats->count = nm + 1; // glTF's default material is used
         np += dm.num_points();
         nf += dm.num_faces();
         if (!dm.GetNamedAttribute(draco::GeometryAttribute::NORMAL))
@@ -403,7 +406,13 @@ static int read_scene(const char *path, mesh *m, material_set_src *mats,
         p0 += dm.num_points();
         f0 += dm.num_faces();
     }
-    m->material_count = nm + 1;
+    if (mats->count == 0) { // no materials at all: the default one
+        mats->count = 1;
+        for (uint32_t f = 0; f < m->triangle_count; f++)
+            m->tri_mat[f] = 0;
+        material_src_default(&mats->items[0]);
+    }
+    m->material_count = mats->count;
     m->normals_from_file = all_nrm;
     m->uv_from_file = 1;
     std::snprintf(m->uv_mode, sizeof m->uv_mode, "file");
