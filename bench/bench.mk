@@ -83,6 +83,7 @@ bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic 
 	done
 
 $(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
+	@mkdir -p $(dir $@)
 	$(CC) -std=c11 -O2 $(ENC_INC) -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
 
 # Novel views of acquired meshes against OSMesa renders of the meshes.

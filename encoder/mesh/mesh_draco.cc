@@ -160,7 +160,7 @@ static int take_image(const draco::TextureMap *tm, const char *asset, int index,
         std::snprintf(img->path, sizeof img->path, "%s", si.filename().c_str());
         std::snprintf(img->name, sizeof img->name, "%s", base_name(si.filename()));
     } else {
-        msg(err, cap, "an image without data or file");
+        msg(err, cap, "an image without data or file (images embedded as data: URIs are not supported: use an image file or a .glb)");
         return -1;
     }
     return 0;
