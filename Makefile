@@ -24,7 +24,7 @@ ENC_DIRS  := encoder/common encoder/mesh encoder/render encoder/acquire \
              encoder/ptm encoder/container encoder/image
 ENC_INC   := -Iruntime $(ENC_DIRS:%=-I%)
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g $(ENC_INC) -Iencoder/cli
-ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++ -lpthread
+ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lcjson -lOSMesa -lstdc++ -lpthread
 
 RT_SRC  := $(sort $(wildcard runtime/*.c))
 RT_HDR  := $(wildcard runtime/*.h)
@@ -51,7 +51,7 @@ $(B)/encoder/%.o: encoder/%.c $(RT_HDR) $(ENC_HDR)
 
 $(B)/encoder/%.o: encoder/%.cc $(RT_HDR) $(ENC_HDR)
 	@mkdir -p $(dir $@)
-	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g $(ENC_INC) -c $< -o $@
+	$(CXX) -std=c++17 -Wall -Wextra -Werror -O2 -g -I/usr/include/eigen3 $(ENC_INC) -c $< -o $@
 
 $(B)/libptlf.a: $(RT_OBJ)
 	rm -f $@ && ar rcs $@ $^
