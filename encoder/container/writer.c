@@ -28,6 +28,7 @@ struct ptlfw_writer {
     ZSTD_CCtx *zc;
     uint8_t *scratch[2];
     size_t scratch_cap;
+    ptlfw_extra *extra;
 };
 
 static void put16(uint8_t *p, uint32_t v)
@@ -275,18 +276,21 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
 {
     const ptlfw_desc *d = &w->desc;
     size_t n = (size_t)d->camera_count * PTLF_CAMERA_RECORD_SIZE, i;
-    uint8_t *buf = malloc(n > 8 ? n : 8);
+    uint8_t *buf;
     int rc;
-    if (!buf) {
-        msg(err, cap, "out of memory");
-        return -1;
+    /* CAMS is entry 0; its place and size are fixed, its bytes (and CRC)
+     * are written by ptlfw_finish, when every record is final. */
+    {
+        uint8_t *e = w->entries[w->next_chunk++];
+        memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
+        put32(e, PTLF_CHUNK_CAMS);
+        put32(e + 4, PTLF_GLOBAL);
+        put64(e + 16, w->next_offset);
+        put64(e + 24, n);
+        put64(e + 32, n);
+        w->end = w->next_offset + n;
+        w->next_offset = align64(w->end);
     }
-    for (i = 0; i < d->camera_count; i++)
-        encode_camera(buf + i * PTLF_CAMERA_RECORD_SIZE, &d->cameras[i]);
-    rc = put_chunk(w, PTLF_CHUNK_CAMS, PTLF_GLOBAL, 0, 0, buf, n, n, err, cap);
-    free(buf);
-    if (rc)
-        return rc;
 
     n = 8 + 8 * (size_t)d->light_count;
     buf = calloc(1, n);
@@ -327,13 +331,19 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
         if (rc)
             return rc;
     }
-    if (d->meta_count)
-        return put_meta(w, err, cap);
+    if (d->meta_count && put_meta(w, err, cap) != 0)
+        return -1;
+    for (i = 0; i < d->extra_count; i++)
+        if (put_chunk(w, d->extra[i].type, PTLF_GLOBAL, PTLF_CODEC_RAW,
+                      PTLF_FILTER_NONE, d->extra[i].data, d->extra[i].len,
+                      d->extra[i].len, err, cap) != 0)
+            return -1;
     return 0;
 }
 
 static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
 {
+    uint32_t i;
     int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
     if (d->profile != PTLF_PROFILE_LIGHT_FIELD &&
         d->profile != PTLF_PROFILE_PTM_2D) {
@@ -360,6 +370,15 @@ static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
         msg(err, cap, "at most 65536 lights");
         return -1;
     }
+    for (i = 0; i < d->extra_count; i++) {
+        uint32_t t = d->extra[i].type, first = t & 0xffu;
+        if (first < 'a' || first > 'z' || d->extra[i].len < 1 ||
+            (i > 0 && t <= d->extra[i - 1].type)) {
+            msg(err, cap, "ancillary chunk %u: type 0x%08x is not ancillary, "
+                          "empty or out of order", i, t);
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -382,10 +401,18 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
     per_camera = 2u + ((desc->flags & PTLF_FLAG_HAS_BACK) ? 1u : 0u) +
                  ((desc->flags & PTLF_FLAG_HAS_DEPTH) ? 1u : 0u);
     w->chunk_count = 2u + (desc->profile == PTLF_PROFILE_LIGHT_FIELD) +
-                     (desc->meta_count > 0) + per_camera * desc->camera_count;
+                     (desc->meta_count > 0) + desc->extra_count +
+                     per_camera * desc->camera_count;
+    w->extra = desc->extra_count
+                   ? malloc(desc->extra_count * sizeof *w->extra) : NULL;
+    if (desc->extra_count && w->extra) {
+        memcpy(w->extra, desc->extra, desc->extra_count * sizeof *w->extra);
+        w->desc.extra = w->extra;
+    }
     w->entries = calloc(w->chunk_count, PTLF_INDEX_ENTRY_SIZE);
     w->zc = ZSTD_createCCtx();
-    if (!w->cameras || !w->entries || !w->zc) {
+    if (!w->cameras || !w->entries || !w->zc ||
+        (desc->extra_count && !w->extra)) {
         msg(err, cap, "out of memory");
         goto fail_mem;
     }
@@ -418,6 +445,7 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
 fail_mem:
     free(w->cameras);
     free(w->entries);
+    free(w->extra);
     ZSTD_freeCCtx(w->zc);
     free(w);
     return NULL;
@@ -468,10 +496,146 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
     return 0;
 }
 
+int ptlfw_set_camera(ptlfw_writer *w, uint32_t c, const ptlf_camera *cam,
+                     char *err, size_t cap)
+{
+    const ptlf_camera *o;
+    if (c >= w->desc.camera_count) {
+        msg(err, cap, "camera %u: only %u cameras", c, w->desc.camera_count);
+        return -1;
+    }
+    o = &w->cameras[c];
+    if (cam->width != o->width || cam->height != o->height ||
+        cam->projection != o->projection) {
+        msg(err, cap, "camera %u: its size or projection changed", c);
+        return -1;
+    }
+    w->cameras[c] = *cam;
+    return 0;
+}
+
+/* The chunk types of a camera group, in order, for the file's flags. */
+static uint32_t group_types(uint32_t flags, uint32_t t[4])
+{
+    uint32_t n = 0;
+    t[n++] = PTLF_CHUNK_LUMF;
+    if (flags & PTLF_FLAG_HAS_BACK)
+        t[n++] = PTLF_CHUNK_LUMB;
+    t[n++] = PTLF_CHUNK_CHRM;
+    if (flags & PTLF_FLAG_HAS_DEPTH)
+        t[n++] = PTLF_CHUNK_DPTH;
+    return n;
+}
+
+static const char *fourcc_name(uint32_t t, char s[5])
+{
+    int i;
+    for (i = 0; i < 4; i++) {
+        char ch = (char)(t >> (8 * i));
+        s[i] = ch >= 0x21 && ch <= 0x7e ? ch : '?';
+    }
+    s[4] = 0;
+    return s;
+}
+
+int ptlfw_add_camera_stored(ptlfw_writer *w, const ptlfw_stored *chunks,
+                            uint32_t n, ptlfw_read_fn read, void *user,
+                            char *err, size_t cap)
+{
+    enum { BLOCK = 1u << 20 };
+    const ptlf_camera *c;
+    uint32_t types[4], nt, k;
+    uint64_t px;
+    uint8_t *buf;
+    char name[5];
+    if (w->next_camera >= w->desc.camera_count) {
+        msg(err, cap, "more cameras than declared (%u)", w->desc.camera_count);
+        return -1;
+    }
+    c = &w->cameras[w->next_camera];
+    px = (uint64_t)c->width * c->height;
+    nt = group_types(w->desc.flags, types);
+    if (n != nt) {
+        msg(err, cap, "%u chunks, the file's flags need %u", n, nt);
+        return -1;
+    }
+    for (k = 0; k < n; k++) {
+        uint32_t t = chunks[k].type;
+        uint64_t raw = t == PTLF_CHUNK_CHRM ? 3 * px
+                       : t == PTLF_CHUNK_DPTH ? 2 * px : 6 * px;
+        if (t != types[k] || chunks[k].raw_length != raw ||
+            chunks[k].stored_length < 1 || chunks[k].codec > 1 ||
+            chunks[k].filter > 1) {
+            msg(err, cap, "chunk %s: not what camera %u's record and the "
+                          "file's flags need", fourcc_name(t, name),
+                w->next_camera);
+            return -1;
+        }
+    }
+    buf = malloc(BLOCK);
+    if (!buf) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    for (k = 0; k < n; k++) {
+        const ptlfw_stored *s = &chunks[k];
+        uint64_t at = w->next_offset, done = 0;
+        uint32_t crc = 0;
+        uint8_t *e;
+        if (w->next_chunk >= w->chunk_count) {
+            msg(err, cap, "internal error: more chunks than planned");
+            free(buf);
+            return -1;
+        }
+        while (done < s->stored_length) {
+            uint64_t left = s->stored_length - done;
+            size_t len = left < BLOCK ? (size_t)left : BLOCK;
+            if (read(user, s->src_offset + done, buf, len) != 0) {
+                msg(err, cap, "chunk %s: cannot read its %llu stored bytes at "
+                              "offset %llu (file truncated?)",
+                    fourcc_name(s->type, name),
+                    (unsigned long long)s->stored_length,
+                    (unsigned long long)s->src_offset);
+                free(buf);
+                return -1;
+            }
+            crc = ptlf_crc32c(crc, buf, len);
+            if (atomic_file_write_at(&w->out, at + done, buf, len, err, cap)) {
+                free(buf);
+                return -1;
+            }
+            done += len;
+        }
+        if (crc != s->crc) {
+            msg(err, cap, "chunk %s: CRC-32C 0x%08x of its stored bytes, the "
+                          "index says 0x%08x (corrupt)",
+                fourcc_name(s->type, name), crc, s->crc);
+            free(buf);
+            return -1;
+        }
+        e = w->entries[w->next_chunk++];
+        memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
+        put32(e, s->type);
+        put32(e + 4, w->next_camera);
+        e[8] = (uint8_t)s->codec;
+        e[9] = (uint8_t)s->filter;
+        put32(e + 12, crc);
+        put64(e + 16, at);
+        put64(e + 24, s->stored_length);
+        put64(e + 32, s->raw_length);
+        w->end = at + s->stored_length;
+        w->next_offset = align64(w->end);
+    }
+    free(buf);
+    w->next_camera++;
+    return 0;
+}
+
 uint64_t ptlfw_bytes_written(const ptlfw_writer *w) { return w->end; }
 
 static void free_writer(ptlfw_writer *w)
 {
+    free(w->extra);
     free(w->cameras);
     free(w->entries);
     free(w->scratch[0]);
@@ -493,6 +657,25 @@ int ptlfw_finish(ptlfw_writer *w, char *err, size_t cap)
             w->desc.camera_count);
         ptlfw_abort(w);
         return -1;
+    }
+    {
+        size_t n = (size_t)w->desc.camera_count * PTLF_CAMERA_RECORD_SIZE, i;
+        uint8_t *buf = malloc(n), *e = w->entries[0];
+        uint64_t at = PTLF_HEADER_SIZE + index_len;
+        if (!buf) {
+            msg(err, cap, "out of memory");
+            ptlfw_abort(w);
+            return -1;
+        }
+        for (i = 0; i < w->desc.camera_count; i++)
+            encode_camera(buf + i * PTLF_CAMERA_RECORD_SIZE, &w->cameras[i]);
+        put32(e + 12, ptlf_crc32c(0, buf, n));
+        rc = atomic_file_write_at(&w->out, align64(at), buf, n, err, cap);
+        free(buf);
+        if (rc != 0) {
+            ptlfw_abort(w);
+            return -1;
+        }
     }
     memset(h, 0, sizeof h);
     memcpy(h, ident, sizeof ident);

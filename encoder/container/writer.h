@@ -3,7 +3,11 @@
  *
  * The writer streams: global chunks are written when the writer is
  * created, each camera's planes when the caller hands them over, and the
- * header and index last. Output goes to a temporary file beside the
+ * header, the index and the camera records (`CAMS`) last. `CAMS` has a
+ * fixed size (144 bytes a camera), so its place is known from the start;
+ * writing it last lets a camera's quantisation (its record's scales and
+ * biases, ptlfw_set_camera) be decided as the camera is finished, with
+ * no copy of the planes kept anywhere. Output goes to a temporary file beside the
  * destination that is renamed over it only when complete, so a destination
  * is either the whole new file or untouched. The same planes and options
  * always give the same bytes.
@@ -51,7 +55,29 @@ typedef struct ptlfw_desc {
     const uint16_t (*triangles)[3];
     uint32_t meta_count; /* entries are sorted by the writer */
     const ptlfw_meta *meta;
+    /* Ancillary global chunks (spec §6: a lower-case first letter, RAW),
+     * after META, in strictly increasing order of type. */
+    uint32_t extra_count;
+    const struct ptlfw_extra *extra;
 } ptlfw_desc;
+
+typedef struct ptlfw_extra {
+    uint32_t type; /* PTLF_FOURCC('p', 'a', 'r', 't') */
+    const uint8_t *data;
+    size_t len;
+} ptlfw_extra;
+
+/* A chunk that is already stored (compressed, filtered) elsewhere: the
+ * merge of part files (merge.h) copies these. */
+typedef struct ptlfw_stored {
+    uint32_t type, codec, filter, crc;
+    uint64_t stored_length, raw_length;
+    uint64_t src_offset; /* where read() finds its stored bytes */
+} ptlfw_stored;
+
+/* Reads len bytes at offset of the caller's source into dst: 0, or -1. */
+typedef int (*ptlfw_read_fn)(void *user, uint64_t offset, void *dst,
+                             size_t len);
 
 typedef struct ptlfw_writer ptlfw_writer;
 
@@ -67,7 +93,23 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
                      const uint8_t *lum_back, const uint8_t *chroma,
                      const uint16_t *depth, char *err, size_t err_cap);
 
-/* Write header and index, flush to disk, rename into place, free w.
+/* Replace camera c's record before ptlfw_finish (width, height and
+ * projection must stay those declared: the layout depends on them).
+ * Returns 0, or -1 with the message in err. */
+int ptlfw_set_camera(ptlfw_writer *w, uint32_t c, const ptlf_camera *cam,
+                     char *err, size_t err_cap);
+
+/* The next camera's chunks as they are stored elsewhere, copied through
+ * read(user, ...) in blocks (memory flat in the chunk sizes): types in
+ * the order spec §5 requires for the file's flags, raw lengths those of
+ * the camera's record. Each chunk's CRC-32C is checked as it is copied.
+ * Returns 0; -1 with the message in err (a read failure or a CRC
+ * mismatch: "chunk LUMF: ..."). */
+int ptlfw_add_camera_stored(ptlfw_writer *w, const ptlfw_stored *chunks,
+                            uint32_t n, ptlfw_read_fn read, void *user,
+                            char *err, size_t err_cap);
+
+/* Write camera records, header and index, flush to disk, rename into place, free w.
  * Returns 0, or -1 with the message in err (the destination is then
  * untouched and the temporary file removed). */
 int ptlfw_finish(ptlfw_writer *w, char *err, size_t err_cap);
