@@ -149,7 +149,7 @@ static int run(uint32_t cams, uint32_t lights, uint32_t size, int threads,
 static void report(const char *name, const result *r)
 {
     const acquire_stats *s = &r->st;
-    double compress = s->t_writer + s->t_spool + s->t_finish - r->write_s;
+    double compress = s->t_writer + s->t_finish - r->write_s;
     if (compress < 0)
         compress = 0;
     printf("%-16s %6.1f s  render %5.1f  fit %4.1f  quantise %4.2f  "

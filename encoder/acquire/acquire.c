@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "acquire_spool.h"
+#include "part_file.h"
 #include "camera_pass.h"
 #include "gl_context.h"
 #include "quantize.h"
@@ -189,22 +189,18 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
 /* ---- The acquisition ---- */
 
 /* The CPU side of one camera, after its rendering: fit, quantisation
- * parameters, quantisation, then the spool or the writer. It runs in its
- * own thread while the main thread renders the next camera (llvmpipe
- * leaves about a core idle: its vertex stage is single-threaded), so the
- * stage times it books overlap the rendering. One job at a time, cameras
- * in order. */
+ * parameters, quantisation, then the writer (the planes, and the record
+ * with its scales and biases). It runs in its own thread while the main
+ * thread renders the next camera (llvmpipe leaves about a core idle: its
+ * vertex stage is single-threaded), so the stage times it books overlap
+ * the rendering. One job at a time, cameras in order. */
 typedef struct cam_job {
-    const acquire_config *cfg;
     acq_rig *r;
     cam_work *w;
-    spool *sp;
     ptlfw_writer *wr;
     acquire_stats *st;
-    uint8_t *planes;
-    size_t px, rec;
+    size_t px;
     uint32_t c;
-    int pass, render;
     double sum_f, sum_q;
     uint64_t n_err;
     int rc;
@@ -216,66 +212,91 @@ static void *camera_cpu(void *arg)
     cam_job *j = arg;
     cam_work *w = j->w;
     acquire_stats *st = j->st;
-    int two = j->cfg->two_pass, pass = j->pass;
     uint32_t th, c = j->c;
     double t;
     j->rc = -1;
-    if (j->render) {
-        t = now();
-        run_rows(w, 1);
-        if (w->oom) {
-            msg(j->err, sizeof j->err, "out of memory");
-            return NULL;
-        }
-        st->t_fit += now() - t;
+    t = now();
+    run_rows(w, 1);
+    if (w->oom) {
+        msg(j->err, sizeof j->err, "out of memory");
+        return NULL;
     }
-    if (pass == 1) {
-        t = now();
-        st->clamped_planes += cam_pass_choose(
-            (const quant_range(*)[12])w->range, w->nthreads, &j->r->cams[c]);
-        st->t_quant += now() - t;
-        for (th = 0; th < w->nthreads; th++) {
-            j->sum_f += w->err_fit[th];
-            st->foreground += w->fg[th];
-            j->n_err += w->fg_err[th];
-        }
+    st->t_fit += now() - t;
+    t = now();
+    st->clamped_planes += cam_pass_choose((const quant_range(*)[12])w->range,
+                                          w->nthreads, &j->r->cams[c]);
+    for (th = 0; th < w->nthreads; th++) {
+        j->sum_f += w->err_fit[th];
+        st->foreground += w->fg[th];
+        j->n_err += w->fg_err[th];
     }
-    if ((pass == 1 && !two) || (pass == 2 && two)) {
-        t = now();
-        cam_pass_params(&j->r->cams[c], w->qp);
-        run_rows(w, 2);
-        if (w->oom) {
-            msg(j->err, sizeof j->err, "out of memory");
-            return NULL;
-        }
-        for (th = 0; th < w->nthreads; th++)
-            j->sum_q += w->err_q[th];
-        st->t_quant += now() - t;
+    cam_pass_params(&j->r->cams[c], w->qp);
+    run_rows(w, 2);
+    if (w->oom) {
+        msg(j->err, sizeof j->err, "out of memory");
+        return NULL;
     }
-    if (pass == 1 && !two) {
-        t = now();
-        if (spool_put(j->sp, c, j->planes, j->rec, j->err, sizeof j->err) != 0)
-            return NULL;
-        st->t_spool += now() - t;
-    }
-    if (pass == 2) {
-        if (!two) {
-            t = now();
-            if (spool_get(j->sp, c, j->planes, j->rec, j->err, sizeof j->err) != 0)
-                return NULL;
-            st->t_spool += now() - t;
-        }
-        t = now();
-        if (ptlfw_add_camera(j->wr, w->lumf, w->lumb, w->chrm, w->depth, j->err,
-                             sizeof j->err) != 0) {
-            st->t_writer += now() - t;
-            return NULL;
-        }
+    for (th = 0; th < w->nthreads; th++)
+        j->sum_q += w->err_q[th];
+    st->t_quant += now() - t;
+    t = now();
+    if (ptlfw_set_camera(j->wr, c, &j->r->cams[c], j->err, sizeof j->err) ||
+        ptlfw_add_camera(j->wr, w->lumf, w->lumb, w->chrm, w->depth, j->err,
+                         sizeof j->err)) {
         st->t_writer += now() - t;
-        st->raw_bytes += 17 * j->px;
+        return NULL;
     }
+    st->t_writer += now() - t;
+    st->raw_bytes += 17 * j->px;
     j->rc = 0;
     return NULL;
+}
+
+/* A camera outside the part: 1x1, background, scales 1 and biases 0
+ * (spec §6.6); the rig's geometry stays. */
+static void placeholder_record(ptlf_camera *cam)
+{
+    int k;
+    cam->width = cam->height = 1;
+    for (k = 0; k < 6; k++) {
+        cam->scale_q24[0][k] = cam->scale_q24[1][k] = 1;
+        cam->bias[0][k] = cam->bias[1][k] = 0;
+    }
+}
+
+static int put_placeholder(ptlfw_writer *wr, char *err, size_t cap)
+{
+    static const uint8_t zero[6] = {0};
+    static const uint16_t bg = 0xFFFF;
+    return ptlfw_add_camera(wr, zero, zero, zero, &bg, err, cap);
+}
+
+/* The existing destination, when it already is this part and verifies:
+ * 1 (keep it); 0 (make it), with why in err when it is there. */
+static int part_exists(const char *path, const part_info *want, char *why,
+                       size_t cap)
+{
+    part_file f;
+    char e[2048], d[1024];
+    if (access(path, F_OK) != 0)
+        return 0;
+    if (part_file_open(&f, path, e, sizeof e) != 0) {
+        msg(why, cap, "%s", e);
+        return 0;
+    }
+    if (part_info_differs(&f.part, want, d, sizeof d)) {
+        msg(why, cap, "%s: a part of another encode (its %s)", path, d);
+    } else if (f.part.first != want->first || f.part.end != want->end) {
+        msg(why, cap, "%s: holds cameras %u..%u, this part is %u..%u", path,
+            f.part.first, f.part.end - 1, want->first, want->end - 1);
+    } else if (part_file_verify(&f, e, sizeof e) != 0) {
+        msg(why, cap, "%s", e);
+    } else {
+        part_file_close(&f);
+        return 1;
+    }
+    part_file_close(&f);
+    return 0;
 }
 
 int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
@@ -289,27 +310,35 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     cam_job job;
     pthread_t job_thread;
     int job_running = 0;
-    spool sp;
     ptlfw_writer *wr = NULL;
     ptlfw_meta meta[6];
+    ptlfw_extra extra;
+    part_info part;
+    ptlf_camera *desc_cams = NULL;
+    uint8_t part_bytes[PART_FIXED_SIZE + 2 * PART_TEXT_MAX];
     char acq[2048], norm[256], dir[4096];
     /* renderer output, double-buffered: camera c+1 renders while the job
      * works on camera c */
     float *dist[2] = {NULL, NULL}, *chroma[2] = {NULL, NULL}, *lum[2] = {NULL, NULL};
     uint8_t *ray_ok = NULL, *planes = NULL;
     double (*lw)[3] = NULL, t0 = now(), t;
-    uint32_t c, size, i, j, nmeta;
+    uint32_t c, size, i, j, nmeta, first, end;
     size_t px, rec; /* pixels; bytes of a camera's planes in memory */
-    int rc = -1, have_ctx = 0, pass, b;
+    int rc = -1, have_ctx = 0, b;
     memset(st, 0, sizeof *st);
     memset(&w, 0, sizeof w);
     memset(&job, 0, sizeof job);
-    memset(&sp, 0, sizeof sp);
-    sp.fd = -1;
     if (cam_pass_check(cfg->threads, cfg->zstd_level, err, cap) != 0)
         return -1;
     if (acq_rig_init(&r, cfg, acq_object_radius(m), err, cap) != 0)
         return -1;
+    first = cfg->part_end ? cfg->part_first : 0;
+    end = cfg->part_end ? cfg->part_end : r.camera_count;
+    if (first >= end || end > r.camera_count) {
+        msg(err, cap, "cameras %u..%u: the rig has cameras 0..%u", first,
+            end - 1, r.camera_count - 1);
+        goto out;
+    }
     if (atomic_file_check_dir(path, dir, sizeof dir, err, cap) != 0)
         goto out;
     size = r.size;
@@ -328,14 +357,15 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     w.factor = malloc(px * sizeof *w.factor);
     rec = ((15 * px + 1) & ~(size_t)1) + 2 * px; /* depth 2-aligned */
     planes = malloc(rec);
+    desc_cams = malloc(r.camera_count * sizeof *desc_cams);
     if (!dist[0] || !dist[1] || !chroma[0] || !chroma[1] || !lum[0] ||
         !lum[1] || !ray_ok || !lw || !w.range || !w.coef || !w.factor ||
-        !planes) {
+        !planes || !desc_cams) {
         msg(err, cap, "out of memory (%ux%u, %u lights)", size, size,
             r.light_count);
         goto out;
     }
-    /* the four planes of a camera, back to back (the spool's record) */
+    /* the four planes of a camera, back to back */
     w.lumf = planes;
     w.lumb = planes + 6 * px;
     w.chrm = planes + 12 * px;
@@ -347,124 +377,140 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
                 (uint8_t)rig_parabolic_ray(r.extent, size, size, i, j, d);
         }
     w.ray_ok = ray_ok;
-    if (!cfg->two_pass && spool_open(&sp, dir, r.camera_count, rec, err, cap))
-        goto out;
-    job.cfg = cfg;
     job.r = &r;
     job.w = &w;
-    job.sp = &sp;
     job.st = st;
-    job.planes = planes;
     job.px = px;
-    job.rec = rec;
 
     if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
         goto out;
     have_ctx = 1;
     go = acq_render_options(cfg);
+    if (cfg->part_end) {
+        char why[2048];
+        acq_part_identity(m, mat, cfg, ctx.renderer, &part);
+        part.first = first;
+        part.end = end;
+        part.index = cfg->part_index;
+        part.count = cfg->part_count;
+        part.width = part.height = size;
+        why[0] = 0;
+        if (cfg->resume && part_exists(path, &part, why, sizeof why)) {
+            st->skipped = 1;
+            st->cameras = r.camera_count;
+            rc = 0;
+            goto out;
+        }
+        if (why[0]) /* say why it is made again */
+            msg(st->note, sizeof st->note, "%s", why);
+        extra.type = PTLF_CHUNK_PART;
+        extra.data = part_bytes;
+        extra.len = part_chunk_encode(&part, part_bytes, sizeof part_bytes);
+        if (!extra.len) {
+            msg(err, cap, "internal error: part chunk too large");
+            goto out;
+        }
+    }
     g = gl_ptm_create(m, mat, &go, err, cap);
     if (!g)
         goto out;
     st->t_setup = now() - t0;
 
-    for (pass = 1; pass <= 2; pass++) {
-        if (pass == 2) {
-            /* The writer: global chunks now, cameras as they come. */
-            snprintf(norm, sizeof norm,
-                     "p_normalised = (p_file - (%.9g, %.9g, %.9g)) * %.9g",
-                     m->centre[0], m->centre[1], m->centre[2], m->scale);
-            snprintf(acq, sizeof acq,
-                     "ptlf encode: %u cameras (icosphere level %d) at radius "
-                     "%.3f looking at the origin; %u directional lights per "
-                     "camera (camera frame); %ux%u parabolic images, extent "
-                     "%.5f; depth bracket %.5f..%.5f; 3D PTM renderer (OpenGL "
-                     "4.5 llvmpipe): per-pixel tangent frames, "
-                     "specular correction %s (n %.0f), shadow maps %s (%u); "
-                     "front/back PTMs by one censored least-squares fit of "
-                     "the blended, clamped model (seam margin %.2f at weight "
-                     "%.2f, ridge %g), tau %.3f; per-camera plane "
-                     "quantisation; UVs %s, "
-                     "texture scale %g",
-                     r.camera_count, r.cam_sphere.level, r.camera_radius, r.light_count,
-                     size, size, r.extent, r.near, r.far,
-                     go.specular ? "on" : "off", go.exponent,
-                     go.shadows ? "on" : "off", go.shadow_size,
-                     cfg->seam_margin, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge,
-                     r.tau, m->uv_mode, go.uv_scale);
-            nmeta = 0;
-            meta[nmeta].key = "producer";
-            meta[nmeta++].value = (const uint8_t *)"ptlf encode";
-            meta[nmeta].key = "object";
-            meta[nmeta++].value =
-                (const uint8_t *)(cfg->object ? cfg->object : "builtin-torus");
-            meta[nmeta].key = "units";
-            meta[nmeta++].value = (const uint8_t *)"normalised (see x-mesh-transform)";
-            meta[nmeta].key = "acquisition";
-            meta[nmeta++].value = (const uint8_t *)acq;
-            meta[nmeta].key = "x-mesh-transform";
-            meta[nmeta++].value = (const uint8_t *)norm;
-            if (cfg->source) {
-                meta[nmeta].key = "source";
-                meta[nmeta++].value = (const uint8_t *)cfg->source;
-            }
+    /* The writer: global chunks now (the camera records at finish),
+     * cameras as they come. */
+    snprintf(norm, sizeof norm,
+             "p_normalised = (p_file - (%.9g, %.9g, %.9g)) * %.9g",
+             m->centre[0], m->centre[1], m->centre[2], m->scale);
+    snprintf(acq, sizeof acq,
+             "ptlf encode: %u cameras (icosphere level %d) at radius "
+             "%.3f looking at the origin; %u directional lights per "
+             "camera (camera frame); %ux%u parabolic images, extent "
+             "%.5f; depth bracket %.5f..%.5f; 3D PTM renderer (OpenGL "
+             "4.5 llvmpipe): per-pixel tangent frames, "
+             "specular correction %s (n %.0f), shadow maps %s (%u); "
+             "front/back PTMs by one censored least-squares fit of "
+             "the blended, clamped model (seam margin %.2f at weight "
+             "%.2f, ridge %g), tau %.3f; per-camera plane "
+             "quantisation; UVs %s, "
+             "texture scale %g",
+             r.camera_count, r.cam_sphere.level, r.camera_radius, r.light_count,
+             size, size, r.extent, r.near, r.far,
+             go.specular ? "on" : "off", go.exponent,
+             go.shadows ? "on" : "off", go.shadow_size,
+             cfg->seam_margin, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge,
+             r.tau, m->uv_mode, go.uv_scale);
+    nmeta = 0;
+    meta[nmeta].key = "producer";
+    meta[nmeta++].value = (const uint8_t *)"ptlf encode";
+    meta[nmeta].key = "object";
+    meta[nmeta++].value =
+        (const uint8_t *)(cfg->object ? cfg->object : "builtin-torus");
+    meta[nmeta].key = "units";
+    meta[nmeta++].value = (const uint8_t *)"normalised (see x-mesh-transform)";
+    meta[nmeta].key = "acquisition";
+    meta[nmeta++].value = (const uint8_t *)acq;
+    meta[nmeta].key = "x-mesh-transform";
+    meta[nmeta++].value = (const uint8_t *)norm;
+    if (cfg->source) {
+        meta[nmeta].key = "source";
+        meta[nmeta++].value = (const uint8_t *)cfg->source;
+    }
+    memcpy(desc_cams, r.cams, r.camera_count * sizeof *desc_cams);
+    for (c = 0; c < r.camera_count; c++)
+        if (c < first || c >= end)
+            placeholder_record(&desc_cams[c]);
+    t = now();
+    wr = cam_pass_open_extra(path, desc_cams, r.camera_count, r.tau_q14,
+                             r.lght, r.light_count, &r.cam_sphere, meta, nmeta,
+                             cfg->zstd_level, cfg->part_end ? &extra : NULL,
+                             cfg->part_end ? 1 : 0, err, cap);
+    st->t_writer += now() - t;
+    if (!wr)
+        goto out;
+    job.wr = wr;
+    for (c = 0; c < first; c++)
+        if (put_placeholder(wr, err, cap) != 0)
+            goto out;
+    for (c = first; c <= end; c++) {
+        b = (int)(c & 1);
+        if (c < end) {
             t = now();
-            wr = cam_pass_open(path, r.cams, r.camera_count, r.tau_q14, r.lght,
-                               r.light_count, &r.cam_sphere, meta, nmeta,
-                               cfg->zstd_level, err, cap);
-            st->t_writer += now() - t;
-            if (!wr)
+            if (render_camera(g, &r, c, lw, dist[b], chroma[b], lum[b], err,
+                              cap) != 0)
                 goto out;
-            job.wr = wr;
+            st->t_render += now() - t;
         }
-        for (c = 0; c <= r.camera_count; c++) {
-            int render = c < r.camera_count && (pass == 1 || cfg->two_pass);
-            b = (int)(c & 1);
-            if (render) {
-                t = now();
-                if (render_camera(g, &r, c, lw, dist[b], chroma[b], lum[b], err,
-                                  cap) != 0)
-                    goto out;
-                st->t_render += now() - t;
+        if (job_running) { /* camera c - 1 */
+            pthread_join(job_thread, NULL);
+            job_running = 0;
+            if (job.rc != 0) {
+                msg(err, cap, "%s", job.err);
+                goto out;
             }
-            if (job_running) { /* camera c - 1 */
-                pthread_join(job_thread, NULL);
-                job_running = 0;
-                if (job.rc != 0) {
-                    msg(err, cap, "%s", job.err);
-                    goto out;
-                }
-                if (cfg->progress)
-                    cfg->progress(cfg->user, pass, c, r.camera_count);
+            if (cfg->progress)
+                cfg->progress(cfg->user, 1, c - first, end - first);
+        }
+        if (c == end)
+            break;
+        job.c = c;
+        w.dist = dist[b];
+        w.chroma = chroma[b];
+        w.lum = lum[b];
+        if (pthread_create(&job_thread, NULL, camera_cpu, &job) == 0) {
+            job_running = 1;
+        } else {
+            camera_cpu(&job); /* no thread: do it here */
+            if (job.rc != 0) {
+                msg(err, cap, "%s", job.err);
+                goto out;
             }
-            if (c == r.camera_count)
-                break;
-            job.c = c;
-            job.pass = pass;
-            job.render = render;
-            w.dist = dist[b];
-            w.chroma = chroma[b];
-            w.lum = lum[b];
-            if (!render) { /* nothing to overlap with */
-                camera_cpu(&job);
-                if (job.rc != 0) {
-                    msg(err, cap, "%s", job.err);
-                    goto out;
-                }
-                if (cfg->progress)
-                    cfg->progress(cfg->user, pass, c + 1, r.camera_count);
-            } else if (pthread_create(&job_thread, NULL, camera_cpu, &job) == 0) {
-                job_running = 1;
-            } else {
-                camera_cpu(&job); /* no thread: do it here */
-                if (job.rc != 0) {
-                    msg(err, cap, "%s", job.err);
-                    goto out;
-                }
-                if (cfg->progress)
-                    cfg->progress(cfg->user, pass, c + 1, r.camera_count);
-            }
+            if (cfg->progress)
+                cfg->progress(cfg->user, 1, c + 1 - first, end - first);
         }
     }
+    for (c = end; c < r.camera_count; c++)
+        if (put_placeholder(wr, err, cap) != 0)
+            goto out;
     st->file_size = ptlfw_bytes_written(wr);
     t = now();
     rc = ptlfw_finish(wr, err, cap);
@@ -472,11 +518,10 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     wr = NULL;
     if (rc != 0)
         goto out;
-    st->cameras = r.camera_count;
+    st->cameras = end - first;
     st->lights = r.light_count;
     st->size = size;
-    st->pixels = (uint64_t)r.camera_count * px;
-    st->spool_bytes = sp.end;
+    st->pixels = (uint64_t)(end - first) * px;
     if (job.n_err) {
         double cnt = (double)job.n_err * r.light_count;
         st->rms_fit = sqrt(job.sum_f / cnt) * 255;
@@ -493,7 +538,6 @@ out:
         gl_ptm_destroy(g);
     if (have_ctx)
         gl_context_free(&ctx);
-    spool_close(&sp);
     for (b = 0; b < 2; b++) {
         free(dist[b]);
         free(chroma[b]);
@@ -505,6 +549,7 @@ out:
     free(w.coef);
     free(w.factor);
     free(planes);
+    free(desc_cams);
     acq_rig_free(&r);
     return rc;
 }

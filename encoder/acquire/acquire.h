@@ -22,20 +22,17 @@
  *
  * Quantisation is per camera and plane, from the camera's own coefficient
  * range (quant_choose: the smallest scale that holds the whole range), so
- * a camera's bytes are final as soon as it is fitted. The writer, though,
- * needs every camera record, scales included, before the first plane.
- * Two ways to reconcile, with byte-identical results:
- *   - default: each finished camera's four planes go at once, zstd level
- *     1, into a spool, an unlinked temporary file beside the destination
- *     (about the size of the result; nothing stays behind on any exit);
- *     after the last camera the writer streams them from there (zstd at
- *     the chosen level, ROW_DELTA chosen per plane). One render per
- *     camera.
- *   - two_pass: pass 1 renders and fits every camera and keeps only its
- *     twelve ranges; pass 2 renders and fits again (llvmpipe is
- *     deterministic: the same values), quantises and hands each camera to
- *     the writer at once. No temporary file, twice the rendering.
- * Memory is that of one camera whatever the count, in both.
+ * a camera's bytes are final as soon as it is fitted: its planes go to the
+ * writer at once and its record (scales and biases) with them; the writer
+ * writes the camera records last (writer.h). One render per camera, no
+ * temporary copy of the planes; memory is that of one camera whatever the
+ * count.
+ *
+ * A part (acquire_config.part, `ptlf encode --part K/N`): only cameras
+ * first .. end-1 are rendered; the file is a container of the whole rig
+ * with a `part` chunk (part_chunk.h, spec §6.6), the other cameras 1x1
+ * placeholders, so that `ptlf merge` (merge.h) can check parts against
+ * each other and copy their cameras into the file one run would make.
  */
 #ifndef PTLF_ACQUIRE_H
 #define PTLF_ACQUIRE_H
@@ -49,6 +46,7 @@
 #include "mesh.h"
 #include "ptm_fit.h"
 #include "ptm_fit_relit.h"
+#include "part_chunk.h"
 
 #define ACQ_CAMERA_RADIUS 3.0
 #define ACQ_TAU 0.15
@@ -61,11 +59,17 @@ typedef struct acquire_config {
     uint32_t size;     /* image width = height, 8 .. 4096 */
     int zstd_level;    /* 0 raw .. 22 (default 3) */
     int threads;       /* CPU fit threads and llvmpipe threads (>= 1) */
-    int two_pass;      /* 1: render every camera twice, no spool (below) */
+    /* A part of a sharded acquisition: part_end > 0 selects cameras
+     * part_first .. part_end-1; part_index, part_count are K and N of
+     * --part K/N (PART_NO_INDEX, 0 for a camera range). */
+    uint32_t part_first, part_end, part_index, part_count;
+    int resume;        /* with a part: keep a destination that already is
+                          this part and verifies (acquire_stats.skipped) */
     double camera_radius;
     double tau, seam_margin;
     gl_ptm_options gl; /* shadow_size 0: the image size (256 .. 2048) */
-    /* Called after each camera of each pass (pass 1, 2). */
+    /* Called after each camera (pass 1; done cameras of the part, of
+     * cameras in the part). */
     void (*progress)(void *user, int pass, uint32_t camera, uint32_t cameras);
     void *user;
     /* For the metadata. */
@@ -85,13 +89,14 @@ typedef struct acquire_stats {
     double rms_quant;  /* after quantisation, same unit, relight's rule */
     uint32_t clamped_planes;
     /* seconds: GL (render), CPU fit, quantisation (+ depth codes),
-     * spool (zstd 1, pwrite, read back), writer (zstd + pwrite), finish
-     * (header, fsync, rename). The CPU stages of a camera run while the
-     * next camera renders, so they overlap t_render. */
-    double t_render, t_fit, t_quant, t_spool, t_writer, t_finish, t_setup,
-        seconds;
+     * writer (zstd + pwrite), finish (records, header, fsync, rename).
+     * The CPU stages of a camera run while the next camera renders, so
+     * they overlap t_render. */
+    double t_render, t_fit, t_quant, t_writer, t_finish, t_setup, seconds;
     uint64_t raw_bytes;        /* bytes of planes handed to the writer */
-    uint64_t spool_bytes;      /* largest size of the temporary spool */
+    int skipped;               /* resume: the part existed and verified */
+    char note[2048];           /* resume: why an existing destination was
+                                  made again, or empty */
 } acquire_stats;
 
 /* The rig of a configuration, for the acquisition and for tests that
@@ -128,6 +133,13 @@ void acq_rig_light_world(const acq_rig *r, uint32_t c, uint32_t i,
  * relight's hemisphere rule (spec §9.3 in reals), clamped at 0. */
 double acq_model_lum(double tau, double lx, double ly, double lz,
                      const double front[6], const double back[6]);
+
+/* The identity of the acquisition of m, mat with c on the renderer
+ * `renderer` (encoder version, hashes, options; part_chunk.h), without
+ * the camera range and part numbers. */
+void acq_part_identity(const mesh *m, const material *mat,
+                       const acquire_config *c, const char *renderer,
+                       part_info *p);
 
 /* Acquire mesh m with material mat into path (atomically). Returns 0, or
  * -1 with a message (no file is left behind). */

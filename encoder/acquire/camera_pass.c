@@ -81,6 +81,20 @@ ptlfw_writer *cam_pass_open(const char *path, const ptlf_camera *cams,
                             uint32_t meta_count, int zstd_level, char *err,
                             size_t cap)
 {
+    return cam_pass_open_extra(path, cams, camera_count, tau_q14, lights,
+                               light_count, cam_sphere, meta, meta_count,
+                               zstd_level, NULL, 0, err, cap);
+}
+
+ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
+                                  uint32_t camera_count, uint16_t tau_q14,
+                                  const ptlfw_light *lights,
+                                  uint32_t light_count,
+                                  const icosphere *cam_sphere, ptlfw_meta *meta,
+                                  uint32_t meta_count, int zstd_level,
+                                  const ptlfw_extra *extra,
+                                  uint32_t extra_count, char *err, size_t cap)
+{
     ptlfw_desc desc;
     ptlfw_options opt;
     uint32_t k;
@@ -98,6 +112,8 @@ ptlfw_writer *cam_pass_open(const char *path, const ptlf_camera *cams,
     desc.triangles = (const uint16_t(*)[3])cam_sphere->tri;
     desc.meta_count = meta_count;
     desc.meta = meta;
+    desc.extra_count = extra_count;
+    desc.extra = extra;
     memset(&opt, 0, sizeof opt);
     opt.zstd_level = zstd_level;
     opt.filter = PTLFW_FILTER_AUTO;

@@ -60,4 +60,14 @@ ptlfw_writer *cam_pass_open(const char *path, const ptlf_camera *cams,
                             uint32_t meta_count, int zstd_level, char *err,
                             size_t cap);
 
+/* The same with ancillary global chunks extra[0..extra_count-1] (writer.h). */
+ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
+                                  uint32_t camera_count, uint16_t tau_q14,
+                                  const ptlfw_light *lights,
+                                  uint32_t light_count,
+                                  const icosphere *cam_sphere, ptlfw_meta *meta,
+                                  uint32_t meta_count, int zstd_level,
+                                  const ptlfw_extra *extra,
+                                  uint32_t extra_count, char *err, size_t cap);
+
 #endif

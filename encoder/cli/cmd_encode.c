@@ -45,9 +45,15 @@ static void usage(FILE *f)
             "  --exponent N        its exponent (default 32)\n"
             "  --texture-size N    size of the built-in texture (default 256)\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 6)\n"
-            "  --two-pass          render every camera twice instead of keeping\n"
-            "                      finished cameras in a temporary spool file\n"
-            "                      (same bytes, no temporary file, slower)\n"
+            "  --part K/N          only part K (0..N-1) of N: cameras\n"
+            "                      K*C/N .. (K+1)*C/N-1 of the C, into a part file\n"
+            "                      for `ptlf merge` (spec §6.6)\n"
+            "  --cameras-range A:B only cameras A..B-1, into a part file\n"
+            "  --force             with a part: encode it even when the\n"
+            "                      destination already is this part and verifies\n"
+            "                      (otherwise it is kept: reruns resume)\n"
+            "  --two-pass          obsolete, ignored: every encode renders each\n"
+            "                      camera once and keeps no temporary copy\n"
             "  --threads N         1..64 (default: the online CPUs, at most 8)\n"
             "  -q, --quiet         no progress on stderr\n");
 }
@@ -59,59 +65,55 @@ static int parse_num(const char *opt, const char *s, double lo, double hi,
 }
 
 typedef struct progress_state {
-    int tty, two_pass;
-    int last_pass;
-    double t0, t_pass, pass1;
+    int tty;
+    double t0;
 } progress_state;
 
-/* A bar over both passes with an ETA, on a terminal only; otherwise one
- * line per pass. Pass 1 carries the rendering; with the spool pass 2 only
- * compresses and writes (about a tenth of the time), with --two-pass it
- * renders again (as long as pass 1). */
+/* A bar with an ETA on a terminal; otherwise one line at the start. */
 static void progress(void *user, int pass, uint32_t cam, uint32_t n)
 {
     progress_state *p = user;
-    double t = now();
-    if (pass != p->last_pass) {
-        /* pass 1 counts its setup (context, shaders) as camera 1's */
-        p->t_pass = pass == 1 ? p->t0 : t;
-        if (pass == 2)
-            p->pass1 = t - p->t0;
-    }
-    if (p->tty) {
-        double share2 = p->two_pass ? 1.0 : 0.12; /* pass 2 / pass 1 time */
-        double f1 = 1 / (1 + share2), done, el = t - p->t0, rate, eta;
-        char bar[41];
-        uint32_t fill, k;
-        rate = (t - p->t_pass) / cam; /* seconds per camera in this pass */
-        if (pass == 1) {
-            done = f1 * cam / n;
-            eta = rate * (n - cam) + share2 * rate * n;
-        } else {
-            done = f1 + (1 - f1) * cam / n;
-            eta = rate * (n - cam);
-        }
-        fill = (uint32_t)(done * 40 + 0.5);
-        for (k = 0; k < 40; k++)
-            bar[k] = k < fill ? '#' : '.';
-        bar[40] = 0;
-        fprintf(stderr, "\rptlf encode: [%s] pass %d/2 camera %u/%u  %.0fs, "
-                        "ETA %.0fs ", bar, pass, cam, n, el, eta);
-        if (pass == 2 && cam == n)
-            fputc('\n', stderr);
-        fflush(stderr);
-    } else if (pass != p->last_pass) {
-        fprintf(stderr, "ptlf encode: pass %d/2 (%s), %u cameras\n", pass,
-                pass == 1 ? (p->two_pass ? "render, fit, coefficient ranges"
-                                         : "render, fit, quantise, spool")
-                          : (p->two_pass ? "render, fit, quantise, write"
-                                         : "compress, write"), n);
-    }
-    p->last_pass = pass;
+    double el = now() - p->t0, eta = cam ? el / cam * (n - cam) : 0;
+    char bar[41];
+    uint32_t fill = (uint32_t)(40.0 * cam / n + 0.5), k;
+    (void)pass;
+    if (!p->tty)
+        return;
+    for (k = 0; k < 40; k++)
+        bar[k] = k < fill ? '#' : '.';
+    bar[40] = 0;
+    fprintf(stderr, "\rptlf encode: [%s] camera %u/%u  %.0fs, ETA %.0fs ",
+            bar, cam, n, el, eta);
+    if (cam == n)
+        fputc('\n', stderr);
+    fflush(stderr);
 }
 
-enum { O_HELP, O_QUIET, O_TWO_PASS, O_OUTPUT, O_CAMERAS, O_LIGHTS,
-       O_LIGHTS_FILE, O_SIZE, O_ZSTD, O_THREADS };
+/* "K/N" or "A:B" into the range of cameras of C; 0, or -1 (usage). */
+static int parse_part(const char *opt, const char *val, int range,
+                      uint32_t v[2])
+{
+    char *e;
+    unsigned long a, b;
+    errno = 0;
+    a = strtoul(val, &e, 10);
+    if (e == val || *e != (range ? ':' : '/') || val[0] == '-')
+        goto bad;
+    b = strtoul(e + 1, &e, 10);
+    if (*e || errno || a > 16384 || b > 16384 || (range ? a >= b : a >= b))
+        goto bad;
+    v[0] = (uint32_t)a;
+    v[1] = (uint32_t)b;
+    return 0;
+bad:
+    fprintf(stderr, "ptlf encode: %s '%s': expected %s\n", opt, val,
+            range ? "A:B with A < B (cameras A..B-1)"
+                  : "K/N with 0 <= K < N (part K of N, from 0)");
+    return -1;
+}
+
+enum { O_HELP, O_QUIET, O_TWO_PASS, O_FORCE, O_OUTPUT, O_CAMERAS, O_LIGHTS,
+       O_LIGHTS_FILE, O_SIZE, O_ZSTD, O_THREADS, O_PART, O_RANGE };
 /* and the scene options (scene_args.h) */
 static const cli_opt encode_opts[] = {
     {"--help", "-h", O_HELP, 0},           {"--quiet", "-q", O_QUIET, 0},
@@ -119,7 +121,8 @@ static const cli_opt encode_opts[] = {
     {"--cameras", NULL, O_CAMERAS, 1},     {"--lights", NULL, O_LIGHTS, 1},
     {"--lights-file", NULL, O_LIGHTS_FILE, 1}, {"--size", NULL, O_SIZE, 1},
     {"--zstd", NULL, O_ZSTD, 1},           {"--threads", NULL, O_THREADS, 1},
-    {NULL, NULL, 0, 0}};
+    {"--part", NULL, O_PART, 1},           {"--cameras-range", NULL, O_RANGE, 1},
+    {"--force", NULL, O_FORCE, 0},         {NULL, NULL, 0, 0}};
 
 int cmd_encode(int argc, char **argv)
 {
@@ -132,7 +135,8 @@ int cmd_encode(int argc, char **argv)
     const char *out = NULL, *lights_file = NULL;
     double (*ldir)[3] = NULL, v;
     char err[2048], source[1400];
-    int i, quiet = 0, rc;
+    int i, quiet = 0, rc, force = 0, part_mode = 0; /* 1 --part, 2 range */
+    uint32_t pv[2] = {0, 0};
     long ncpu;
     acquire_config_default(&cfg);
     scene_source_default(&src);
@@ -154,8 +158,10 @@ int cmd_encode(int argc, char **argv)
             quiet = 1;
             continue;
         }
-        if (o && o->id == O_TWO_PASS) {
-            cfg.two_pass = 1;
+        if (o && o->id == O_TWO_PASS) /* obsolete: one pass, no spool */
+            continue;
+        if (o && o->id == O_FORCE) {
+            force = 1;
             continue;
         }
         if (scene_flag(a, &src, &cfg.gl))
@@ -184,6 +190,15 @@ int cmd_encode(int argc, char **argv)
             out = val;
         } else if (o->id == O_LIGHTS_FILE) {
             lights_file = val;
+        } else if (o->id == O_PART || o->id == O_RANGE) {
+            if (part_mode) {
+                fprintf(stderr, "ptlf encode: give one of --part and "
+                                "--cameras-range, once\n");
+                return 2;
+            }
+            part_mode = o->id == O_PART ? 1 : 2;
+            if (parse_part(a, val, part_mode == 2, pv))
+                return 2;
         } else {
             if (parse_num(a, val, -1e9, 1e9, &v))
                 return 2;
@@ -222,6 +237,28 @@ int cmd_encode(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    if (part_mode == 1) {
+        if (pv[1] > cfg.cameras) {
+            fprintf(stderr, "ptlf encode: --part %u/%u: more parts than the "
+                            "%u cameras\n", pv[0], pv[1], cfg.cameras);
+            return 2;
+        }
+        cfg.part_index = pv[0];
+        cfg.part_count = pv[1];
+        cfg.part_first = (uint32_t)((uint64_t)pv[0] * cfg.cameras / pv[1]);
+        cfg.part_end = (uint32_t)((uint64_t)(pv[0] + 1) * cfg.cameras / pv[1]);
+    } else if (part_mode == 2) {
+        if (pv[1] > cfg.cameras) {
+            fprintf(stderr, "ptlf encode: --cameras-range %u:%u: the rig has "
+                            "cameras 0..%u\n", pv[0], pv[1], cfg.cameras - 1);
+            return 2;
+        }
+        cfg.part_index = PART_NO_INDEX;
+        cfg.part_count = 0;
+        cfg.part_first = pv[0];
+        cfg.part_end = pv[1];
+    }
+    cfg.resume = part_mode && !force;
     if (lights_file) {
         int n = rig_read_lights_file(lights_file, &ldir, err, sizeof err);
         if (n < 0) {
@@ -243,13 +280,18 @@ int cmd_encode(int argc, char **argv)
     cfg.source = source;
     if (!quiet) {
         ps.tty = isatty(2);
-        ps.two_pass = cfg.two_pass;
         ps.t0 = now();
         cfg.progress = progress;
         cfg.user = &ps;
-        fprintf(stderr, "ptlf encode: %u cameras x %u lights, %ux%u, %u "
+        char what[96] = "";
+        if (part_mode)
+            snprintf(what, sizeof what, " (%s: cameras %u..%u)",
+                     part_mode == 1 ? "part" : "range", cfg.part_first,
+                     cfg.part_end - 1);
+        fprintf(stderr, "ptlf encode: %u cameras%s x %u lights, %ux%u, %u "
                         "triangles, zstd %d, %d thread%s -> %s\n",
-                cfg.cameras, cfg.light_list ? cfg.light_list_count : cfg.lights,
+                cfg.cameras, what,
+                cfg.light_list ? cfg.light_list_count : cfg.lights,
                 cfg.size, cfg.size, m.triangle_count, cfg.zstd_level,
                 cfg.threads, cfg.threads == 1 ? "" : "s", out);
     }
@@ -262,6 +304,15 @@ int cmd_encode(int argc, char **argv)
             fputc('\n', stderr);
         fprintf(stderr, "ptlf encode: %s\n", err);
         return 1;
+    }
+    if (st.note[0] && !quiet)
+        fprintf(stderr, "ptlf encode: %s; encoded again\n", st.note);
+    if (st.skipped) {
+        if (!quiet)
+            fprintf(stderr, "ptlf encode: %s: already this part (cameras "
+                            "%u..%u) and verifies; kept (--force encodes it "
+                            "again)\n", out, cfg.part_first, cfg.part_end - 1);
+        return 0;
     }
     if (!quiet)
         fprintf(stderr,
