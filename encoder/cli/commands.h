@@ -16,5 +16,6 @@ int cmd_fit(int argc, char **argv);
 int cmd_view(int argc, char **argv);
 int cmd_render_mesh(int argc, char **argv);
 int cmd_encode(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 
 #endif

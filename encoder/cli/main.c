@@ -21,6 +21,9 @@ static void usage(FILE *f)
             "  fit --lp CAPTURES.lp -o OUT.ptlf   a PTM from photographs\n"
             "  relight FILE --light X,Y,Z -o OUT.png    relight a camera or a 2D PTM\n"
             "  encode [MESH] -o OUT.ptlf          light field of a PTM-textured mesh\n"
+            "                                     (--part K/N: a part of it)\n"
+            "  merge PART... -o OUT.ptlf          parts into the one-run container\n"
+            "  merge --status PART...             which cameras the parts hold\n"
             "  render-mesh MESH --eye X,Y,Z --light X,Y,Z -o OUT.png\n"
             "                                     3D PTM render of the mesh itself\n"
             "  synth -o OUT.ptlf                  light field of the built-in scene\n"
@@ -68,6 +71,8 @@ int main(int argc, char **argv)
         return cmd_export(argc - 2, argv + 2);
     if (!strcmp(argv[1], "encode"))
         return cmd_encode(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "merge"))
+        return cmd_merge(argc - 2, argv + 2);
     if (!strcmp(argv[1], "render-mesh"))
         return cmd_render_mesh(argc - 2, argv + 2);
     if (!strcmp(argv[1], "synth"))

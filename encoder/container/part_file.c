@@ -67,6 +67,51 @@ void part_file_close(part_file *f)
     f->ws = NULL;
 }
 
+static uint64_t get64(const uint8_t *p)
+{
+    uint64_t v = 0;
+    int i;
+    for (i = 7; i >= 0; i--)
+        v = v << 8 | p[i];
+    return v;
+}
+
+/* For a file shorter than its header says: which camera's chunk is the
+ * first one cut off, into where; 0 when that cannot be told. */
+static int truncated_where(part_file *f, char *where, size_t cap)
+{
+    uint8_t h[64], e[40];
+    uint64_t want, i, n;
+    if (f->size < 64 || part_file_read(f, 0, h, sizeof h) != 0)
+        return 0;
+    want = get64(h + 48);
+    n = (uint64_t)h[32] | (uint64_t)h[33] << 8 | (uint64_t)h[34] << 16 |
+        (uint64_t)h[35] << 24;
+    if (want <= f->size || n > PTLF_MAX_CHUNKS || 64 + 40 * n > f->size)
+        return 0;
+    for (i = 0; i < n; i++) {
+        uint32_t cam;
+        char t[5];
+        if (part_file_read(f, 64 + 40 * i, e, sizeof e) != 0)
+            return 0;
+        if (get64(e + 16) + get64(e + 24) <= f->size)
+            continue;
+        cam = (uint32_t)get64(e + 4);
+        fourcc((uint32_t)get64(e), t);
+        if (cam == PTLF_GLOBAL)
+            snprintf(where, cap, "truncated: %llu of its %llu bytes, cut in "
+                     "chunk %s", (unsigned long long)f->size,
+                     (unsigned long long)want, t);
+        else
+            snprintf(where, cap, "truncated: %llu of its %llu bytes, cut in "
+                     "camera %u (chunk %s) and all later cameras",
+                     (unsigned long long)f->size, (unsigned long long)want,
+                     cam, t);
+        return 1;
+    }
+    return 0;
+}
+
 int part_file_open(part_file *f, const char *path, char *err, size_t cap)
 {
     ptlf_limits lim;
@@ -74,7 +119,7 @@ int part_file_open(part_file *f, const char *path, char *err, size_t cap)
     ptlf_chunk c;
     struct stat sb;
     uint8_t *buf;
-    char where[64];
+    char where[256];
     memset(f, 0, sizeof *f);
     f->path = path;
     f->fd = open(path, O_RDONLY);
@@ -99,6 +144,11 @@ int part_file_open(part_file *f, const char *path, char *err, size_t cap)
     }
     s = ptlf_open_reader(&f->dec, part_file_read, f, f->size, &lim, f->ws,
                          ptlf_workspace_size(&lim));
+    if (s != PTLF_OK && truncated_where(f, where, sizeof where)) {
+        msg(err, cap, "%s: %s (%s)", path, where, ptlf_status_name(s));
+        part_file_close(f);
+        return -1;
+    }
     if (s != PTLF_OK) {
         msg(err, cap, "%s: not a valid container (%s, in the %s): %s", path,
             ptlf_status_name(s),
