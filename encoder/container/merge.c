@@ -79,8 +79,8 @@ static int check_against(part_file *ref, part_file *f, char *err, size_t cap)
                                          "metadata (META)"};
     int k;
     if (part_info_differs(&ref->part, &f->part, d, sizeof d)) {
-        msg(err, cap, "%s: not from the same encode as %s: its %s differs",
-            f->path, ref->path, d);
+        msg(err, cap, "%s: not from the same encode as %s (%s)", f->path,
+            ref->path, d);
         return -1;
     }
     if (f->info.camera_count != ref->info.camera_count ||
@@ -145,6 +145,10 @@ static int coverage(part_file *p, uint32_t n, int32_t *owner, char *err,
         for (c = p[i].part.first; c < p[i].part.end; c++) {
             if (owner[c] >= 0) {
                 part_file *o = &p[owner[c]];
+                if (!strcmp(o->path, p[i].path)) {
+                    msg(err, cap, "%s given twice", o->path);
+                    return -1;
+                }
                 msg(err, cap, "camera %u is in two parts: %s (%s) and %s (%s)",
                     c, o->path, part_name(o, a, sizeof a), p[i].path,
                     part_name(&p[i], b, sizeof b));

@@ -133,32 +133,28 @@ int part_info_differs(const part_info *a, const part_info *b, char *what,
 {
     char o[600];
     if (strcmp(a->encoder, b->encoder)) {
-        msg(what, cap, "encoder version ('%s' against '%s')", a->encoder,
+        msg(what, cap, "encoder version: '%s' against '%s'", a->encoder,
             b->encoder);
         return 1;
     }
     if (a->mesh_hash != b->mesh_hash) {
-        msg(what, cap, "mesh (hash %016" PRIx64 " against %016" PRIx64 ")",
+        msg(what, cap, "mesh: hash %016" PRIx64 " against %016" PRIx64,
             a->mesh_hash, b->mesh_hash);
         return 1;
     }
     if (a->texture_hash != b->texture_hash) {
-        msg(what, cap, "texture (hash %016" PRIx64 " against %016" PRIx64 ")",
+        msg(what, cap, "texture: hash %016" PRIx64 " against %016" PRIx64,
             a->texture_hash, b->texture_hash);
         return 1;
     }
     if (strcmp(a->options, b->options)) {
         first_option(a->options, b->options, o, sizeof o);
-        msg(what, cap, "options ('%s')", o);
+        msg(what, cap, "options: '%s'", o);
         return 1;
     }
     if (a->width != b->width || a->height != b->height) {
-        msg(what, cap, "image size (%ux%u against %ux%u)", a->width,
+        msg(what, cap, "image size: %ux%u against %ux%u", a->width,
             a->height, b->width, b->height);
-        return 1;
-    }
-    if (a->count != b->count) {
-        msg(what, cap, "part count (%u against %u)", a->count, b->count);
         return 1;
     }
     return 0;

@@ -47,8 +47,9 @@ int part_chunk_decode(const uint8_t *buf, size_t len, part_info *p, char *err,
 uint64_t part_hash64(uint64_t h, const void *data, size_t len);
 
 /* The first field in which a and b differ (same job: same rig, inputs,
- * options and encoder), described into what, or 0 when they agree. Camera
- * ranges and part numbers are not compared. */
+ * options and encoder), described into what ("options: 'zstd=6' against
+ * 'zstd=3'"), or 0 when they agree. Camera ranges and part numbers are
+ * not compared: the merge checks that the ranges cover the rig. */
 int part_info_differs(const part_info *a, const part_info *b, char *what,
                       size_t cap);
 
