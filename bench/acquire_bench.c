@@ -5,18 +5,17 @@
  *
  *   - 12 cameras x 12 lights and 42 x 42 at 512x512 (the paper's Table 1
  *     parametrisations): seconds for render (OpenGL, llvmpipe), fit (CPU),
- *     quantise, compress (the spool's zstd-1 and the writer's zstd, see
- *     below), write; bytes per camera-pixel;
+ *     quantise, compress (the writer's zstd, see below), write; bytes per camera-pixel;
  *   - peak memory (getrusage ru_maxrss of a child process per run) for 12,
  *     42 and 162 cameras at 256x256 with 12 lights: flat in the camera
  *     count.
  * Each run is its own process (llvmpipe's thread count and ru_maxrss are
  * per process). Stage times are busy times: a camera's fit, quantisation
- * and spooling run while the next camera renders, so they overlap the
+ * and compression run while the next camera renders, so they overlap the
  * render time and the stages add up to more than the total. The writer compresses and writes in one call, so the
  * write share is measured separately: the same number of bytes written
  * and fsync'ed to a scratch file in the same directory; compress is the
- * rest of the writer's and the spool's time.
+ * rest of the writer's time.
  *
  * Targets: 42x42 at 512 in under 60 s, under 3 bytes per camera-pixel,
  * peak memory under 1 GiB. The machine may be shared: the load average is

@@ -116,7 +116,7 @@ static int teardown(void **state)
 }
 
 static int small_acquire2(const char *out, const double (*lights)[3],
-                          uint32_t nl, int two_pass, char *err, size_t cap)
+                          uint32_t nl, int part, char *err, size_t cap)
 {
     mesh m;
     material mat;
@@ -132,7 +132,12 @@ static int small_acquire2(const char *out, const double (*lights)[3],
     cfg.threads = 2;
     cfg.light_list = lights;
     cfg.light_list_count = nl;
-    cfg.two_pass = two_pass;
+    if (part) { /* part 1 of 3: cameras 4..7 */
+        cfg.part_first = 4;
+        cfg.part_end = 8;
+        cfg.part_index = 1;
+        cfg.part_count = 3;
+    }
     rc = acquire_run(&m, &mat, &cfg, out, &st, err, cap);
     mesh_free(&m);
     material_free(&mat);
@@ -144,7 +149,7 @@ static int small_acquire2(const char *out, const double (*lights)[3],
  * fork(), and a child of a process that had a context can hang creating
  * its own. The child's message comes back through a pipe. */
 static int acquire_in_child(const char *out, const double (*lights)[3],
-                            uint32_t nl, int fsize_limit, int two_pass,
+                            uint32_t nl, int fsize_limit, int part,
                             char *err, size_t cap)
 {
     int fds[2], status = 0;
@@ -164,7 +169,7 @@ static int acquire_in_child(const char *out, const double (*lights)[3],
             signal(SIGXFSZ, SIG_IGN);
             setrlimit(RLIMIT_FSIZE, &rl);
         }
-        rc = small_acquire2(out, lights, nl, two_pass, msg, sizeof msg);
+        rc = small_acquire2(out, lights, nl, part, msg, sizeof msg);
         if (write(fds[1], msg, strlen(msg) + 1) < 0)
             rc = -3;
         _exit(rc == 0 ? 0 : 1);
@@ -190,14 +195,14 @@ static int small_acquire(const char *out, const double (*lights)[3],
 }
 
 /* 1 when the child's acquisition failed, 0 when it succeeded. */
-static int small_acquire_child(const char *out, int fsize_limit, int two_pass)
+static int small_acquire_child(const char *out, int fsize_limit, int part)
 {
     char err[2048];
-    int rc = acquire_in_child(out, NULL, 0, fsize_limit, two_pass, err,
+    int rc = acquire_in_child(out, NULL, 0, fsize_limit, part, err,
                               sizeof err);
     if (rc == -1)
         printf("  acquisition failed%s: %s\n",
-               two_pass ? " (--two-pass: no spool)" : "", err);
+               part ? " (a part)" : "", err);
     return rc == -1 ? 1 : rc == 0 ? 0 : -1;
 }
 
@@ -255,7 +260,7 @@ static void test_full_disk(void **state)
     (void)err;
     dpath(out, sizeof out, "precious.ptlf");
     write_text(out, "precious");
-    /* 40 kB: the spool runs out of room; without a spool, the container */
+    /* 40 kB: the container runs out of room, whole or as a part */
     assert_int_equal(small_acquire_child(out, 40000, 0), 1);
     assert_int_equal(small_acquire_child(out, 40000, 1), 1);
     data = ts_read_file(out, &n);
