@@ -42,6 +42,16 @@ test-conformance: $(B)/tests/conformance_runner
 
 test-cli: $(B)/ptlf
 	sh tests/cli/test_cli.sh $(B)/ptlf
+	sh tests/cli/test_parts.sh $(B)/ptlf
+
+# A real one-node Slurm cluster on localhost runs the array job script
+# (tools/cluster/encode_slurm.sh) as a 4-part encode; the merged file must
+# equal the one-run encode. About 40-100 s, most of it Slurm's start-up and
+# polling: .ci/run calls it after `make test`. Needs root.
+.PHONY: test-slurm
+test-slurm: $(B)/ptlf
+	@sh tools/deps.sh slurm
+	sh tests/slurm_test.sh $(B)/ptlf
 
 test-runtime-promises:
 	sh tests/runtime_promises.sh
