@@ -24,13 +24,18 @@ void acq_part_identity(const mesh *m, const material *mat,
 {
     gl_ptm_options go = acq_render_options(c);
     uint64_t h = PART_HASH_INIT, lh = PART_HASH_INIT;
-    size_t nv = m->vertex_count, tp = (size_t)mat->width * mat->height;
+    size_t nv = m->vertex_count;
+    /* every layer of a converted material (issue 19), one otherwise */
+    size_t tp = (size_t)mat->width * mat->height *
+                (mat->layers ? mat->layers : 1u);
     memset(p, 0, sizeof *p);
     h = hash_arr(h, m->pos, nv * sizeof *m->pos);
     h = hash_arr(h, m->nrm, m->nrm ? nv * sizeof *m->nrm : 0);
     h = hash_arr(h, m->uv, m->uv ? nv * sizeof *m->uv : 0);
     h = hash_arr(h, m->tan, m->tan ? nv * sizeof *m->tan : 0);
     h = hash_arr(h, m->tri, (size_t)m->triangle_count * sizeof *m->tri);
+    h = hash_arr(h, m->tri_mat,
+                 m->tri_mat ? (size_t)m->triangle_count * sizeof *m->tri_mat : 0);
     h = hash_arr(h, m->centre, sizeof m->centre);
     h = hash_arr(h, &m->scale, sizeof m->scale);
     p->mesh_hash = h;
@@ -41,6 +46,8 @@ void acq_part_identity(const mesh *m, const material *mat,
     h = hash_arr(h, mat->chroma, 3 * tp * sizeof *mat->chroma);
     h = hash_arr(h, mat->spec, mat->spec ? 4 * tp * sizeof *mat->spec : 0);
     h = hash_arr(h, &mat->exponent, sizeof mat->exponent);
+    h = hash_arr(h, &mat->layers, sizeof mat->layers);
+    h = hash_arr(h, mat->exp_map, mat->exp_map ? tp * sizeof *mat->exp_map : 0);
     p->texture_hash = h;
     if (c->light_list)
         lh = hash_arr(lh, c->light_list,
