@@ -124,3 +124,20 @@ bench-mesh-budget: $(B)/bench/mesh_budget
 	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
 	    $(B)/bench/mesh_budget $(MESHES)/demosthenes-low-res.drc --uv spherical --cameras 42 --size 128; \
 	else echo "bench-mesh-budget: $(MESHES) absent, bust skipped"; fi
+
+# Issue 14's split of the remaining error at the acquisition cameras:
+# per-pixel models in double precision (quadratic on lit samples, horizon,
+# cast-shadow visibility in compact forms from dense shadow-map queries)
+# against the paper's model, at the novel lights of bench-mesh-budget.
+$(B)/bench/model_budget: bench/model_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/model_budget.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
+
+MODEL_BUDGET_ARGS ?= --cameras 42 --size 128 --every 3
+.PHONY: bench-model-budget
+bench-model-budget: $(B)/bench/model_budget
+	@$(B)/bench/model_budget builtin $(MODEL_BUDGET_ARGS)
+	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
+	    $(B)/bench/model_budget $(MESHES)/demosthenes-low-res.drc --uv spherical $(MODEL_BUDGET_ARGS); \
+	    $(B)/bench/model_budget $(MESHES)/car.drc --flip-v $(MODEL_BUDGET_ARGS); \
+	else echo "bench-model-budget: $(MESHES) absent, bust and car skipped"; fi

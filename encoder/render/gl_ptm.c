@@ -515,3 +515,20 @@ int gl_ptm_read_geometry(gl_ptm *r, float *dist, float *chroma, float *pos,
     r->seconds += now() - t0;
     return gl_check("geometry readback", err, cap);
 }
+
+int gl_ptm_read_normal(gl_ptm *r, float *nrm, char *err, size_t cap)
+{
+    size_t px;
+    double t0 = now();
+    if (!r->have_view) {
+        msg(err, cap, "internal: no view");
+        return -1;
+    }
+    px = (size_t)r->w * r->h;
+    gl_ptm_read_att(r, r->gfbo, 1);
+    gl_ptm_deinterleave(r, 0, nrm);
+    gl_ptm_deinterleave(r, 1, nrm + px);
+    gl_ptm_deinterleave(r, 2, nrm + 2 * px);
+    r->seconds += now() - t0;
+    return gl_check("normal readback", err, cap);
+}

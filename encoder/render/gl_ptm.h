@@ -104,6 +104,11 @@ int gl_ptm_set_view(gl_ptm *r, const gl_view *v, char *err, size_t cap);
 int gl_ptm_read_geometry(gl_ptm *r, float *dist, float *chroma, float *pos,
                          char *err, size_t cap);
 
+/* After set_view: the shading normal of every pixel (world, unit; flipped
+ * like the shading's when the surface is seen from its back side;
+ * undefined where the distance is 0), 3 planes of width*height floats, rows top first. */
+int gl_ptm_read_normal(gl_ptm *r, float *nrm, char *err, size_t cap);
+
 /* Luminance (colour = L * chroma) of every pixel under each of n world
  * light directions (towards the light, unit): lum gets n planes of
  * width*height floats, rows top first, light-major. */
