@@ -137,7 +137,7 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     uint8_t h[PTLF_HEADER_SIZE];
     ptlf_status s;
     uint32_t crc, cc, n, f;
-    int lf, p2;
+    int lf, p2, p3;
 
     if (actual < PTLF_HEADER_SIZE)
         return PTLF_E_TRUNCATED; /* R1 */
@@ -161,11 +161,13 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
         return PTLF_E_RESERVED; /* R5 */
     lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
     p2 = d->profile == PTLF_PROFILE_PTM_2D;
+    p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     /* header_size and index_offset (h + 16, h + 40) are both 64 */
     if (ptlf_load32(h + 16) != PTLF_HEADER_SIZE ||
-        ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
+        ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2 || p3) || cc < 1 ||
         cc > PTLF_MAX_CAMERAS || n < 3 || n > PTLF_MAX_CHUNKS ||
         (lf && (cc < 3 || !(f & PTLF_FLAG_HAS_DEPTH))) ||
+        (p3 && (cc < 3 || f != PTLF_FLAG_HAS_DEPTH)) ||
         (p2 && (cc != 1 || f != 0)))
         return PTLF_E_HEADER; /* R6 */
     if (cc > d->lim.max_cameras || n > d->lim.max_chunks)
@@ -182,6 +184,8 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
         return s;
     if (crc != ptlf_load32(h + 56))
         return PTLF_E_INDEX_CRC; /* R10 */
+    if (p3)
+        return PTLF_E_UNSUPPORTED; /* R10a: profile 3 is not opened yet */
     return PTLF_OK;
 }
 

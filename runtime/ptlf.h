@@ -63,7 +63,8 @@ typedef enum ptlf_status {
     PTLF_E_METADATA = 28,
     PTLF_E_ZSTD_FRAME = 29,
     PTLF_E_ZSTD_DATA = 30,
-    PTLF_E_PADDING = 31
+    PTLF_E_PADDING = 31,
+    PTLF_E_MODEL = 32 /* spec 1.1: R31 */
 } ptlf_status;
 
 /* "PTLF_E_CHUNK_CRC" for PTLF_E_CHUNK_CRC; "PTLF_E_?" for unknown values. */
@@ -84,6 +85,7 @@ const char *ptlf_status_message(ptlf_status s);
 
 #define PTLF_PROFILE_LIGHT_FIELD 1u
 #define PTLF_PROFILE_PTM_2D 2u
+#define PTLF_PROFILE_LIGHT_FIELD_MODEL 3u /* spec 1.1 §15 */
 #define PTLF_FLAG_HAS_BACK 1u
 #define PTLF_FLAG_HAS_DEPTH 2u
 #define PTLF_PROJ_PLANAR 0u
@@ -346,6 +348,52 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
                                    const ptlf_mode_params *mp, uint32_t row0,
                                    uint32_t rows, ptlf_pixel_format fmt,
                                    void *dst, size_t stride);
+
+/* ---- spec 1.1 §15: the per-pixel model of profile 3 (QUAD9 basis,
+ * octahedral horizon normal, visibility bits on a direction set) ----
+ * Compiled in when PTLF_MODEL is 1 (the default; -DPTLF_MODEL=0 leaves it
+ * out). ptlf_open_* refuse profile 3 files with PTLF_E_UNSUPPORTED (R10a)
+ * in this version: the kernel below takes the chunks' raw bytes from its
+ * caller. */
+#define PTLF_MODEL_K_MAX 9
+
+typedef struct ptlf_model_params {
+    const uint8_t *modl;  /* the 16 MODL bytes */
+    const uint8_t *quan;  /* the camera's k QUAN records (8 bytes each) */
+    const uint8_t *vdir;  /* the VDIR bytes, NULL without a visibility */
+    size_t vdir_length;
+} ptlf_model_params;
+
+typedef struct ptlf_model_setup {
+    int32_t w[PTLF_MODEL_K_MAX]; /* W_j of spec §15.5 */
+    int32_t k;                   /* -sum W_j*b_j, low 32 bits */
+    int16_t l_q14[3];            /* the normalised light */
+    uint16_t omega[3];           /* the visibility triangle's weights */
+    uint16_t dir[3];             /* and its directions e0..e2 */
+    uint8_t coef_count, horizon, visibility, vis_all; /* vis_all: V = 16384 */
+    uint32_t dir_count;
+} ptlf_model_setup;
+
+typedef struct ptlf_model_planes {
+    uint32_t width, height;
+    const uint8_t *lumq;   /* k planes */
+    const uint8_t *hnrm;   /* 2 planes, NULL without a horizon */
+    const uint8_t *visb;   /* dir_count bit planes, NULL without a visibility */
+    const uint8_t *chroma; /* 3 planes */
+} ptlf_model_planes;
+
+/* Check MODL (P1-P4), the camera's QUAN records (Q1) and VDIR (V1-V4),
+ * then fold the light (|component| <= 2^24, spec §9.1) into weights. */
+ptlf_status ptlf_model_prepare(const ptlf_model_params *mp,
+                               const int32_t light[3], ptlf_model_setup *s);
+/* Relight rows row0 .. row0+rows-1 (spec §15.5, §9.5). */
+ptlf_status ptlf_model_rows(const ptlf_model_setup *s,
+                            const ptlf_model_planes *p, uint32_t row0,
+                            uint32_t rows, ptlf_pixel_format fmt, void *dst,
+                            size_t stride);
+/* One pixel q = j * width + i: out[3] RGB888. */
+void ptlf_model_pixel(const ptlf_model_setup *s, const ptlf_model_planes *p,
+                      size_t q, uint32_t out[3]);
 
 /* A world direction (q16) into a camera's frame (q16): (w.x, w.y, w.z). */
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],

@@ -69,6 +69,8 @@ const char *ptlf_status_name(ptlf_status s)
         return "PTLF_E_ZSTD_DATA";
     case PTLF_E_PADDING:
         return "PTLF_E_PADDING";
+    case PTLF_E_MODEL:
+        return "PTLF_E_MODEL";
     }
     return "PTLF_E_?";
 }
@@ -136,6 +138,8 @@ const char *ptlf_status_message(ptlf_status s)
         return "zstd data is corrupt";
     case PTLF_E_PADDING:
         return "padding byte is not zero";
+    case PTLF_E_MODEL:
+        return "invalid per-pixel model";
     }
     return "unknown status";
 }
