@@ -74,6 +74,7 @@ CROSS_LINKS += $(CROSS_B)/$(1)/link_$(2).elf
 endef
 $(eval $(call cross_link,cortex-m4,full,))
 $(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER))
+$(eval $(call cross_link,cortex-m4,viewer_model,-DLINK_VIEWER -DLINK_MODEL))
 $(eval $(call cross_link,cortex-m0,full,))
 $(eval $(call cross_link,cortex-m0,viewer,-DLINK_VIEWER))
 

@@ -86,6 +86,23 @@ int main(void)
     memset(&v, 0, sizeof v);
     acc += (uint32_t)ptlf_render_set_view(&r, &v);
     acc += (uint32_t)ptlf_render_rows(&r, 0, 8, PTLF_RGB565, link_ram, 320);
+#ifdef LINK_MODEL
+    { /* spec 1.1 §15: the per-pixel model, horizon and visibility */
+        ptlf_model_params mpp;
+        ptlf_model_setup ms;
+        ptlf_model_planes mpl;
+        memset(&mpp, 0, sizeof mpp);
+        memset(&mpl, 0, sizeof mpl);
+        mpp.modl = link_ram;
+        mpp.quan = link_ram + 16;
+        mpp.vdir = link_ram + 128;
+        mpp.vdir_length = link_sink;
+        mpl.width = mpl.height = (uint32_t)link_sink;
+        mpl.lumq = mpl.hnrm = mpl.visb = mpl.chroma = link_ram + 256;
+        acc += (uint32_t)ptlf_model_prepare(&mpp, l, &ms);
+        acc += (uint32_t)ptlf_model_rows(&ms, &mpl, 0, 1, PTLF_RGB565, link_ram, 256);
+    }
+#endif
 #ifndef LINK_VIEWER
     {
         ptlf_chunk c;

@@ -29,7 +29,7 @@ void check_static_api(void)
     FZ_ASSERT(ptlf_crc32c(0, NULL, 0) == 0u, "crc32c of nothing");
     for (v = -2; v < 40; v++) {
         const char *n = ptlf_status_name((ptlf_status)v);
-        int known = (v >= 0 && v <= 7) || (v >= 10 && v <= 31);
+        int known = (v >= 0 && v <= 7) || (v >= 10 && v <= 32);
         FZ_ASSERT(n && ptlf_status_message((ptlf_status)v),
                   "status %d: NULL text", v);
         FZ_ASSERT(known == (strcmp(n, "PTLF_E_?") != 0),

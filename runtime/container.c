@@ -159,15 +159,16 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     d->file_size = ptlf_load64(h + 48);
     if (ptlf_load32(h + 36) != 0 || (f & ~3u) != 0)
         return PTLF_E_RESERVED; /* R5 */
-    lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
-    p2 = d->profile == PTLF_PROFILE_PTM_2D;
+    /* profile 3 is a light field without HAS_BACK (spec 1.1 §4) */
     p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+    lf = d->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
+    p2 = d->profile == PTLF_PROFILE_PTM_2D;
     /* header_size and index_offset (h + 16, h + 40) are both 64 */
     if (ptlf_load32(h + 16) != PTLF_HEADER_SIZE ||
-        ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2 || p3) || cc < 1 ||
+        ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
         cc > PTLF_MAX_CAMERAS || n < 3 || n > PTLF_MAX_CHUNKS ||
         (lf && (cc < 3 || !(f & PTLF_FLAG_HAS_DEPTH))) ||
-        (p3 && (cc < 3 || f != PTLF_FLAG_HAS_DEPTH)) ||
+        (p3 && (f & PTLF_FLAG_HAS_BACK)) ||
         (p2 && (cc != 1 || f != 0)))
         return PTLF_E_HEADER; /* R6 */
     if (cc > d->lim.max_cameras || n > d->lim.max_chunks)

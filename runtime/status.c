@@ -139,7 +139,7 @@ const char *ptlf_status_message(ptlf_status s)
     case PTLF_E_PADDING:
         return "padding byte is not zero";
     case PTLF_E_MODEL:
-        return "invalid per-pixel model";
+        return "bad model";
     }
     return "unknown status";
 }

@@ -22,14 +22,16 @@ check=0
 if [ "${1:-}" = "--check" ]; then check=1; shift; fi
 D=${1:-build/cross}
 TARGET_TEXT=12288
+MODEL_TEXT=16384 # the viewer with every per-pixel feature of spec 1.1 §15
 # (Until the target was met this was a looser ceiling; now the target is
 # the limit, so the argument repeats it.)
 CEILING_TEXT=$TARGET_TEXT
 
-exec python3 - "$D" "$check" "$TARGET_TEXT" "$CEILING_TEXT" <<'EOF'
+exec python3 - "$D" "$check" "$TARGET_TEXT" "$CEILING_TEXT" "$MODEL_TEXT" <<'EOF'
 import os, re, subprocess, sys
 
 D, check, target, ceiling = sys.argv[1], sys.argv[2] == "1", int(sys.argv[3]), int(sys.argv[4])
+model_target = int(sys.argv[5])
 targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-size"),
            ("aarch64", "aarch64-linux-gnu-size"), ("arm32", "arm-linux-gnueabihf-size"),
            ("ppc", "powerpc-linux-gnu-size")]
@@ -37,7 +39,8 @@ features = [("decode", ["container", "globals", "decode", "crc32c", "status", "a
             ("relight", ["relight"]), ("relight_modes", ["relight_modes"]),
             ("render", ["render", "render_depth", "render_rows"]),
             ("zstd frame check", ["zstd_frame"]),
-            ("zstd glue", ["zstd_glue"]), ("zstd hook", ["zstd_hook"])]
+            ("zstd glue", ["zstd_glue"]), ("zstd hook", ["zstd_hook"]),
+            ("model relight (spec 1.1 §15)", ["relight_model"])]
 failures = []
 
 def obj_sizes(t, size_tool):
@@ -162,6 +165,13 @@ else:
           % (m4_drr[0], m4_total, target, over))
     if m4_total > ceiling:
         failures.append("Cortex-M4 decode+relight+render .text %d with libgcc above %d" % (m4_total, ceiling))
+# The viewer with the per-pixel model of spec 1.1 §15 compiled in and called.
+mu = map_sizes(os.path.join(D, "cortex-m4", "link_viewer_model.map"))
+mtot = sum(v[0] for v in mu.values())
+print("  Cortex-M4 viewer + model relight (spec 1.1 §15) .text %d with libgcc <= %d: %s"
+      % (mtot, model_target, "met" if mtot <= model_target else "MISSED"))
+if mtot > model_target:
+    failures.append("Cortex-M4 viewer with the model relight: .text %d above %d" % (mtot, model_target))
 # The largest functions, to say where the bytes are.
 nm = subprocess.run(["arm-none-eabi-nm", "-S", "--size-sort", os.path.join(D, "cortex-m4", "link_viewer.elf")],
                     check=True, capture_output=True, text=True).stdout.splitlines()
