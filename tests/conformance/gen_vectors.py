@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Independent conformance-vector generator for the .ptlf container.
 
-Written from spec/ptlf-format.md alone (document revision 1.0.1; no C code of
-the project was read).
+Written from spec/ptlf-format.md alone (document revision 1.0.1, and 1.1.0
+for profile 3 LIGHT_FIELD_MODEL, spec section 15; no C code of the project
+was read).
 Python 3 standard library only; zstd frames are produced by the `zstd`
 command line tool (v1.5.4 was used to make the checked-in vectors).
 
@@ -87,10 +88,11 @@ class XorShift32:
 
 IDENT = bytes([0xAB, 0x50, 0x54, 0x4C, 0x46, 0x20, 0x31, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A])
 GLOBAL = 0xFFFFFFFF
-KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META"]
-KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH"]
+KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META", b"MODL", b"QUAN", b"VDIR"]
+KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH", b"LUMQ", b"HNRM", b"VISB"]
+NEW_TYPES = (b"MODL", b"QUAN", b"VDIR", b"LUMQ", b"HNRM", b"VISB")   # version 1.1, profile 3 only
 HAS_BACK, HAS_DEPTH = 1, 2
-LIGHT_FIELD, PTM_2D = 1, 2
+LIGHT_FIELD, PTM_2D, LIGHT_FIELD_MODEL = 1, 2, 3
 PLANAR, PARABOLIC = 0, 1
 Q30 = 1 << 30
 
@@ -542,6 +544,25 @@ def pack_meta(m):
     return out
 
 
+def pack_modl(m):
+    assert len(m["modl"]) == 16
+    return bytes(m["modl"])
+
+
+def pack_quan(m):
+    return b"".join(struct.pack("<IhH", *r) for r in m["quan"])
+
+
+def pack_vdir(m):
+    v = m["vdir"]
+    out = struct.pack("<II", v.get("D", len(v["dirs"])), v.get("T", len(v["tris"])))
+    for d in v["dirs"]:
+        out += struct.pack("<3hH", *d)
+    for t in v["tris"]:
+        out += struct.pack("<3H", *t)
+    return out + v.get("extra", b"")
+
+
 def store(raw, codec, filt, width=None, ss=1, zlevel=19):
     data = raw
     if filt == 1:
@@ -570,6 +591,12 @@ def encode(m):
         es.append(E(b"TOPO", GLOBAL, m.get("topo_raw") or pack_topo(m), *gcf.get(b"TOPO", (0, 0))))
     if m.get("meta") is not None:
         es.append(E(b"META", GLOBAL, m.get("meta_raw") or pack_meta(m), *gcf.get(b"META", (0, 0))))
+    for t in (b"MODL", b"QUAN", b"VDIR"):
+        raw = m.get(t.decode().lower() + "_raw")
+        if raw is None and m.get(t.decode().lower()) is not None:
+            raw = {b"MODL": pack_modl, b"QUAN": pack_quan, b"VDIR": pack_vdir}[t](m)
+        if raw is not None:
+            es.append(E(t, GLOBAL, raw, *gcf.get(t, (0, 0))))
     for t, raw, codec, filt in sorted(m.get("ganc", []), key=lambda a: fourcc(a[0])):
         es.append(E(t, GLOBAL, raw, codec, filt))
     for ci, c in enumerate(m["cams"]):
@@ -654,12 +681,17 @@ STATUS = {
     "R22": "PTLF_E_RESERVED", "R23": "PTLF_E_LIGHTS", "R24": "PTLF_E_TOPOLOGY",
     "R25": "PTLF_E_METADATA", "R26": "PTLF_E_CHUNK_LENGTH", "R27": "PTLF_E_CHUNK_CRC",
     "R28": "PTLF_E_ZSTD_FRAME", "R29": "PTLF_E_ZSTD_DATA", "R30": "PTLF_E_PADDING",
+    # version 1.1 (profile 3); R32's status depends on the clause (given with the Reject)
+    "R10a": "PTLF_E_UNSUPPORTED", "R31": "PTLF_E_MODEL", "R32": "PTLF_E_CAMERA",
+    "R33": "PTLF_E_LIGHTS",
 }
 
 
 def stage_of(rule):
-    n = int(rule[1:])
-    return "open" if n <= 26 else ("decode" if n <= 29 else "verify")
+    n = int(rule[1:].rstrip("a"))
+    if 27 <= n <= 29:
+        return "decode"
+    return "verify" if n == 30 else "open"   # R31-R33 run on open (phase C)
 
 
 class Reject(Exception):
@@ -686,9 +718,10 @@ def c5_ok(scales, biases):
     return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
 
 
-def open_file(data):
+def open_file(data, p3=True):
     """spec section 10 phases A-C (open): returns the opened file's context,
-    or raises Reject"""
+    or raises Reject. p3=False is a 1.1 decoder built without profile 3: it
+    refuses a profile 3 file by R10a after phase A."""
     # Phase A
     if len(data) < 64:
         raise Reject("R1", "short")
@@ -702,11 +735,13 @@ def open_file(data):
         raise Reject("R4", "header crc")
     if hres != 0 or flags & ~3:
         raise Reject("R5", "header reserved")
-    if hsize != 64 or idxoff != 64 or profile not in (1, 2) or not 1 <= ncam <= 16384 \
+    if hsize != 64 or idxoff != 64 or profile not in (1, 2, 3) or not 1 <= ncam <= 16384 \
             or not 3 <= nch <= 131072:
         raise Reject("R6", "header field")
     if profile == LIGHT_FIELD and not (ncam >= 3 and flags & HAS_DEPTH):
         raise Reject("R6", "LF combination")
+    if profile == LIGHT_FIELD_MODEL and not (ncam >= 3 and flags == HAS_DEPTH):
+        raise Reject("R6", "LIGHT_FIELD_MODEL combination")
     if profile == PTM_2D and not (ncam == 1 and flags == 0):
         raise Reject("R6", "PTM_2D combination")
     if len(data) < fsize:
@@ -717,6 +752,8 @@ def open_file(data):
         raise Reject("R9", "index does not fit")
     if icrc != crc32c(data[64:64 + 40 * nch]):
         raise Reject("R10", "index crc")
+    if profile == LIGHT_FIELD_MODEL and not p3:
+        raise Reject("R10a", "profile 3 not implemented")
     ents = index_entries(data)
     # Phase B
     prev_key = None
@@ -740,13 +777,17 @@ def open_file(data):
             raise Reject("R12", "wrong group")
         if profile == PTM_2D and tb in (b"TOPO", b"LUMB", b"DPTH"):
             raise Reject("R12", "forbidden by profile")
+        if profile != LIGHT_FIELD_MODEL and tb in NEW_TYPES:
+            raise Reject("R12", "1.1 type forbidden outside profile 3")
+        if profile == LIGHT_FIELD_MODEL and tb in (b"LUMF", b"LUMB"):
+            raise Reject("R12", "LUMF/LUMB forbidden in profile 3")
         if tb == b"LUMB" and not flags & HAS_BACK:
             raise Reject("R12", "LUMB without HAS_BACK")
         grp = 0 if cam == GLOBAL else cam + 1
         if crit:
             rank = (KNOWN_G if cam == GLOBAL else KNOWN_C).index(tb)
         else:
-            rank = 4 + t
+            rank = len(KNOWN_G) + t
         key = (grp, rank)
         if prev_key is not None and key <= prev_key:
             raise Reject("R13", "order")
@@ -755,6 +796,8 @@ def open_file(data):
             raise Reject("R14", "codec/filter unknown")
         if cam == GLOBAL and (e["codec"] or e["filter"]):
             raise Reject("R14", "global chunk not RAW/NONE")
+        if tb == b"VISB" and e["filter"] != 0:
+            raise Reject("R14", "VISB filter not NONE")
         sl, rl = e["stored_length"], e["raw_length"]
         if sl == 0:
             raise Reject("R15", "stored_length 0")
@@ -769,7 +812,14 @@ def open_file(data):
     # Phase C
     have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
     req = [(GLOBAL, b"CAMS"), (GLOBAL, b"LGHT")]
-    if profile == LIGHT_FIELD:
+    if profile == LIGHT_FIELD_MODEL:
+        # the MODL-independent part of the section 4 row; VDIR, HNRM, VISB
+        # are required or forbidden by MODL's contents, checked after R31
+        # (reading Q31)
+        req += [(GLOBAL, b"TOPO"), (GLOBAL, b"MODL"), (GLOBAL, b"QUAN")]
+        for c in range(ncam):
+            req += [(c, b"LUMQ"), (c, b"CHRM"), (c, b"DPTH")]
+    elif profile == LIGHT_FIELD:
         req.append((GLOBAL, b"TOPO"))
         for c in range(ncam):
             req += [(c, b"LUMF"), (c, b"CHRM"), (c, b"DPTH")]
@@ -798,21 +848,22 @@ def open_file(data):
     for c in cams:
         if not (1 <= c["width"] <= 8192 and 1 <= c["height"] <= 8192):
             raise Reject("R21", "C1 size")
-        if c["projection"] != (PARABOLIC if profile == LIGHT_FIELD else PLANAR):
+        if c["projection"] != (PLANAR if profile == PTM_2D else PARABOLIC):
             raise Reject("R21", "C1 projection")
-        if profile == LIGHT_FIELD and not 1 <= c["extent"] <= 65536:
+        if profile != PTM_2D and not 1 <= c["extent"] <= 65536:
             raise Reject("R21", "C2 extent")
         if profile == PTM_2D and c["extent"] != 65536:
             raise Reject("R21", "C2 extent planar")
         if not frame_c3(c):
             raise Reject("R21", "C3 frame")
-        if profile == LIGHT_FIELD and not 0 <= c["near"] < c["far"]:
+        # C4 names LIGHT_FIELD; profile 3 read as a light field (Q32)
+        if profile != PTM_2D and not 0 <= c["near"] < c["far"]:
             raise Reject("R21", "C4 depth range")
         if profile == PTM_2D and (c["near"] or c["far"] or c["pos"] != [0, 0, 0] or
                                   c["ax"] != [Q30, 0, 0] or c["ay"] != [0, Q30, 0] or
                                   c["az"] != [0, 0, Q30]):
             raise Reject("R21", "C4 planar")
-        if not c5_ok(c["fs"], c["fb"]):
+        if profile != LIGHT_FIELD_MODEL and not c5_ok(c["fs"], c["fb"]):
             raise Reject("R21", "C5 front")
         if flags & HAS_BACK and not c5_ok(c["bs"], c["bb"]):
             raise Reject("R21", "C5 back")
@@ -822,6 +873,8 @@ def open_file(data):
             raise Reject("R22", "camera reserved")
         if not flags & HAS_BACK and (any(c["bs"]) or any(c["bb"])):
             raise Reject("R22", "C6")
+        if profile == LIGHT_FIELD_MODEL and (any(c["fs"]) or any(c["fb"])):
+            raise Reject("R22", "C6 front set in profile 3")
     le = g[b"LGHT"]
     lb = chunk(le)
     if len(lb) < 8:
@@ -836,7 +889,8 @@ def open_file(data):
         raise Reject("R23", "L0 raw_length != 8 + 8*light_count")
     if lres:
         raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
-    if tau >= 16384 or (profile == PTM_2D and tau != 0):
+    # section 15: in profile 3 "LGHT's tau_q14 is 0" (reading Q33: an L1 fault)
+    if tau >= 16384 or (profile in (PTM_2D, LIGHT_FIELD_MODEL) and tau != 0):
         raise Reject("R23", "L1 tau")
     lights = []
     for i in range(nl):
@@ -893,7 +947,7 @@ def open_file(data):
             meta.append((k, v))
         if p != len(mb):
             raise Reject("R25", "M1 fill")
-    sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2}
+    sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2, b"HNRM": 2}
     for e in ents:
         tb = e["type"].to_bytes(4, "little")
         if e["camera"] == GLOBAL:
@@ -902,11 +956,110 @@ def open_file(data):
         if tb in sizes:
             if e["raw_length"] != sizes[tb] * c["width"] * c["height"]:
                 raise Reject("R26", "plane length")
+        elif tb in (b"LUMQ", b"VISB"):
+            pass    # need k (MODL) and D (VDIR): after R33 (reading Q34)
         elif e["filter"] == 1 and e["raw_length"] % c["width"]:
             raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
+    model = quan = vdir = None
+    if profile == LIGHT_FIELD_MODEL:
+        model, quan, vdir = open_profile3(ents, g, chunk, cams, ncam)
     return dict(data=data, profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam,
                 nch=nch, fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
-                ents=ents)
+                ents=ents, model=model, quan=quan, vdir=vdir)
+
+
+def det3(a, b, c):
+    """the exact integer triple product (a x b) . c"""
+    return ((a[1] * b[2] - a[2] * b[1]) * c[0] + (a[2] * b[0] - a[0] * b[2]) * c[1] +
+            (a[0] * b[1] - a[1] * b[0]) * c[2])
+
+
+def open_profile3(ents, g, chunk, cams, ncam):
+    """spec 1.1 phase C for profile 3: R31 (MODL), then the chunks MODL
+    requires or forbids (section 4's row: VDIR, HNRM, VISB; reading Q31),
+    R32 (QUAN), R33 (VDIR), then the clauses of R26 that need k and D
+    (LUMQ, VISB; reading Q34)"""
+    mb = chunk(g[b"MODL"])
+    if len(mb) != 16:
+        raise Reject("R31", "MODL raw_length")
+    basis, k, hor, vis = mb[0], mb[1], mb[2], mb[3]
+    if basis != 1:
+        raise Reject("R31", "P1 basis")
+    if k != 9:
+        raise Reject("R31", "P2 coef_count")
+    if hor not in (0, 1):
+        raise Reject("R31", "P3 horizon")
+    if vis not in (0, 1):
+        raise Reject("R31", "P4 visibility")
+    if any(mb[4:16]):
+        raise Reject("R31", "MODL reserved", "PTLF_E_RESERVED")
+    named = {b"VDIR": vis, b"HNRM": hor, b"VISB": vis}
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if tb in named and not named[tb]:
+            raise Reject("R12", "%s forbidden: MODL does not name it" % tb.decode())
+    have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
+    req = [(GLOBAL, b"VDIR")] if vis else []
+    for c in range(ncam):
+        if hor:
+            req.append((c, b"HNRM"))
+        if vis:
+            req.append((c, b"VISB"))
+    for r in req:
+        if r not in have:
+            raise Reject("R17", "missing %s (named by MODL)" % (r,))
+    qb = chunk(g[b"QUAN"])
+    if len(qb) != 8 * k * ncam:
+        raise Reject("R32", "QUAN raw_length", "PTLF_E_CHUNK_LENGTH")
+    quan = []
+    for r in range(k * ncam):
+        s, b, res = struct.unpack_from("<IhH", qb, 8 * r)
+        if not (s >= 1 and s * (255 + abs(b)) <= 1 << 27):
+            raise Reject("R32", "Q1 record %d" % r, "PTLF_E_CAMERA")
+        if res:
+            raise Reject("R32", "QUAN reserved record %d" % r, "PTLF_E_RESERVED")
+        quan.append((s, b))
+    quan = [quan[k * c:k * c + k] for c in range(ncam)]
+    vdir = None
+    D = 0
+    if vis:
+        vb = chunk(g[b"VDIR"])
+        if len(vb) < 8:
+            raise Reject("R33", "VDIR raw_length < 8")
+        D, T = struct.unpack_from("<II", vb, 0)
+        if not 4 <= D <= 2562:
+            raise Reject("R33", "V1 direction_count")
+        if not 1 <= T <= 2 * D:
+            raise Reject("R33", "V1 triangle_count")
+        if len(vb) != 8 + 8 * D + 6 * T:
+            raise Reject("R33", "V1 raw_length")
+        dirs = []
+        for i in range(D):
+            x, y, z, res = struct.unpack_from("<3hH", vb, 8 + 8 * i)
+            if abs(x * x + y * y + z * z - (1 << 28)) > 1 << 18:
+                raise Reject("R33", "V2 direction %d not unit" % i)
+            if res:
+                raise Reject("R33", "VDIR reserved direction %d" % i, "PTLF_E_RESERVED")
+            dirs.append((x, y, z))
+        vt = []
+        for i in range(T):
+            t = struct.unpack_from("<3H", vb, 8 + 8 * D + 6 * i)
+            if max(t) >= D or len(set(t)) != 3:
+                raise Reject("R33", "V3 triangle %d" % i)
+            if det3(dirs[t[0]], dirs[t[1]], dirs[t[2]]) <= 0:
+                raise Reject("R33", "V4 triangle %d not counter-clockwise" % i)
+            vt.append(t)
+        vdir = dict(dirs=dirs, tris=vt)
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if e["camera"] == GLOBAL:
+            continue
+        c = cams[e["camera"]]
+        if tb == b"LUMQ" and e["raw_length"] != k * c["width"] * c["height"]:
+            raise Reject("R26", "LUMQ length")
+        if tb == b"VISB" and e["raw_length"] != D * ((c["width"] + 7) // 8) * c["height"]:
+            raise Reject("R26", "VISB length")
+    return dict(basis=basis, k=k, horizon=hor, visibility=vis), quan, vdir
 
 
 def _chunk(ctx, e):
@@ -979,11 +1132,11 @@ def verify_all(ctx):
         chunk_r29(ctx, e)
 
 
-def check_file(data):
+def check_file(data, p3=True):
     """open, decode every per-camera chunk, verify: returns a dict describing
     the decoded file, or raises Reject (the first of the three stages to
     fail)"""
-    ctx = open_file(data)
+    ctx = open_file(data, p3)
     ctx["planes"] = decode_all(ctx)
     verify_all(ctx)
     return ctx
