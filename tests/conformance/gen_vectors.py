@@ -1269,6 +1269,187 @@ def relight_float(cam, planes, flags, tau, L):
     return out
 
 
+# ---------------------------------------------------------------------------
+# relight of a profile 3 camera (spec 1.1 section 15.5), integer and float64
+# ---------------------------------------------------------------------------
+
+def p3_monomials(l):
+    lx, ly, lz = l
+    m = [16384, lx, ly, lz, rshr(lx * ly, 14), rshr(ly * lz, 14), rshr(lz * lx, 14),
+         rshr(lx * lx - ly * ly, 14), rshr(3 * lz * lz - (1 << 28), 15)]
+    for v in (lx * ly, ly * lz, lz * lx, lx * lx - ly * ly, 3 * lz * lz - (1 << 28)):
+        assert -(1 << 31) <= v < 1 << 31
+    assert all(abs(v) <= 16384 for v in m)
+    return m
+
+
+def p3_visibility_triangle(vdir, l):
+    """the first VDIR triangle with d0, d1, d2 >= 0 and its floor weights,
+    or None when no triangle holds the light"""
+    for t in vdir["tris"]:
+        a, b, c = (vdir["dirs"][e] for e in t)
+        d = (det3(l, b, c), det3(a, l, c), det3(a, b, l))
+        assert all(abs(v) < 1 << 45 for v in d)
+        if min(d) >= 0:
+            S = sum(d)
+            assert S > 0
+            w0 = 16384 * d[0] // S
+            w1 = 16384 * d[1] // S
+            assert 16384 * d[0] < 1 << 59
+            w = (w0, w1, 16384 - w0 - w1)
+            assert all(0 <= v <= 16384 for v in w)
+            return dict(tri=t, d=d, omega=w)
+    return None
+
+
+def p3_setup(quan_cam, vdir, L):
+    """the per-camera and per-light part of section 15.5"""
+    l, _ = norm_light(L)
+    m = p3_monomials(l)
+    W = [rshr(s * mj, 14) for (s, _), mj in zip(quan_cam, m)]
+    assert all(abs(w) <= s for w, (s, _) in zip(W, quan_cam))
+    vt = p3_visibility_triangle(vdir, l) if vdir is not None else None
+    return dict(l=l, m=m, W=W, vt=vt)
+
+
+def oct_decode(cu, cv):
+    U, V = 2 * cu - 255, 2 * cv - 255
+    if abs(U) + abs(V) <= 255:
+        return (U, V, 255 - abs(U) - abs(V))
+    sg = lambda x: 1 if x > 0 else -1      # U, V' are odd: never 0
+    return (sg(U) * (255 - abs(V)), sg(V) * (255 - abs(U)), 255 - abs(U) - abs(V))
+
+
+def p3_pixel(st, quan_cam, codes, hn, bits, chroma, stats=None):
+    """one pixel of section 15.5: codes the k LUMQ codes, hn (cu, cv) or None,
+    bits a function e -> VISB bit (or None), chroma (R, G, B)"""
+    L = sum(w * (c - b) for w, c, (_, b) in zip(st["W"], codes, quan_cam))
+    assert abs(L) < 1 << 31
+    Y = min(max(0, rshr(L, 10)), 1 << 17)
+    r = dict(L=L, Y=Y, H=1, h=None, n=None, V=16384)
+    if hn is not None:
+        n = oct_decode(*hn)
+        h = n[0] * st["l"][0] + n[1] * st["l"][1] + n[2] * st["l"][2]
+        assert abs(h) < 1 << 24
+        r.update(n=n, h=h, H=1 if h > 0 else 0)
+    if bits is not None and st["vt"] is not None:
+        r["V"] = sum(w * bits(e) for w, e in zip(st["vt"]["omega"], st["vt"]["tri"]))
+    assert 0 <= r["V"] <= 16384 and Y * r["V"] <= 1 << 31
+    Yp = rshr(Y * r["V"], 14) if r["H"] else 0
+    r["Yp"] = Yp
+    r["rgb"] = tuple(min(255, rshr(Yp * c, 14)) for c in chroma)
+    if stats is not None:
+        if rshr(L, 10) > 1 << 17:
+            stats["clamp_high"] += 1
+        if L < 0:
+            stats["clamp_low"] += 1
+        if r["h"] == 0 and Y > 0:
+            stats["h_zero"] += 1
+        if st["vt"] is not None and bits is not None and 0 < r["V"] < 16384:
+            stats["v_partial"] += 1
+    return r
+
+
+def visb_bit(plane, w, h, i, j):
+    R = (w + 7) // 8
+    return lambda e: (plane[e * R * h + j * R + i // 8] >> (i % 8)) & 1
+
+
+def p3_pixel_inputs(model, planes, w, h, p, k):
+    n = w * h
+    i, j = p % w, p // w
+    codes = [planes[b"LUMQ"][q * n + p] for q in range(k)]
+    hn = (planes[b"HNRM"][p], planes[b"HNRM"][n + p]) if model["horizon"] else None
+    bits = visb_bit(planes[b"VISB"], w, h, i, j) if model["visibility"] else None
+    chroma = [planes[b"CHRM"][c * n + p] for c in range(3)]
+    return codes, hn, bits, chroma
+
+
+def relight_p3_int(cam, planes, model, quan_cam, vdir, L, stats=None):
+    st = p3_setup(quan_cam, vdir if model["visibility"] else None, L)
+    w, h = cam["width"], cam["height"]
+    out = bytearray(3 * w * h)
+    for p in range(w * h):
+        r = p3_pixel(st, quan_cam, *p3_pixel_inputs(model, planes, w, h, p, model["k"]), stats=stats)
+        out[3 * p:3 * p + 3] = bytes(r["rgb"])
+    return bytes(out)
+
+
+def relight_p3_float(cam, planes, model, quan_cam, vdir, L):
+    """float64 evaluation of the same mathematics: the light divided by its
+    true length, the exact basis 1, x, y, z, xy, yz, zx, x^2-y^2,
+    (3z^2-1)/2, a_j = s_j (c_j - b_j) / 2^24, Y clamped to [0, 8],
+    barycentric weights from float determinants, out = clamp(round(Y V c)).
+    Two decisions are taken from the integer side so that both take the same
+    branch (as the hemisphere branch of section 9): the horizon test H (its
+    sign on the integer normal and light, also when h = 0 exactly) and which
+    VDIR triangle holds the light."""
+    st = p3_setup(quan_cam, vdir if model["visibility"] else None, L)
+    ln = math.sqrt(sum(float(v) * float(v) for v in L))
+    x, y, z = (v / ln for v in L)
+    f = [1.0, x, y, z, x * y, y * z, z * x, x * x - y * y, (3 * z * z - 1) / 2]
+    wts = None
+    if st["vt"] is not None:
+        a, b, c = ([q / 16384.0 for q in vdir["dirs"][e]] for e in st["vt"]["tri"])
+        lf = (x, y, z)
+        d = (det3(lf, b, c), det3(a, lf, c), det3(a, b, lf))
+        wts = [max(0.0, v) / sum(max(0.0, u) for u in d) for v in d]
+    w, h = cam["width"], cam["height"]
+    out = []
+    for p in range(w * h):
+        codes, hn, bits, chroma = p3_pixel_inputs(model, planes, w, h, p, model["k"])
+        Ls = sum(s * (cj - bj) / 2.0 ** 24 * fj for (s, bj), cj, fj in zip(quan_cam, codes, f))
+        Y = min(8.0, max(0.0, Ls))
+        H = 1
+        if hn is not None:
+            n = oct_decode(*hn)
+            H = 1 if n[0] * st["l"][0] + n[1] * st["l"][1] + n[2] * st["l"][2] > 0 else 0
+        V = 1.0
+        if wts is not None and bits is not None:
+            V = sum(wt * bits(e) for wt, e in zip(wts, st["vt"]["tri"]))
+        for cc in chroma:
+            out.append(min(255, max(0, int(math.floor(Y * V * H * cc + 0.5)))))
+    return out
+
+
+# spec section 15.6, the worked example, number for number
+EX_LIGHT = (20000, 10000, 50000)
+EX_QUAN = list(zip([40000, 30000, 30000, 40000, 20000, 20000, 20000, 20000, 30000],
+                   [10, 128, 128, 100, 128, 128, 128, 128, 128]))
+EX_CODES = [200, 150, 140, 180, 130, 120, 135, 126, 160]
+EX_CHROMA = (200, 180, 160)
+EX_BITS = {0: 1, 1: 0, 2: 1}
+OCTA_DIRS = [(16384, 0, 0), (0, 16384, 0), (0, 0, 16384), (-16384, 0, 0), (0, -16384, 0), (0, 0, -16384)]
+OCTA_TRIS = [(0, 1, 2), (1, 3, 2), (3, 4, 2), (4, 0, 2), (1, 0, 5), (3, 1, 5), (4, 3, 5), (0, 4, 5)]
+
+
+def worked_example():
+    """reproduce spec section 15.6 and assert every number it gives"""
+    vdir = dict(dirs=OCTA_DIRS, tris=OCTA_TRIS)
+    for t in OCTA_TRIS:
+        assert det3(*(OCTA_DIRS[e] for e in t)) > 0          # V4
+    for s, b in EX_QUAN:
+        assert s * (255 + abs(b)) <= 1 << 27                  # Q1
+    assert 40000 * 265 <= 1 << 27
+    st = p3_setup(EX_QUAN, vdir, EX_LIGHT)
+    assert st["l"] == (5983, 2991, 14956), st["l"]
+    assert st["m"] == [16384, 5983, 2991, 14956, 1092, 2730, 5462, 1639, 12287], st["m"]
+    assert st["W"] == [40000, 10955, 5477, 36514, 1333, 3333, 6667, 2001, 22498], st["W"]
+    assert st["vt"]["tri"] == (0, 1, 2)
+    assert st["vt"]["d"] == (5983 << 28, 2991 << 28, 14956 << 28)
+    assert st["vt"]["omega"] == (4096, 2047, 10241), st["vt"]["omega"]
+    r = p3_pixel(st, EX_QUAN, EX_CODES, (200, 150), lambda e: EX_BITS[e], EX_CHROMA)
+    assert r["L"] == 11566459 and r["Y"] == 11295, r
+    assert oct_decode(200, 150) == (145, 45, 65) and r["h"] == 1974270 and r["H"] == 1
+    assert r["V"] == 14337 and r["Yp"] == 9884 and r["rgb"] == (121, 109, 97), r
+    r2 = p3_pixel(st, EX_QUAN, EX_CODES, (20, 10), lambda e: EX_BITS[e], EX_CHROMA)
+    assert r2["n"] == (-20, -40, -195) and r2["h"] == -3155720 and r2["rgb"] == (0, 0, 0), r2
+    modl = bytes([1, 9, 1, 1]) + bytes(12)
+    assert modl.hex(" ") == "01 09 01 01 00 00 00 00 00 00 00 00 00 00 00 00"
+    assert struct.pack("<IhH", 40000, 10, 0).hex(" ") == "40 9c 00 00 0a 00 00 00"
+    return True
+
+
 MAXDIFF = [0]
 
 # ---------------------------------------------------------------------------
@@ -1839,6 +2020,239 @@ def v_zstd_compressed_not_smaller():
                "1497, then a raw block of 3, content checksum")
 
 
+# ---------------------------------------------------------------------------
+# profile 3 (spec 1.1 section 15) content
+# ---------------------------------------------------------------------------
+
+def oct_encode(n):
+    """the writer's octahedral mapping of section 15.5 (informative), with
+    sgn(0) = +1 and halves rounded up (reading Q37: with sgn(0) = 0 a normal
+    with n_z < 0 and n_x or n_y = 0 would fold onto the wrong cell)"""
+    a = abs(n[0]) + abs(n[1]) + abs(n[2])
+    px, py = n[0] / a, n[1] / a
+    if n[2] < 0:
+        sg = lambda v: 1.0 if v >= 0 else -1.0
+        px, py = (1 - abs(py)) * sg(px), (1 - abs(px)) * sg(py)
+    return tuple(min(255, max(0, int(math.floor((255 * q + 255) / 2 + 0.5)))) for q in (px, py))
+
+
+# Q1 at its bounds: s (255 + |b|) = 2^27 or just below, bias -32768 / 32767, scale 1 and 2
+EXTREME_Q = list(zip([524288, 4064, 262144, 526344, 1, 524288, 262144, 4064, 2],
+                     [-1, -32768, 257, 0, 32767, 1, -257, 32767, -32768]))
+assert all(s * (255 + abs(b)) <= 1 << 27 for s, b in EXTREME_Q)
+# HNRM codes on and next to the edges and the inner diamond |U| + |V'| = 255
+# of the octahedral map
+EDGE_CODES = [(0, 0), (255, 255), (0, 255), (255, 0), (0, 128), (128, 0), (255, 128), (128, 255),
+              (0, 127), (127, 0), (255, 127), (127, 255), (191, 191), (192, 191), (191, 192),
+              (192, 192), (64, 64), (63, 64), (64, 63), (63, 63), (128, 128), (127, 127), (1, 254),
+              (254, 1)]
+H0_LIGHTS = [(1, 0, 1), (65536, 0, 1), (3, 4, 12), (-40000, 30000, 20000), EX_LIGHT, (0, 3, -4),
+             (1000000, -2000000, 500000)]
+# lights on the octahedron's vertices (-z, +y), edges (z = 0, x = 0, y = 0 planes) and inside
+OCTA_LIGHTS = [EX_LIGHT, (1, 0, 1), (0, 3, -4), (1, 2, 0), (-5, 0, 2), (0, 0, -1), (0, 1, 0),
+               (-1, -1, -1), (2, -1, -3)]
+
+
+_H0 = {}
+
+
+def h_zero_code(l):
+    """an HNRM code whose decoded normal n has n . l = 0 exactly (None if none)"""
+    if l not in _H0:
+        found = [(cu, cv) for cu in range(256) for cv in range(256)
+                 if sum(a * b for a, b in zip(oct_decode(cu, cv), l)) == 0]
+        _H0[l] = found[len(found) // 2] if found else None
+    return _H0[l]
+
+
+def icosa_dirs():
+    g = (1 + math.sqrt(5)) / 2
+    base = [(0, 1, g), (0, -1, g), (0, 1, -g), (0, -1, -g), (1, g, 0), (-1, g, 0), (1, -g, 0),
+            (-1, -g, 0), (g, 0, 1), (-g, 0, 1), (g, 0, -1), (-g, 0, -1)]
+    pts = [fnorm([float(v) for v in matvec(ROT, [Fraction(x).limit_denominator(10 ** 9) for x in b])])
+           for b in base]
+    faces = []
+    n = len(pts)
+    d2 = lambda a, b: sum((a[i] - b[i]) ** 2 for i in range(3))
+    e2 = min(d2(pts[0], pts[j]) for j in range(1, n))
+    close = lambda a, b: abs(d2(pts[a], pts[b]) - e2) < 1e-6
+    for i in range(n):
+        for j in range(i + 1, n):
+            for k in range(j + 1, n):
+                if close(i, j) and close(j, k) and close(i, k):
+                    faces.append((i, j, k))
+    assert len(faces) == 20
+    return pts, faces
+
+
+def p3_model(shape, sizes, seed, horizon, visibility, vdir=None, extents=None, cams_cf=None,
+             extreme_q=(), example_cam=None, plant_cam=0, unused_bits_cams=()):
+    """a LIGHT_FIELD_MODEL file: the geometry, depth and CHRM of lf_model
+    (HAS_DEPTH, tau 0, lights use 1); LUMQ codes around their biases, HNRM from
+    the object sphere's normal by the writer's octahedral mapping, VISB bits
+    from the normal against each VDIR direction (some flipped)"""
+    m = lf_model(shape, sizes, seed, flags=HAS_DEPTH, tau=0, extents=extents,
+                 lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1), (0, -11585, 11585, 1),
+                         (-9459, 9459, 9459, 1)])
+    rng = XorShift32(seed ^ 0x5A5A5A5A)
+    m.update(profile=LIGHT_FIELD_MODEL, vmin=1, modl=[1, 9, horizon, visibility] + [0] * 12)
+    m["quan"] = []
+    if visibility:
+        m["vdir"] = dict(dirs=[list(d) + [0] for d in vdir["dirs"]], tris=list(vdir["tris"]))
+    D = len(vdir["dirs"]) if visibility else 0
+    for ci, c in enumerate(m["cams"]):
+        w, h = c["width"], c["height"]
+        n = w * h
+        c["fs"], c["fb"] = [0] * 6, [0] * 6
+        if ci in extreme_q:
+            q = list(EXTREME_Q)
+        elif ci == example_cam:
+            q = list(EX_QUAN)
+        else:
+            q = []
+            for j in range(9):
+                b = rng.range(10, 40) if j == 0 else rng.range(100, 150)
+                q.append((rng.range(15000, 60000), b))
+        m["quan"] += [[s_, b_, 0] for s_, b_ in q]
+        # camera-frame sphere centre and pixel rays, for normals
+        C = [v / 65536.0 for v in c["pos"]]
+        X, Yv, Z = ([v / Q30 for v in c[a]] for a in ("ax", "ay", "az"))
+        ctr = [-fdot(C, X), -fdot(C, Yv), -fdot(C, Z)]
+        e = c["extent"] / 65536.0
+        lumq, hn, chrm = bytearray(9 * n), bytearray(2 * n), bytearray(c["planes"][b"CHRM"])
+        R = (w + 7) // 8
+        visb = bytearray(D * R * h)
+        obj = []
+        for p in range(n):
+            if c["bgmask"][p]:
+                continue
+            obj.append(p)
+            i, j = p % w, p // w
+            u, v = e * (2 * (i + 0.5) / w - 1), e * (1 - 2 * (j + 0.5) / h)
+            r2 = u * u + v * v
+            d = [2 * u / (1 + r2), 2 * v / (1 + r2), -(1 - r2) / (1 + r2)]
+            b_ = fdot(ctr, d)
+            disc = b_ * b_ - (fdot(ctr, ctr) - OBJ_R * OBJ_R)
+            t = b_ - math.sqrt(max(0.0, disc))
+            nrm = fnorm([t * d[k] - ctr[k] for k in range(3)])
+            for q_ in range(9):
+                bq = q[q_][1]
+                if ci in extreme_q:
+                    lumq[q_ * n + p] = rng.byte()
+                else:
+                    off = rng.range(20, 110) if q_ == 0 else rng.range(-70, 70)
+                    lumq[q_ * n + p] = min(255, max(0, bq + off))
+            cu, cv = oct_encode(nrm)
+            hn[p], hn[n + p] = cu, cv
+            for dd in range(D):
+                dv = [x / 16384.0 for x in vdir["dirs"][dd]]
+                bit = 1 if fdot(nrm, dv) > -0.3 else 0
+                if rng.range(0, 7) == 0:
+                    bit ^= 1
+                visb[dd * R * h + j * R + i // 8] |= bit << (i % 8)
+        if ci in unused_bits_cams:
+            # bits of columns i >= width: unused (written 0, ignored); set here (reading Q36)
+            for dd in range(D):
+                for j in range(h):
+                    for i in range(w, 8 * R):
+                        visb[dd * R * h + j * R + i // 8] |= 1 << (i % 8)
+        if ci == plant_cam:
+            k = 0
+
+            def plant(codes, hnc, bits=None, rgb=None):
+                nonlocal k
+                p = obj[k]
+                k += 1
+                i, j = p % w, p // w
+                for q_ in range(9):
+                    lumq[q_ * n + p] = codes[q_]
+                hn[p], hn[n + p] = hnc
+                if rgb:
+                    for cc in range(3):
+                        chrm[cc * n + p] = rgb[cc]
+                for dd, bit in (bits or {}).items():
+                    byte = dd * R * h + j * R + i // 8
+                    visb[byte] = (visb[byte] & ~(1 << (i % 8))) | (bit << (i % 8))
+                return p
+            if ci == example_cam:
+                m["example_pixels"] = (plant(EX_CODES, (200, 150), EX_BITS, EX_CHROMA),
+                                       plant(EX_CODES, (20, 10), EX_BITS, EX_CHROMA))
+            lit = [min(255, q[0][1] + 100)] + [min(255, max(0, b_)) for _, b_ in q[1:]]
+            for code in (EDGE_CODES if horizon else ()):
+                plant(lit, code)
+            for L in (H0_LIGHTS if horizon else ()):
+                code = h_zero_code(norm_light(L)[0])
+                if code is not None:
+                    plant(lit, code)
+        c["planes"] = {b"CHRM": bytes(chrm), b"DPTH": c["planes"][b"DPTH"], b"LUMQ": bytes(lumq)}
+        if horizon:
+            c["planes"][b"HNRM"] = bytes(hn)
+        if visibility:
+            c["planes"][b"VISB"] = bytes(visb)
+        if cams_cf and ci in cams_cf:
+            c["cf"] = cams_cf[ci]
+    return m
+
+
+def v_p3_horizon():
+    m = p3_model(tetrahedron, [(16, 12), (8, 6), (12, 8), (10, 7)], 0x4001, horizon=1, visibility=0,
+                 extents=[65536, 45000, 30000, 52000], extreme_q=(1,),
+                 cams_cf={0: {b"LUMQ": (1, 1), b"HNRM": (1, 1), b"CHRM": (1, 1), b"DPTH": (1, 1)},
+                          2: {b"LUMQ": (0, 1), b"HNRM": (0, 0), b"CHRM": (1, 0), b"DPTH": (0, 1)},
+                          3: {b"LUMQ": (1, 0), b"HNRM": (1, 0), b"CHRM": (1, 0), b"DPTH": (1, 0)}})
+    m["full_cams"] = (0, 1)
+    return m, ("LIGHT_FIELD_MODEL (profile 3, version 1.1) QUAD9 with horizon OCT8, no visibility: "
+               "tetrahedron 4 cams 16x12/8x6/12x8/10x7; camera 0 ZSTD/ROW_DELTA planes, HNRM codes on the "
+               "octahedral map's edges and codes with n.l = 0 exactly for 7 lights; camera 1 RAW with QUAN "
+               "at the Q1 bounds (Y clamped at 0 and 8); camera 2 RAW/ROW_DELTA LUMQ; camera 3 ZSTD/NONE")
+
+
+def v_p3_visibility():
+    m = p3_model(triangle_ring, [(16, 12), (9, 6), (12, 8)], 0x4002, horizon=1, visibility=1,
+                 vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[65536, 40000, 58000],
+                 extreme_q=(2,), example_cam=0,
+                 cams_cf={1: {b"LUMQ": (1, 1), b"HNRM": (1, 0), b"VISB": (1, 0), b"CHRM": (1, 1)},
+                          2: {b"LUMQ": (0, 1), b"VISB": (1, 0)}})
+    m["full_cams"] = (0, 2)
+    m["extra_lights"] = OCTA_LIGHTS
+    return m, ("profile 3 QUAD9 with horizon and visibility BITS: ring of 3 cams 16x12/9x6/12x8, VDIR the "
+               "octahedron of spec section 15.6 (6 axis directions, 8 triangles); camera 0 RAW with the "
+               "worked example of section 15.6 (QUAN, pixel codes, bits) giving RGB (121,109,97) and "
+               "(0,0,0), octahedral edge codes, n.l = 0 codes; lights on VDIR vertices and edges; "
+               "camera 1 ZSTD/ROW_DELTA LUMQ, ZSTD VISB (9 columns: R = 2); camera 2 QUAN at the Q1 bounds")
+
+
+def v_p3_visibility_only():
+    pts, faces = icosa_dirs()
+    dirs = [q14(p) for p in pts]
+    # a direction near the V2 tolerance (|v|^2 - 2^28 close to 2^18)
+    dirs[3] = [int(round(v * (1 + 0.9 / 2048))) for v in dirs[3]]
+    assert (1 << 17) < sum(v * v for v in dirs[3]) - (1 << 28) <= 1 << 18
+    for d in dirs:
+        assert abs(sum(v * v for v in d) - (1 << 28)) <= 1 << 18
+    # only the faces above the camera-frame equator: lights below have no triangle
+    tris = []
+    for f in faces:
+        if sum(pts[e][2] for e in f) > 0:
+            tris.append(f if det3(*(dirs[e] for e in f)) > 0 else (f[0], f[2], f[1]))
+    assert 5 <= len(tris) < 20
+    m = p3_model(triangle_ring, [(8, 6), (11, 7), (8, 8)], 0x4003, horizon=0, visibility=1,
+                 vdir=dict(dirs=dirs, tris=tris), extents=[50000, 65536, 36000],
+                 unused_bits_cams=(1,),
+                 cams_cf={1: {b"LUMQ": (1, 1), b"VISB": (1, 0), b"CHRM": (1, 0), b"DPTH": (1, 1)},
+                          2: {b"VISB": (1, 0)}})
+    # lights exactly on a VDIR direction (where normalisation returns the direction itself)
+    vl = [tuple(d) for d in dirs if norm_light(tuple(d))[0] == tuple(d)]
+    assert len(vl) >= 3, vl
+    m["extra_lights"] = vl[:4] + [(0, 0, -1), (1, 1, -1)]
+    m["vertex_lights"] = vl[:4]
+    return m, ("READING-DEPENDENT (Q36: unused VISB bits set in camera 1). profile 3 QUAD9 with visibility, "
+               "no horizon: ring of 3 cams 8x6/11x7/8x8, VDIR the 12 directions of a rotated icosahedron "
+               "(one near the V2 tolerance) with only its %d faces above the equator (lights below: no "
+               "triangle, V = 16384); lights exactly on VDIR directions; camera 1 (11 columns) with its "
+               "unused VISB bits set to 1" % len(tris))
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1855,6 +2269,9 @@ VALID = [
     ("v13_zstd_frame_variants", v_zstd_frames),
     ("v14_zstd_block_limits", v_zstd_block_limits),
     ("v15_zstd_compressed_not_smaller", v_zstd_compressed_not_smaller),
+    ("v16_p3_horizon", v_p3_horizon),
+    ("v17_p3_visibility", v_p3_visibility),
+    ("v18_p3_visibility_only", v_p3_visibility_only),
 ]
 
 
@@ -1891,6 +2308,11 @@ def expect_valid(name, m, data):
          "meta_count %d" % len(info["meta"])]
     for k, v in info["meta"]:
         L.append("meta %s %d %s" % (k.decode("ascii"), len(v), hx(crc32c(v))))
+    if info["profile"] == LIGHT_FIELD_MODEL:
+        md, vd = info["model"], info["vdir"]
+        L.insert(2, "status_without_profile3 PTLF_E_UNSUPPORTED")
+        L.append("model %d %d %d %d" % (md["basis"], md["k"], md["horizon"], md["visibility"]))
+        L.append("vdir %d %d" % ((len(vd["dirs"]), len(vd["tris"])) if vd else (0, 0)))
     for ci, c in enumerate(info["cams"]):
         L.append("camera %d width %d height %d projection %d extent_q16 %d" %
                  (ci, c["width"], c["height"], c["projection"], c["extent"]))
@@ -1900,6 +2322,8 @@ def expect_valid(name, m, data):
             raw = info["planes"][(e["camera"], tb)]
             L.append("plane %d %s raw_length %d crc %s" % (e["camera"], tb.decode(), len(raw),
                                                            hx(crc32c(raw))))
+    if info["profile"] == LIGHT_FIELD_MODEL:
+        return "\n".join(L + expect_p3_relights(name, m, info)) + "\n"
     lights = relight_lights(info["tau"], info["flags"])
     subset = relight_subset(info["tau"], info["flags"])
     # every light for camera 0 and the model's extra cameras (extreme scales);
@@ -1926,6 +2350,55 @@ def expect_valid(name, m, data):
         assert len(crcs) >= 3, (name, ci, "relights hardly differ")
     assert len(lit) == info["ncam"], (name, "some camera relights to all black")
     return "\n".join(L) + "\n"
+
+def expect_p3_relights(name, m, info):
+    """relight lines of a profile 3 vector (spec 1.1 section 15.5), checked
+    against the float64 evaluation, the worked example and the edge cases
+    the vector is meant to reach"""
+    model, vdir = info["model"], info["vdir"]
+    full_set = relight_lights(0, HAS_DEPTH) + [l for l in m.get("extra_lights", []) + [EX_LIGHT]
+                                                if l not in relight_lights(0, HAS_DEPTH)]
+    subset = relight_subset(0, HAS_DEPTH) + [EX_LIGHT]
+    full = set(m.get("full_cams", (0,)))
+    stats = dict(clamp_high=0, clamp_low=0, h_zero=0, v_partial=0)
+    L, lit, no_tri, vertex = [], set(), 0, 0
+    for ci, c in enumerate(info["cams"]):
+        planes = {t: info["planes"][(ci, t)] for t in KNOWN_C if (ci, t) in info["planes"]}
+        crcs, outs = set(), {}
+        for l in (full_set if ci in full else subset):
+            out = relight_p3_int(c, planes, model, info["quan"][ci], vdir, l, stats)
+            ref = relight_p3_float(c, planes, model, info["quan"][ci], vdir, l)
+            d = max(abs(a - b) for a, b in zip(out, ref))
+            MAXDIFF[0] = max(MAXDIFF[0], d)
+            assert d <= 2, (name, ci, l, d)
+            L.append("relight %d %d %d %d crc %s" % (ci, l[0], l[1], l[2], hx(crc32c(out))))
+            crcs.add(crc32c(out))
+            outs[l] = out
+            if any(out):
+                lit.add(ci)
+            if vdir is not None:
+                st = p3_setup(info["quan"][ci], vdir, l)
+                no_tri += st["vt"] is None
+                vertex += st["vt"] is not None and st["vt"]["d"].count(0) == 2
+            if l == EX_LIGHT and "example_pixels" in m and ci == 0:
+                p0, p1 = m["example_pixels"]
+                assert tuple(out[3 * p0:3 * p0 + 3]) == (121, 109, 97), (name, out[3 * p0:3 * p0 + 3])
+                assert tuple(out[3 * p1:3 * p1 + 3]) == (0, 0, 0)
+        for small, big in SCALE_PAIRS:
+            if small in outs:
+                assert outs[small] == outs[big], (name, ci, small)
+        assert len(crcs) >= 3, (name, ci, "relights hardly differ")
+    assert len(lit) == info["ncam"], (name, "some camera relights to all black")
+    if model["horizon"]:
+        assert stats["h_zero"] > 0, (name, stats)
+    if vdir is not None:
+        assert stats["v_partial"] > 0 and vertex > 0, (name, stats, vertex)
+    if m.get("vertex_lights"):
+        assert no_tri > 0, name
+    if any(r[:2] == list(EXTREME_Q[0]) for r in m["quan"]):
+        assert stats["clamp_high"] > 0 and stats["clamp_low"] > 0, (name, stats)
+    return L
+
 
 # ---------------------------------------------------------------------------
 # invalid vectors
@@ -2739,6 +3212,7 @@ def selftest():
 
 def main(argv):
     selftest()
+    assert worked_example()
     if "--check" in argv:
         tmp = tempfile.mkdtemp(prefix="ptlf-vectors-")
         try:
