@@ -2086,12 +2086,12 @@ def icosa_dirs():
 
 
 def p3_model(shape, sizes, seed, horizon, visibility, vdir=None, extents=None, cams_cf=None,
-             extreme_q=(), example_cam=None, plant_cam=0, unused_bits_cams=()):
+             extreme_q=(), example_cam=None, plant_cam=0, unused_bits_cams=(), cf=(0, 0)):
     """a LIGHT_FIELD_MODEL file: the geometry, depth and CHRM of lf_model
     (HAS_DEPTH, tau 0, lights use 1); LUMQ codes around their biases, HNRM from
     the object sphere's normal by the writer's octahedral mapping, VISB bits
     from the normal against each VDIR direction (some flipped)"""
-    m = lf_model(shape, sizes, seed, flags=HAS_DEPTH, tau=0, extents=extents,
+    m = lf_model(shape, sizes, seed, flags=HAS_DEPTH, tau=0, extents=extents, cf=cf,
                  lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1), (0, -11585, 11585, 1),
                          (-9459, 9459, 9459, 1)])
     rng = XorShift32(seed ^ 0x5A5A5A5A)
@@ -2441,13 +2441,32 @@ def _P131():
     return big_ptm2d(0x3008)
 
 
+def _P3N():
+    # profile 3 without horizon and visibility: MODL 01 09 00 00
+    return p3_model(triangle_ring, [(3, 2)], 0x3011, horizon=0, visibility=0, extents=[40000],
+                    plant_cam=None)
+
+
+def _P3HV():
+    # profile 3 with horizon and visibility, VDIR the octahedron of section 15.6
+    return p3_model(triangle_ring, [(3, 2), (4, 2)], 0x3012, horizon=1, visibility=1,
+                    vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[40000, 30000], plant_cam=None)
+
+
+def _P3Z():
+    # as P3HV, every plane ZSTD
+    return p3_model(triangle_ring, [(3, 2), (4, 2)], 0x3013, horizon=1, visibility=1,
+                    vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[40000, 30000], plant_cam=None,
+                    cf=(1, 0))
+
+
 _BASES = {}
 
 
 def base(name):
     if name not in _BASES:
         _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN, "P25": _P25,
-                        "P131": _P131}[name]()
+                        "P131": _P131, "P3N": _P3N, "P3HV": _P3HV, "P3Z": _P3Z}[name]()
     return copy.deepcopy(_BASES[name])
 
 
@@ -2696,6 +2715,109 @@ def meta_raw(entries, count=None):
     return out
 
 
+# the clause each profile 3 invalid vector is for (the checker's reason), as reviewed
+P3_WHY = {
+    'r04_p3_header_crc': 'header crc',
+    'r06_p3_has_back': 'LIGHT_FIELD_MODEL combination',
+    'r06_p3_no_depth': 'LIGHT_FIELD_MODEL combination',
+    'r06_p3_two_cameras': 'LIGHT_FIELD_MODEL combination',
+    'r06_profile_4': 'header field',
+    'r10_p3_index_crc': 'index crc',
+    'r11_p3_index_reserved': 'index reserved',
+    'r12_modl_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_quan_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_vdir_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_lumq_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_hnrm_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_visb_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_p3_lumf': 'LUMF/LUMB forbidden in profile 3',
+    'r12_p3_lumb': 'LUMF/LUMB forbidden in profile 3',
+    'r12_p3_hnrm_not_named': 'HNRM forbidden: MODL does not name it',
+    'r12_p3_visb_not_named': 'VISB forbidden: MODL does not name it',
+    'r12_p3_vdir_not_named': 'VDIR forbidden: MODL does not name it',
+    'r12_p3_modl_horizon_0': 'HNRM forbidden: MODL does not name it',
+    'r12_p3_modl_in_camera_group': 'wrong group',
+    'r12_p3_lumq_global': 'wrong group',
+    'r13_p3_quan_before_modl': 'order',
+    'r13_p3_vdir_before_quan': 'order',
+    'r13_p3_modl_before_topo': 'order',
+    'r13_p3_lumq_before_dpth': 'order',
+    'r13_p3_visb_before_hnrm': 'order',
+    'r13_p3_ancillary_before_visb': 'order',
+    'r13_p3_duplicate_lumq': 'order',
+    'r14_visb_row_delta': 'VISB filter not NONE',
+    'r14_visb_zstd_row_delta': 'VISB filter not NONE',
+    'r14_modl_zstd': 'global chunk not RAW/NONE',
+    'r14_quan_row_delta': 'global chunk not RAW/NONE',
+    'r14_vdir_zstd': 'global chunk not RAW/NONE',
+    'r17_p3_missing_modl': "missing (4294967295, b'MODL')",
+    'r17_p3_missing_quan': "missing (4294967295, b'QUAN')",
+    'r17_p3_missing_vdir': "missing (4294967295, b'VDIR') (named by MODL)",
+    'r17_p3_missing_lumq': "missing (1, b'LUMQ')",
+    'r17_p3_missing_hnrm': "missing (2, b'HNRM') (named by MODL)",
+    'r17_p3_missing_visb': "missing (0, b'VISB') (named by MODL)",
+    'r17_p3_missing_dpth': "missing (0, b'DPTH')",
+    'r17_p3_missing_topo': "missing (4294967295, b'TOPO')",
+    'r17_p3_modl_horizon_1': "missing (0, b'HNRM') (named by MODL)",
+    'r19_modl_data': 'global crc',
+    'r19_quan_data': 'global crc',
+    'r19_vdir_data': 'global crc',
+    'r21_p3_planar': 'C1 projection',
+    'r21_p3_extent_0': 'C2 extent',
+    'r21_p3_near_equals_far': 'C4 depth range',
+    'r22_p3_front_scale': 'C6 front set in profile 3',
+    'r22_p3_front_bias': 'C6 front set in profile 3',
+    'r22_p3_back_scale': 'C6',
+    'r23_p3_tau_1': 'L1 tau',
+    'r23_p3_use_3': 'L3 use',
+    'r23_p3_use_2': 'L3 use',
+    'r26_p3_lumq_length': 'LUMQ length',
+    'r26_p3_hnrm_length': 'plane length',
+    'r26_p3_visb_length': 'VISB length',
+    'r31_modl_length_15': 'MODL raw_length',
+    'r31_modl_length_17': 'MODL raw_length',
+    'r31_basis_0': 'P1 basis',
+    'r31_basis_2': 'P1 basis',
+    'r31_basis_255': 'P1 basis',
+    'r31_coef_count_8': 'P2 coef_count',
+    'r31_coef_count_10': 'P2 coef_count',
+    'r31_horizon_2': 'P3 horizon',
+    'r31_visibility_2': 'P4 visibility',
+    'r31_visibility_255': 'P4 visibility',
+    'r31_reserved_byte_4': 'MODL reserved',
+    'r31_reserved_byte_15': 'MODL reserved',
+    'r31_order_basis_before_reserved': 'P1 basis',
+    'r32_quan_short': 'QUAN raw_length',
+    'r32_quan_long': 'QUAN raw_length',
+    'r32_scale_0': 'Q1 record 13',
+    'r32_scale_over_q1': 'Q1 record 0',
+    'r32_scale_over_q1_bias_min': 'Q1 record 26',
+    'r32_scale_over_q1_bias_0': 'Q1 record 8',
+    'r32_reserved': 'QUAN reserved record 20',
+    'r32_order_q1_before_reserved': 'Q1 record 5',
+    'r32_order_records_in_order': 'QUAN reserved record 3',
+    'r33_vdir_short': 'VDIR raw_length < 8',
+    'r33_d_3': 'V1 direction_count',
+    'r33_d_2563': 'V1 direction_count',
+    'r33_t_0': 'V1 triangle_count',
+    'r33_t_over_2d': 'V1 triangle_count',
+    'r33_length_extra_byte': 'V1 raw_length',
+    'r33_length_t_9': 'V1 raw_length',
+    'r33_direction_not_unit': 'V2 direction 3 not unit',
+    'r33_direction_reserved': 'VDIR reserved direction 5',
+    'r33_triangle_index_d': 'V3 triangle 4',
+    'r33_triangle_repeated': 'V3 triangle 2',
+    'r33_triangle_clockwise': 'V4 triangle 7 not counter-clockwise',
+    'r33_triangle_degenerate': 'V4 triangle 1 not counter-clockwise',
+    'r33_order_v2_before_reserved': 'V2 direction 2 not unit',
+    'r33_order_directions_before_triangles': 'VDIR reserved direction 5',
+    'r27_p3_lumq_data': 'chunk crc',
+    'r27_p3_visb_crc': 'chunk crc',
+    'r28_p3_hnrm_frame': 'frame does not end at stored_length',
+    'r29_p3_visb_decodes_short': 'blocks decode to a length other than raw_length',
+}
+
+
 def invalid_vectors():
     Z = bad_frame_mutations()
     V = []
@@ -2705,7 +2827,7 @@ def invalid_vectors():
         the vector is for); verify: the status verify gives when it differs
         from status (the two-fault ordering vectors of section 10)"""
         V.append(dict(name=name, rule=rule, status=status or STATUS[rule], desc=desc, mk=data,
-                      why=why, verify=verify))
+                      why=why or P3_WHY.get(name), verify=verify))
 
     add("r01_empty", "R1", "empty file", lambda: b"")
     add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
@@ -3129,6 +3251,255 @@ def invalid_vectors():
         lambda: B("P2", post=patch(230, b"\x01")))
     add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk = 0x80",
         lambda: (lambda d: patch(next(e["offset"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")) - 1, b"\x80")(d))(B("P2")))
+
+    # ------------------------------------------------------------------
+    # version 1.1, profile 3 (LIGHT_FIELD_MODEL, spec section 15)
+    # ------------------------------------------------------------------
+    MODL_RAW = bytes([1, 9, 0, 0]) + bytes(12)
+    QUAN_RAW = b"".join(struct.pack("<IhH", 30000, 128, 0) for _ in range(9))
+    VDIR_RAW = struct.pack("<II", 6, 8) + b"".join(struct.pack("<3hH", *d, 0) for d in OCTA_DIRS) + \
+        b"".join(struct.pack("<3H", *t) for t in OCTA_TRIS)
+
+    def modl(i, v):
+        def fn(m):
+            m["modl"][i] = v
+        return fn
+
+    def quan(r, **f):
+        def fn(m):
+            q = m["quan"][r]
+            for key, v in f.items():
+                q[{"s": 0, "b": 1, "res": 2}[key]] = v
+        return fn
+
+    def vdir(**f):
+        def fn(m):
+            m["vdir"].update(f)
+        return fn
+
+    def vdir_dir(i, j, v):
+        def fn(m):
+            m["vdir"]["dirs"][i][j] = v
+        return fn
+
+    def vdir_tri(i, t):
+        def fn(m):
+            m["vdir"]["tris"][i] = t
+        return fn
+
+    def plane_len(t, ci, delta):
+        def fn(m):
+            c = m["cams"][ci]
+            raw = c["planes"][t]
+            c["planes"][t] = raw[:len(raw) + delta] if delta < 0 else raw + bytes(delta)
+        return fn
+
+    add("r04_p3_header_crc", "R4", "profile 3: header_crc with one bit flipped (a decoder without profile 3 "
+        "also reports PTLF_E_HEADER_CRC: R10a only after phase A)",
+        lambda: B("P3HV", post=lambda d: patch(60, bytes([d[60] ^ 0x01]))(d)))
+    add("r06_p3_has_back", "R6", "profile 3 with flags HAS_BACK|HAS_DEPTH (section 4: HAS_BACK clear)",
+        lambda: B("P3N", hdr=set_hdr(flags=3)))
+    add("r06_p3_no_depth", "R6", "profile 3 with flags 0 (section 4: HAS_DEPTH set)",
+        lambda: B("P3N", hdr=set_hdr(flags=0)))
+    add("r06_p3_two_cameras", "R6", "profile 3 with camera_count 2 (section 4: 3 ..= 16384)",
+        lambda: B("P3N", hdr=set_hdr(camera_count=2)))
+    add("r06_profile_4", "R6", "a profile 3 file whose profile reads 4 (not in {1,2,3})",
+        lambda: B("P3N", hdr=set_hdr(profile=4)))
+    add("r10_p3_index_crc", "R10", "profile 3: index_crc with one bit flipped (without profile 3 also "
+        "PTLF_E_INDEX_CRC: R10 before R10a)",
+        lambda: B("P3HV", post=seq(lambda d: patch(56, bytes([d[56] ^ 1]))(d), fix_header_crc)))
+    add("r11_p3_index_reserved", "R11", "profile 3: reserved u16 of the MODL index entry = 1 (a decoder "
+        "without profile 3: PTLF_E_UNSUPPORTED, R10a before phase B)",
+        lambda: B("P3HV", ents=ent_set(b"MODL", reserved=1)))
+    # R12: the 1.1 types outside profile 3
+    add("r12_modl_in_lf", "R12", "MODL (a valid 16-byte one) in a LIGHT_FIELD file (1.1 types are forbidden "
+        "in profiles 1 and 2)", lambda: B("LFN", ents=add_entry_after(b"TOPO", GLOBAL, anc(b"MODL", GLOBAL, MODL_RAW))))
+    add("r12_quan_in_ptm2d", "R12", "QUAN (9 legal records) in a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"QUAN", GLOBAL, QUAN_RAW))))
+    add("r12_vdir_in_lf", "R12", "VDIR (the octahedron) in a LIGHT_FIELD file",
+        lambda: B("LFN", ents=add_entry_after(b"TOPO", GLOBAL, anc(b"VDIR", GLOBAL, VDIR_RAW))))
+    add("r12_lumq_in_ptm2d", "R12", "LUMQ (9 planes of 2x1) for camera 0 of a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"LUMQ", 0, bytes(18)))))
+    add("r12_hnrm_in_lf", "R12", "HNRM for camera 1 of a LIGHT_FIELD file",
+        lambda: B("LFN", ents=add_entry_after(b"DPTH", 1, anc(b"HNRM", 1, bytes([128]) * 4))))
+    add("r12_visb_in_ptm2d", "R12", "VISB for camera 0 of a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"VISB", 0, bytes(6)))))
+    # R12 in profile 3
+    add("r12_p3_lumf", "R12", "profile 3 with a LUMF for camera 0 (forbidden in profile 3)",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"CHRM", 0), anc(b"LUMF", 0, bytes(36)))))
+    add("r12_p3_lumb", "R12", "profile 3 with a LUMB for camera 1 (forbidden by profile and by flags)",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"CHRM", 1), anc(b"LUMB", 1, bytes(36)))))
+    add("r12_p3_hnrm_not_named", "R12", "profile 3, MODL horizon 0, with an HNRM for camera 2 (section 4: "
+        "forbidden when MODL does not name it; status as read in Q31)",
+        lambda: B("P3N", ents=add_entry_after(b"LUMQ", 2, anc(b"HNRM", 2, bytes([128]) * 12))))
+    add("r12_p3_visb_not_named", "R12", "profile 3, MODL visibility 0, with a VISB for camera 0",
+        lambda: B("P3N", ents=add_entry_after(b"LUMQ", 0, anc(b"VISB", 0, bytes(12)))))
+    add("r12_p3_vdir_not_named", "R12", "profile 3, MODL visibility 0, with a (valid) VDIR",
+        lambda: B("P3N", ents=add_entry_after(b"QUAN", GLOBAL, anc(b"VDIR", GLOBAL, VDIR_RAW))))
+    add("r12_p3_modl_horizon_0", "R12", "MODL horizon changed 1 -> 0 in a file with HNRM planes (they are "
+        "no longer named)", lambda: B("P3HV", mut=modl(2, 0)))
+    add("r12_p3_modl_in_camera_group", "R12", "MODL with camera 0 (a global type in a camera group)",
+        lambda: B("P3N", ents=ent_set(b"MODL", camera=0)))
+    add("r12_p3_lumq_global", "R12", "camera 0's LUMQ with camera 0xFFFFFFFF (a plane type in the global group)",
+        lambda: B("P3N", ents=ent_set(b"LUMQ", 0, camera=GLOBAL)))
+    # R13
+    add("r13_p3_quan_before_modl", "R13", "QUAN and MODL swapped (global order ... META, MODL, QUAN, VDIR)",
+        lambda: B("P3HV", ents=swap_entries(b"MODL", GLOBAL, b"QUAN", GLOBAL)))
+    add("r13_p3_vdir_before_quan", "R13", "VDIR and QUAN swapped",
+        lambda: B("P3HV", ents=swap_entries(b"QUAN", GLOBAL, b"VDIR", GLOBAL)))
+    add("r13_p3_modl_before_topo", "R13", "MODL moved before TOPO",
+        lambda: B("P3N", ents=move_entry(b"MODL", GLOBAL, b"LGHT", GLOBAL)))
+    add("r13_p3_lumq_before_dpth", "R13", "camera 1's LUMQ and DPTH swapped (camera order ... DPTH, LUMQ, HNRM, VISB)",
+        lambda: B("P3HV", ents=swap_entries(b"DPTH", 1, b"LUMQ", 1)))
+    add("r13_p3_visb_before_hnrm", "R13", "camera 2's VISB and HNRM swapped",
+        lambda: B("P3HV", ents=swap_entries(b"HNRM", 2, b"VISB", 2)))
+    add("r13_p3_ancillary_before_visb", "R13", "camera 0 ancillary 'xtra' between HNRM and VISB",
+        lambda: B("P3HV", ents=add_entry_after(b"HNRM", 0, anc(b"xtra", 0))))
+    add("r13_p3_duplicate_lumq", "R13", "camera 1's LUMQ twice",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"LUMQ", 1), copy.deepcopy(es[find(es, b"LUMQ", 1)]))))
+    # R14
+    add("r14_visb_row_delta", "R14", "camera 1's VISB (RAW) with filter ROW_DELTA (section 15.4: filter MUST be NONE)",
+        lambda: B("P3HV", ents=ent_set(b"VISB", 1, filter=1)))
+    add("r14_visb_zstd_row_delta", "R14", "camera 0's VISB ZSTD with filter ROW_DELTA",
+        lambda: B("P3Z", mut=lambda m: m["cams"][0].update(cf={b"VISB": (1, 1)})))
+    add("r14_modl_zstd", "R14", "MODL stored as a (well-formed) zstd frame (X2)",
+        lambda: B("P3N", mut=lambda m: m.update(gcf={b"MODL": (1, 0)})))
+    add("r14_quan_row_delta", "R14", "QUAN with filter ROW_DELTA (X2)",
+        lambda: B("P3N", ents=ent_set(b"QUAN", filter=1)))
+    add("r14_vdir_zstd", "R14", "VDIR stored as a zstd frame (X2)",
+        lambda: B("P3HV", mut=lambda m: m.update(gcf={b"VDIR": (1, 0)})))
+    # R17
+    add("r17_p3_missing_modl", "R17", "profile 3 (no horizon, no visibility) without MODL",
+        lambda: B("P3N", ents=ent_del(b"MODL")))
+    add("r17_p3_missing_quan", "R17", "profile 3 without QUAN", lambda: B("P3HV", ents=ent_del(b"QUAN")))
+    add("r17_p3_missing_vdir", "R17", "profile 3, MODL visibility 1, without VDIR",
+        lambda: B("P3HV", ents=ent_del(b"VDIR")))
+    add("r17_p3_missing_lumq", "R17", "profile 3, camera 1 without LUMQ", lambda: B("P3HV", ents=ent_del(b"LUMQ", 1)))
+    add("r17_p3_missing_hnrm", "R17", "profile 3, MODL horizon 1, camera 2 without HNRM",
+        lambda: B("P3HV", ents=ent_del(b"HNRM", 2)))
+    add("r17_p3_missing_visb", "R17", "profile 3, MODL visibility 1, camera 0 without VISB",
+        lambda: B("P3HV", ents=ent_del(b"VISB", 0)))
+    add("r17_p3_missing_dpth", "R17", "profile 3, camera 0 without DPTH", lambda: B("P3N", ents=ent_del(b"DPTH", 0)))
+    add("r17_p3_missing_topo", "R17", "profile 3 without TOPO", lambda: B("P3N", ents=ent_del(b"TOPO")))
+    add("r17_p3_modl_horizon_1", "R17", "MODL horizon changed 0 -> 1 in a file without HNRM planes (now "
+        "required; status as read in Q31)", lambda: B("P3N", mut=modl(2, 1)))
+    # R19
+    add("r19_modl_data", "R19", "one MODL byte (coef_count) changed, its crc left",
+        lambda: B("P3N", post=flip_chunk_byte(b"MODL", GLOBAL, 1)))
+    add("r19_quan_data", "R19", "one QUAN byte changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"QUAN", GLOBAL, 100)))
+    add("r19_vdir_data", "R19", "one VDIR byte changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"VDIR", GLOBAL, 60)))
+    # R21, R22, R23 in profile 3
+    add("r21_p3_planar", "R21", "profile 3, camera 1 with projection PLANAR",
+        lambda: B("P3N", mut=cam_set(1, projection=0)))
+    add("r21_p3_extent_0", "R21", "profile 3, camera 2 extent_q16 0", lambda: B("P3N", mut=cam_set(2, extent=0)))
+    add("r21_p3_near_equals_far", "R21", "READING-DEPENDENT (Q32): profile 3, camera 1 depth_near = depth_far "
+        "(C4 names LIGHT_FIELD; read as applying to profile 3)",
+        lambda: B("P3N", mut=lambda m: m["cams"][1].update(near=m["cams"][1]["far"])))
+    add("r22_p3_front_scale", "R22", "profile 3, camera 0 front_scale_q24[0] = 1 (C6: reserved in profile 3)",
+        lambda: B("P3N", mut=lambda m: m["cams"][0]["fs"].__setitem__(0, 1)))
+    add("r22_p3_front_bias", "R22", "profile 3, camera 2 front_bias[5] = -1 (C6)",
+        lambda: B("P3N", mut=lambda m: m["cams"][2]["fb"].__setitem__(5, -1)))
+    add("r22_p3_back_scale", "R22", "profile 3, camera 1 back_scale_q24[2] = 1 (C6: HAS_BACK clear)",
+        lambda: B("P3N", mut=lambda m: m["cams"][1]["bs"].__setitem__(2, 1)))
+    add("r23_p3_tau_1", "R23", "READING-DEPENDENT (Q33): profile 3 with tau_q14 1 (section 15: 'tau_q14 is 0')",
+        lambda: B("P3N", mut=lambda m: m.update(tau=1)))
+    add("r23_p3_use_3", "R23", "profile 3, a light with use 3 (L3: bit 1 without HAS_BACK)",
+        lambda: B("P3N", mut=lambda m: m["lights"].__setitem__(1, m["lights"][1][:3] + (3,))))
+    add("r23_p3_use_2", "R23", "profile 3, a light with use 2",
+        lambda: B("P3N", mut=lambda m: m["lights"].__setitem__(2, m["lights"][2][:3] + (2,))))
+    # R26
+    add("r26_p3_lumq_length", "R26", "profile 3, camera 0 RAW LUMQ of 8*w*h bytes (k = 9)",
+        lambda: B("P3HV", mut=plane_len(b"LUMQ", 0, -6)))
+    add("r26_p3_hnrm_length", "R26", "profile 3, camera 1 RAW HNRM of 2*w*h - 1 bytes",
+        lambda: B("P3HV", mut=plane_len(b"HNRM", 1, -1)))
+    add("r26_p3_visb_length", "R26", "profile 3, camera 2 RAW VISB of D*ceil(w/8)*h + 1 bytes",
+        lambda: B("P3HV", mut=plane_len(b"VISB", 2, 1)))
+    # R31
+    add("r31_modl_length_15", "R31", "MODL of 15 bytes", lambda: B("P3N", mut=lambda m: m.update(modl_raw=MODL_RAW[:15])))
+    add("r31_modl_length_17", "R31", "MODL of 17 bytes (one more zero byte)",
+        lambda: B("P3N", mut=lambda m: m.update(modl_raw=MODL_RAW + b"\\0")))
+    add("r31_basis_0", "R31", "MODL basis 0 (the paper's pair: not a MODL basis, P1)", lambda: B("P3N", mut=modl(0, 0)))
+    add("r31_basis_2", "R31", "MODL basis 2 (kept for later bases, P1)", lambda: B("P3HV", mut=modl(0, 2)))
+    add("r31_basis_255", "R31", "MODL basis 255 (P1)", lambda: B("P3N", mut=modl(0, 255)))
+    add("r31_coef_count_8", "R31", "READING-DEPENDENT (Q34): MODL coef_count 8 (P2), LUMQ planes of 9*w*h",
+        lambda: B("P3N", mut=modl(1, 8)))
+    add("r31_coef_count_10", "R31", "READING-DEPENDENT (Q34): MODL coef_count 10 (P2)",
+        lambda: B("P3HV", mut=modl(1, 10)))
+    add("r31_horizon_2", "R31", "READING-DEPENDENT (Q31): MODL horizon 2 (P3) in a file with HNRM planes",
+        lambda: B("P3HV", mut=modl(2, 2)))
+    add("r31_visibility_2", "R31", "READING-DEPENDENT (Q31): MODL visibility 2 (P4) in a file without VDIR/VISB",
+        lambda: B("P3N", mut=modl(3, 2)))
+    add("r31_visibility_255", "R31", "READING-DEPENDENT (Q31): MODL visibility 255 (P4) in a file with VDIR/VISB",
+        lambda: B("P3HV", mut=modl(3, 255)))
+    add("r31_reserved_byte_4", "R31", "MODL reserved byte 4 = 1", lambda: B("P3N", mut=modl(4, 1)),
+        status="PTLF_E_RESERVED")
+    add("r31_reserved_byte_15", "R31", "MODL reserved byte 15 = 0x80", lambda: B("P3HV", mut=modl(15, 0x80)),
+        status="PTLF_E_RESERVED")
+    add("r31_order_basis_before_reserved", "R31", "TWO FAULTS (ordering, section 15.1: reserved bytes after "
+        "P1-P4): MODL basis 2 and reserved byte 9 = 1", lambda: B("P3N", mut=seq(modl(0, 2), modl(9, 1))),
+        why="P1")
+    # R32
+    add("r32_quan_short", "R32", "QUAN one record (8 bytes) short of 8*k*camera_count",
+        lambda: B("P3HV", mut=lambda m: m["quan"].pop()), status="PTLF_E_CHUNK_LENGTH")
+    add("r32_quan_long", "R32", "QUAN with one legal record more than 8*k*camera_count",
+        lambda: B("P3N", mut=lambda m: m["quan"].append([30000, 128, 0])), status="PTLF_E_CHUNK_LENGTH")
+    add("r32_scale_0", "R32", "QUAN record 13 (camera 1 coefficient 4) scale 0 (Q1)",
+        lambda: B("P3HV", mut=quan(13, s=0)))
+    add("r32_scale_over_q1", "R32", "QUAN record 0 scale 524289 with bias -1: 524289*256 > 2^27 (Q1)",
+        lambda: B("P3N", mut=quan(0, s=524289, b=-1)))
+    add("r32_scale_over_q1_bias_min", "R32", "QUAN record 26 (the last) scale 4065 with bias -32768 (Q1)",
+        lambda: B("P3N", mut=quan(26, s=4065, b=-32768)))
+    add("r32_scale_over_q1_bias_0", "R32", "QUAN record 8 scale 526345 with bias 0: 526345*255 > 2^27 (Q1)",
+        lambda: B("P3HV", mut=quan(8, s=526345, b=0)))
+    add("r32_reserved", "R32", "QUAN record 20 reserved u16 = 1", lambda: B("P3HV", mut=quan(20, res=1)),
+        status="PTLF_E_RESERVED")
+    add("r32_order_q1_before_reserved", "R32", "TWO FAULTS (ordering, section 15.2: a record's Q1 before its "
+        "reserved field): QUAN record 5 scale 0 and reserved 1", lambda: B("P3N", mut=quan(5, s=0, res=1)),
+        why="Q1")
+    add("r32_order_records_in_order", "R32", "TWO FAULTS (ordering, section 15.2: records in order): QUAN "
+        "record 3 reserved 1, record 4 scale 0", lambda: B("P3N", mut=seq(quan(3, res=1), quan(4, s=0))),
+        status="PTLF_E_RESERVED", why="reserved record 3")
+    # R33
+    add("r33_vdir_short", "R33", "VDIR of 4 bytes (raw_length < 8)",
+        lambda: B("P3HV", mut=lambda m: m.update(vdir_raw=VDIR_RAW[:4])))
+    add("r33_d_3", "R33", "READING-DEPENDENT (Q34): VDIR direction_count 3 (V1: 4 <= D)", lambda: B("P3HV", mut=vdir(D=3)))
+    add("r33_d_2563", "R33", "READING-DEPENDENT (Q34): VDIR direction_count 2563 (V1: D <= 2562, before the length)",
+        lambda: B("P3HV", mut=vdir(D=2563)))
+    add("r33_t_0", "R33", "VDIR triangle_count 0 (V1)", lambda: B("P3HV", mut=vdir(T=0)))
+    add("r33_t_over_2d", "R33", "VDIR triangle_count 13 > 2*D = 12 (V1, before the length)",
+        lambda: B("P3HV", mut=vdir(T=13)))
+    add("r33_length_extra_byte", "R33", "VDIR with one byte after its last triangle",
+        lambda: B("P3HV", mut=vdir(extra=b"\\0")))
+    add("r33_length_t_9", "R33", "VDIR triangle_count 9 with 8 triangles (raw_length != 8 + 8*D + 6*T)",
+        lambda: B("P3HV", mut=vdir(T=9)))
+    add("r33_direction_not_unit", "R33", "VDIR direction 3 = (-16392,0,0): |v|^2-2^28 = 262208 > 2^18 (V2)",
+        lambda: B("P3HV", mut=vdir_dir(3, 0, -16392)))
+    add("r33_direction_reserved", "R33", "VDIR direction 5 reserved u16 = 1", lambda: B("P3HV", mut=vdir_dir(5, 3, 1)),
+        status="PTLF_E_RESERVED")
+    add("r33_triangle_index_d", "R33", "VDIR triangle 4 = (1,0,6): 6 = D (V3)", lambda: B("P3HV", mut=vdir_tri(4, (1, 0, 6))))
+    add("r33_triangle_repeated", "R33", "VDIR triangle 2 = (3,3,2) (V3)", lambda: B("P3HV", mut=vdir_tri(2, (3, 3, 2))))
+    add("r33_triangle_clockwise", "R33", "VDIR triangle 7 = (0,5,4), clockwise: det < 0 (V4)",
+        lambda: B("P3HV", mut=vdir_tri(7, (0, 5, 4))))
+    add("r33_triangle_degenerate", "R33", "VDIR triangle 1 = (0,3,2): +x, -x, +z, det = 0 (V4)",
+        lambda: B("P3HV", mut=vdir_tri(1, (0, 3, 2))))
+    add("r33_order_v2_before_reserved", "R33", "TWO FAULTS (ordering, section 15.3: V2 then the reserved "
+        "field): VDIR direction 2 = (0,0,16392) with reserved 1",
+        lambda: B("P3HV", mut=seq(vdir_dir(2, 2, 16392), vdir_dir(2, 3, 1))), why="V2")
+    add("r33_order_directions_before_triangles", "R33", "TWO FAULTS (ordering, section 15.3: directions, "
+        "then triangles): VDIR triangle 0 = (0,1,9) (V3) and direction 5 reserved 1",
+        lambda: B("P3HV", mut=seq(vdir_tri(0, (0, 1, 9)), vdir_dir(5, 3, 1))), status="PTLF_E_RESERVED")
+    # phase D on the new planes
+    add("r27_p3_lumq_data", "R27", "one byte of camera 1's RAW LUMQ changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"LUMQ", 1, 7)))
+    add("r27_p3_visb_crc", "R27", "camera 2's VISB index crc wrong (index_crc recomputed)",
+        lambda: B("P3HV", ents=lambda es: es[find(es, b"VISB", 2)].update(
+            crc=crc32c(es[find(es, b"VISB", 2)]["stored"]) ^ 4)))
+    add("r28_p3_hnrm_frame", "R28", "camera 0's ZSTD HNRM frame followed by 3 garbage bytes",
+        lambda: B("P3Z", mut=set_frame(b"HNRM", Z["trailing"])))
+    add("r29_p3_visb_decodes_short", "R29", "camera 1's ZSTD VISB frame with content size raw_length whose "
+        "blocks give raw_length-1 bytes", lambda: B("P3Z", mut=set_frame(b"VISB", short_frame, ci=1)))
     return V
 
 # ---------------------------------------------------------------------------
@@ -3167,6 +3538,17 @@ def generate(outdir):
         vs = verify_status(data)
         assert vs == (v["verify"] or status), (name, vs, v["verify"] or status)
         assert v["verify"] is None or (stage == "decode" and v["verify"] != status), name
+        # a 1.1 decoder without profile 3 (R10a): the status of phase A, else
+        # PTLF_E_UNSUPPORTED, on open
+        nf = None
+        if len(data) >= 24 and struct.unpack_from("<I", data, 20)[0] == LIGHT_FIELD_MODEL:
+            try:
+                check_file(data, p3=False)
+                raise AssertionError(name)
+            except Reject as r:
+                nf = r.status
+            want = status if rule in ["R%d" % i for i in range(1, 11)] else "PTLF_E_UNSUPPORTED"
+            assert nf == want, (name, nf, want)
         with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
@@ -3174,9 +3556,13 @@ def generate(outdir):
                     (name, desc, rule, status, stage))
             if v["verify"]:
                 f.write("verify_status %s\n" % v["verify"])
+            if nf and nf != status:     # as verify_status: only when it differs
+                f.write("status_without_profile3 %s\n" % nf)
         ex = "%s %s (%s)" % (rule, status, stage)
         if v["verify"]:
             ex += "; verify %s" % v["verify"]
+        if nf and nf != status:
+            ex += "; without profile 3 %s" % nf
         table.append(("invalid/" + name, ex, desc, len(data)))
     return table
 
