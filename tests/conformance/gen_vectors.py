@@ -2201,7 +2201,8 @@ def v_p3_horizon():
                           2: {b"LUMQ": (0, 1), b"HNRM": (0, 0), b"CHRM": (1, 0), b"DPTH": (0, 1)},
                           3: {b"LUMQ": (1, 0), b"HNRM": (1, 0), b"CHRM": (1, 0), b"DPTH": (1, 0)}})
     m["full_cams"] = (0, 1)
-    return m, ("LIGHT_FIELD_MODEL (profile 3, version 1.1) QUAD9 with horizon OCT8, no visibility: "
+    return m, ("READING-DEPENDENT (Q35: ROW_DELTA LUMQ/HNRM read with 1-byte samples). "
+               "LIGHT_FIELD_MODEL (profile 3, version 1.1) QUAD9 with horizon OCT8, no visibility: "
                "tetrahedron 4 cams 16x12/8x6/12x8/10x7; camera 0 ZSTD/ROW_DELTA planes, HNRM codes on the "
                "octahedral map's edges and codes with n.l = 0 exactly for 7 lights; camera 1 RAW with QUAN "
                "at the Q1 bounds (Y clamped at 0 and 8); camera 2 RAW/ROW_DELTA LUMQ; camera 3 ZSTD/NONE")
@@ -2215,7 +2216,8 @@ def v_p3_visibility():
                           2: {b"LUMQ": (0, 1), b"VISB": (1, 0)}})
     m["full_cams"] = (0, 2)
     m["extra_lights"] = OCTA_LIGHTS
-    return m, ("profile 3 QUAD9 with horizon and visibility BITS: ring of 3 cams 16x12/9x6/12x8, VDIR the "
+    return m, ("READING-DEPENDENT (Q35: ROW_DELTA LUMQ read with 1-byte samples). "
+               "profile 3 QUAD9 with horizon and visibility BITS: ring of 3 cams 16x12/9x6/12x8, VDIR the "
                "octahedron of spec section 15.6 (6 axis directions, 8 triangles); camera 0 RAW with the "
                "worked example of section 15.6 (QUAN, pixel codes, bits) giving RGB (121,109,97) and "
                "(0,0,0), octahedral edge codes, n.l = 0 codes; lights on VDIR vertices and edges; "
@@ -2246,7 +2248,7 @@ def v_p3_visibility_only():
     assert len(vl) >= 3, vl
     m["extra_lights"] = vl[:4] + [(0, 0, -1), (1, 1, -1)]
     m["vertex_lights"] = vl[:4]
-    return m, ("READING-DEPENDENT (Q36: unused VISB bits set in camera 1). profile 3 QUAD9 with visibility, "
+    return m, ("READING-DEPENDENT (Q36: unused VISB bits set in camera 1; Q35: ROW_DELTA LUMQ). profile 3 QUAD9 with visibility, "
                "no horizon: ring of 3 cams 8x6/11x7/8x8, VDIR the 12 directions of a rotated icosahedron "
                "(one near the V2 tolerance) with only its %d faces above the equator (lights below: no "
                "triangle, V = 16384); lights exactly on VDIR directions; camera 1 (11 columns) with its "
