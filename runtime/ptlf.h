@@ -356,6 +356,10 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
  * in this version: the kernel below takes the chunks' raw bytes from its
  * caller. */
 #define PTLF_MODEL_K_MAX 9
+/* 1 when ptlf_open_* open profile 3 files; 0 in this version (R10a:
+ * PTLF_E_UNSUPPORTED after phase A), so a conformance runner checks the
+ * vectors' status_without_profile3 lines. */
+#define PTLF_OPENS_PROFILE_MODEL 0
 
 typedef struct ptlf_model_params {
     const uint8_t *modl;  /* the 16 MODL bytes */

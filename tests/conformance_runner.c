@@ -22,7 +22,7 @@
 #include "ptlf.h"
 #include "memory_source.h"
 
-static int failures, checks, skipped;
+static int failures, checks, skipped, p3_refused;
 
 static void fail(const char *vec, const char *mode, const char *fmt,
                  const char *a, unsigned long long x, unsigned long long y)
@@ -241,7 +241,8 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
 static void run_vector(const char *dir, const char *name)
 {
     char path[4096], expath[4096], line[512], want_status[64] = "",
-         want_stage[64] = "", kind[64] = "", want_verify[64] = "";
+         want_stage[64] = "", kind[64] = "", want_verify[64] = "",
+         want_no_p3[64] = "";
     size_t size = 0;
     uint8_t *data;
     FILE *ex;
@@ -266,6 +267,8 @@ static void run_vector(const char *dir, const char *name)
             snprintf(want_stage, sizeof want_stage, "%s", b);
         else if (!strcmp(a, "verify_status"))
             snprintf(want_verify, sizeof want_verify, "%s", b);
+        else if (!strcmp(a, "status_without_profile3"))
+            snprintf(want_no_p3, sizeof want_no_p3, "%s", b);
     }
     if (!want_verify[0])
         snprintf(want_verify, sizeof want_verify, "%s", want_status);
@@ -293,7 +296,19 @@ static void run_vector(const char *dir, const char *name)
             s = ptlf_open_reader(&d, read_cb, &sr, size, &lim, ws, wsn);
         else
             s = ptlf_open_memory(&d, data, size, &lim, ws, wsn);
-        if (!strcmp(kind, "valid")) {
+        if (want_no_p3[0] && !PTLF_OPENS_PROFILE_MODEL) {
+            /* A profile 3 file, and this runtime does not open profile 3:
+             * spec R10a, the vector's status_without_profile3 on open
+             * (whatever its result with the feature). */
+            checks++;
+            if (strcmp(ptlf_status_name(s), want_no_p3) != 0) {
+                char got[300];
+                snprintf(got, sizeof got, "open without profile 3: %s "
+                         "(expected %s)", ptlf_status_name(s), want_no_p3);
+                fail(name, mname, "%s", got, 0, 0);
+            }
+            p3_refused++;
+        } else if (!strcmp(kind, "valid")) {
             checks++;
             if (s != PTLF_OK)
                 fail(name, mname, "open: %s", ptlf_status_name(s), 0, 0);
@@ -388,6 +403,10 @@ int main(int argc, char **argv)
     int invalid = run_dir(root, "invalid");
     printf("conformance: %d valid and %d invalid vectors, %d checks\n", valid,
            invalid, checks);
+    if (p3_refused)
+        printf("conformance: %d runs of profile 3 vectors checked as a decoder "
+               "without profile 3 (R10a: PTLF_OPENS_PROFILE_MODEL is 0)\n",
+               p3_refused);
     if (valid < 8 || invalid < 15) {
         fprintf(stderr, "conformance: too few vectors\n");
         failures++;

@@ -75,13 +75,21 @@ def png_rgb(path):
 
 def main():
     ptlf, vdir = sys.argv[1], sys.argv[2]
-    passed = failed = 0
+    passed = failed = skipped = 0
     with tempfile.TemporaryDirectory() as t:
         for name in sorted(os.listdir(vdir)):
             if not name.endswith(".expect"):
                 continue
             f = os.path.join(vdir, name[:-7] + ".ptlf")
-            for line in open(os.path.join(vdir, name)):
+            lines = open(os.path.join(vdir, name)).read().split("\n")
+            if any(l.startswith("status_without_profile3 ") for l in lines):
+                # profile 3 (spec 1.1 §15): skipped while the runtime does
+                # not open it (the conformance runner checks its refusal)
+                r = subprocess.run([ptlf, "info", f], capture_output=True, text=True)
+                if r.returncode != 0 and "PTLF_E_UNSUPPORTED" in r.stderr:
+                    skipped += 1
+                    continue
+            for line in lines:
                 w = line.split()
                 if not w or w[0] != "relight":
                     continue
@@ -105,6 +113,8 @@ def main():
                     print("FAIL: %s camera %s light %s,%s,%s: PNG CRC-32C 0x%08x, "
                           "expected 0x%08x" % (name, cam, lx, ly, lz, got, want))
     print("relight_crc: every relight checksum of the valid vectors from ptlf relight's PNG")
+    if skipped:
+        print("relight_crc: %d profile 3 vectors skipped (the runtime does not open profile 3 yet)" % skipped)
     print("%d passed, %d failed" % (passed, failed))
     return 1 if failed else 0
 

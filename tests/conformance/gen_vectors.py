@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Independent conformance-vector generator for the .ptlf container.
 
-Written from spec/ptlf-format.md alone (document revision 1.0.1; no C code of
-the project was read).
+Written from spec/ptlf-format.md alone (document revision 1.0.1, and 1.1.0
+for profile 3 LIGHT_FIELD_MODEL, spec section 15; no C code of the project
+was read).
 Python 3 standard library only; zstd frames are produced by the `zstd`
 command line tool (v1.5.4 was used to make the checked-in vectors).
 
@@ -87,10 +88,11 @@ class XorShift32:
 
 IDENT = bytes([0xAB, 0x50, 0x54, 0x4C, 0x46, 0x20, 0x31, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A])
 GLOBAL = 0xFFFFFFFF
-KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META"]
-KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH"]
+KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META", b"MODL", b"QUAN", b"VDIR"]
+KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH", b"LUMQ", b"HNRM", b"VISB"]
+NEW_TYPES = (b"MODL", b"QUAN", b"VDIR", b"LUMQ", b"HNRM", b"VISB")   # version 1.1, profile 3 only
 HAS_BACK, HAS_DEPTH = 1, 2
-LIGHT_FIELD, PTM_2D = 1, 2
+LIGHT_FIELD, PTM_2D, LIGHT_FIELD_MODEL = 1, 2, 3
 PLANAR, PARABOLIC = 0, 1
 Q30 = 1 << 30
 
@@ -542,6 +544,25 @@ def pack_meta(m):
     return out
 
 
+def pack_modl(m):
+    assert len(m["modl"]) == 16
+    return bytes(m["modl"])
+
+
+def pack_quan(m):
+    return b"".join(struct.pack("<IhH", *r) for r in m["quan"])
+
+
+def pack_vdir(m):
+    v = m["vdir"]
+    out = struct.pack("<II", v.get("D", len(v["dirs"])), v.get("T", len(v["tris"])))
+    for d in v["dirs"]:
+        out += struct.pack("<3hH", *d)
+    for t in v["tris"]:
+        out += struct.pack("<3H", *t)
+    return out + v.get("extra", b"")
+
+
 def store(raw, codec, filt, width=None, ss=1, zlevel=19):
     data = raw
     if filt == 1:
@@ -570,6 +591,12 @@ def encode(m):
         es.append(E(b"TOPO", GLOBAL, m.get("topo_raw") or pack_topo(m), *gcf.get(b"TOPO", (0, 0))))
     if m.get("meta") is not None:
         es.append(E(b"META", GLOBAL, m.get("meta_raw") or pack_meta(m), *gcf.get(b"META", (0, 0))))
+    for t in (b"MODL", b"QUAN", b"VDIR"):
+        raw = m.get(t.decode().lower() + "_raw")
+        if raw is None and m.get(t.decode().lower()) is not None:
+            raw = {b"MODL": pack_modl, b"QUAN": pack_quan, b"VDIR": pack_vdir}[t](m)
+        if raw is not None:
+            es.append(E(t, GLOBAL, raw, *gcf.get(t, (0, 0))))
     for t, raw, codec, filt in sorted(m.get("ganc", []), key=lambda a: fourcc(a[0])):
         es.append(E(t, GLOBAL, raw, codec, filt))
     for ci, c in enumerate(m["cams"]):
@@ -654,12 +681,17 @@ STATUS = {
     "R22": "PTLF_E_RESERVED", "R23": "PTLF_E_LIGHTS", "R24": "PTLF_E_TOPOLOGY",
     "R25": "PTLF_E_METADATA", "R26": "PTLF_E_CHUNK_LENGTH", "R27": "PTLF_E_CHUNK_CRC",
     "R28": "PTLF_E_ZSTD_FRAME", "R29": "PTLF_E_ZSTD_DATA", "R30": "PTLF_E_PADDING",
+    # version 1.1 (profile 3); R32's status depends on the clause (given with the Reject)
+    "R10a": "PTLF_E_UNSUPPORTED", "R31": "PTLF_E_MODEL", "R32": "PTLF_E_CAMERA",
+    "R33": "PTLF_E_LIGHTS",
 }
 
 
 def stage_of(rule):
-    n = int(rule[1:])
-    return "open" if n <= 26 else ("decode" if n <= 29 else "verify")
+    n = int(rule[1:].rstrip("a"))
+    if 27 <= n <= 29:
+        return "decode"
+    return "verify" if n == 30 else "open"   # R31-R33 run on open (phase C)
 
 
 class Reject(Exception):
@@ -686,9 +718,10 @@ def c5_ok(scales, biases):
     return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
 
 
-def open_file(data):
+def open_file(data, p3=True):
     """spec section 10 phases A-C (open): returns the opened file's context,
-    or raises Reject"""
+    or raises Reject. p3=False is a 1.1 decoder built without profile 3: it
+    refuses a profile 3 file by R10a after phase A."""
     # Phase A
     if len(data) < 64:
         raise Reject("R1", "short")
@@ -702,11 +735,13 @@ def open_file(data):
         raise Reject("R4", "header crc")
     if hres != 0 or flags & ~3:
         raise Reject("R5", "header reserved")
-    if hsize != 64 or idxoff != 64 or profile not in (1, 2) or not 1 <= ncam <= 16384 \
+    if hsize != 64 or idxoff != 64 or profile not in (1, 2, 3) or not 1 <= ncam <= 16384 \
             or not 3 <= nch <= 131072:
         raise Reject("R6", "header field")
     if profile == LIGHT_FIELD and not (ncam >= 3 and flags & HAS_DEPTH):
         raise Reject("R6", "LF combination")
+    if profile == LIGHT_FIELD_MODEL and not (ncam >= 3 and flags == HAS_DEPTH):
+        raise Reject("R6", "LIGHT_FIELD_MODEL combination")
     if profile == PTM_2D and not (ncam == 1 and flags == 0):
         raise Reject("R6", "PTM_2D combination")
     if len(data) < fsize:
@@ -717,6 +752,8 @@ def open_file(data):
         raise Reject("R9", "index does not fit")
     if icrc != crc32c(data[64:64 + 40 * nch]):
         raise Reject("R10", "index crc")
+    if profile == LIGHT_FIELD_MODEL and not p3:
+        raise Reject("R10a", "profile 3 not implemented")
     ents = index_entries(data)
     # Phase B
     prev_key = None
@@ -740,13 +777,17 @@ def open_file(data):
             raise Reject("R12", "wrong group")
         if profile == PTM_2D and tb in (b"TOPO", b"LUMB", b"DPTH"):
             raise Reject("R12", "forbidden by profile")
+        if profile != LIGHT_FIELD_MODEL and tb in NEW_TYPES:
+            raise Reject("R12", "1.1 type forbidden outside profile 3")
+        if profile == LIGHT_FIELD_MODEL and tb in (b"LUMF", b"LUMB"):
+            raise Reject("R12", "LUMF/LUMB forbidden in profile 3")
         if tb == b"LUMB" and not flags & HAS_BACK:
             raise Reject("R12", "LUMB without HAS_BACK")
         grp = 0 if cam == GLOBAL else cam + 1
         if crit:
             rank = (KNOWN_G if cam == GLOBAL else KNOWN_C).index(tb)
         else:
-            rank = 4 + t
+            rank = len(KNOWN_G) + t
         key = (grp, rank)
         if prev_key is not None and key <= prev_key:
             raise Reject("R13", "order")
@@ -755,6 +796,8 @@ def open_file(data):
             raise Reject("R14", "codec/filter unknown")
         if cam == GLOBAL and (e["codec"] or e["filter"]):
             raise Reject("R14", "global chunk not RAW/NONE")
+        if tb == b"VISB" and e["filter"] != 0:
+            raise Reject("R14", "VISB filter not NONE")
         sl, rl = e["stored_length"], e["raw_length"]
         if sl == 0:
             raise Reject("R15", "stored_length 0")
@@ -769,7 +812,14 @@ def open_file(data):
     # Phase C
     have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
     req = [(GLOBAL, b"CAMS"), (GLOBAL, b"LGHT")]
-    if profile == LIGHT_FIELD:
+    if profile == LIGHT_FIELD_MODEL:
+        # the MODL-independent part of the section 4 row; VDIR, HNRM, VISB
+        # are required or forbidden by MODL's contents, checked after R31
+        # (reading Q31)
+        req += [(GLOBAL, b"TOPO"), (GLOBAL, b"MODL"), (GLOBAL, b"QUAN")]
+        for c in range(ncam):
+            req += [(c, b"LUMQ"), (c, b"CHRM"), (c, b"DPTH")]
+    elif profile == LIGHT_FIELD:
         req.append((GLOBAL, b"TOPO"))
         for c in range(ncam):
             req += [(c, b"LUMF"), (c, b"CHRM"), (c, b"DPTH")]
@@ -798,21 +848,22 @@ def open_file(data):
     for c in cams:
         if not (1 <= c["width"] <= 8192 and 1 <= c["height"] <= 8192):
             raise Reject("R21", "C1 size")
-        if c["projection"] != (PARABOLIC if profile == LIGHT_FIELD else PLANAR):
+        if c["projection"] != (PLANAR if profile == PTM_2D else PARABOLIC):
             raise Reject("R21", "C1 projection")
-        if profile == LIGHT_FIELD and not 1 <= c["extent"] <= 65536:
+        if profile != PTM_2D and not 1 <= c["extent"] <= 65536:
             raise Reject("R21", "C2 extent")
         if profile == PTM_2D and c["extent"] != 65536:
             raise Reject("R21", "C2 extent planar")
         if not frame_c3(c):
             raise Reject("R21", "C3 frame")
-        if profile == LIGHT_FIELD and not 0 <= c["near"] < c["far"]:
+        # C4 names LIGHT_FIELD; profile 3 read as a light field (Q32)
+        if profile != PTM_2D and not 0 <= c["near"] < c["far"]:
             raise Reject("R21", "C4 depth range")
         if profile == PTM_2D and (c["near"] or c["far"] or c["pos"] != [0, 0, 0] or
                                   c["ax"] != [Q30, 0, 0] or c["ay"] != [0, Q30, 0] or
                                   c["az"] != [0, 0, Q30]):
             raise Reject("R21", "C4 planar")
-        if not c5_ok(c["fs"], c["fb"]):
+        if profile != LIGHT_FIELD_MODEL and not c5_ok(c["fs"], c["fb"]):
             raise Reject("R21", "C5 front")
         if flags & HAS_BACK and not c5_ok(c["bs"], c["bb"]):
             raise Reject("R21", "C5 back")
@@ -822,6 +873,8 @@ def open_file(data):
             raise Reject("R22", "camera reserved")
         if not flags & HAS_BACK and (any(c["bs"]) or any(c["bb"])):
             raise Reject("R22", "C6")
+        if profile == LIGHT_FIELD_MODEL and (any(c["fs"]) or any(c["fb"])):
+            raise Reject("R22", "C6 front set in profile 3")
     le = g[b"LGHT"]
     lb = chunk(le)
     if len(lb) < 8:
@@ -836,7 +889,8 @@ def open_file(data):
         raise Reject("R23", "L0 raw_length != 8 + 8*light_count")
     if lres:
         raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
-    if tau >= 16384 or (profile == PTM_2D and tau != 0):
+    # section 15: in profile 3 "LGHT's tau_q14 is 0" (reading Q33: an L1 fault)
+    if tau >= 16384 or (profile in (PTM_2D, LIGHT_FIELD_MODEL) and tau != 0):
         raise Reject("R23", "L1 tau")
     lights = []
     for i in range(nl):
@@ -893,7 +947,7 @@ def open_file(data):
             meta.append((k, v))
         if p != len(mb):
             raise Reject("R25", "M1 fill")
-    sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2}
+    sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2, b"HNRM": 2}
     for e in ents:
         tb = e["type"].to_bytes(4, "little")
         if e["camera"] == GLOBAL:
@@ -902,11 +956,110 @@ def open_file(data):
         if tb in sizes:
             if e["raw_length"] != sizes[tb] * c["width"] * c["height"]:
                 raise Reject("R26", "plane length")
+        elif tb in (b"LUMQ", b"VISB"):
+            pass    # need k (MODL) and D (VDIR): after R33 (reading Q34)
         elif e["filter"] == 1 and e["raw_length"] % c["width"]:
             raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
+    model = quan = vdir = None
+    if profile == LIGHT_FIELD_MODEL:
+        model, quan, vdir = open_profile3(ents, g, chunk, cams, ncam)
     return dict(data=data, profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam,
                 nch=nch, fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
-                ents=ents)
+                ents=ents, model=model, quan=quan, vdir=vdir)
+
+
+def det3(a, b, c):
+    """the exact integer triple product (a x b) . c"""
+    return ((a[1] * b[2] - a[2] * b[1]) * c[0] + (a[2] * b[0] - a[0] * b[2]) * c[1] +
+            (a[0] * b[1] - a[1] * b[0]) * c[2])
+
+
+def open_profile3(ents, g, chunk, cams, ncam):
+    """spec 1.1 phase C for profile 3: R31 (MODL), then the chunks MODL
+    requires or forbids (section 4's row: VDIR, HNRM, VISB; reading Q31),
+    R32 (QUAN), R33 (VDIR), then the clauses of R26 that need k and D
+    (LUMQ, VISB; reading Q34)"""
+    mb = chunk(g[b"MODL"])
+    if len(mb) != 16:
+        raise Reject("R31", "MODL raw_length")
+    basis, k, hor, vis = mb[0], mb[1], mb[2], mb[3]
+    if basis != 1:
+        raise Reject("R31", "P1 basis")
+    if k != 9:
+        raise Reject("R31", "P2 coef_count")
+    if hor not in (0, 1):
+        raise Reject("R31", "P3 horizon")
+    if vis not in (0, 1):
+        raise Reject("R31", "P4 visibility")
+    if any(mb[4:16]):
+        raise Reject("R31", "MODL reserved", "PTLF_E_RESERVED")
+    named = {b"VDIR": vis, b"HNRM": hor, b"VISB": vis}
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if tb in named and not named[tb]:
+            raise Reject("R12", "%s forbidden: MODL does not name it" % tb.decode())
+    have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
+    req = [(GLOBAL, b"VDIR")] if vis else []
+    for c in range(ncam):
+        if hor:
+            req.append((c, b"HNRM"))
+        if vis:
+            req.append((c, b"VISB"))
+    for r in req:
+        if r not in have:
+            raise Reject("R17", "missing %s (named by MODL)" % (r,))
+    qb = chunk(g[b"QUAN"])
+    if len(qb) != 8 * k * ncam:
+        raise Reject("R32", "QUAN raw_length", "PTLF_E_CHUNK_LENGTH")
+    quan = []
+    for r in range(k * ncam):
+        s, b, res = struct.unpack_from("<IhH", qb, 8 * r)
+        if not (s >= 1 and s * (255 + abs(b)) <= 1 << 27):
+            raise Reject("R32", "Q1 record %d" % r, "PTLF_E_CAMERA")
+        if res:
+            raise Reject("R32", "QUAN reserved record %d" % r, "PTLF_E_RESERVED")
+        quan.append((s, b))
+    quan = [quan[k * c:k * c + k] for c in range(ncam)]
+    vdir = None
+    D = 0
+    if vis:
+        vb = chunk(g[b"VDIR"])
+        if len(vb) < 8:
+            raise Reject("R33", "VDIR raw_length < 8")
+        D, T = struct.unpack_from("<II", vb, 0)
+        if not 4 <= D <= 2562:
+            raise Reject("R33", "V1 direction_count")
+        if not 1 <= T <= 2 * D:
+            raise Reject("R33", "V1 triangle_count")
+        if len(vb) != 8 + 8 * D + 6 * T:
+            raise Reject("R33", "V1 raw_length")
+        dirs = []
+        for i in range(D):
+            x, y, z, res = struct.unpack_from("<3hH", vb, 8 + 8 * i)
+            if abs(x * x + y * y + z * z - (1 << 28)) > 1 << 18:
+                raise Reject("R33", "V2 direction %d not unit" % i)
+            if res:
+                raise Reject("R33", "VDIR reserved direction %d" % i, "PTLF_E_RESERVED")
+            dirs.append((x, y, z))
+        vt = []
+        for i in range(T):
+            t = struct.unpack_from("<3H", vb, 8 + 8 * D + 6 * i)
+            if max(t) >= D or len(set(t)) != 3:
+                raise Reject("R33", "V3 triangle %d" % i)
+            if det3(dirs[t[0]], dirs[t[1]], dirs[t[2]]) <= 0:
+                raise Reject("R33", "V4 triangle %d not counter-clockwise" % i)
+            vt.append(t)
+        vdir = dict(dirs=dirs, tris=vt)
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if e["camera"] == GLOBAL:
+            continue
+        c = cams[e["camera"]]
+        if tb == b"LUMQ" and e["raw_length"] != k * c["width"] * c["height"]:
+            raise Reject("R26", "LUMQ length")
+        if tb == b"VISB" and e["raw_length"] != D * ((c["width"] + 7) // 8) * c["height"]:
+            raise Reject("R26", "VISB length")
+    return dict(basis=basis, k=k, horizon=hor, visibility=vis), quan, vdir
 
 
 def _chunk(ctx, e):
@@ -979,11 +1132,11 @@ def verify_all(ctx):
         chunk_r29(ctx, e)
 
 
-def check_file(data):
+def check_file(data, p3=True):
     """open, decode every per-camera chunk, verify: returns a dict describing
     the decoded file, or raises Reject (the first of the three stages to
     fail)"""
-    ctx = open_file(data)
+    ctx = open_file(data, p3)
     ctx["planes"] = decode_all(ctx)
     verify_all(ctx)
     return ctx
@@ -1114,6 +1267,187 @@ def relight_float(cam, planes, flags, tau, L):
         for c in range(3):
             out.append(min(255, max(0, int(math.floor(Y * ch[c * npx + p] + 0.5)))))
     return out
+
+
+# ---------------------------------------------------------------------------
+# relight of a profile 3 camera (spec 1.1 section 15.5), integer and float64
+# ---------------------------------------------------------------------------
+
+def p3_monomials(l):
+    lx, ly, lz = l
+    m = [16384, lx, ly, lz, rshr(lx * ly, 14), rshr(ly * lz, 14), rshr(lz * lx, 14),
+         rshr(lx * lx - ly * ly, 14), rshr(3 * lz * lz - (1 << 28), 15)]
+    for v in (lx * ly, ly * lz, lz * lx, lx * lx - ly * ly, 3 * lz * lz - (1 << 28)):
+        assert -(1 << 31) <= v < 1 << 31
+    assert all(abs(v) <= 16384 for v in m)
+    return m
+
+
+def p3_visibility_triangle(vdir, l):
+    """the first VDIR triangle with d0, d1, d2 >= 0 and its floor weights,
+    or None when no triangle holds the light"""
+    for t in vdir["tris"]:
+        a, b, c = (vdir["dirs"][e] for e in t)
+        d = (det3(l, b, c), det3(a, l, c), det3(a, b, l))
+        assert all(abs(v) < 1 << 45 for v in d)
+        if min(d) >= 0:
+            S = sum(d)
+            assert S > 0
+            w0 = 16384 * d[0] // S
+            w1 = 16384 * d[1] // S
+            assert 16384 * d[0] < 1 << 59
+            w = (w0, w1, 16384 - w0 - w1)
+            assert all(0 <= v <= 16384 for v in w)
+            return dict(tri=t, d=d, omega=w)
+    return None
+
+
+def p3_setup(quan_cam, vdir, L):
+    """the per-camera and per-light part of section 15.5"""
+    l, _ = norm_light(L)
+    m = p3_monomials(l)
+    W = [rshr(s * mj, 14) for (s, _), mj in zip(quan_cam, m)]
+    assert all(abs(w) <= s for w, (s, _) in zip(W, quan_cam))
+    vt = p3_visibility_triangle(vdir, l) if vdir is not None else None
+    return dict(l=l, m=m, W=W, vt=vt)
+
+
+def oct_decode(cu, cv):
+    U, V = 2 * cu - 255, 2 * cv - 255
+    if abs(U) + abs(V) <= 255:
+        return (U, V, 255 - abs(U) - abs(V))
+    sg = lambda x: 1 if x > 0 else -1      # U, V' are odd: never 0
+    return (sg(U) * (255 - abs(V)), sg(V) * (255 - abs(U)), 255 - abs(U) - abs(V))
+
+
+def p3_pixel(st, quan_cam, codes, hn, bits, chroma, stats=None):
+    """one pixel of section 15.5: codes the k LUMQ codes, hn (cu, cv) or None,
+    bits a function e -> VISB bit (or None), chroma (R, G, B)"""
+    L = sum(w * (c - b) for w, c, (_, b) in zip(st["W"], codes, quan_cam))
+    assert abs(L) < 1 << 31
+    Y = min(max(0, rshr(L, 10)), 1 << 17)
+    r = dict(L=L, Y=Y, H=1, h=None, n=None, V=16384)
+    if hn is not None:
+        n = oct_decode(*hn)
+        h = n[0] * st["l"][0] + n[1] * st["l"][1] + n[2] * st["l"][2]
+        assert abs(h) < 1 << 24
+        r.update(n=n, h=h, H=1 if h > 0 else 0)
+    if bits is not None and st["vt"] is not None:
+        r["V"] = sum(w * bits(e) for w, e in zip(st["vt"]["omega"], st["vt"]["tri"]))
+    assert 0 <= r["V"] <= 16384 and Y * r["V"] <= 1 << 31
+    Yp = rshr(Y * r["V"], 14) if r["H"] else 0
+    r["Yp"] = Yp
+    r["rgb"] = tuple(min(255, rshr(Yp * c, 14)) for c in chroma)
+    if stats is not None:
+        if rshr(L, 10) > 1 << 17:
+            stats["clamp_high"] += 1
+        if L < 0:
+            stats["clamp_low"] += 1
+        if r["h"] == 0 and Y > 0:
+            stats["h_zero"] += 1
+        if st["vt"] is not None and bits is not None and 0 < r["V"] < 16384:
+            stats["v_partial"] += 1
+    return r
+
+
+def visb_bit(plane, w, h, i, j):
+    R = (w + 7) // 8
+    return lambda e: (plane[e * R * h + j * R + i // 8] >> (i % 8)) & 1
+
+
+def p3_pixel_inputs(model, planes, w, h, p, k):
+    n = w * h
+    i, j = p % w, p // w
+    codes = [planes[b"LUMQ"][q * n + p] for q in range(k)]
+    hn = (planes[b"HNRM"][p], planes[b"HNRM"][n + p]) if model["horizon"] else None
+    bits = visb_bit(planes[b"VISB"], w, h, i, j) if model["visibility"] else None
+    chroma = [planes[b"CHRM"][c * n + p] for c in range(3)]
+    return codes, hn, bits, chroma
+
+
+def relight_p3_int(cam, planes, model, quan_cam, vdir, L, stats=None):
+    st = p3_setup(quan_cam, vdir if model["visibility"] else None, L)
+    w, h = cam["width"], cam["height"]
+    out = bytearray(3 * w * h)
+    for p in range(w * h):
+        r = p3_pixel(st, quan_cam, *p3_pixel_inputs(model, planes, w, h, p, model["k"]), stats=stats)
+        out[3 * p:3 * p + 3] = bytes(r["rgb"])
+    return bytes(out)
+
+
+def relight_p3_float(cam, planes, model, quan_cam, vdir, L):
+    """float64 evaluation of the same mathematics: the light divided by its
+    true length, the exact basis 1, x, y, z, xy, yz, zx, x^2-y^2,
+    (3z^2-1)/2, a_j = s_j (c_j - b_j) / 2^24, Y clamped to [0, 8],
+    barycentric weights from float determinants, out = clamp(round(Y V c)).
+    Two decisions are taken from the integer side so that both take the same
+    branch (as the hemisphere branch of section 9): the horizon test H (its
+    sign on the integer normal and light, also when h = 0 exactly) and which
+    VDIR triangle holds the light."""
+    st = p3_setup(quan_cam, vdir if model["visibility"] else None, L)
+    ln = math.sqrt(sum(float(v) * float(v) for v in L))
+    x, y, z = (v / ln for v in L)
+    f = [1.0, x, y, z, x * y, y * z, z * x, x * x - y * y, (3 * z * z - 1) / 2]
+    wts = None
+    if st["vt"] is not None:
+        a, b, c = ([q / 16384.0 for q in vdir["dirs"][e]] for e in st["vt"]["tri"])
+        lf = (x, y, z)
+        d = (det3(lf, b, c), det3(a, lf, c), det3(a, b, lf))
+        wts = [max(0.0, v) / sum(max(0.0, u) for u in d) for v in d]
+    w, h = cam["width"], cam["height"]
+    out = []
+    for p in range(w * h):
+        codes, hn, bits, chroma = p3_pixel_inputs(model, planes, w, h, p, model["k"])
+        Ls = sum(s * (cj - bj) / 2.0 ** 24 * fj for (s, bj), cj, fj in zip(quan_cam, codes, f))
+        Y = min(8.0, max(0.0, Ls))
+        H = 1
+        if hn is not None:
+            n = oct_decode(*hn)
+            H = 1 if n[0] * st["l"][0] + n[1] * st["l"][1] + n[2] * st["l"][2] > 0 else 0
+        V = 1.0
+        if wts is not None and bits is not None:
+            V = sum(wt * bits(e) for wt, e in zip(wts, st["vt"]["tri"]))
+        for cc in chroma:
+            out.append(min(255, max(0, int(math.floor(Y * V * H * cc + 0.5)))))
+    return out
+
+
+# spec section 15.6, the worked example, number for number
+EX_LIGHT = (20000, 10000, 50000)
+EX_QUAN = list(zip([40000, 30000, 30000, 40000, 20000, 20000, 20000, 20000, 30000],
+                   [10, 128, 128, 100, 128, 128, 128, 128, 128]))
+EX_CODES = [200, 150, 140, 180, 130, 120, 135, 126, 160]
+EX_CHROMA = (200, 180, 160)
+EX_BITS = {0: 1, 1: 0, 2: 1}
+OCTA_DIRS = [(16384, 0, 0), (0, 16384, 0), (0, 0, 16384), (-16384, 0, 0), (0, -16384, 0), (0, 0, -16384)]
+OCTA_TRIS = [(0, 1, 2), (1, 3, 2), (3, 4, 2), (4, 0, 2), (1, 0, 5), (3, 1, 5), (4, 3, 5), (0, 4, 5)]
+
+
+def worked_example():
+    """reproduce spec section 15.6 and assert every number it gives"""
+    vdir = dict(dirs=OCTA_DIRS, tris=OCTA_TRIS)
+    for t in OCTA_TRIS:
+        assert det3(*(OCTA_DIRS[e] for e in t)) > 0          # V4
+    for s, b in EX_QUAN:
+        assert s * (255 + abs(b)) <= 1 << 27                  # Q1
+    assert 40000 * 265 <= 1 << 27
+    st = p3_setup(EX_QUAN, vdir, EX_LIGHT)
+    assert st["l"] == (5983, 2991, 14956), st["l"]
+    assert st["m"] == [16384, 5983, 2991, 14956, 1092, 2730, 5462, 1639, 12287], st["m"]
+    assert st["W"] == [40000, 10955, 5477, 36514, 1333, 3333, 6667, 2001, 22498], st["W"]
+    assert st["vt"]["tri"] == (0, 1, 2)
+    assert st["vt"]["d"] == (5983 << 28, 2991 << 28, 14956 << 28)
+    assert st["vt"]["omega"] == (4096, 2047, 10241), st["vt"]["omega"]
+    r = p3_pixel(st, EX_QUAN, EX_CODES, (200, 150), lambda e: EX_BITS[e], EX_CHROMA)
+    assert r["L"] == 11566459 and r["Y"] == 11295, r
+    assert oct_decode(200, 150) == (145, 45, 65) and r["h"] == 1974270 and r["H"] == 1
+    assert r["V"] == 14337 and r["Yp"] == 9884 and r["rgb"] == (121, 109, 97), r
+    r2 = p3_pixel(st, EX_QUAN, EX_CODES, (20, 10), lambda e: EX_BITS[e], EX_CHROMA)
+    assert r2["n"] == (-20, -40, -195) and r2["h"] == -3155720 and r2["rgb"] == (0, 0, 0), r2
+    modl = bytes([1, 9, 1, 1]) + bytes(12)
+    assert modl.hex(" ") == "01 09 01 01 00 00 00 00 00 00 00 00 00 00 00 00"
+    assert struct.pack("<IhH", 40000, 10, 0).hex(" ") == "40 9c 00 00 0a 00 00 00"
+    return True
 
 
 MAXDIFF = [0]
@@ -1686,6 +2020,241 @@ def v_zstd_compressed_not_smaller():
                "1497, then a raw block of 3, content checksum")
 
 
+# ---------------------------------------------------------------------------
+# profile 3 (spec 1.1 section 15) content
+# ---------------------------------------------------------------------------
+
+def oct_encode(n):
+    """the writer's octahedral mapping of section 15.5 (informative), with
+    sgn(0) = +1 and halves rounded up (reading Q37: with sgn(0) = 0 a normal
+    with n_z < 0 and n_x or n_y = 0 would fold onto the wrong cell)"""
+    a = abs(n[0]) + abs(n[1]) + abs(n[2])
+    px, py = n[0] / a, n[1] / a
+    if n[2] < 0:
+        sg = lambda v: 1.0 if v >= 0 else -1.0
+        px, py = (1 - abs(py)) * sg(px), (1 - abs(px)) * sg(py)
+    return tuple(min(255, max(0, int(math.floor((255 * q + 255) / 2 + 0.5)))) for q in (px, py))
+
+
+# Q1 at its bounds: s (255 + |b|) = 2^27 or just below, bias -32768 / 32767, scale 1 and 2
+EXTREME_Q = list(zip([524288, 4064, 262144, 526344, 1, 524288, 262144, 4064, 2],
+                     [-1, -32768, 257, 0, 32767, 1, -257, 32767, -32768]))
+assert all(s * (255 + abs(b)) <= 1 << 27 for s, b in EXTREME_Q)
+# HNRM codes on and next to the edges and the inner diamond |U| + |V'| = 255
+# of the octahedral map
+EDGE_CODES = [(0, 0), (255, 255), (0, 255), (255, 0), (0, 128), (128, 0), (255, 128), (128, 255),
+              (0, 127), (127, 0), (255, 127), (127, 255), (191, 191), (192, 191), (191, 192),
+              (192, 192), (64, 64), (63, 64), (64, 63), (63, 63), (128, 128), (127, 127), (1, 254),
+              (254, 1)]
+H0_LIGHTS = [(1, 0, 1), (65536, 0, 1), (3, 4, 12), (-40000, 30000, 20000), EX_LIGHT, (0, 3, -4),
+             (1000000, -2000000, 500000)]
+# lights on the octahedron's vertices (-z, +y), edges (z = 0, x = 0, y = 0 planes) and inside
+OCTA_LIGHTS = [EX_LIGHT, (1, 0, 1), (0, 3, -4), (1, 2, 0), (-5, 0, 2), (0, 0, -1), (0, 1, 0),
+               (-1, -1, -1), (2, -1, -3)]
+
+
+_H0 = {}
+
+
+def h_zero_code(l):
+    """an HNRM code whose decoded normal n has n . l = 0 exactly (None if none)"""
+    if l not in _H0:
+        found = [(cu, cv) for cu in range(256) for cv in range(256)
+                 if sum(a * b for a, b in zip(oct_decode(cu, cv), l)) == 0]
+        _H0[l] = found[len(found) // 2] if found else None
+    return _H0[l]
+
+
+def icosa_dirs():
+    g = (1 + math.sqrt(5)) / 2
+    base = [(0, 1, g), (0, -1, g), (0, 1, -g), (0, -1, -g), (1, g, 0), (-1, g, 0), (1, -g, 0),
+            (-1, -g, 0), (g, 0, 1), (-g, 0, 1), (g, 0, -1), (-g, 0, -1)]
+    pts = [fnorm([float(v) for v in matvec(ROT, [Fraction(x).limit_denominator(10 ** 9) for x in b])])
+           for b in base]
+    faces = []
+    n = len(pts)
+    d2 = lambda a, b: sum((a[i] - b[i]) ** 2 for i in range(3))
+    e2 = min(d2(pts[0], pts[j]) for j in range(1, n))
+    close = lambda a, b: abs(d2(pts[a], pts[b]) - e2) < 1e-6
+    for i in range(n):
+        for j in range(i + 1, n):
+            for k in range(j + 1, n):
+                if close(i, j) and close(j, k) and close(i, k):
+                    faces.append((i, j, k))
+    assert len(faces) == 20
+    return pts, faces
+
+
+def p3_model(shape, sizes, seed, horizon, visibility, vdir=None, extents=None, cams_cf=None,
+             extreme_q=(), example_cam=None, plant_cam=0, unused_bits_cams=(), cf=(0, 0)):
+    """a LIGHT_FIELD_MODEL file: the geometry, depth and CHRM of lf_model
+    (HAS_DEPTH, tau 0, lights use 1); LUMQ codes around their biases, HNRM from
+    the object sphere's normal by the writer's octahedral mapping, VISB bits
+    from the normal against each VDIR direction (some flipped)"""
+    m = lf_model(shape, sizes, seed, flags=HAS_DEPTH, tau=0, extents=extents, cf=cf,
+                 lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1), (0, -11585, 11585, 1),
+                         (-9459, 9459, 9459, 1)])
+    rng = XorShift32(seed ^ 0x5A5A5A5A)
+    m.update(profile=LIGHT_FIELD_MODEL, vmin=1, modl=[1, 9, horizon, visibility] + [0] * 12)
+    m["quan"] = []
+    if visibility:
+        m["vdir"] = dict(dirs=[list(d) + [0] for d in vdir["dirs"]], tris=list(vdir["tris"]))
+    D = len(vdir["dirs"]) if visibility else 0
+    for ci, c in enumerate(m["cams"]):
+        w, h = c["width"], c["height"]
+        n = w * h
+        c["fs"], c["fb"] = [0] * 6, [0] * 6
+        if ci in extreme_q:
+            q = list(EXTREME_Q)
+        elif ci == example_cam:
+            q = list(EX_QUAN)
+        else:
+            q = []
+            for j in range(9):
+                b = rng.range(10, 40) if j == 0 else rng.range(100, 150)
+                q.append((rng.range(15000, 60000), b))
+        m["quan"] += [[s_, b_, 0] for s_, b_ in q]
+        # camera-frame sphere centre and pixel rays, for normals
+        C = [v / 65536.0 for v in c["pos"]]
+        X, Yv, Z = ([v / Q30 for v in c[a]] for a in ("ax", "ay", "az"))
+        ctr = [-fdot(C, X), -fdot(C, Yv), -fdot(C, Z)]
+        e = c["extent"] / 65536.0
+        lumq, hn, chrm = bytearray(9 * n), bytearray(2 * n), bytearray(c["planes"][b"CHRM"])
+        R = (w + 7) // 8
+        visb = bytearray(D * R * h)
+        obj = []
+        for p in range(n):
+            if c["bgmask"][p]:
+                continue
+            obj.append(p)
+            i, j = p % w, p // w
+            u, v = e * (2 * (i + 0.5) / w - 1), e * (1 - 2 * (j + 0.5) / h)
+            r2 = u * u + v * v
+            d = [2 * u / (1 + r2), 2 * v / (1 + r2), -(1 - r2) / (1 + r2)]
+            b_ = fdot(ctr, d)
+            disc = b_ * b_ - (fdot(ctr, ctr) - OBJ_R * OBJ_R)
+            t = b_ - math.sqrt(max(0.0, disc))
+            nrm = fnorm([t * d[k] - ctr[k] for k in range(3)])
+            for q_ in range(9):
+                bq = q[q_][1]
+                if ci in extreme_q:
+                    lumq[q_ * n + p] = rng.byte()
+                else:
+                    off = rng.range(20, 110) if q_ == 0 else rng.range(-70, 70)
+                    lumq[q_ * n + p] = min(255, max(0, bq + off))
+            cu, cv = oct_encode(nrm)
+            hn[p], hn[n + p] = cu, cv
+            for dd in range(D):
+                dv = [x / 16384.0 for x in vdir["dirs"][dd]]
+                bit = 1 if fdot(nrm, dv) > -0.3 else 0
+                if rng.range(0, 7) == 0:
+                    bit ^= 1
+                visb[dd * R * h + j * R + i // 8] |= bit << (i % 8)
+        if ci in unused_bits_cams:
+            # bits of columns i >= width: unused (written 0, ignored); set here (reading Q36)
+            for dd in range(D):
+                for j in range(h):
+                    for i in range(w, 8 * R):
+                        visb[dd * R * h + j * R + i // 8] |= 1 << (i % 8)
+        if ci == plant_cam:
+            k = 0
+
+            def plant(codes, hnc, bits=None, rgb=None):
+                nonlocal k
+                p = obj[k]
+                k += 1
+                i, j = p % w, p // w
+                for q_ in range(9):
+                    lumq[q_ * n + p] = codes[q_]
+                hn[p], hn[n + p] = hnc
+                if rgb:
+                    for cc in range(3):
+                        chrm[cc * n + p] = rgb[cc]
+                for dd, bit in (bits or {}).items():
+                    byte = dd * R * h + j * R + i // 8
+                    visb[byte] = (visb[byte] & ~(1 << (i % 8))) | (bit << (i % 8))
+                return p
+            if ci == example_cam:
+                m["example_pixels"] = (plant(EX_CODES, (200, 150), EX_BITS, EX_CHROMA),
+                                       plant(EX_CODES, (20, 10), EX_BITS, EX_CHROMA))
+            lit = [min(255, q[0][1] + 100)] + [min(255, max(0, b_)) for _, b_ in q[1:]]
+            for code in (EDGE_CODES if horizon else ()):
+                plant(lit, code)
+            for L in (H0_LIGHTS if horizon else ()):
+                code = h_zero_code(norm_light(L)[0])
+                if code is not None:
+                    plant(lit, code)
+        c["planes"] = {b"CHRM": bytes(chrm), b"DPTH": c["planes"][b"DPTH"], b"LUMQ": bytes(lumq)}
+        if horizon:
+            c["planes"][b"HNRM"] = bytes(hn)
+        if visibility:
+            c["planes"][b"VISB"] = bytes(visb)
+        if cams_cf and ci in cams_cf:
+            c["cf"] = cams_cf[ci]
+    return m
+
+
+def v_p3_horizon():
+    m = p3_model(tetrahedron, [(16, 12), (8, 6), (12, 8), (10, 7)], 0x4001, horizon=1, visibility=0,
+                 extents=[65536, 45000, 30000, 52000], extreme_q=(1,),
+                 cams_cf={0: {b"LUMQ": (1, 1), b"HNRM": (1, 1), b"CHRM": (1, 1), b"DPTH": (1, 1)},
+                          2: {b"LUMQ": (0, 1), b"HNRM": (0, 0), b"CHRM": (1, 0), b"DPTH": (0, 1)},
+                          3: {b"LUMQ": (1, 0), b"HNRM": (1, 0), b"CHRM": (1, 0), b"DPTH": (1, 0)}})
+    m["full_cams"] = (0, 1)
+    return m, ("READING-DEPENDENT (Q35: ROW_DELTA LUMQ/HNRM read with 1-byte samples). "
+               "LIGHT_FIELD_MODEL (profile 3, version 1.1) QUAD9 with horizon OCT8, no visibility: "
+               "tetrahedron 4 cams 16x12/8x6/12x8/10x7; camera 0 ZSTD/ROW_DELTA planes, HNRM codes on the "
+               "octahedral map's edges and codes with n.l = 0 exactly for 7 lights; camera 1 RAW with QUAN "
+               "at the Q1 bounds (Y clamped at 0 and 8); camera 2 RAW/ROW_DELTA LUMQ; camera 3 ZSTD/NONE")
+
+
+def v_p3_visibility():
+    m = p3_model(triangle_ring, [(16, 12), (9, 6), (12, 8)], 0x4002, horizon=1, visibility=1,
+                 vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[65536, 40000, 58000],
+                 extreme_q=(2,), example_cam=0,
+                 cams_cf={1: {b"LUMQ": (1, 1), b"HNRM": (1, 0), b"VISB": (1, 0), b"CHRM": (1, 1)},
+                          2: {b"LUMQ": (0, 1), b"VISB": (1, 0)}})
+    m["full_cams"] = (0, 2)
+    m["extra_lights"] = OCTA_LIGHTS
+    return m, ("READING-DEPENDENT (Q35: ROW_DELTA LUMQ read with 1-byte samples). "
+               "profile 3 QUAD9 with horizon and visibility BITS: ring of 3 cams 16x12/9x6/12x8, VDIR the "
+               "octahedron of spec section 15.6 (6 axis directions, 8 triangles); camera 0 RAW with the "
+               "worked example of section 15.6 (QUAN, pixel codes, bits) giving RGB (121,109,97) and "
+               "(0,0,0), octahedral edge codes, n.l = 0 codes; lights on VDIR vertices and edges; "
+               "camera 1 ZSTD/ROW_DELTA LUMQ, ZSTD VISB (9 columns: R = 2); camera 2 QUAN at the Q1 bounds")
+
+
+def v_p3_visibility_only():
+    pts, faces = icosa_dirs()
+    dirs = [q14(p) for p in pts]
+    # a direction near the V2 tolerance (|v|^2 - 2^28 close to 2^18)
+    dirs[3] = [int(round(v * (1 + 0.9 / 2048))) for v in dirs[3]]
+    assert (1 << 17) < sum(v * v for v in dirs[3]) - (1 << 28) <= 1 << 18
+    for d in dirs:
+        assert abs(sum(v * v for v in d) - (1 << 28)) <= 1 << 18
+    # only the faces above the camera-frame equator: lights below have no triangle
+    tris = []
+    for f in faces:
+        if sum(pts[e][2] for e in f) > 0:
+            tris.append(f if det3(*(dirs[e] for e in f)) > 0 else (f[0], f[2], f[1]))
+    assert 5 <= len(tris) < 20
+    m = p3_model(triangle_ring, [(8, 6), (11, 7), (8, 8)], 0x4003, horizon=0, visibility=1,
+                 vdir=dict(dirs=dirs, tris=tris), extents=[50000, 65536, 36000],
+                 unused_bits_cams=(1,),
+                 cams_cf={1: {b"LUMQ": (1, 1), b"VISB": (1, 0), b"CHRM": (1, 0), b"DPTH": (1, 1)},
+                          2: {b"VISB": (1, 0)}})
+    # lights exactly on a VDIR direction (where normalisation returns the direction itself)
+    vl = [tuple(d) for d in dirs if norm_light(tuple(d))[0] == tuple(d)]
+    assert len(vl) >= 3, vl
+    m["extra_lights"] = vl[:4] + [(0, 0, -1), (1, 1, -1)]
+    m["vertex_lights"] = vl[:4]
+    return m, ("READING-DEPENDENT (Q36: unused VISB bits set in camera 1; Q35: ROW_DELTA LUMQ). profile 3 QUAD9 with visibility, "
+               "no horizon: ring of 3 cams 8x6/11x7/8x8, VDIR the 12 directions of a rotated icosahedron "
+               "(one near the V2 tolerance) with only its %d faces above the equator (lights below: no "
+               "triangle, V = 16384); lights exactly on VDIR directions; camera 1 (11 columns) with its "
+               "unused VISB bits set to 1" % len(tris))
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -1702,6 +2271,9 @@ VALID = [
     ("v13_zstd_frame_variants", v_zstd_frames),
     ("v14_zstd_block_limits", v_zstd_block_limits),
     ("v15_zstd_compressed_not_smaller", v_zstd_compressed_not_smaller),
+    ("v16_p3_horizon", v_p3_horizon),
+    ("v17_p3_visibility", v_p3_visibility),
+    ("v18_p3_visibility_only", v_p3_visibility_only),
 ]
 
 
@@ -1738,6 +2310,11 @@ def expect_valid(name, m, data):
          "meta_count %d" % len(info["meta"])]
     for k, v in info["meta"]:
         L.append("meta %s %d %s" % (k.decode("ascii"), len(v), hx(crc32c(v))))
+    if info["profile"] == LIGHT_FIELD_MODEL:
+        md, vd = info["model"], info["vdir"]
+        L.insert(2, "status_without_profile3 PTLF_E_UNSUPPORTED")
+        L.append("model %d %d %d %d" % (md["basis"], md["k"], md["horizon"], md["visibility"]))
+        L.append("vdir %d %d" % ((len(vd["dirs"]), len(vd["tris"])) if vd else (0, 0)))
     for ci, c in enumerate(info["cams"]):
         L.append("camera %d width %d height %d projection %d extent_q16 %d" %
                  (ci, c["width"], c["height"], c["projection"], c["extent"]))
@@ -1747,6 +2324,8 @@ def expect_valid(name, m, data):
             raw = info["planes"][(e["camera"], tb)]
             L.append("plane %d %s raw_length %d crc %s" % (e["camera"], tb.decode(), len(raw),
                                                            hx(crc32c(raw))))
+    if info["profile"] == LIGHT_FIELD_MODEL:
+        return "\n".join(L + expect_p3_relights(name, m, info)) + "\n"
     lights = relight_lights(info["tau"], info["flags"])
     subset = relight_subset(info["tau"], info["flags"])
     # every light for camera 0 and the model's extra cameras (extreme scales);
@@ -1773,6 +2352,55 @@ def expect_valid(name, m, data):
         assert len(crcs) >= 3, (name, ci, "relights hardly differ")
     assert len(lit) == info["ncam"], (name, "some camera relights to all black")
     return "\n".join(L) + "\n"
+
+def expect_p3_relights(name, m, info):
+    """relight lines of a profile 3 vector (spec 1.1 section 15.5), checked
+    against the float64 evaluation, the worked example and the edge cases
+    the vector is meant to reach"""
+    model, vdir = info["model"], info["vdir"]
+    full_set = relight_lights(0, HAS_DEPTH) + [l for l in m.get("extra_lights", []) + [EX_LIGHT]
+                                                if l not in relight_lights(0, HAS_DEPTH)]
+    subset = relight_subset(0, HAS_DEPTH) + [EX_LIGHT]
+    full = set(m.get("full_cams", (0,)))
+    stats = dict(clamp_high=0, clamp_low=0, h_zero=0, v_partial=0)
+    L, lit, no_tri, vertex = [], set(), 0, 0
+    for ci, c in enumerate(info["cams"]):
+        planes = {t: info["planes"][(ci, t)] for t in KNOWN_C if (ci, t) in info["planes"]}
+        crcs, outs = set(), {}
+        for l in (full_set if ci in full else subset):
+            out = relight_p3_int(c, planes, model, info["quan"][ci], vdir, l, stats)
+            ref = relight_p3_float(c, planes, model, info["quan"][ci], vdir, l)
+            d = max(abs(a - b) for a, b in zip(out, ref))
+            MAXDIFF[0] = max(MAXDIFF[0], d)
+            assert d <= 2, (name, ci, l, d)
+            L.append("relight %d %d %d %d crc %s" % (ci, l[0], l[1], l[2], hx(crc32c(out))))
+            crcs.add(crc32c(out))
+            outs[l] = out
+            if any(out):
+                lit.add(ci)
+            if vdir is not None:
+                st = p3_setup(info["quan"][ci], vdir, l)
+                no_tri += st["vt"] is None
+                vertex += st["vt"] is not None and st["vt"]["d"].count(0) == 2
+            if l == EX_LIGHT and "example_pixels" in m and ci == 0:
+                p0, p1 = m["example_pixels"]
+                assert tuple(out[3 * p0:3 * p0 + 3]) == (121, 109, 97), (name, out[3 * p0:3 * p0 + 3])
+                assert tuple(out[3 * p1:3 * p1 + 3]) == (0, 0, 0)
+        for small, big in SCALE_PAIRS:
+            if small in outs:
+                assert outs[small] == outs[big], (name, ci, small)
+        assert len(crcs) >= 3, (name, ci, "relights hardly differ")
+    assert len(lit) == info["ncam"], (name, "some camera relights to all black")
+    if model["horizon"]:
+        assert stats["h_zero"] > 0, (name, stats)
+    if vdir is not None:
+        assert stats["v_partial"] > 0 and vertex > 0, (name, stats, vertex)
+    if m.get("vertex_lights"):
+        assert no_tri > 0, name
+    if any(r[:2] == list(EXTREME_Q[0]) for r in m["quan"]):
+        assert stats["clamp_high"] > 0 and stats["clamp_low"] > 0, (name, stats)
+    return L
+
 
 # ---------------------------------------------------------------------------
 # invalid vectors
@@ -1815,13 +2443,32 @@ def _P131():
     return big_ptm2d(0x3008)
 
 
+def _P3N():
+    # profile 3 without horizon and visibility: MODL 01 09 00 00
+    return p3_model(triangle_ring, [(3, 2)], 0x3011, horizon=0, visibility=0, extents=[40000],
+                    plant_cam=None)
+
+
+def _P3HV():
+    # profile 3 with horizon and visibility, VDIR the octahedron of section 15.6
+    return p3_model(triangle_ring, [(3, 2), (4, 2)], 0x3012, horizon=1, visibility=1,
+                    vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[40000, 30000], plant_cam=None)
+
+
+def _P3Z():
+    # as P3HV, every plane ZSTD
+    return p3_model(triangle_ring, [(3, 2), (4, 2)], 0x3013, horizon=1, visibility=1,
+                    vdir=dict(dirs=OCTA_DIRS, tris=OCTA_TRIS), extents=[40000, 30000], plant_cam=None,
+                    cf=(1, 0))
+
+
 _BASES = {}
 
 
 def base(name):
     if name not in _BASES:
         _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN, "P25": _P25,
-                        "P131": _P131}[name]()
+                        "P131": _P131, "P3N": _P3N, "P3HV": _P3HV, "P3Z": _P3Z}[name]()
     return copy.deepcopy(_BASES[name])
 
 
@@ -2070,6 +2717,109 @@ def meta_raw(entries, count=None):
     return out
 
 
+# the clause each profile 3 invalid vector is for (the checker's reason), as reviewed
+P3_WHY = {
+    'r04_p3_header_crc': 'header crc',
+    'r06_p3_has_back': 'LIGHT_FIELD_MODEL combination',
+    'r06_p3_no_depth': 'LIGHT_FIELD_MODEL combination',
+    'r06_p3_two_cameras': 'LIGHT_FIELD_MODEL combination',
+    'r06_profile_4': 'header field',
+    'r10_p3_index_crc': 'index crc',
+    'r11_p3_index_reserved': 'index reserved',
+    'r12_modl_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_quan_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_vdir_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_lumq_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_hnrm_in_lf': '1.1 type forbidden outside profile 3',
+    'r12_visb_in_ptm2d': '1.1 type forbidden outside profile 3',
+    'r12_p3_lumf': 'LUMF/LUMB forbidden in profile 3',
+    'r12_p3_lumb': 'LUMF/LUMB forbidden in profile 3',
+    'r12_p3_hnrm_not_named': 'HNRM forbidden: MODL does not name it',
+    'r12_p3_visb_not_named': 'VISB forbidden: MODL does not name it',
+    'r12_p3_vdir_not_named': 'VDIR forbidden: MODL does not name it',
+    'r12_p3_modl_horizon_0': 'HNRM forbidden: MODL does not name it',
+    'r12_p3_modl_in_camera_group': 'wrong group',
+    'r12_p3_lumq_global': 'wrong group',
+    'r13_p3_quan_before_modl': 'order',
+    'r13_p3_vdir_before_quan': 'order',
+    'r13_p3_modl_before_topo': 'order',
+    'r13_p3_lumq_before_dpth': 'order',
+    'r13_p3_visb_before_hnrm': 'order',
+    'r13_p3_ancillary_before_visb': 'order',
+    'r13_p3_duplicate_lumq': 'order',
+    'r14_visb_row_delta': 'VISB filter not NONE',
+    'r14_visb_zstd_row_delta': 'VISB filter not NONE',
+    'r14_modl_zstd': 'global chunk not RAW/NONE',
+    'r14_quan_row_delta': 'global chunk not RAW/NONE',
+    'r14_vdir_zstd': 'global chunk not RAW/NONE',
+    'r17_p3_missing_modl': "missing (4294967295, b'MODL')",
+    'r17_p3_missing_quan': "missing (4294967295, b'QUAN')",
+    'r17_p3_missing_vdir': "missing (4294967295, b'VDIR') (named by MODL)",
+    'r17_p3_missing_lumq': "missing (1, b'LUMQ')",
+    'r17_p3_missing_hnrm': "missing (2, b'HNRM') (named by MODL)",
+    'r17_p3_missing_visb': "missing (0, b'VISB') (named by MODL)",
+    'r17_p3_missing_dpth': "missing (0, b'DPTH')",
+    'r17_p3_missing_topo': "missing (4294967295, b'TOPO')",
+    'r17_p3_modl_horizon_1': "missing (0, b'HNRM') (named by MODL)",
+    'r19_modl_data': 'global crc',
+    'r19_quan_data': 'global crc',
+    'r19_vdir_data': 'global crc',
+    'r21_p3_planar': 'C1 projection',
+    'r21_p3_extent_0': 'C2 extent',
+    'r21_p3_near_equals_far': 'C4 depth range',
+    'r22_p3_front_scale': 'C6 front set in profile 3',
+    'r22_p3_front_bias': 'C6 front set in profile 3',
+    'r22_p3_back_scale': 'C6',
+    'r23_p3_tau_1': 'L1 tau',
+    'r23_p3_use_3': 'L3 use',
+    'r23_p3_use_2': 'L3 use',
+    'r26_p3_lumq_length': 'LUMQ length',
+    'r26_p3_hnrm_length': 'plane length',
+    'r26_p3_visb_length': 'VISB length',
+    'r31_modl_length_15': 'MODL raw_length',
+    'r31_modl_length_17': 'MODL raw_length',
+    'r31_basis_0': 'P1 basis',
+    'r31_basis_2': 'P1 basis',
+    'r31_basis_255': 'P1 basis',
+    'r31_coef_count_8': 'P2 coef_count',
+    'r31_coef_count_10': 'P2 coef_count',
+    'r31_horizon_2': 'P3 horizon',
+    'r31_visibility_2': 'P4 visibility',
+    'r31_visibility_255': 'P4 visibility',
+    'r31_reserved_byte_4': 'MODL reserved',
+    'r31_reserved_byte_15': 'MODL reserved',
+    'r31_order_basis_before_reserved': 'P1 basis',
+    'r32_quan_short': 'QUAN raw_length',
+    'r32_quan_long': 'QUAN raw_length',
+    'r32_scale_0': 'Q1 record 13',
+    'r32_scale_over_q1': 'Q1 record 0',
+    'r32_scale_over_q1_bias_min': 'Q1 record 26',
+    'r32_scale_over_q1_bias_0': 'Q1 record 8',
+    'r32_reserved': 'QUAN reserved record 20',
+    'r32_order_q1_before_reserved': 'Q1 record 5',
+    'r32_order_records_in_order': 'QUAN reserved record 3',
+    'r33_vdir_short': 'VDIR raw_length < 8',
+    'r33_d_3': 'V1 direction_count',
+    'r33_d_2563': 'V1 direction_count',
+    'r33_t_0': 'V1 triangle_count',
+    'r33_t_over_2d': 'V1 triangle_count',
+    'r33_length_extra_byte': 'V1 raw_length',
+    'r33_length_t_9': 'V1 raw_length',
+    'r33_direction_not_unit': 'V2 direction 3 not unit',
+    'r33_direction_reserved': 'VDIR reserved direction 5',
+    'r33_triangle_index_d': 'V3 triangle 4',
+    'r33_triangle_repeated': 'V3 triangle 2',
+    'r33_triangle_clockwise': 'V4 triangle 7 not counter-clockwise',
+    'r33_triangle_degenerate': 'V4 triangle 1 not counter-clockwise',
+    'r33_order_v2_before_reserved': 'V2 direction 2 not unit',
+    'r33_order_directions_before_triangles': 'VDIR reserved direction 5',
+    'r27_p3_lumq_data': 'chunk crc',
+    'r27_p3_visb_crc': 'chunk crc',
+    'r28_p3_hnrm_frame': 'frame does not end at stored_length',
+    'r29_p3_visb_decodes_short': 'blocks decode to a length other than raw_length',
+}
+
+
 def invalid_vectors():
     Z = bad_frame_mutations()
     V = []
@@ -2079,7 +2829,7 @@ def invalid_vectors():
         the vector is for); verify: the status verify gives when it differs
         from status (the two-fault ordering vectors of section 10)"""
         V.append(dict(name=name, rule=rule, status=status or STATUS[rule], desc=desc, mk=data,
-                      why=why, verify=verify))
+                      why=why or P3_WHY.get(name), verify=verify))
 
     add("r01_empty", "R1", "empty file", lambda: b"")
     add("r01_truncated_40", "R1", "valid PTM_2D cut to 40 bytes", lambda: B("P2")[:40])
@@ -2503,6 +3253,255 @@ def invalid_vectors():
         lambda: B("P2", post=patch(230, b"\x01")))
     add("r30_pad_between_chunks", "R30", "last padding byte before the LUMF chunk = 0x80",
         lambda: (lambda d: patch(next(e["offset"] for e in index_entries(d) if e["type"] == fourcc(b"LUMF")) - 1, b"\x80")(d))(B("P2")))
+
+    # ------------------------------------------------------------------
+    # version 1.1, profile 3 (LIGHT_FIELD_MODEL, spec section 15)
+    # ------------------------------------------------------------------
+    MODL_RAW = bytes([1, 9, 0, 0]) + bytes(12)
+    QUAN_RAW = b"".join(struct.pack("<IhH", 30000, 128, 0) for _ in range(9))
+    VDIR_RAW = struct.pack("<II", 6, 8) + b"".join(struct.pack("<3hH", *d, 0) for d in OCTA_DIRS) + \
+        b"".join(struct.pack("<3H", *t) for t in OCTA_TRIS)
+
+    def modl(i, v):
+        def fn(m):
+            m["modl"][i] = v
+        return fn
+
+    def quan(r, **f):
+        def fn(m):
+            q = m["quan"][r]
+            for key, v in f.items():
+                q[{"s": 0, "b": 1, "res": 2}[key]] = v
+        return fn
+
+    def vdir(**f):
+        def fn(m):
+            m["vdir"].update(f)
+        return fn
+
+    def vdir_dir(i, j, v):
+        def fn(m):
+            m["vdir"]["dirs"][i][j] = v
+        return fn
+
+    def vdir_tri(i, t):
+        def fn(m):
+            m["vdir"]["tris"][i] = t
+        return fn
+
+    def plane_len(t, ci, delta):
+        def fn(m):
+            c = m["cams"][ci]
+            raw = c["planes"][t]
+            c["planes"][t] = raw[:len(raw) + delta] if delta < 0 else raw + bytes(delta)
+        return fn
+
+    add("r04_p3_header_crc", "R4", "profile 3: header_crc with one bit flipped (a decoder without profile 3 "
+        "also reports PTLF_E_HEADER_CRC: R10a only after phase A)",
+        lambda: B("P3HV", post=lambda d: patch(60, bytes([d[60] ^ 0x01]))(d)))
+    add("r06_p3_has_back", "R6", "profile 3 with flags HAS_BACK|HAS_DEPTH (section 4: HAS_BACK clear)",
+        lambda: B("P3N", hdr=set_hdr(flags=3)))
+    add("r06_p3_no_depth", "R6", "profile 3 with flags 0 (section 4: HAS_DEPTH set)",
+        lambda: B("P3N", hdr=set_hdr(flags=0)))
+    add("r06_p3_two_cameras", "R6", "profile 3 with camera_count 2 (section 4: 3 ..= 16384)",
+        lambda: B("P3N", hdr=set_hdr(camera_count=2)))
+    add("r06_profile_4", "R6", "a profile 3 file whose profile reads 4 (not in {1,2,3})",
+        lambda: B("P3N", hdr=set_hdr(profile=4)))
+    add("r10_p3_index_crc", "R10", "profile 3: index_crc with one bit flipped (without profile 3 also "
+        "PTLF_E_INDEX_CRC: R10 before R10a)",
+        lambda: B("P3HV", post=seq(lambda d: patch(56, bytes([d[56] ^ 1]))(d), fix_header_crc)))
+    add("r11_p3_index_reserved", "R11", "profile 3: reserved u16 of the MODL index entry = 1 (a decoder "
+        "without profile 3: PTLF_E_UNSUPPORTED, R10a before phase B)",
+        lambda: B("P3HV", ents=ent_set(b"MODL", reserved=1)))
+    # R12: the 1.1 types outside profile 3
+    add("r12_modl_in_lf", "R12", "MODL (a valid 16-byte one) in a LIGHT_FIELD file (1.1 types are forbidden "
+        "in profiles 1 and 2)", lambda: B("LFN", ents=add_entry_after(b"TOPO", GLOBAL, anc(b"MODL", GLOBAL, MODL_RAW))))
+    add("r12_quan_in_ptm2d", "R12", "QUAN (9 legal records) in a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"LGHT", GLOBAL, anc(b"QUAN", GLOBAL, QUAN_RAW))))
+    add("r12_vdir_in_lf", "R12", "VDIR (the octahedron) in a LIGHT_FIELD file",
+        lambda: B("LFN", ents=add_entry_after(b"TOPO", GLOBAL, anc(b"VDIR", GLOBAL, VDIR_RAW))))
+    add("r12_lumq_in_ptm2d", "R12", "LUMQ (9 planes of 2x1) for camera 0 of a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"LUMQ", 0, bytes(18)))))
+    add("r12_hnrm_in_lf", "R12", "HNRM for camera 1 of a LIGHT_FIELD file",
+        lambda: B("LFN", ents=add_entry_after(b"DPTH", 1, anc(b"HNRM", 1, bytes([128]) * 4))))
+    add("r12_visb_in_ptm2d", "R12", "VISB for camera 0 of a PTM_2D file",
+        lambda: B("P2", ents=add_entry_after(b"CHRM", 0, anc(b"VISB", 0, bytes(6)))))
+    # R12 in profile 3
+    add("r12_p3_lumf", "R12", "profile 3 with a LUMF for camera 0 (forbidden in profile 3)",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"CHRM", 0), anc(b"LUMF", 0, bytes(36)))))
+    add("r12_p3_lumb", "R12", "profile 3 with a LUMB for camera 1 (forbidden by profile and by flags)",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"CHRM", 1), anc(b"LUMB", 1, bytes(36)))))
+    add("r12_p3_hnrm_not_named", "R12", "profile 3, MODL horizon 0, with an HNRM for camera 2 (section 4: "
+        "forbidden when MODL does not name it; status as read in Q31)",
+        lambda: B("P3N", ents=add_entry_after(b"LUMQ", 2, anc(b"HNRM", 2, bytes([128]) * 12))))
+    add("r12_p3_visb_not_named", "R12", "profile 3, MODL visibility 0, with a VISB for camera 0",
+        lambda: B("P3N", ents=add_entry_after(b"LUMQ", 0, anc(b"VISB", 0, bytes(12)))))
+    add("r12_p3_vdir_not_named", "R12", "profile 3, MODL visibility 0, with a (valid) VDIR",
+        lambda: B("P3N", ents=add_entry_after(b"QUAN", GLOBAL, anc(b"VDIR", GLOBAL, VDIR_RAW))))
+    add("r12_p3_modl_horizon_0", "R12", "MODL horizon changed 1 -> 0 in a file with HNRM planes (they are "
+        "no longer named)", lambda: B("P3HV", mut=modl(2, 0)))
+    add("r12_p3_modl_in_camera_group", "R12", "MODL with camera 0 (a global type in a camera group)",
+        lambda: B("P3N", ents=ent_set(b"MODL", camera=0)))
+    add("r12_p3_lumq_global", "R12", "camera 0's LUMQ with camera 0xFFFFFFFF (a plane type in the global group)",
+        lambda: B("P3N", ents=ent_set(b"LUMQ", 0, camera=GLOBAL)))
+    # R13
+    add("r13_p3_quan_before_modl", "R13", "QUAN and MODL swapped (global order ... META, MODL, QUAN, VDIR)",
+        lambda: B("P3HV", ents=swap_entries(b"MODL", GLOBAL, b"QUAN", GLOBAL)))
+    add("r13_p3_vdir_before_quan", "R13", "VDIR and QUAN swapped",
+        lambda: B("P3HV", ents=swap_entries(b"QUAN", GLOBAL, b"VDIR", GLOBAL)))
+    add("r13_p3_modl_before_topo", "R13", "MODL moved before TOPO",
+        lambda: B("P3N", ents=move_entry(b"MODL", GLOBAL, b"LGHT", GLOBAL)))
+    add("r13_p3_lumq_before_dpth", "R13", "camera 1's LUMQ and DPTH swapped (camera order ... DPTH, LUMQ, HNRM, VISB)",
+        lambda: B("P3HV", ents=swap_entries(b"DPTH", 1, b"LUMQ", 1)))
+    add("r13_p3_visb_before_hnrm", "R13", "camera 2's VISB and HNRM swapped",
+        lambda: B("P3HV", ents=swap_entries(b"HNRM", 2, b"VISB", 2)))
+    add("r13_p3_ancillary_before_visb", "R13", "camera 0 ancillary 'xtra' between HNRM and VISB",
+        lambda: B("P3HV", ents=add_entry_after(b"HNRM", 0, anc(b"xtra", 0))))
+    add("r13_p3_duplicate_lumq", "R13", "camera 1's LUMQ twice",
+        lambda: B("P3N", ents=lambda es: es.insert(find(es, b"LUMQ", 1), copy.deepcopy(es[find(es, b"LUMQ", 1)]))))
+    # R14
+    add("r14_visb_row_delta", "R14", "camera 1's VISB (RAW) with filter ROW_DELTA (section 15.4: filter MUST be NONE)",
+        lambda: B("P3HV", ents=ent_set(b"VISB", 1, filter=1)))
+    add("r14_visb_zstd_row_delta", "R14", "camera 0's VISB ZSTD with filter ROW_DELTA",
+        lambda: B("P3Z", mut=lambda m: m["cams"][0].update(cf={b"VISB": (1, 1)})))
+    add("r14_modl_zstd", "R14", "MODL stored as a (well-formed) zstd frame (X2)",
+        lambda: B("P3N", mut=lambda m: m.update(gcf={b"MODL": (1, 0)})))
+    add("r14_quan_row_delta", "R14", "QUAN with filter ROW_DELTA (X2)",
+        lambda: B("P3N", ents=ent_set(b"QUAN", filter=1)))
+    add("r14_vdir_zstd", "R14", "VDIR stored as a zstd frame (X2)",
+        lambda: B("P3HV", mut=lambda m: m.update(gcf={b"VDIR": (1, 0)})))
+    # R17
+    add("r17_p3_missing_modl", "R17", "profile 3 (no horizon, no visibility) without MODL",
+        lambda: B("P3N", ents=ent_del(b"MODL")))
+    add("r17_p3_missing_quan", "R17", "profile 3 without QUAN", lambda: B("P3HV", ents=ent_del(b"QUAN")))
+    add("r17_p3_missing_vdir", "R17", "profile 3, MODL visibility 1, without VDIR",
+        lambda: B("P3HV", ents=ent_del(b"VDIR")))
+    add("r17_p3_missing_lumq", "R17", "profile 3, camera 1 without LUMQ", lambda: B("P3HV", ents=ent_del(b"LUMQ", 1)))
+    add("r17_p3_missing_hnrm", "R17", "profile 3, MODL horizon 1, camera 2 without HNRM",
+        lambda: B("P3HV", ents=ent_del(b"HNRM", 2)))
+    add("r17_p3_missing_visb", "R17", "profile 3, MODL visibility 1, camera 0 without VISB",
+        lambda: B("P3HV", ents=ent_del(b"VISB", 0)))
+    add("r17_p3_missing_dpth", "R17", "profile 3, camera 0 without DPTH", lambda: B("P3N", ents=ent_del(b"DPTH", 0)))
+    add("r17_p3_missing_topo", "R17", "profile 3 without TOPO", lambda: B("P3N", ents=ent_del(b"TOPO")))
+    add("r17_p3_modl_horizon_1", "R17", "MODL horizon changed 0 -> 1 in a file without HNRM planes (now "
+        "required; status as read in Q31)", lambda: B("P3N", mut=modl(2, 1)))
+    # R19
+    add("r19_modl_data", "R19", "one MODL byte (coef_count) changed, its crc left",
+        lambda: B("P3N", post=flip_chunk_byte(b"MODL", GLOBAL, 1)))
+    add("r19_quan_data", "R19", "one QUAN byte changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"QUAN", GLOBAL, 100)))
+    add("r19_vdir_data", "R19", "one VDIR byte changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"VDIR", GLOBAL, 60)))
+    # R21, R22, R23 in profile 3
+    add("r21_p3_planar", "R21", "profile 3, camera 1 with projection PLANAR",
+        lambda: B("P3N", mut=cam_set(1, projection=0)))
+    add("r21_p3_extent_0", "R21", "profile 3, camera 2 extent_q16 0", lambda: B("P3N", mut=cam_set(2, extent=0)))
+    add("r21_p3_near_equals_far", "R21", "READING-DEPENDENT (Q32): profile 3, camera 1 depth_near = depth_far "
+        "(C4 names LIGHT_FIELD; read as applying to profile 3)",
+        lambda: B("P3N", mut=lambda m: m["cams"][1].update(near=m["cams"][1]["far"])))
+    add("r22_p3_front_scale", "R22", "profile 3, camera 0 front_scale_q24[0] = 1 (C6: reserved in profile 3)",
+        lambda: B("P3N", mut=lambda m: m["cams"][0]["fs"].__setitem__(0, 1)))
+    add("r22_p3_front_bias", "R22", "profile 3, camera 2 front_bias[5] = -1 (C6)",
+        lambda: B("P3N", mut=lambda m: m["cams"][2]["fb"].__setitem__(5, -1)))
+    add("r22_p3_back_scale", "R22", "profile 3, camera 1 back_scale_q24[2] = 1 (C6: HAS_BACK clear)",
+        lambda: B("P3N", mut=lambda m: m["cams"][1]["bs"].__setitem__(2, 1)))
+    add("r23_p3_tau_1", "R23", "READING-DEPENDENT (Q33): profile 3 with tau_q14 1 (section 15: 'tau_q14 is 0')",
+        lambda: B("P3N", mut=lambda m: m.update(tau=1)))
+    add("r23_p3_use_3", "R23", "profile 3, a light with use 3 (L3: bit 1 without HAS_BACK)",
+        lambda: B("P3N", mut=lambda m: m["lights"].__setitem__(1, m["lights"][1][:3] + (3,))))
+    add("r23_p3_use_2", "R23", "profile 3, a light with use 2",
+        lambda: B("P3N", mut=lambda m: m["lights"].__setitem__(2, m["lights"][2][:3] + (2,))))
+    # R26
+    add("r26_p3_lumq_length", "R26", "profile 3, camera 0 RAW LUMQ of 8*w*h bytes (k = 9)",
+        lambda: B("P3HV", mut=plane_len(b"LUMQ", 0, -6)))
+    add("r26_p3_hnrm_length", "R26", "profile 3, camera 1 RAW HNRM of 2*w*h - 1 bytes",
+        lambda: B("P3HV", mut=plane_len(b"HNRM", 1, -1)))
+    add("r26_p3_visb_length", "R26", "profile 3, camera 2 RAW VISB of D*ceil(w/8)*h + 1 bytes",
+        lambda: B("P3HV", mut=plane_len(b"VISB", 2, 1)))
+    # R31
+    add("r31_modl_length_15", "R31", "MODL of 15 bytes", lambda: B("P3N", mut=lambda m: m.update(modl_raw=MODL_RAW[:15])))
+    add("r31_modl_length_17", "R31", "MODL of 17 bytes (one more zero byte)",
+        lambda: B("P3N", mut=lambda m: m.update(modl_raw=MODL_RAW + b"\\0")))
+    add("r31_basis_0", "R31", "MODL basis 0 (the paper's pair: not a MODL basis, P1)", lambda: B("P3N", mut=modl(0, 0)))
+    add("r31_basis_2", "R31", "MODL basis 2 (kept for later bases, P1)", lambda: B("P3HV", mut=modl(0, 2)))
+    add("r31_basis_255", "R31", "MODL basis 255 (P1)", lambda: B("P3N", mut=modl(0, 255)))
+    add("r31_coef_count_8", "R31", "READING-DEPENDENT (Q34): MODL coef_count 8 (P2), LUMQ planes of 9*w*h",
+        lambda: B("P3N", mut=modl(1, 8)))
+    add("r31_coef_count_10", "R31", "READING-DEPENDENT (Q34): MODL coef_count 10 (P2)",
+        lambda: B("P3HV", mut=modl(1, 10)))
+    add("r31_horizon_2", "R31", "READING-DEPENDENT (Q31): MODL horizon 2 (P3) in a file with HNRM planes",
+        lambda: B("P3HV", mut=modl(2, 2)))
+    add("r31_visibility_2", "R31", "READING-DEPENDENT (Q31): MODL visibility 2 (P4) in a file without VDIR/VISB",
+        lambda: B("P3N", mut=modl(3, 2)))
+    add("r31_visibility_255", "R31", "READING-DEPENDENT (Q31): MODL visibility 255 (P4) in a file with VDIR/VISB",
+        lambda: B("P3HV", mut=modl(3, 255)))
+    add("r31_reserved_byte_4", "R31", "MODL reserved byte 4 = 1", lambda: B("P3N", mut=modl(4, 1)),
+        status="PTLF_E_RESERVED")
+    add("r31_reserved_byte_15", "R31", "MODL reserved byte 15 = 0x80", lambda: B("P3HV", mut=modl(15, 0x80)),
+        status="PTLF_E_RESERVED")
+    add("r31_order_basis_before_reserved", "R31", "TWO FAULTS (ordering, section 15.1: reserved bytes after "
+        "P1-P4): MODL basis 2 and reserved byte 9 = 1", lambda: B("P3N", mut=seq(modl(0, 2), modl(9, 1))),
+        why="P1")
+    # R32
+    add("r32_quan_short", "R32", "QUAN one record (8 bytes) short of 8*k*camera_count",
+        lambda: B("P3HV", mut=lambda m: m["quan"].pop()), status="PTLF_E_CHUNK_LENGTH")
+    add("r32_quan_long", "R32", "QUAN with one legal record more than 8*k*camera_count",
+        lambda: B("P3N", mut=lambda m: m["quan"].append([30000, 128, 0])), status="PTLF_E_CHUNK_LENGTH")
+    add("r32_scale_0", "R32", "QUAN record 13 (camera 1 coefficient 4) scale 0 (Q1)",
+        lambda: B("P3HV", mut=quan(13, s=0)))
+    add("r32_scale_over_q1", "R32", "QUAN record 0 scale 524289 with bias -1: 524289*256 > 2^27 (Q1)",
+        lambda: B("P3N", mut=quan(0, s=524289, b=-1)))
+    add("r32_scale_over_q1_bias_min", "R32", "QUAN record 26 (the last) scale 4065 with bias -32768 (Q1)",
+        lambda: B("P3N", mut=quan(26, s=4065, b=-32768)))
+    add("r32_scale_over_q1_bias_0", "R32", "QUAN record 8 scale 526345 with bias 0: 526345*255 > 2^27 (Q1)",
+        lambda: B("P3HV", mut=quan(8, s=526345, b=0)))
+    add("r32_reserved", "R32", "QUAN record 20 reserved u16 = 1", lambda: B("P3HV", mut=quan(20, res=1)),
+        status="PTLF_E_RESERVED")
+    add("r32_order_q1_before_reserved", "R32", "TWO FAULTS (ordering, section 15.2: a record's Q1 before its "
+        "reserved field): QUAN record 5 scale 0 and reserved 1", lambda: B("P3N", mut=quan(5, s=0, res=1)),
+        why="Q1")
+    add("r32_order_records_in_order", "R32", "TWO FAULTS (ordering, section 15.2: records in order): QUAN "
+        "record 3 reserved 1, record 4 scale 0", lambda: B("P3N", mut=seq(quan(3, res=1), quan(4, s=0))),
+        status="PTLF_E_RESERVED", why="reserved record 3")
+    # R33
+    add("r33_vdir_short", "R33", "VDIR of 4 bytes (raw_length < 8)",
+        lambda: B("P3HV", mut=lambda m: m.update(vdir_raw=VDIR_RAW[:4])))
+    add("r33_d_3", "R33", "READING-DEPENDENT (Q34): VDIR direction_count 3 (V1: 4 <= D)", lambda: B("P3HV", mut=vdir(D=3)))
+    add("r33_d_2563", "R33", "READING-DEPENDENT (Q34): VDIR direction_count 2563 (V1: D <= 2562, before the length)",
+        lambda: B("P3HV", mut=vdir(D=2563)))
+    add("r33_t_0", "R33", "VDIR triangle_count 0 (V1)", lambda: B("P3HV", mut=vdir(T=0)))
+    add("r33_t_over_2d", "R33", "VDIR triangle_count 13 > 2*D = 12 (V1, before the length)",
+        lambda: B("P3HV", mut=vdir(T=13)))
+    add("r33_length_extra_byte", "R33", "VDIR with one byte after its last triangle",
+        lambda: B("P3HV", mut=vdir(extra=b"\\0")))
+    add("r33_length_t_9", "R33", "VDIR triangle_count 9 with 8 triangles (raw_length != 8 + 8*D + 6*T)",
+        lambda: B("P3HV", mut=vdir(T=9)))
+    add("r33_direction_not_unit", "R33", "VDIR direction 3 = (-16392,0,0): |v|^2-2^28 = 262208 > 2^18 (V2)",
+        lambda: B("P3HV", mut=vdir_dir(3, 0, -16392)))
+    add("r33_direction_reserved", "R33", "VDIR direction 5 reserved u16 = 1", lambda: B("P3HV", mut=vdir_dir(5, 3, 1)),
+        status="PTLF_E_RESERVED")
+    add("r33_triangle_index_d", "R33", "VDIR triangle 4 = (1,0,6): 6 = D (V3)", lambda: B("P3HV", mut=vdir_tri(4, (1, 0, 6))))
+    add("r33_triangle_repeated", "R33", "VDIR triangle 2 = (3,3,2) (V3)", lambda: B("P3HV", mut=vdir_tri(2, (3, 3, 2))))
+    add("r33_triangle_clockwise", "R33", "VDIR triangle 7 = (0,5,4), clockwise: det < 0 (V4)",
+        lambda: B("P3HV", mut=vdir_tri(7, (0, 5, 4))))
+    add("r33_triangle_degenerate", "R33", "VDIR triangle 1 = (0,3,2): +x, -x, +z, det = 0 (V4)",
+        lambda: B("P3HV", mut=vdir_tri(1, (0, 3, 2))))
+    add("r33_order_v2_before_reserved", "R33", "TWO FAULTS (ordering, section 15.3: V2 then the reserved "
+        "field): VDIR direction 2 = (0,0,16392) with reserved 1",
+        lambda: B("P3HV", mut=seq(vdir_dir(2, 2, 16392), vdir_dir(2, 3, 1))), why="V2")
+    add("r33_order_directions_before_triangles", "R33", "TWO FAULTS (ordering, section 15.3: directions, "
+        "then triangles): VDIR triangle 0 = (0,1,9) (V3) and direction 5 reserved 1",
+        lambda: B("P3HV", mut=seq(vdir_tri(0, (0, 1, 9)), vdir_dir(5, 3, 1))), status="PTLF_E_RESERVED")
+    # phase D on the new planes
+    add("r27_p3_lumq_data", "R27", "one byte of camera 1's RAW LUMQ changed, its crc left",
+        lambda: B("P3HV", post=flip_chunk_byte(b"LUMQ", 1, 7)))
+    add("r27_p3_visb_crc", "R27", "camera 2's VISB index crc wrong (index_crc recomputed)",
+        lambda: B("P3HV", ents=lambda es: es[find(es, b"VISB", 2)].update(
+            crc=crc32c(es[find(es, b"VISB", 2)]["stored"]) ^ 4)))
+    add("r28_p3_hnrm_frame", "R28", "camera 0's ZSTD HNRM frame followed by 3 garbage bytes",
+        lambda: B("P3Z", mut=set_frame(b"HNRM", Z["trailing"])))
+    add("r29_p3_visb_decodes_short", "R29", "camera 1's ZSTD VISB frame with content size raw_length whose "
+        "blocks give raw_length-1 bytes", lambda: B("P3Z", mut=set_frame(b"VISB", short_frame, ci=1)))
     return V
 
 # ---------------------------------------------------------------------------
@@ -2541,6 +3540,17 @@ def generate(outdir):
         vs = verify_status(data)
         assert vs == (v["verify"] or status), (name, vs, v["verify"] or status)
         assert v["verify"] is None or (stage == "decode" and v["verify"] != status), name
+        # a 1.1 decoder without profile 3 (R10a): the status of phase A, else
+        # PTLF_E_UNSUPPORTED, on open
+        nf = None
+        if len(data) >= 24 and struct.unpack_from("<I", data, 20)[0] == LIGHT_FIELD_MODEL:
+            try:
+                check_file(data, p3=False)
+                raise AssertionError(name)
+            except Reject as r:
+                nf = r.status
+            want = status if rule in ["R%d" % i for i in range(1, 11)] else "PTLF_E_UNSUPPORTED"
+            assert nf == want, (name, nf, want)
         with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
@@ -2548,9 +3558,13 @@ def generate(outdir):
                     (name, desc, rule, status, stage))
             if v["verify"]:
                 f.write("verify_status %s\n" % v["verify"])
+            if nf and nf != status:     # as verify_status: only when it differs
+                f.write("status_without_profile3 %s\n" % nf)
         ex = "%s %s (%s)" % (rule, status, stage)
         if v["verify"]:
             ex += "; verify %s" % v["verify"]
+        if nf and nf != status:
+            ex += "; without profile 3 %s" % nf
         table.append(("invalid/" + name, ex, desc, len(data)))
     return table
 
@@ -2586,6 +3600,7 @@ def selftest():
 
 def main(argv):
     selftest()
+    assert worked_example()
     if "--check" in argv:
         tmp = tempfile.mkdtemp(prefix="ptlf-vectors-")
         try:

@@ -37,6 +37,14 @@ function runVector(p, dir, name, reader) {
   const bad = [];
   const sname = (s) => p.statusName(s);
   let s = reader ? p.openReader(bytes) : p.open(bytes);
+  // Profile 3 (spec 1.1 §15): the runtime does not open it yet
+  // (PTLF_OPENS_PROFILE_MODEL 0), so it must give what a decoder without
+  // the feature gives (R10a).
+  const noP3 = field(e, 'status_without_profile3');
+  if (noP3) {
+    const got = s === 0 ? 'accepted' : sname(s);
+    return got === noP3 ? [] : [`open without profile 3: ${got}, expected ${noP3}`];
+  }
   if (dir === 'invalid') {
     let stage = 'open';
     if (s === 0) { stage = 'decode'; s = p.x.web_decode_all(); }
