@@ -2,7 +2,9 @@
  * corruption_test.c - exhaustive damage to every valid conformance file:
  * every truncation length must give a defined failure (never success), and
  * every single-bit flip anywhere in the file must be caught by the full
- * check (open, verify, decode every chunk). Built with ASan+UBSan by
+ * check (open, verify, decode every chunk). Files over 16 KiB are probed at
+ * every byte of their first 8 KiB and last 4 KiB and 4096 offsets between
+ * (probed()). Built with ASan+UBSan by
  * `make test`, so any read outside the buffer fails the run.
  *
  * usage: corruption_test DIR...   (directories of *.ptlf)
@@ -17,6 +19,21 @@
 
 static void *ws;
 static size_t ws_size;
+
+/* Which byte offsets of a file of len bytes to cut at and flip: every one
+ * for files up to 16 KiB (all the vectors but the block-limit ones); for
+ * larger files every byte of the first 8 KiB (header, index, the global
+ * chunks and the first planes) and of the last 4 KiB, and 4096 offsets
+ * spread over the rest. A full sweep of the 130 KiB vector is 1.1 million
+ * full checks that each CRC 130 KiB: hours under ASan. */
+static int probed(size_t i, size_t len)
+{
+    size_t stride;
+    if (len <= 16384 || i < 8192 || i + 4096 >= len)
+        return 1;
+    stride = (len - 12288) / 4096 + 1;
+    return (i - 8192) % stride == 0;
+}
 
 /* Open, verify, decode every chunk: the status of the first failure. */
 static ptlf_status full_check(const uint8_t *data, size_t size)
@@ -99,6 +116,8 @@ int main(int argc, char **argv)
             files++;
             for (i = 0; i < len; i++) { /* every truncation, exactly sized */
                 ptlf_status s;
+                if (!probed(i, len))
+                    continue;
                 copy = malloc(i ? i : 1);
                 memcpy(copy, data, i);
                 s = full_check(i ? copy : NULL, i);
@@ -113,6 +132,8 @@ int main(int argc, char **argv)
             copy = malloc(len);
             for (i = 0; i < 8 * len; i++) { /* every single-bit flip */
                 ptlf_status s;
+                if (!probed(i / 8, len))
+                    continue;
                 memcpy(copy, data, len);
                 copy[i / 8] ^= (uint8_t)(1u << (i % 8));
                 s = full_check(copy, len);
@@ -128,7 +149,7 @@ int main(int argc, char **argv)
         }
         closedir(dir);
     }
-    printf("corruption: %d files (%d skipped: need zstd), %lu truncations "
+    printf("corruption: %d files (%d skipped: not in this build: zstd or profile 3), %lu truncations "
            "and %lu bit flips\n",
            files, skipped, truncations, flips);
     printf("%lu passed, %lu failed\n", truncations + flips - failures, failures);
