@@ -142,3 +142,12 @@ bench-model-budget: $(B)/bench/model_budget
 	    $(B)/bench/model_budget $(MESHES)/demosthenes-low-res.drc --uv spherical $(MODEL_BUDGET_ARGS); \
 	    $(B)/bench/model_budget $(MESHES)/car.drc --flip-v $(MODEL_BUDGET_ARGS); \
 	else echo "bench-model-budget: $(MESHES) absent, bust and car skipped"; fi
+
+# Issue 18: the README's two full-size encodes as 4 Slurm array tasks plus
+# the merge, each against its one-run encode (cmp). About 45 minutes on a
+# 2-core machine; needs root (a one-node cluster of its own).
+.PHONY: bench-slurm
+bench-slurm: $(B)/ptlf
+	@sh tools/deps.sh slurm
+	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 642 --lights 42 --size 256
+	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 162 --lights 162 --size 512
