@@ -20,6 +20,9 @@ case ${1:-} in [0-9]*) parts=$1; shift ;; esac
 [ $# -ge 1 ] || { echo "usage: slurm_bench.sh [PARTS] ENCODE ARGS..." >&2; exit 2; }
 me=slurm_bench
 . "$repo/tests/slurm_cluster.sh"
+# a copy of the tool, so a rebuild during this long run does not change it
+cp "$ptlf" "$tmp/ptlf"
+ptlf=$tmp/ptlf
 export MESA_SHADER_CACHE_DISABLE=true
 # each task under /usr/bin/time, so its peak memory is known
 cat > "$tmp/timed_ptlf" <<W

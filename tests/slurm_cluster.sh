@@ -54,6 +54,9 @@ ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
 SelectType=select/cons_tres
+# cores only: without it memory is consumable too and a job asking for no
+# --mem gets the whole node, so array tasks would run one at a time
+SelectTypeParameters=CR_Core
 SlurmUser=root
 SlurmdUser=root
 ReturnToService=2
