@@ -12,115 +12,7 @@
 
 #include <jpeglib.h>
 
-static int read_png(const char *path, uint64_t max_pixels, rgb_image *img,
-                    char *err, size_t cap)
-{
-    png_image im;
-    memset(&im, 0, sizeof im);
-    im.version = PNG_IMAGE_VERSION;
-    if (!png_image_begin_read_from_file(&im, path)) {
-        snprintf(err, cap, "%s: %s", path, im.message);
-        return -1;
-    }
-    if ((uint64_t)im.width * im.height > max_pixels) {
-        snprintf(err, cap, "%s: %ux%u is too large", path, im.width,
-                 im.height);
-        png_image_free(&im);
-        return -1;
-    }
-    im.format = PNG_FORMAT_RGB;
-    img->width = im.width;
-    img->height = im.height;
-    img->rgb = malloc(PNG_IMAGE_SIZE(im));
-    if (!img->rgb) {
-        snprintf(err, cap, "%s: out of memory", path);
-        png_image_free(&im);
-        return -1;
-    }
-    if (!png_image_finish_read(&im, NULL, img->rgb, 0, NULL)) {
-        snprintf(err, cap, "%s: %s", path, im.message);
-        image_free(img);
-        png_image_free(&im);
-        return -1;
-    }
-    return 0;
-}
-
-typedef struct jerr {
-    struct jpeg_error_mgr mgr;
-    jmp_buf jump;
-} jerr;
-
-static void jpeg_fail(j_common_ptr ci) { longjmp(((jerr *)ci->err)->jump, 1); }
-
-static int read_jpeg(const char *path, FILE *f, uint64_t max_pixels,
-                     rgb_image *img, char *err, size_t cap)
-{
-    struct jpeg_decompress_struct ci;
-    jerr e;
-    char text[JMSG_LENGTH_MAX];
-    memset(&ci, 0, sizeof ci);
-    ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = jpeg_fail;
-    if (setjmp(e.jump)) {
-        (*ci.err->format_message)((j_common_ptr)&ci, text);
-        snprintf(err, cap, "%s: JPEG: %s", path, text);
-        jpeg_destroy_decompress(&ci);
-        image_free(img);
-        return -1;
-    }
-    jpeg_create_decompress(&ci);
-    jpeg_stdio_src(&ci, f);
-    jpeg_read_header(&ci, TRUE);
-    if ((uint64_t)ci.image_width * ci.image_height > max_pixels) {
-        snprintf(err, cap, "%s: %ux%u is too large", path, ci.image_width,
-                 ci.image_height);
-        jpeg_destroy_decompress(&ci);
-        return -1;
-    }
-    ci.out_color_space = JCS_RGB;
-    jpeg_start_decompress(&ci);
-    img->width = ci.output_width;
-    img->height = ci.output_height;
-    img->rgb = malloc((size_t)img->width * img->height * 3);
-    if (!img->rgb) {
-        snprintf(err, cap, "%s: out of memory", path);
-        jpeg_destroy_decompress(&ci);
-        return -1;
-    }
-    while (ci.output_scanline < ci.output_height) {
-        JSAMPROW row = img->rgb + (size_t)ci.output_scanline * img->width * 3;
-        jpeg_read_scanlines(&ci, &row, 1);
-    }
-    jpeg_finish_decompress(&ci);
-    jpeg_destroy_decompress(&ci);
-    return 0;
-}
-
-int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
-               char *err, size_t cap)
-{
-    unsigned char sig[8];
-    FILE *f = fopen(path, "rb");
-    int rc = -1;
-    memset(img, 0, sizeof *img);
-    if (!f) {
-        snprintf(err, cap, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
-    }
-    if (fread(sig, 1, sizeof sig, f) != sizeof sig) {
-        snprintf(err, cap, "%s: not a PNG or JPEG image (too short)", path);
-    } else if (!png_sig_cmp(sig, 0, sizeof sig)) {
-        rc = read_png(path, max_pixels, img, err, cap);
-    } else if (sig[0] == 0xFF && sig[1] == 0xD8) {
-        rewind(f);
-        rc = read_jpeg(path, f, max_pixels, img, err, cap);
-    } else {
-        snprintf(err, cap, "%s: not a PNG or JPEG image", path);
-    }
-    fclose(f);
-    return rc;
-}
+#define IMAGE_FILE_MAX (1ul << 30) /* bytes of one encoded image file */
 
 static int decode_png(const char *name, const uint8_t *data, size_t size,
                       uint64_t max_pixels, rgb_image *img, char *err,
@@ -169,17 +61,17 @@ static int decode_png(const char *name, const uint8_t *data, size_t size,
     return 0;
 }
 
-typedef struct jerr_warn {
+typedef struct jerr {
     struct jpeg_error_mgr mgr;
     jmp_buf jump;
     int warnings;
-} jerr_warn;
+} jerr;
 
-static void jpeg_fail2(j_common_ptr ci) { longjmp(((jerr_warn *)ci->err)->jump, 1); }
+static void jpeg_fail(j_common_ptr ci) { longjmp(((jerr *)ci->err)->jump, 1); }
 static void jpeg_warn(j_common_ptr ci, int level)
 {
     if (level < 0)
-        ((jerr_warn *)ci->err)->warnings++;
+        ((jerr *)ci->err)->warnings++;
 }
 
 static int decode_jpeg(const char *name, const uint8_t *data, size_t size,
@@ -187,12 +79,12 @@ static int decode_jpeg(const char *name, const uint8_t *data, size_t size,
                        size_t cap)
 {
     struct jpeg_decompress_struct ci;
-    jerr_warn e;
+    jerr e;
     char text[JMSG_LENGTH_MAX];
     memset(&ci, 0, sizeof ci);
     memset(&e, 0, sizeof e);
     ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = jpeg_fail2;
+    e.mgr.error_exit = jpeg_fail;
     e.mgr.emit_message = jpeg_warn;
     if (setjmp(e.jump)) {
         (*ci.err->format_message)((j_common_ptr)&ci, text);
@@ -246,6 +138,42 @@ int image_decode(const char *name, const uint8_t *data, size_t size,
         return decode_jpeg(name, data, size, max_pixels, img, err, cap);
     snprintf(err, cap, "%s: not a PNG or JPEG image", name);
     return -1;
+}
+
+/* Files are decoded from memory, by the same code as embedded images, so a
+ * truncated capture photo is refused like a truncated glTF image (libjpeg
+ * alone would pad it with grey). Capture images are a few MiB. */
+int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
+               char *err, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    uint8_t *data = NULL;
+    long size;
+    int rc = -1;
+    memset(img, 0, sizeof *img);
+    if (!f) {
+        snprintf(err, cap, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0 ||
+        fseek(f, 0, SEEK_SET) != 0) {
+        snprintf(err, cap, "%s: cannot read: %s", path, strerror(errno));
+    } else if ((unsigned long)size > IMAGE_FILE_MAX) {
+        snprintf(err, cap, "%s: %ld bytes: larger than an image file may be "
+                           "(%lu)", path, size, (unsigned long)IMAGE_FILE_MAX);
+    } else if (size < 8) {
+        snprintf(err, cap, "%s: not a PNG or JPEG image (too short)", path);
+    } else if (!(data = malloc((size_t)size))) {
+        snprintf(err, cap, "%s: out of memory", path);
+    } else if (fread(data, 1, (size_t)size, f) != (size_t)size) {
+        snprintf(err, cap, "%s: cannot read: %s", path,
+                 ferror(f) ? strerror(errno) : "shorter than its size");
+    } else {
+        rc = image_decode(path, data, (size_t)size, max_pixels, img, err, cap);
+    }
+    free(data);
+    fclose(f);
+    return rc;
 }
 
 void image_free(rgb_image *img)

@@ -13,8 +13,9 @@ typedef struct rgb_image {
     uint8_t *rgb; /* width*height*3 */
 } rgb_image;
 
-/* By content (PNG or JPEG signature), not by file name. Images larger than
- * max_pixels are refused. Returns 0, or -1 with a message. */
+/* By content (PNG or JPEG signature), not by file name, decoded as
+ * image_decode below (alpha dropped; truncated data refused). Images larger
+ * than max_pixels are refused. Returns 0, or -1 with a message. */
 int image_read(const char *path, uint64_t max_pixels, rgb_image *img,
                char *err, size_t cap);
 /* The same from encoded bytes in memory (name for messages); alpha is

@@ -192,25 +192,11 @@ static double lambert_ratio_value = 0.5;
 
 static void lambert_ratio_init(void)
 {
-    static const int count[5] = {12, 12, 10, 8, 6};
-    double dir[49][3], lum[49], a[6], lr = 0;
+    double dir[MATERIAL_DOME_LIGHTS][3], lum[MATERIAL_DOME_LIGHTS], a[6], lr = 0;
     ptm_fit fit;
-    uint32_t n = 0;
-    int r, i;
-    for (r = 0; r < 5; r++) {
-        double el = (15.0 + 15.0 * r) * PI / 180;
-        for (i = 0; i < count[r]; i++) {
-            double az = 2 * PI * (i + 0.5 * (r & 1)) / count[r];
-            dir[n][0] = cos(el) * cos(az);
-            dir[n][1] = cos(el) * sin(az);
-            dir[n][2] = sin(el);
-            lum[n] = dir[n][2];
-            n++;
-        }
-    }
-    dir[n][0] = dir[n][1] = 0;
-    dir[n][2] = 1;
-    lum[n++] = 1;
+    uint32_t n = material_dome(dir), i;
+    for (i = 0; i < n; i++)
+        lum[i] = dir[i][2]; /* Lambertian, normal up */
     if (ptm_fit_init(&fit, (const double(*)[3])dir, n, NULL, NULL, 0) != 0)
         return;
     ptm_fit_apply(&fit, lum, a);

@@ -84,6 +84,11 @@ void material_specular_texel(const double a[6], double exponent, double n[3],
 
 /* The diffuse reference ratio of step 2 above (about 0.4). */
 double material_lambert_ratio(void);
+/* The 49-light dome the procedural texture and that ratio are fitted over
+ * (upper hemisphere, rings at 15..75 degrees and the zenith, +z up): writes
+ * 49 unit directions to l, returns 49. */
+#define MATERIAL_DOME_LIGHTS 49
+uint32_t material_dome(double (*l)[3]);
 
 /* The material as a ptm2d (8-bit planes, per-plane quantisation), e.g. to
  * save the built-in texture as a PTM_2D container. */

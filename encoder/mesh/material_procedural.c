@@ -117,8 +117,7 @@ static double height_at(const double *hf, uint32_t n, double u, double v)
            ay * ((1 - ax) * hf[(size_t)yb * n + xa] + ax * hf[(size_t)yb * n + xb]);
 }
 
-/* The dome: 49 lights, upper hemisphere. */
-static uint32_t dome(double (*l)[3])
+uint32_t material_dome(double (*l)[3])
 {
     static const int count[5] = {12, 12, 10, 8, 6};
     uint32_t n = 0;
@@ -155,7 +154,7 @@ int material_procedural(uint32_t size, material *m, char *err, size_t cap)
         msg(err, cap, "built-in texture size %u: must be 16 .. 2048", size);
         return -1;
     }
-    nl = dome(dir);
+    nl = material_dome(dir);
     if (ptm_fit_init(&fit, (const double(*)[3])dir, nl, NULL, sub, sizeof sub)) {
         msg(err, cap, "built-in texture: %s", sub);
         return -1;

@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 
 #include <cmocka.h>
+#include <stdio.h>
+#include <jpeglib.h>
 
 #include "lp_file.h"
 #include "png_out.h"
@@ -162,6 +164,58 @@ static void with_bad_line(const char *name, const char *bad)
     fclose(f);
 }
 
+/* A copy of capture src as dst without its last `drop` bytes. */
+static void write_cut(const char *src, const char *dst, long drop)
+{
+    char a[512], b[512], buf[1 << 16];
+    FILE *in, *out;
+    size_t n;
+    snprintf(a, sizeof a, "%s/%s", dir, src);
+    snprintf(b, sizeof b, "%s/%s", dir, dst);
+    in = fopen(a, "rb");
+    out = fopen(b, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    n = fread(buf, 1, sizeof buf, in);
+    assert_true((long)n > drop && n < sizeof buf);
+    fwrite(buf, 1, n - (size_t)drop, out);
+    fclose(in);
+    fclose(out);
+}
+
+/* A noisy W x H JPEG capture (libjpeg's own writer). */
+static void write_jpeg(const char *name)
+{
+    struct jpeg_compress_struct ci;
+    struct jpeg_error_mgr jerr;
+    unsigned char row[W * 3];
+    char path[512];
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    memset(row, 128, sizeof row);
+    ci.err = jpeg_std_error(&jerr);
+    jpeg_create_compress(&ci);
+    jpeg_stdio_dest(&ci, f);
+    ci.image_width = W;
+    ci.image_height = H;
+    ci.input_components = 3;
+    ci.in_color_space = JCS_RGB;
+    jpeg_set_defaults(&ci);
+    jpeg_start_compress(&ci, TRUE);
+    while (ci.next_scanline < ci.image_height) {
+        JSAMPROW r = row;
+        unsigned i; /* noise, so the scan data is most of the file */
+        for (i = 0; i < sizeof row; i++)
+            row[i] = (unsigned char)((i * 7919u + ci.next_scanline * 104729u) >> 3);
+        jpeg_write_scanlines(&ci, &r, 1);
+    }
+    jpeg_finish_compress(&ci);
+    jpeg_destroy_compress(&ci);
+    fclose(f);
+}
+
 static void test_bad_captures(void **state)
 {
     char path[512];
@@ -200,6 +254,15 @@ static void test_bad_captures(void **state)
     fprintf(f, "-4\n");
     fclose(f);
     expect_fit_error("count.lp", "number of images");
+    /* a capture cut short is refused, not padded: libjpeg alone fills a
+     * truncated JPEG with grey and libpng stops at the cut */
+    write_cut("cap_00.png", "cut.png", 40);
+    with_bad_line("cutpng.lp", "cut.png 0 0.5 0.8");
+    expect_fit_error("cutpng.lp", "cut.png: PNG");
+    write_jpeg("whole.jpg");
+    write_cut("whole.jpg", "cut.jpg", 40); /* into the scan data */
+    with_bad_line("cutjpg.lp", "cut.jpg 0 0.5 0.8");
+    expect_fit_error("cutjpg.lp", "cut.jpg: JPEG: the data ends before the 24x16");
 }
 
 int main(void)
