@@ -61,22 +61,31 @@ CROSS_ALL_RT += $$(CROSS_RT_$(1))
 endef
 $(foreach t,$(CROSS_TARGETS),$(eval $(call cross_target,$(t))))
 
+# The paper-only device build: Cortex-M4 objects with -DPTLF_MODEL=0
+# (profile 3 refused on open, R10a), for the paper-only viewer link.
+$(CROSS_B)/cortex-m4-nomodel/rt/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(XCC_cortex-m4) $(XFL_cortex-m4) $(CROSS_RT_FLAGS) -DPTLF_MODEL=0 -c $< -o $@
+CROSS_RT_cortex-m4-nomodel := $(RT_SRC:runtime/%.c=$(CROSS_B)/cortex-m4-nomodel/rt/%.o)
+CROSS_ALL_RT += $(CROSS_RT_cortex-m4-nomodel)
+
 # Bare-metal links with --gc-sections against libgcc only: what a device
 # carries, and which helpers (64-bit division, soft float) get pulled in.
 # full: every public function; viewer: decode + relight + render as
-# examples/embedded_view.c uses them.
+# examples/embedded_view.c uses them, paper-only (-DPTLF_MODEL=0 objects:
+# argument 4); viewer_model: the same with profile 3 (PTLF_MODEL=1).
 define cross_link
-$(CROSS_B)/$(1)/link_$(2).elf: cross/link_main.c $$(CROSS_RT_$(1))
+$(CROSS_B)/$(1)/link_$(2).elf: cross/link_main.c $$(CROSS_RT_$(4))
 	$(XCC_$(1)) $(XFL_$(1)) -std=c99 -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(3) -Iruntime \
 	    -nostartfiles -nostdlib -Wl,--gc-sections -Wl,--entry=_start -Wl,-Map=$$(@:.elf=.map) \
-	    -o $$@ cross/link_main.c $$(CROSS_RT_$(1)) -lgcc
+	    -o $$@ cross/link_main.c $$(CROSS_RT_$(4)) -lgcc
 CROSS_LINKS += $(CROSS_B)/$(1)/link_$(2).elf
 endef
-$(eval $(call cross_link,cortex-m4,full,))
-$(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER))
-$(eval $(call cross_link,cortex-m4,viewer_model,-DLINK_VIEWER -DLINK_MODEL))
-$(eval $(call cross_link,cortex-m0,full,))
-$(eval $(call cross_link,cortex-m0,viewer,-DLINK_VIEWER))
+$(eval $(call cross_link,cortex-m4,full,,cortex-m4))
+$(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER -DPTLF_MODEL=0,cortex-m4-nomodel))
+$(eval $(call cross_link,cortex-m4,viewer_model,-DLINK_VIEWER -DLINK_MODEL,cortex-m4))
+$(eval $(call cross_link,cortex-m0,full,,cortex-m0))
+$(eval $(call cross_link,cortex-m0,viewer,-DLINK_VIEWER,cortex-m0))
 
 .PHONY: cross cross-build stack-report ram-report test-bigendian test-cross \
         examples-cortex-m4 examples-host cross-check-tools
@@ -145,6 +154,16 @@ test-bigendian: test-qemu-ppc
 test-conformance-nozstd: $(CROSS_B)/host/conformance_runner_nozstd
 	$(CROSS_B)/host/conformance_runner_nozstd tests/conformance
 .PHONY: test-conformance-nozstd
+
+# The runtime built without profile 3 (-DPTLF_MODEL=0) and the runner
+# with it: every profile 3 vector must give its status_without_profile3
+# (R10a), every other vector its usual result.
+$(CROSS_B)/host/conformance_runner_nomodel: tests/conformance_runner.c tests/memory_source.h $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CROSS_HOST_FLAGS) -DPTLF_MODEL=0 -o $@ tests/conformance_runner.c $(RT_SRC) -lzstd
+test-conformance-nomodel: $(CROSS_B)/host/conformance_runner_nomodel
+	$(CROSS_B)/host/conformance_runner_nomodel tests/conformance
+.PHONY: test-conformance-nomodel
 
 # ---- RAM report: the same program on the host and as Cortex-M4 code ----
 

@@ -5,7 +5,10 @@
  *
  *   -DLINK_VIEWER  decode + relight + render as a viewer uses them
  *                  (open in place, camera records, planes, relight, novel
- *                  views): the configuration of examples/embedded_view.c
+ *                  views): the configuration of examples/embedded_view.c;
+ *                  linked against -DPTLF_MODEL=0 objects (paper-only)
+ *   -DLINK_MODEL   with -DLINK_VIEWER: the same viewer on PTLF_MODEL=1
+ *                  objects, opening and relighting profile 3 too
  *   (default)      every public function of ptlf.h
  *
  * Never run: it only has to link. memcpy/memset are provided here, as on a
@@ -87,21 +90,11 @@ int main(void)
     acc += (uint32_t)ptlf_render_set_view(&r, &v);
     acc += (uint32_t)ptlf_render_rows(&r, 0, 8, PTLF_RGB565, link_ram, 320);
 #ifdef LINK_MODEL
-    { /* spec 1.1 §15: the per-pixel model, horizon and visibility */
-        ptlf_model_params mpp;
-        ptlf_model_setup ms;
-        ptlf_model_planes mpl;
-        memset(&mpp, 0, sizeof mpp);
-        memset(&mpl, 0, sizeof mpl);
-        mpp.modl = link_ram;
-        mpp.quan = link_ram + 16;
-        mpp.vdir = link_ram + 128;
-        mpp.vdir_length = link_sink;
-        mpl.width = mpl.height = (uint32_t)link_sink;
-        mpl.lumq = mpl.hnrm = mpl.visb = mpl.chroma = link_ram + 256;
-        acc += (uint32_t)ptlf_model_prepare(&mpp, l, &ms);
-        acc += (uint32_t)ptlf_model_rows(&ms, &mpl, 0, 1, PTLF_RGB565, link_ram, 256);
-    }
+    /* spec 1.1 §15: a profile 3 camera relit through the decoder (its
+     * QUAN records and VDIR); open and render above take profile 3 too */
+    acc += (uint32_t)ptlf_relight_prepare_camera(&d, 0, l, &rs);
+    acc += (uint32_t)ptlf_relight_rows(&rs, &p, 0, 1, PTLF_RGB565,
+                                       link_ram, 256);
 #endif
 #ifndef LINK_VIEWER
     {
@@ -123,6 +116,11 @@ int main(void)
         acc += (uint32_t)ptlf_get_meta(&d, 0, key, sizeof key, link_ram, 64,
                                        &kl, &vl);
         acc += (uint32_t)ptlf_get_chunk(&d, 0, &c);
+        {
+            ptlf_model_info mi;
+            acc += (uint32_t)ptlf_get_model(&d, &mi);
+            acc += (uint32_t)ptlf_relight_prepare_camera(&d, 1, l, &rs);
+        }
         acc += (uint32_t)ptlf_find_chunk(&d, 0, PTLF_CHUNK_LUMF, &c);
         acc += (uint32_t)ptlf_decode_chunk(&d, &c, link_ram, 65536, 0);
         acc += (uint32_t)ptlf_chunk_in_place(&d, &c, &ip, 0);

@@ -113,21 +113,27 @@ void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c)
 
 unsigned ptlf_known_rank(uint32_t type, int global)
 {
-    static const uint32_t known[8] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
-                                      PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
-                                      PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
-                                      PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+    static const uint32_t known[2 * PTLF_GROUP_TYPES] = {
+        PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT, PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
+#if PTLF_MODEL
+        PTLF_CHUNK_MODL, PTLF_CHUNK_QUAN, PTLF_CHUNK_VDIR,
+#endif
+        PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB, PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
+#if PTLF_MODEL
+        PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM, PTLF_CHUNK_VISB,
+#endif
+    };
     unsigned i;
-    for (i = 0; i < 4; i++)
-        if (known[i + (global ? 0u : 4u)] == type)
+    for (i = 0; i < PTLF_GROUP_TYPES; i++)
+        if (known[i + (global ? 0u : PTLF_GROUP_TYPES)] == type)
             return i;
-    return 4;
+    return PTLF_GROUP_TYPES;
 }
 
 uint64_t ptlf_type_rank(uint32_t type, int global)
 {
     unsigned r = ptlf_known_rank(type, global);
-    return r < 4 ? r : 4u + (uint64_t)type;
+    return r < PTLF_GROUP_TYPES ? r : PTLF_GROUP_TYPES + (uint64_t)type;
 }
 
 /* ---- phase A: header ---- */
@@ -185,8 +191,10 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
         return s;
     if (crc != ptlf_load32(h + 56))
         return PTLF_E_INDEX_CRC; /* R10 */
+#if !PTLF_MODEL
     if (p3)
-        return PTLF_E_UNSUPPORTED; /* R10a: profile 3 is not opened yet */
+        return PTLF_E_UNSUPPORTED; /* R10a: built without profile 3 */
+#endif
     return PTLF_OK;
 }
 
@@ -204,15 +212,32 @@ static ptlf_status read_entry(ptlf_decoder *d, uint32_t i, uint8_t *e,
     return s;
 }
 
-/* The known types (by rank, bit 1 << rank) a group must have; those it
- * may have are the same plus META in the global group. */
+/* The known types (by rank, bit 1 << rank) a group must have (R17). */
 static unsigned need_mask(const ptlf_decoder *d, int global)
 {
+#if PTLF_MODEL
+    /* profile 3: CAMS LGHT TOPO MODL QUAN; CHRM DPTH LUMQ (VDIR, HNRM
+     * and VISB as MODL names them: ptlf_check_model) */
+    if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
+        return global ? 0x37u : 0x1cu;
+#endif
     if (global) /* CAMS, LGHT, and TOPO for light fields */
         return d->profile == PTLF_PROFILE_LIGHT_FIELD ? 7u : 3u;
     /* LUMF, CHRM, and LUMB / DPTH as the flags say */
     return 5u | (d->flags & PTLF_FLAG_HAS_BACK ? 2u : 0u) |
            (d->flags & PTLF_FLAG_HAS_DEPTH ? 8u : 0u);
+}
+
+/* Those it may have (R12): the same, META in the global group, and in
+ * profile 3 VDIR, HNRM, VISB. */
+static unsigned may_mask(const ptlf_decoder *d, int global)
+{
+    unsigned m = need_mask(d, global) | (global ? 8u : 0u);
+#if PTLF_MODEL
+    if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
+        m |= global ? 1u << RANK_VDIR : 1u << RANK_HNRM | 1u << RANK_VISB;
+#endif
+    return m;
 }
 
 /* R11-R16 for entry c (raw bytes e); the order and group state live in
@@ -238,11 +263,11 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
     /* R12: a letter; uppercase (critical) only if known; a camera that
      * exists; known types in their group, and allowed by profile/flags */
     if ((uint8_t)((b0 | 0x20u) - 'a') >= 26u ||
-        ((uint8_t)(b0 - 'A') < 26u && rg >= 4 && rc >= 4) ||
+        ((uint8_t)(b0 - 'A') < 26u && rg >= PTLF_GROUP_TYPES &&
+         rc >= PTLF_GROUP_TYPES) ||
         (!global && c->camera >= d->camera_count) ||
-        (global ? rc < 4 : rg < 4) ||
-        (rank < 4 &&
-         !((need_mask(d, global) | (global ? 8u : 0u)) >> rank & 1u)))
+        (global ? rc < PTLF_GROUP_TYPES : rg < PTLF_GROUP_TYPES) ||
+        (rank < PTLF_GROUP_TYPES && !(may_mask(d, global) >> rank & 1u)))
         return PTLF_E_CHUNK_UNKNOWN;
     /* R13: strictly increasing (group, rank) */
     if (key < st->next_key)
@@ -257,11 +282,16 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
         st->group = g;
         st->seen = 0;
     }
-    if (rank < 4)
+    if (rank < PTLF_GROUP_TYPES)
         st->seen |= 1u << rank;
-    /* R14: codec and filter known; both 0 for globals (X2) */
+    /* R14: codec and filter known; both 0 for globals (X2); VISB's bits
+     * are not byte samples: filter NONE (§15.4) */
     if ((c->codec | c->filter) > (global ? 0u : 1u))
         return PTLF_E_CODEC;
+#if PTLF_MODEL
+    if (!global && rank == RANK_VISB && c->filter != PTLF_FILTER_NONE)
+        return PTLF_E_CODEC;
+#endif
     /* R15: lengths */
     if (c->stored_length == 0 ||
         (c->codec == PTLF_CODEC_RAW && c->stored_length != c->raw_length) ||
@@ -285,6 +315,12 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
             d->meta_offset = c->offset;
             d->meta_length = c->raw_length;
         }
+#if PTLF_MODEL
+        else if (rank == RANK_QUAN)
+            d->quan_offset = c->offset;
+        else if (rank == RANK_VDIR)
+            d->vdir_offset = c->offset;
+#endif
     }
     return PTLF_OK;
 }
@@ -302,7 +338,7 @@ static ptlf_status check_index(ptlf_decoder *d)
     st.expect_offset =
         ptlf_align64(PTLF_HEADER_SIZE + PTLF_INDEX_ENTRY_SIZE * d->chunk_count);
     st.group = ~(uint32_t)0; /* the group "before" 0: complete */
-    st.seen = 15u;
+    st.seen = 0x7fu;
     st.missing = 0;
     for (i = 0; i < d->chunk_count; i++) {
         ptlf_status s = read_entry(d, i, e, &c);

@@ -155,12 +155,25 @@ ptlf_status ptlf_chunk_in_place(ptlf_decoder *d, const ptlf_chunk *c,
     return PTLF_OK;
 }
 
-/* The camera's plane types, in index order, and whether each is needed. */
-static const uint32_t plane_types[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
-                                        PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+/* The camera's plane types, in index order, and whether each is needed:
+ * LUMF (not in profile 3), LUMB (HAS_BACK), CHRM, DPTH (HAS_DEPTH), and
+ * profile 3's LUMQ, HNRM and VISB (as MODL names them). */
+static const uint32_t plane_types[PTLF_GROUP_TYPES] = {
+    PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB, PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
+#if PTLF_MODEL
+    PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM, PTLF_CHUNK_VISB,
+#endif
+};
 
 static int plane_present(const ptlf_decoder *d, int i)
 {
+#if PTLF_MODEL
+    int p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+    if (i == 0 || i == 4)
+        return p3 == (i == 4);
+    if (i > 4)
+        return d->model[i - 3] != 0; /* MODL's horizon, visibility */
+#endif
     if (i == 1)
         return (d->flags & PTLF_FLAG_HAS_BACK) != 0;
     if (i == 3)
@@ -178,7 +191,7 @@ ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
         return s;
     if (!size || camera >= d->camera_count)
         return PTLF_E_ARGUMENT;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < (int)PTLF_GROUP_TYPES; i++) {
         ptlf_chunk c;
         if (!plane_present(d, i))
             continue;
@@ -201,7 +214,7 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
                                ptlf_planes *planes, uint8_t *buf,
                                size_t buf_size, uint32_t flags)
 {
-    const uint8_t *ptr[4] = {0, 0, 0, 0};
+    const uint8_t *ptr[PTLF_GROUP_TYPES] = {0};
     ptlf_camera cam;
     size_t used = 0;
     int i;
@@ -210,7 +223,7 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
         return s;
     if (!planes)
         return PTLF_E_ARGUMENT;
-    for (i = 0; i < 4; i++) {
+    for (i = 0; i < (int)PTLF_GROUP_TYPES; i++) {
         ptlf_chunk c;
         if (!plane_present(d, i))
             continue;
@@ -235,6 +248,14 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
     planes->lum_back = ptr[1];
     planes->chroma = ptr[2];
     planes->depth_le = ptr[3];
+#if PTLF_MODEL
+    planes->lum_model = ptr[4];
+    planes->horizon = ptr[5];
+    planes->visibility = ptr[6];
+#else
+    /* no profile 3 without the model: nothing to point at */
+    planes->lum_model = planes->horizon = planes->visibility = 0;
+#endif
     return PTLF_OK;
 }
 

@@ -89,8 +89,15 @@ static int frame_valid(const int32_t ax[3][3])
 static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
 {
     ptlf_camera cam;
-    int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
+    /* light fields: profile 1, and 3 (C1-C4 as profile 1; C5's scales are
+     * reserved, the model's are in QUAN: C6) */
+    int lf = d->profile != PTLF_PROFILE_PTM_2D;
     int back = (d->flags & PTLF_FLAG_HAS_BACK) != 0;
+#if PTLF_MODEL
+    int front = d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL;
+#else
+    const int front = 1;
+#endif
     int h, k;
     ptlf_parse_camera(r, &cam);
     if (r[9] || r[10] || r[11])
@@ -120,7 +127,7 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
             uint32_t sc = cam.scale_q24[h][k];
             int32_t b = cam.bias[h][k];
             uint32_t mag = 255u + (uint32_t)(b < 0 ? -b : b);
-            if (h == 1 && !back) {
+            if (h == 1 ? !back : !front) {
                 if (sc != 0 || b != 0)
                     return PTLF_E_RESERVED;
             } else if (sc < 1 || (uint64_t)sc * mag > ((uint64_t)1 << 27)) {
@@ -196,8 +203,9 @@ static ptlf_status check_table(ptlf_decoder *d, const ptlf_chunk *c,
     if (rank == 1) {
         if (ptlf_le16(r + 2) != 0)
             return PTLF_E_RESERVED;
+        /* L1: 0 for PTM_2D and LIGHT_FIELD_MODEL */
         if (d->tau_q14 >= 16384u ||
-            (d->profile == PTLF_PROFILE_PTM_2D && d->tau_q14 != 0))
+            (d->profile != PTLF_PROFILE_LIGHT_FIELD && d->tau_q14 != 0))
             return PTLF_E_LIGHTS; /* L1 */
     }
     for (i = 0; i < count; i++) {
@@ -284,6 +292,8 @@ static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
     rank = ptlf_known_rank(c->type, 0);
     if (rank < 4) /* LUMF, LUMB: 6 bytes a pixel; CHRM 3; DPTH 2 */
         want = (rank < 2 ? 6u : 5u - rank) * pixels;
+    else if (rank < PTLF_GROUP_TYPES)
+        return PTLF_OK; /* LUMQ, HNRM, VISB: R34, after MODL and VDIR */
     else if (c->filter == PTLF_FILTER_ROW_DELTA &&
              c->raw_length != ptlf_udiv64(c->raw_length, width) * width)
         return PTLF_E_CHUNK_LENGTH; /* §7 ancillary */
@@ -323,6 +333,10 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d)
                 return ptlf_fail(d, s, i);
         }
     }
+#if PTLF_MODEL
+    if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
+        return ptlf_check_model(d); /* R31-R34 */
+#endif
     return PTLF_OK;
 }
 
@@ -346,6 +360,23 @@ ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info)
     info->light_count = d->light_count;
     info->triangle_count = d->triangle_count;
     info->meta_count = d->meta_count;
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m)
+{
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    if (!m)
+        return PTLF_E_ARGUMENT;
+    /* all 0 unless a profile 3 file was opened (the decoder starts zeroed) */
+    m->basis = d->model[0];
+    m->coef_count = d->model[1];
+    m->horizon = d->model[2];
+    m->visibility = d->model[3];
+    m->direction_count = d->vdir_count;
+    m->vdir_triangle_count = d->vdir_triangles;
     return PTLF_OK;
 }
 

@@ -17,6 +17,15 @@
  * compiles the hook in or out; the default is 1, and 0 with PTLF_NO_ZSTD
  * (devices without zstd pay nothing; the browser build uses
  * -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1).
+ *
+ * PTLF_MODEL=1 (the default) compiles in profile 3 LIGHT_FIELD_MODEL
+ * (spec 1.1 §15): ptlf_open_* open and validate it (R31-R34), cameras
+ * relight by §15.5 and the renderer draws it. -DPTLF_MODEL=0 leaves it
+ * out: ptlf_open_* then refuse every profile 3 file with
+ * PTLF_E_UNSUPPORTED once phase A (R1-R10) has passed (R10a), so a
+ * damaged file still gets the status of its damage; the paper-only device
+ * build pays nothing for it. Define PTLF_MODEL the same way for the
+ * runtime and the code that includes this header.
  */
 #ifndef PTLF_H
 #define PTLF_H
@@ -106,6 +115,22 @@ const char *ptlf_status_message(ptlf_status s);
 #define PTLF_CHUNK_LUMB PTLF_FOURCC('L', 'U', 'M', 'B')
 #define PTLF_CHUNK_CHRM PTLF_FOURCC('C', 'H', 'R', 'M')
 #define PTLF_CHUNK_DPTH PTLF_FOURCC('D', 'P', 'T', 'H')
+/* spec 1.1 §15: profile 3's global chunks and per-camera planes */
+#define PTLF_CHUNK_MODL PTLF_FOURCC('M', 'O', 'D', 'L')
+#define PTLF_CHUNK_QUAN PTLF_FOURCC('Q', 'U', 'A', 'N')
+#define PTLF_CHUNK_VDIR PTLF_FOURCC('V', 'D', 'I', 'R')
+#define PTLF_CHUNK_LUMQ PTLF_FOURCC('L', 'U', 'M', 'Q')
+#define PTLF_CHUNK_HNRM PTLF_FOURCC('H', 'N', 'R', 'M')
+#define PTLF_CHUNK_VISB PTLF_FOURCC('V', 'I', 'S', 'B')
+
+#ifndef PTLF_MODEL
+#define PTLF_MODEL 1
+#endif
+/* 1 when ptlf_open_* open profile 3 files (PTLF_MODEL=1); 0 when they
+ * refuse them with PTLF_E_UNSUPPORTED after phase A (R10a), so that a
+ * conformance runner checks the vectors' status_without_profile3 lines. */
+#define PTLF_OPENS_PROFILE_MODEL PTLF_MODEL
+#define PTLF_MODEL_K_MAX 9 /* coefficients of the QUAD9 basis */
 
 /* Limits the caller sets. A file beyond them is refused with PTLF_E_LIMIT.
  * The workspace size depends on these alone, never on the file. */
@@ -163,6 +188,11 @@ typedef struct ptlf_decoder {
     uint64_t meta_length;
     uint32_t light_count, triangle_count, meta_count;
     uint16_t tau_q14;
+    /* profile 3 (§15): MODL's basis, coef_count, horizon, visibility; the
+     * QUAN and VDIR chunks; VDIR's direction and triangle counts */
+    uint8_t model[4];
+    uint64_t quan_offset, vdir_offset;
+    uint32_t vdir_count, vdir_triangles;
     ptlf_zstd_fn zstd_fn; /* ptlf_set_zstd_hook */
     void *zstd_user;
 } ptlf_decoder;
@@ -208,6 +238,16 @@ typedef struct ptlf_info {
 } ptlf_info;
 
 ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info);
+
+/* The per-pixel model of a profile 3 file (spec 1.1 §15.1, §15.3): the
+ * MODL fields and VDIR's counts. All zero for profiles 1 and 2 (basis 0
+ * is the paper's front/back pair, quantised in CAMS). */
+typedef struct ptlf_model_info {
+    uint32_t basis, coef_count, horizon, visibility;
+    uint32_t direction_count, vdir_triangle_count; /* 0 without VDIR */
+} ptlf_model_info;
+
+ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m);
 
 /* A camera record (spec §6.1). Index 0 of scale/bias is front, 1 back. */
 typedef struct ptlf_camera {
@@ -265,13 +305,19 @@ ptlf_status ptlf_decode_chunk(ptlf_decoder *d, const ptlf_chunk *c, void *dst,
 ptlf_status ptlf_chunk_in_place(ptlf_decoder *d, const ptlf_chunk *c,
                                 const uint8_t **data, uint32_t flags);
 
-/* The decoded planes of one camera (spec §6.5); depth is little-endian. */
+/* The decoded planes of one camera (spec §6.5, §15.4); depth is
+ * little-endian. Profiles 1 and 2 have lum_front (and lum_back), profile
+ * 3 lum_model (and horizon, visibility as MODL names them); the others
+ * are NULL. */
 typedef struct ptlf_planes {
     uint32_t width, height;
     const uint8_t *lum_front; /* 6 * width * height */
     const uint8_t *lum_back;  /* 6 * width * height, or NULL */
     const uint8_t *chroma;    /* 3 * width * height */
     const uint8_t *depth_le;  /* 2 * width * height, or NULL */
+    const uint8_t *lum_model;  /* LUMQ: k * width * height */
+    const uint8_t *horizon;    /* HNRM: 2 * width * height, or NULL */
+    const uint8_t *visibility; /* VISB: D * ceil(width / 8) * height, or NULL */
 } ptlf_planes;
 
 /* Bytes of buffer ptlf_decode_camera needs for a camera (worst case: all
@@ -286,7 +332,8 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
                                size_t buf_size, uint32_t flags);
 
 /* Full check of the parts open does not check: every chunk's CRC and zstd
- * frame header, and all padding (spec R27, R28, R30). It does not
+ * frame header, and all padding (spec R27, R28, R30), for every chunk of
+ * every profile (profile 3's LUMQ, HNRM, VISB included). It does not
  * decompress: decode every chunk to check R29 too. */
 ptlf_status ptlf_verify(ptlf_decoder *d);
 
@@ -298,23 +345,42 @@ typedef enum ptlf_pixel_format {
 } ptlf_pixel_format;
 
 /* Per-light constants for one camera: weights already folded with scales,
- * monomials, the hemisphere blend and the biases. */
+ * monomials, the hemisphere blend (or profile 3's basis) and the biases. */
 typedef struct ptlf_relight_setup {
     int32_t wf[6], wb[6]; /* F_k and B_k of spec §9.3 */
-    int32_t k;            /* -sum F_k*bf_k - sum B_k*bb_k */
+    int32_t k;            /* -sum F_k*bf_k - sum B_k*bb_k; profile 3:
+                           * -sum W_j*b_j, low 32 bits */
     uint8_t use_front, use_back;
     uint16_t alpha_q14;             /* back weight of the blend (Eq. 10) */
     int16_t lx_q14, ly_q14, lz_q14; /* the normalised light */
+    /* profile 3 (spec 1.1 §15.5), set by ptlf_relight_prepare_camera */
+    uint8_t model;      /* 0: §9 (wf, wb); 1: §15.5 (w below) */
+    uint8_t horizon, visibility;
+    uint8_t vis_all;    /* no VDIR triangle holds the light: V = 16384 */
+    int32_t w[PTLF_MODEL_K_MAX]; /* W_j */
+    uint16_t omega[3];  /* the visibility triangle's weights */
+    uint16_t dir[3];    /* and its directions e0..e2 */
+    uint32_t dir_count; /* D: VISB bit planes */
 } ptlf_relight_setup;
 
 /* Prepare a light (Lx, Ly, Lz) in the camera frame, |component| <= 2^24,
- * for a camera (spec §9.1-9.3). has_back: the file's HAS_BACK flag. */
+ * for a camera of a profile 1 or 2 file (spec §9.1-9.3). has_back: the
+ * file's HAS_BACK flag. Sets s->model = 0. */
 ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
                                  uint16_t tau_q14, const int32_t light[3],
                                  ptlf_relight_setup *s);
 
+/* Prepare a light for camera `camera` of an open file of any profile:
+ * profiles 1 and 2 as ptlf_relight_prepare with the file's record, flags
+ * and tau; profile 3 by §15.5 (the camera's QUAN records, the visibility
+ * triangle of VDIR that holds the light: one pass over VDIR's triangles,
+ * read through the decoder). */
+ptlf_status ptlf_relight_prepare_camera(ptlf_decoder *d, uint32_t camera,
+                                        const int32_t light[3],
+                                        ptlf_relight_setup *s);
+
 /* Relight rows row0 .. row0+rows-1 of a camera into dst, stride bytes
- * apart (spec §9.4-9.5). */
+ * apart (spec §9.4-9.5; §15.5 when s->model is 1). */
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
@@ -341,63 +407,16 @@ void ptlf_mode_defaults(ptlf_mode_params *mp);
 
 /* Relight rows in a mode. The normal is that of the polynomial's maximum
  * (RTIViewer's calculateNormal): per pixel one division and one square
- * root, so these modes run several times slower than §9. */
+ * root, so these modes run several times slower than §9. Profile 3
+ * setups (s->model = 1): PTLF_MODE_DEFAULT is ptlf_relight_rows (§15.5);
+ * the other modes are defined on the paper's biquadratic and return
+ * PTLF_E_UNSUPPORTED (QUAD9 has no closed-form maximum). */
 ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
                                    const ptlf_camera *cam,
                                    const ptlf_planes *p,
                                    const ptlf_mode_params *mp, uint32_t row0,
                                    uint32_t rows, ptlf_pixel_format fmt,
                                    void *dst, size_t stride);
-
-/* ---- spec 1.1 §15: the per-pixel model of profile 3 (QUAD9 basis,
- * octahedral horizon normal, visibility bits on a direction set) ----
- * Compiled in when PTLF_MODEL is 1 (the default; -DPTLF_MODEL=0 leaves it
- * out). ptlf_open_* refuse profile 3 files with PTLF_E_UNSUPPORTED (R10a)
- * in this version: the kernel below takes the chunks' raw bytes from its
- * caller. */
-#define PTLF_MODEL_K_MAX 9
-/* 1 when ptlf_open_* open profile 3 files; 0 in this version (R10a:
- * PTLF_E_UNSUPPORTED after phase A), so a conformance runner checks the
- * vectors' status_without_profile3 lines. */
-#define PTLF_OPENS_PROFILE_MODEL 0
-
-typedef struct ptlf_model_params {
-    const uint8_t *modl;  /* the 16 MODL bytes */
-    const uint8_t *quan;  /* the camera's k QUAN records (8 bytes each) */
-    const uint8_t *vdir;  /* the VDIR bytes, NULL without a visibility */
-    size_t vdir_length;
-} ptlf_model_params;
-
-typedef struct ptlf_model_setup {
-    int32_t w[PTLF_MODEL_K_MAX]; /* W_j of spec §15.5 */
-    int32_t k;                   /* -sum W_j*b_j, low 32 bits */
-    int16_t l_q14[3];            /* the normalised light */
-    uint16_t omega[3];           /* the visibility triangle's weights */
-    uint16_t dir[3];             /* and its directions e0..e2 */
-    uint8_t coef_count, horizon, visibility, vis_all; /* vis_all: V = 16384 */
-    uint32_t dir_count;
-} ptlf_model_setup;
-
-typedef struct ptlf_model_planes {
-    uint32_t width, height;
-    const uint8_t *lumq;   /* k planes */
-    const uint8_t *hnrm;   /* 2 planes, NULL without a horizon */
-    const uint8_t *visb;   /* dir_count bit planes, NULL without a visibility */
-    const uint8_t *chroma; /* 3 planes */
-} ptlf_model_planes;
-
-/* Check MODL (P1-P4), the camera's QUAN records (Q1) and VDIR (V1-V4),
- * then fold the light (|component| <= 2^24, spec §9.1) into weights. */
-ptlf_status ptlf_model_prepare(const ptlf_model_params *mp,
-                               const int32_t light[3], ptlf_model_setup *s);
-/* Relight rows row0 .. row0+rows-1 (spec §15.5, §9.5). */
-ptlf_status ptlf_model_rows(const ptlf_model_setup *s,
-                            const ptlf_model_planes *p, uint32_t row0,
-                            uint32_t rows, ptlf_pixel_format fmt, void *dst,
-                            size_t stride);
-/* One pixel q = j * width + i: out[3] RGB888. */
-void ptlf_model_pixel(const ptlf_model_setup *s, const ptlf_model_planes *p,
-                      size_t q, uint32_t out[3]);
 
 /* A world direction (q16) into a camera's frame (q16): (w.x, w.y, w.z). */
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
@@ -454,7 +473,8 @@ typedef struct ptlf_renderer {
 size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
                                   uint32_t in_place_only);
 
-/* Bind a renderer to an open LIGHT_FIELD decoder (PTLF_E_UNSUPPORTED for
+/* Bind a renderer to an open LIGHT_FIELD or LIGHT_FIELD_MODEL decoder
+ * (profile 3: taps relit by §15.5; PTLF_E_UNSUPPORTED for
  * files without depth or topology, or with a camera whose extent_q16 is
  * under its width/256 or height/256: at most 32, a field of view under
  * 0.06 degrees, which no camera sphere uses). The workspace must be

@@ -151,18 +151,76 @@ ptlf_status ptlf_crc_range(ptlf_decoder *d, uint64_t offset, uint64_t len,
 /* Decode a 40-byte index entry. */
 void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c);
 
-/* Rank 0-3 of a known type in its group's list (spec §5: CAMS LGHT TOPO
- * META, LUMF LUMB CHRM DPTH), 4 for any other type. */
+/* Known types per group (spec §5): CAMS LGHT TOPO META, LUMF LUMB CHRM
+ * DPTH, and with profile 3 compiled in MODL QUAN VDIR, LUMQ HNRM VISB.
+ * Without it those are unknown critical types, refused by R12 with the
+ * status a profile 1 or 2 file gets for them anyway (CHUNK_UNKNOWN). */
+#if PTLF_MODEL
+#define PTLF_GROUP_TYPES 7u
+#else
+#define PTLF_GROUP_TYPES 4u
+#endif
+#define RANK_MODL 4u /* global group */
+#define RANK_QUAN 5u
+#define RANK_VDIR 6u
+#define RANK_LUMQ 4u /* camera group */
+#define RANK_HNRM 5u
+#define RANK_VISB 6u
+
+/* Rank 0 .. PTLF_GROUP_TYPES-1 of a known type in its group's list,
+ * PTLF_GROUP_TYPES for any other type. */
 unsigned ptlf_known_rank(uint32_t type, int global);
 
 /* Sort rank of a type within its group (spec §5). */
 uint64_t ptlf_type_rank(uint32_t type, int global);
+
+/* Profile 3's checks of phase C (model_check.c): R31, the presence of
+ * VDIR, HNRM and VISB as MODL names them, R32, R33, R34. */
+ptlf_status ptlf_check_model(ptlf_decoder *d);
+
+#if PTLF_MODEL
+/* The exact triple product (p x q) . r of vectors with components of at
+ * most 2^15 in magnitude: below 2^47, 64-bit (V4, §15.5's d0..d2). */
+static inline int64_t ptlf_det3(const int32_t p[3], const int32_t q[3],
+                                const int32_t r[3])
+{
+    return ((int64_t)p[1] * q[2] - (int64_t)p[2] * q[1]) * r[0] +
+           ((int64_t)p[2] * q[0] - (int64_t)p[0] * q[2]) * r[1] +
+           ((int64_t)p[0] * q[1] - (int64_t)p[1] * q[0]) * r[2];
+}
+/* VDIR triangle t of an open (or opening) profile 3 file: its direction
+ * numbers e[0..2] and their dir_q14 vectors v[0..2]. The numbers are
+ * used unchecked only after V3 passed. */
+ptlf_status ptlf_vdir_triangle(ptlf_decoder *d, uint32_t t, uint16_t e[3],
+                               int32_t v[3][3]);
+/* §15.5 for camera `camera`: the nine weights, the light, the visibility
+ * triangle (relight_model.c). */
+ptlf_status ptlf_model_prepare(ptlf_decoder *d, uint32_t camera,
+                               const int32_t light[3], ptlf_relight_setup *s);
+#endif
 
 /* Check the decoder is open and not failed. */
 ptlf_status ptlf_check_open(const ptlf_decoder *d);
 
 /* Parse a 144-byte camera record (no validation). */
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam);
+
+/* §9.1: the caller's light (|component| <= 2^24, not all 0) as the unit
+ * vector l[0..2] in q14; PTLF_E_ARGUMENT otherwise. Both relights (§9,
+ * §15.5) start from it (relight.c). */
+ptlf_status ptlf_normalise_light(const int32_t light[3], int32_t l[3]);
+
+/* §9.4's and §15.5's last step, the same in both: the luminance y (q14)
+ * times each chromaticity code, out[0..2] = min(255, rshr(y c, 14)). */
+static inline void ptlf_shade(uint32_t y, const uint8_t *chroma, size_t plane,
+                              size_t q, uint32_t out[3])
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        uint32_t v = (y * chroma[(size_t)k * plane + q] + 8192u) >> 14;
+        out[k] = v > 255u ? 255u : v;
+    }
+}
 
 /* Spec §9.4 for one pixel q of a camera's planes: out[0..2] = R, G, B.
  * The block loop of relight.c computes the same arithmetic for many
@@ -183,10 +241,7 @@ static inline void ptlf_relight_pixel(const ptlf_relight_setup *s,
             l += s->wb[k] * (int32_t)p->lum_back[(size_t)k * plane + q];
     t = l + 512;
     y = t < 0 ? 0u : (uint32_t)t >> 10;
-    for (k = 0; k < 3; k++) {
-        uint32_t v = (y * p->chroma[(size_t)k * plane + q] + 8192u) >> 14;
-        out[k] = v > 255u ? 255u : v;
-    }
+    ptlf_shade(y, p->chroma, plane, q, out);
 }
 
 /* Builds for size keep one out-of-line copy of it (relight.c), which
@@ -197,6 +252,81 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 #define PTLF_RELIGHT_PIXEL ptlf_relight_pixel_small
 #else
 #define PTLF_RELIGHT_PIXEL ptlf_relight_pixel
+#endif
+
+#if PTLF_MODEL
+/* §15.5 after the dot product: acc = K + sum W_j c_j modulo 2^32 (the
+ * true L is below 2^31 in magnitude, Q1), to Y' of pixel q: Y clamped to
+ * [0, 8], cut at the pixel's horizon, times its visibility V. */
+static inline uint32_t ptlf_model_y(const ptlf_relight_setup *s,
+                                    const ptlf_planes *p, size_t q,
+                                    uint32_t acc)
+{
+    int32_t L = acc < 0x80000000u ? (int32_t)acc : -(int32_t)(~acc) - 1;
+    uint32_t y, v = 16384;
+    L = ptlf_asr32(L + 512, 10);
+    y = L < 0 ? 0u : (uint32_t)L;
+    if (y > (1u << 17))
+        y = 1u << 17;
+    if (s->horizon) {
+        size_t plane = (size_t)p->width * p->height;
+        /* the octahedral code's cell centre: odd U, V' (never 0) */
+        int32_t U = 2 * (int32_t)p->horizon[q] - 255,
+                V = 2 * (int32_t)p->horizon[plane + q] - 255;
+        int32_t au = U < 0 ? -U : U, av = V < 0 ? -V : V;
+        int32_t nz = 255 - au - av, nx = U, ny = V;
+        if (nz < 0) {
+            nx = U < 0 ? av - 255 : 255 - av;
+            ny = V < 0 ? au - 255 : 255 - au;
+        }
+        /* |n| components <= 255, |l| <= 2^14: below 2^24 */
+        if (nx * s->lx_q14 + ny * s->ly_q14 + nz * s->lz_q14 <= 0)
+            return 0;
+    }
+    if (s->visibility && !s->vis_all) {
+        size_t r = ((size_t)p->width + 7) / 8, i = q % p->width,
+               row = q / p->width, base = row * r + i / 8;
+        size_t bits = r * p->height;
+        int k;
+        v = 0;
+        for (k = 0; k < 3; k++)
+            v += ((uint32_t)p->visibility[(size_t)s->dir[k] * bits + base] >>
+                      (i % 8) & 1u) *
+                 s->omega[k];
+    }
+    return (y * v + 8192u) >> 14; /* y v <= 2^31 */
+}
+
+/* §15.5 for one pixel q: out[0..2] = R, G, B. */
+static inline void ptlf_model_pixel(const ptlf_relight_setup *s,
+                                    const ptlf_planes *p, size_t q,
+                                    uint32_t out[3])
+{
+    size_t plane = (size_t)p->width * p->height;
+    uint32_t acc = (uint32_t)s->k;
+    int j;
+    for (j = 0; j < PTLF_MODEL_K_MAX; j++)
+        acc += (uint32_t)s->w[j] * p->lum_model[(size_t)j * plane + q];
+    ptlf_shade(ptlf_model_y(s, p, q, acc), p->chroma, plane, q, out);
+}
+
+#ifdef __OPTIMIZE_SIZE__
+void ptlf_model_pixel_small(const ptlf_relight_setup *s, const ptlf_planes *p,
+                            size_t q, uint32_t out[3]);
+#define PTLF_MODEL_PIXEL ptlf_model_pixel_small
+#else
+#define PTLF_MODEL_PIXEL ptlf_model_pixel
+#endif
+/* One camera pixel by whichever relight its setup is for. */
+#define PTLF_PIXEL(s, p, q, out)                                               \
+    do {                                                                       \
+        if ((s)->model)                                                        \
+            PTLF_MODEL_PIXEL(s, p, q, out);                                    \
+        else                                                                   \
+            PTLF_RELIGHT_PIXEL(s, p, q, out);                                  \
+    } while (0)
+#else
+#define PTLF_PIXEL(s, p, q, out) PTLF_RELIGHT_PIXEL(s, p, q, out)
 #endif
 
 /* A zstd frame as its header describes it (zstd_frame.c, spec §7). */

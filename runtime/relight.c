@@ -1,10 +1,12 @@
 /*
- * relight.c - the normative fixed-point relight of spec §9.
+ * relight.c - the normative fixed-point relight of spec §9, and the parts
+ * profile 3's (§15.5, relight_model.c) shares with it: the light
+ * normalisation of §9.1 and the strip loop with its output formats.
  *
  * Everything that depends only on the light is folded into per-light
  * weights once (ptlf_relight_prepare), so the per-pixel work is 6 (12 in
- * the blend band) byte x int32 multiply-adds over planar streams, which
- * compilers vectorise.
+ * the blend band; 9 for profile 3) byte x int32 multiply-adds over planar
+ * streams, which compilers vectorise.
  */
 #include "ptlf_internal.h"
 
@@ -42,23 +44,18 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 }
 #endif
 
-ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
-                                 uint16_t tau_q14, const int32_t light[3],
-                                 ptlf_relight_setup *s)
+ptlf_status ptlf_normalise_light(const int32_t light[3], int32_t l[3])
 {
     const int32_t lim = 1 << 24;
-    int64_t w[2][6];
-    int32_t L[3], m[6], lx, ly, lz, tau = tau_q14, mag = 0;
-    uint32_t k = 0, n;
-    int i, h;
-    if (!cam || !light || !s || tau_q14 >= 16384u)
-        return PTLF_E_ARGUMENT;
+    int32_t mag = 0;
+    uint32_t n;
+    int i;
     for (i = 0; i < 3; i++) {
         if (light[i] > lim || light[i] < -lim)
             return PTLF_E_ARGUMENT;
-        L[i] = light[i];
-        if ((L[i] < 0 ? -L[i] : L[i]) > mag)
-            mag = L[i] < 0 ? -L[i] : L[i];
+        l[i] = light[i];
+        if ((l[i] < 0 ? -l[i] : l[i]) > mag)
+            mag = l[i] < 0 ? -l[i] : l[i];
     }
     if (mag == 0)
         return PTLF_E_ARGUMENT;
@@ -67,16 +64,36 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
     while (mag * 2 <= lim) {
         mag *= 2;
         for (i = 0; i < 3; i++)
-            L[i] *= 2;
+            l[i] *= 2;
     }
-    /* |L[i]| <= 2^24: the sum is below 2^50 */
-    n = isqrt50((uint64_t)((int64_t)L[0] * L[0] + (int64_t)L[1] * L[1] +
-                           (int64_t)L[2] * L[2]));
+    /* |l[i]| <= 2^24: the sum is below 2^50 */
+    n = isqrt50((uint64_t)((int64_t)l[0] * l[0] + (int64_t)l[1] * l[1] +
+                           (int64_t)l[2] * l[2]));
     for (i = 0; i < 3; i++)
-        L[i] = rdiv14(L[i], n);
+        l[i] = rdiv14(l[i], n);
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
+                                 uint16_t tau_q14, const int32_t light[3],
+                                 ptlf_relight_setup *s)
+{
+    int64_t w[2][6];
+    int32_t L[3], m[6], lx, ly, lz, tau = tau_q14;
+    uint32_t k = 0;
+    int i, h;
+    ptlf_status st;
+    if (!cam || !light || !s || tau_q14 >= 16384u)
+        return PTLF_E_ARGUMENT;
+    st = ptlf_normalise_light(light, L);
+    if (st != PTLF_OK)
+        return st;
     lx = L[0];
     ly = L[1];
     lz = L[2];
+#if PTLF_MODEL
+    s->model = 0;
+#endif
     /* |lx|, |ly| <= 2^14: the products fit in 32 bits */
     m[0] = ptlf_asr32(lx * lx + 8192, 14);
     m[1] = ptlf_asr32(ly * ly + 8192, 14);
@@ -132,38 +149,82 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
  * fixed-length inner loops. */
 #define BLOCK 64
 
-/* acc[j] += w[k] * plane_k[j] for the six coefficient planes. */
-static void accumulate(int32_t *acc, const int32_t w[6], const uint8_t *c,
-                       size_t plane, uint32_t n)
+/* acc[j] += w[k] * plane_k[j] for nw coefficient planes, modulo 2^32 (the
+ * true sums are below 2^31 in magnitude: C5, Q1). */
+static void accumulate(uint32_t *acc, const int32_t *w, int nw,
+                       const uint8_t *c, size_t plane, uint32_t n)
 {
     int k;
     uint32_t j;
-    for (k = 0; k < 6; k++) {
+    for (k = 0; k < nw; k++) {
         const uint8_t *p = c + (size_t)k * plane;
-        int32_t wk = w[k];
+        uint32_t wk = (uint32_t)w[k];
         if (n == BLOCK)
             for (j = 0; j < BLOCK; j++)
-                acc[j] += wk * (int32_t)p[j];
+                acc[j] += wk * p[j];
         else
             for (j = 0; j < n; j++)
-                acc[j] += wk * (int32_t)p[j];
+                acc[j] += wk * p[j];
     }
 }
 
-/* spec §9.4: out = min(255, rshr(max(0, rshr(L, 10)) * c, 14)). */
-static void to_bytes(const int32_t *acc, const uint8_t *ch, uint8_t *out,
+/* spec §9.4: Y = max(0, rshr(L, 10)), in place. */
+static void paper_y(uint32_t *acc, uint32_t n)
+{
+    uint32_t j;
+    for (j = 0; j < n; j++) {
+        uint32_t u = acc[j];
+        int32_t t = (u < 0x80000000u ? (int32_t)u : -(int32_t)(~u) - 1) + 512;
+        acc[j] = t < 0 ? 0u : (uint32_t)t >> 10;
+    }
+}
+
+/* §9.4 and §15.5: out = min(255, rshr(Y * c, 14)). */
+static void to_bytes(const uint32_t *y, const uint8_t *ch, uint8_t *out,
                      uint32_t n)
 {
     uint32_t j;
     for (j = 0; j < n; j++) {
-        int32_t t = acc[j] + 512;
-        uint32_t y = t < 0 ? 0u : (uint32_t)t >> 10;
-        uint32_t v = (y * ch[j] + 8192u) >> 14;
+        uint32_t v = (y[j] * ch[j] + 8192u) >> 14;
         out[j] = (uint8_t)(v > 255u ? 255u : v);
     }
 }
 
+/* The luminance of n pixels from q on (one row): Y of §9.4, or Y' of
+ * §15.5, into y. */
+static void block_y(const ptlf_relight_setup *s, const ptlf_planes *p,
+                    size_t plane, size_t q, uint32_t n, uint32_t *y)
+{
+    uint32_t j;
+    for (j = 0; j < n; j++)
+        y[j] = (uint32_t)s->k;
+#if PTLF_MODEL
+    if (s->model) {
+        accumulate(y, s->w, PTLF_MODEL_K_MAX, p->lum_model + q, plane, n);
+        for (j = 0; j < n; j++)
+            y[j] = ptlf_model_y(s, p, q + j, y[j]);
+        return;
+    }
 #endif
+    if (s->use_front)
+        accumulate(y, s->wf, 6, p->lum_front + q, plane, n);
+    if (s->use_back)
+        accumulate(y, s->wb, 6, p->lum_back + q, plane, n);
+    paper_y(y, n);
+}
+
+#endif
+
+/* The planes a setup reads are there. */
+static int planes_ok(const ptlf_relight_setup *s, const ptlf_planes *p)
+{
+#if PTLF_MODEL
+    if (s->model)
+        return p->lum_model && (!s->horizon || p->horizon) &&
+               (!s->visibility || p->visibility);
+#endif
+    return p->lum_front && (!s->use_back || p->lum_back);
+}
 
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
@@ -172,8 +233,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
 {
     size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
     uint32_t r, j, w;
-    if (!s || !p || !dst || !p->lum_front || !p->chroma ||
-        (s->use_back && !p->lum_back) ||
+    if (!s || !p || !dst || !p->chroma || !planes_ok(s, p) ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
         return PTLF_E_ARGUMENT;
     if (row0 > p->height || rows > p->height - row0)
@@ -188,7 +248,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         /* Builds for size: pixel by pixel, the same arithmetic. */
         for (j = 0; j < w; j++) {
             uint32_t c[3];
-            PTLF_RELIGHT_PIXEL(s, p, base + j, c);
+            PTLF_PIXEL(s, p, base + j, c);
             if (fmt == PTLF_RGB888) {
                 o[3 * (size_t)j] = (uint8_t)c[0];
                 o[3 * (size_t)j + 1] = (uint8_t)c[1];
@@ -203,19 +263,14 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         size_t plane = (size_t)w * p->height;
         uint32_t i0;
         for (i0 = 0; i0 < w; i0 += BLOCK) {
-            int32_t acc[BLOCK];
+            uint32_t y[BLOCK];
             uint8_t rgb[3][BLOCK];
             uint32_t n = w - i0 < BLOCK ? w - i0 : BLOCK;
             size_t q = base + i0;
             int c;
-            for (j = 0; j < n; j++)
-                acc[j] = s->k;
-            if (s->use_front)
-                accumulate(acc, s->wf, p->lum_front + q, plane, n);
-            if (s->use_back)
-                accumulate(acc, s->wb, p->lum_back + q, plane, n);
+            block_y(s, p, plane, q, n, y);
             for (c = 0; c < 3; c++)
-                to_bytes(acc, p->chroma + (size_t)c * plane + q, rgb[c], n);
+                to_bytes(y, p->chroma + (size_t)c * plane + q, rgb[c], n);
             if (fmt == PTLF_RGB888) {
                 uint8_t *d = o + 3 * (size_t)i0;
                 for (j = 0; j < n; j++) {

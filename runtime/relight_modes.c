@@ -107,6 +107,16 @@ ptlf_status ptlf_relight_rows_mode(const ptlf_relight_setup *s,
     uint32_t r, i, w;
     int32_t h[3] = {0, 0, 0};
     int64_t gain, one_minus_g;
+#if PTLF_MODEL
+    /* Profile 3: §15.5 is its default; the enhancements are defined on
+     * the paper's biquadratic (the normal of its maximum), which QUAD9
+     * with its horizon cut and visibility has no counterpart of. */
+    if (s && s->model && mp && mp->mode != PTLF_MODE_DEFAULT)
+        return mp->mode > PTLF_MODE_NORMALS ? PTLF_E_ARGUMENT
+                                            : PTLF_E_UNSUPPORTED;
+    if (s && s->model && mp && cam)
+        return ptlf_relight_rows(s, p, row0, rows, fmt, dst, stride);
+#endif
     if (!s || !cam || !p || !mp || !dst || !p->lum_front || !p->chroma ||
         (s->use_back && !p->lum_back) ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565) ||

@@ -209,7 +209,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     s = ptlf_get_info(d, &in);
     if (s != PTLF_OK)
         return s;
-    if (in.profile != PTLF_PROFILE_LIGHT_FIELD || in.triangle_count == 0 ||
+    /* light fields: profile 1, and profile 3 (opened only with the model) */
+    if (in.profile == PTLF_PROFILE_PTM_2D || in.triangle_count == 0 ||
         !(in.flags & PTLF_FLAG_HAS_DEPTH))
         return PTLF_E_UNSUPPORTED; /* no depth or topology: no novel views */
     need = ptlf_render_workspace_size(&d->lim, slots, in_place_only);

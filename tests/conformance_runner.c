@@ -90,6 +90,41 @@ static ptlf_status decode_all(ptlf_decoder *d)
     return s;
 }
 
+/* The same relight in strips of 1 and 3 rows (RGB888 and RGB565) must
+ * give the bytes of the whole image, and RGB565 those of spec §9.5. */
+static void check_strips(const char *vec, const char *mode,
+                         const ptlf_relight_setup *rs, const ptlf_planes *pl,
+                         const uint8_t *rgb)
+{
+    uint32_t w = pl->width, h = pl->height, r0, n, i, bad = 0;
+    uint8_t *s888 = malloc((size_t)w * 3 * 3);
+    uint16_t *s565 = malloc((size_t)w * 2);
+    checks++;
+    for (n = 1; n <= 3; n += 2)
+        for (r0 = 0; r0 < h; r0 += n) {
+            uint32_t k = h - r0 < n ? h - r0 : n;
+            if (ptlf_relight_rows(rs, pl, r0, k, PTLF_RGB888, s888,
+                                  (size_t)w * 3) != PTLF_OK ||
+                memcmp(s888, rgb + (size_t)r0 * w * 3, (size_t)k * w * 3))
+                bad++;
+        }
+    for (r0 = 0; r0 < h; r0++) {
+        if (ptlf_relight_rows(rs, pl, r0, 1, PTLF_RGB565, s565,
+                              (size_t)w * 2) != PTLF_OK)
+            bad++;
+        for (i = 0; i < w; i++) {
+            const uint8_t *c = rgb + ((size_t)r0 * w + i) * 3;
+            if (s565[i] != ((c[0] >> 3) << 11 | (c[1] >> 2) << 5 | (c[2] >> 3)))
+                bad++;
+        }
+    }
+    if (bad)
+        fail(vec, mode, "relight strips / RGB565%s: %llu differences", "",
+             bad, 0);
+    free(s888);
+    free(s565);
+}
+
 static unsigned long long num(const char *s)
 {
     return strtoull(s, NULL, 0);
@@ -145,6 +180,26 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
         FIELD("triangle_count", in.triangle_count)
         FIELD("meta_count", in.meta_count)
 #undef FIELD
+        if (!strcmp(tok[0], "model") && n >= 5) {
+            ptlf_model_info mi;
+            checks++;
+            if (ptlf_get_model(d, &mi) != PTLF_OK || mi.basis != num(tok[1]) ||
+                mi.coef_count != num(tok[2]) || mi.horizon != num(tok[3]) ||
+                mi.visibility != num(tok[4]))
+                fail(vec, mode, "model%s: got basis %llu coef_count %llu", "",
+                     mi.basis, mi.coef_count);
+            continue;
+        }
+        if (!strcmp(tok[0], "vdir") && n >= 3) {
+            ptlf_model_info mi;
+            checks++;
+            if (ptlf_get_model(d, &mi) != PTLF_OK ||
+                mi.direction_count != num(tok[1]) ||
+                mi.vdir_triangle_count != num(tok[2]))
+                fail(vec, mode, "vdir%s: got %llu %llu", "", mi.direction_count,
+                     mi.vdir_triangle_count);
+            continue;
+        }
         if (!strcmp(tok[0], "version") && n >= 3) {
             checks++;
             if (in.version_major != num(tok[1]) ||
@@ -218,9 +273,21 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
             buf = malloc(need + 1);
             rgb = malloc((size_t)cam.width * cam.height * 3);
             s = ptlf_decode_camera(d, ci, &pl, buf, need, 0);
+            /* every profile through the decoder's entry point; profiles 1
+             * and 2 also through the records-only one, same bytes */
+            /* zeroed: the §9 prepare leaves the profile 3 fields alone */
+            memset(&rs, 0, sizeof rs);
             if (s == PTLF_OK)
+                s = ptlf_relight_prepare_camera(d, ci, l, &rs);
+            if (s == PTLF_OK && in.profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+                ptlf_relight_setup r2;
+                memset(&r2, 0, sizeof r2);
                 s = ptlf_relight_prepare(&cam, in.flags & PTLF_FLAG_HAS_BACK,
-                                         in.tau_q14, l, &rs);
+                                         in.tau_q14, l, &r2);
+                if (s == PTLF_OK && memcmp(&r2, &rs, sizeof rs) != 0)
+                    fail(vec, mode, "relight %s: the two prepares differ",
+                         tok[1], 0, 0);
+            }
             if (s == PTLF_OK)
                 s = ptlf_relight_rows(&rs, &pl, 0, cam.height, PTLF_RGB888,
                                       rgb, (size_t)cam.width * 3);
@@ -231,6 +298,8 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
                 fail(vec, mode, "relight camera %s light %llu: crc 0x%08llx",
                      tok[1], (unsigned long long)checks,
                      ptlf_crc32c(0, rgb, (size_t)cam.width * cam.height * 3));
+            else
+                check_strips(vec, mode, &rs, &pl, rgb);
             free(buf);
             free(rgb);
         }
@@ -407,6 +476,9 @@ int main(int argc, char **argv)
         printf("conformance: %d runs of profile 3 vectors checked as a decoder "
                "without profile 3 (R10a: PTLF_OPENS_PROFILE_MODEL is 0)\n",
                p3_refused);
+    else
+        printf("conformance: profile 3 vectors checked with their real "
+               "statuses and relights (PTLF_OPENS_PROFILE_MODEL is 1)\n");
     if (valid < 8 || invalid < 15) {
         fprintf(stderr, "conformance: too few vectors\n");
         failures++;

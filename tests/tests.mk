@@ -37,8 +37,12 @@ test-vectors:
 test-unit: $(UNIT_BIN)
 	@set -e; for t in $(UNIT_BIN); do echo "== $$t"; PTLF_SHARED=../shared $$t; done
 
+# With profile 3 (the default build: real statuses and relights of the
+# profile 3 vectors) and without it (-DPTLF_MODEL=0: their
+# status_without_profile3, R10a; cross/cross.mk).
 test-conformance: $(B)/tests/conformance_runner
 	$(B)/tests/conformance_runner tests/conformance
+	@$(MAKE) --no-print-directory test-conformance-nomodel
 
 test-cli: $(B)/ptlf
 	sh tests/cli/test_cli.sh $(B)/ptlf
