@@ -342,6 +342,20 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d)
 
 /* ---- accessors ---- */
 
+/* The decoder starts with ptlf_info's fields in its order: get_info is
+ * one copy. */
+#define INFO_AT(f) offsetof(ptlf_decoder, f)
+typedef char ptlf_info_layout[
+    INFO_AT(profile) == offsetof(ptlf_info, profile) &&
+            INFO_AT(camera_count) == offsetof(ptlf_info, camera_count) &&
+            INFO_AT(file_size) == offsetof(ptlf_info, file_size) &&
+            INFO_AT(tau_q14) == offsetof(ptlf_info, tau_q14) &&
+            INFO_AT(light_count) == offsetof(ptlf_info, light_count) &&
+            INFO_AT(meta_count) == offsetof(ptlf_info, meta_count) &&
+            INFO_AT(meta_count) + 4 == sizeof(ptlf_info)
+        ? 1
+        : -1];
+
 ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info)
 {
     ptlf_status s = ptlf_check_open(d);
@@ -349,17 +363,7 @@ ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info)
         return s;
     if (!info)
         return PTLF_E_ARGUMENT;
-    info->version_major = d->version_major;
-    info->version_minor = d->version_minor;
-    info->profile = d->profile;
-    info->flags = d->flags;
-    info->camera_count = d->camera_count;
-    info->chunk_count = d->chunk_count;
-    info->file_size = d->file_size;
-    info->tau_q14 = d->tau_q14;
-    info->light_count = d->light_count;
-    info->triangle_count = d->triangle_count;
-    info->meta_count = d->meta_count;
+    memcpy(info, d, sizeof *info);
     return PTLF_OK;
 }
 

@@ -171,6 +171,12 @@ typedef int (*ptlf_zstd_fn)(void *user, const uint8_t *frame,
 /* The decoder object: place it anywhere (static, stack). Its fields are
  * private; use the functions below. */
 typedef struct ptlf_decoder {
+    /* first, as ptlf_info lays them out: ptlf_get_info copies them at once */
+    uint16_t version_major, version_minor;
+    uint32_t profile, flags, camera_count, chunk_count;
+    uint64_t file_size;
+    uint16_t tau_q14;
+    uint32_t light_count, triangle_count, meta_count;
     const uint8_t *mem;
     size_t mem_size;
     ptlf_read_fn read;
@@ -181,13 +187,8 @@ typedef struct ptlf_decoder {
     uint32_t state;
     ptlf_status sticky;
     uint32_t err_chunk;
-    uint16_t version_major, version_minor;
-    uint32_t profile, flags, camera_count, chunk_count;
-    uint64_t file_size;
     uint64_t cams_offset, lght_offset, topo_offset, meta_offset;
     uint64_t meta_length;
-    uint32_t light_count, triangle_count, meta_count;
-    uint16_t tau_q14;
     /* profile 3 (§15): MODL's basis, coef_count, horizon, visibility; the
      * QUAN and VDIR chunks; VDIR's direction and triangle counts */
     uint8_t model[4];
@@ -360,7 +361,6 @@ typedef struct ptlf_relight_setup {
     int32_t w[PTLF_MODEL_K_MAX]; /* W_j */
     uint16_t omega[3];  /* the visibility triangle's weights */
     uint16_t dir[3];    /* and its directions e0..e2 */
-    uint32_t dir_count; /* D: VISB bit planes */
 } ptlf_relight_setup;
 
 /* Prepare a light (Lx, Ly, Lz) in the camera frame, |component| <= 2^24,

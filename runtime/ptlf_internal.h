@@ -205,10 +205,12 @@ ptlf_status ptlf_check_open(const ptlf_decoder *d);
 /* Parse a 144-byte camera record (no validation). */
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam);
 
+#if PTLF_MODEL
 /* §9.1: the caller's light (|component| <= 2^24, not all 0) as the unit
  * vector l[0..2] in q14; PTLF_E_ARGUMENT otherwise. Both relights (§9,
  * §15.5) start from it (relight.c). */
 ptlf_status ptlf_normalise_light(const int32_t light[3], int32_t l[3]);
+#endif
 
 /* §9.4's and §15.5's last step, the same in both: the luminance y (q14)
  * times each chromaticity code, out[0..2] = min(255, rshr(y c, 14)). */

@@ -44,6 +44,11 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 }
 #endif
 
+/* Shared with relight_model.c; without it, local (and inlined: the
+ * paper-only device build pays no call for the split). */
+#if !PTLF_MODEL
+static
+#endif
 ptlf_status ptlf_normalise_light(const int32_t light[3], int32_t l[3])
 {
     const int32_t lim = 1 << 24;

@@ -77,7 +77,6 @@ ptlf_status ptlf_model_prepare(ptlf_decoder *d, uint32_t camera,
     s->model = 1;
     s->horizon = d->model[2];
     s->visibility = d->model[3];
-    s->dir_count = d->vdir_count;
     lx = s->lx_q14 = (int16_t)l[0];
     ly = s->ly_q14 = (int16_t)l[1];
     lz = s->lz_q14 = (int16_t)l[2];

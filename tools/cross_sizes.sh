@@ -40,7 +40,7 @@ features = [("decode", ["container", "globals", "decode", "crc32c", "status", "a
             ("render", ["render", "render_depth", "render_rows"]),
             ("zstd frame check", ["zstd_frame"]),
             ("zstd glue", ["zstd_glue"]), ("zstd hook", ["zstd_hook"]),
-            ("model relight (spec 1.1 §15)", ["relight_model"])]
+            ("model (spec 1.1 §15)", ["relight_model", "model_check"])]
 failures = []
 
 def obj_sizes(t, size_tool):
