@@ -90,7 +90,7 @@ static void test_real_file_relight_reference(void **state)
     rgb = malloc(3 * px);
     ts_rng_state = 99;
     for (t = 0; t < 40; t++) {
-        ptlf_planes pl = {p.cam.width, p.cam.height, p.lum, NULL, p.chroma, NULL};
+        ptlf_planes pl = {p.cam.width, p.cam.height, p.lum, NULL, p.chroma, NULL, NULL, NULL, NULL};
         ptlf_relight_setup s;
         double l[3], n;
         int32_t li[3];

@@ -6,7 +6,10 @@
  * light, the horizon from the octahedral normal, the visibility as the
  * bits interpolated with real barycentric weights, colour = L V c clamped
  * (L at 8). Plus the spec's worked example (§15.6), the rules P1-P4, Q1,
- * V1-V4, strips and RGB565, and R10a at open.
+ * V1-V4 at open, strips and RGB565, and the header checks before them.
+ * Every case goes through a profile 3 file made in memory (p3_file.h)
+ * and the public API: open, decode_camera, relight_prepare_camera,
+ * relight_rows.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -14,7 +17,7 @@
 
 #include <cmocka.h>
 
-#include "test_support.h"
+#include "p3_file.h"
 
 #define W 37
 #define H 5
@@ -199,14 +202,44 @@ static void reference(const scene *s, int horizon, int vis, const int32_t L[3],
     }
 }
 
-static void planes_of(const scene *s, ptlf_model_planes *p)
+/* The scene as a profile 3 file (p3_file.h), opened, camera 0 decoded and
+ * prepared for L through the public API. */
+typedef struct opened {
+    uint8_t *file;
+    void *ws;
+    ptlf_decoder d;
+    ptlf_planes p;
+} opened;
+
+static ptlf_status open_scene(opened *o, const scene *s, uint32_t w, uint32_t h)
 {
-    p->width = W;
-    p->height = H;
-    p->lumq = s->lumq;
-    p->hnrm = s->hnrm;
-    p->visb = s->visb;
-    p->chroma = s->chroma;
+    p3_parts pp;
+    size_t size;
+    ptlf_status st;
+    memset(&pp, 0, sizeof pp);
+    pp.w = w;
+    pp.h = h;
+    pp.modl = s->modl;
+    pp.quan = s->quan;
+    pp.vdir = s->modl[3] ? s->vs.bytes : NULL;
+    pp.vdir_len = s->vs.len;
+    pp.lumq = s->lumq;
+    pp.hnrm = s->hnrm;
+    pp.visb = s->visb;
+    pp.visb_len = (size_t)s->vs.nd * ((w + 7) / 8) * h;
+    pp.d_count = (uint32_t)s->vs.nd;
+    pp.chroma = s->chroma;
+    o->file = p3_make(&pp, &size);
+    st = p3_open(&o->d, o->file, size, &o->ws);
+    if (st == PTLF_OK)
+        st = ptlf_decode_camera(&o->d, 0, &o->p, NULL, 0, 0);
+    return st;
+}
+
+static void close_scene(opened *o)
+{
+    free(o->file);
+    free(o->ws);
 }
 
 static void test_against_reference(void **st)
@@ -215,13 +248,13 @@ static void test_against_reference(void **st)
     uint64_t n = 0, within = 0, flips = 0, mid = 0;
     double worst = 0;
     int it;
+    opened o;
     (void)st;
     ts_rng_state = 0x1234567u;
+    memset(&o, 0, sizeof o);
     for (it = 0; it < 3000; it++) {
         int horizon = it % 4 != 1, vis = it % 4 != 2;
-        ptlf_model_params mp;
-        ptlf_model_setup su;
-        ptlf_model_planes p;
+        ptlf_relight_setup su;
         int32_t L[3];
         uint8_t rgb[3 * PX];
         size_t q;
@@ -234,13 +267,14 @@ static void test_against_reference(void **st)
             for (k = 0; k < 3; k++)
                 L[k] = (int32_t)(ts_rand() % (1u << 21)) - (1 << 20);
         while (!L[0] && !L[1] && !L[2]);
-        mp.modl = s.modl;
-        mp.quan = s.quan;
-        mp.vdir = s.vs.bytes;
-        mp.vdir_length = s.vs.len;
-        assert_int_equal(ptlf_model_prepare(&mp, L, &su), PTLF_OK);
-        planes_of(&s, &p);
-        assert_int_equal(ptlf_model_rows(&su, &p, 0, H, PTLF_RGB888, rgb, 3 * W), PTLF_OK);
+        assert_int_equal(open_scene(&o, &s, W, H), PTLF_OK);
+        assert_true((o.p.horizon != NULL) == horizon);
+        assert_true((o.p.visibility != NULL) == vis);
+        assert_null(o.p.lum_front);
+        assert_int_equal(ptlf_relight_prepare_camera(&o.d, 0, L, &su), PTLF_OK);
+        assert_int_equal(su.model, 1);
+        assert_int_equal(ptlf_relight_rows(&su, &o.p, 0, H, PTLF_RGB888, rgb, 3 * W), PTLF_OK);
+        close_scene(&o);
         for (q = 0; q < PX; q++) {
             double ref[3];
             int edge;
@@ -267,7 +301,49 @@ static void test_against_reference(void **st)
     assert_true((double)mid >= 0.2 * (double)n); /* not a test of clamps */
 }
 
-/* spec §15.6, the worked example, number for number. */
+/* The worked example's file: one pixel, the octahedron VDIR. */
+typedef struct example {
+    uint8_t modl[16], quan[72], vdir[8 + 48 + 48];
+    uint8_t lumq[9], hnrm[2], visb[6], chroma[3];
+    size_t vdir_len;
+    int hnrm_always;
+} example;
+
+static ptlf_status open_example(const example *x, opened *o)
+{
+    p3_parts pp;
+    size_t size;
+    ptlf_status st;
+    memset(&pp, 0, sizeof pp);
+    pp.w = pp.h = 1;
+    pp.modl = x->modl;
+    pp.quan = x->quan;
+    pp.vdir = x->modl[3] == 1 ? x->vdir : NULL;
+    pp.vdir_len = x->vdir_len;
+    pp.lumq = x->lumq;
+    pp.hnrm = x->hnrm;
+    pp.visb = x->visb;
+    pp.visb_len = 6;
+    pp.d_count = 6;
+    pp.chroma = x->chroma;
+    pp.hnrm_always = x->hnrm_always;
+    o->file = p3_make(&pp, &size);
+    st = p3_open(&o->d, o->file, size, &o->ws);
+    if (st == PTLF_OK)
+        st = ptlf_decode_camera(&o->d, 0, &o->p, NULL, 0, 0);
+    return st;
+}
+
+/* Open status of the example file, the file freed. */
+static ptlf_status example_status(const example *x)
+{
+    opened o;
+    ptlf_status st = open_example(x, &o);
+    close_scene(&o);
+    return st;
+}
+
+/* spec §15.6, the worked example, number for number, through a file. */
 static void test_worked_example(void **st)
 {
     static const uint32_t sc[9] = {40000, 30000, 30000, 40000, 20000, 20000, 20000, 20000, 30000};
@@ -277,125 +353,158 @@ static void test_worked_example(void **st)
                                      {-16384, 0, 0}, {0, -16384, 0}, {0, 0, -16384}};
     static const int oct[8][3] = {{0, 1, 2}, {1, 3, 2}, {3, 4, 2}, {4, 0, 2},
                                   {1, 0, 5}, {3, 1, 5}, {4, 3, 5}, {0, 4, 5}};
-    uint8_t modl[16] = {1, 9, 1, 1}, quan[72], vdir[8 + 48 + 48];
-    uint8_t lumq[9], hnrm[2] = {200, 150}, visb[6] = {1, 0, 1, 1, 1, 1},
-                     chroma[3] = {200, 180, 160};
+    static const uint8_t visb[6] = {1, 0, 1, 1, 1, 1}, chroma[3] = {200, 180, 160};
+    example x;
     int32_t L[3] = {20000, 10000, 50000};
-    ptlf_model_params mp = {modl, quan, vdir, sizeof vdir};
-    ptlf_model_planes p = {1, 1, lumq, hnrm, visb, chroma};
-    ptlf_model_setup s;
-    uint32_t out[3];
+    ptlf_relight_setup s;
+    ptlf_model_info mi;
+    opened o;
+    uint8_t out[3];
     int j, k;
     (void)st;
-    memset(quan, 0, sizeof quan);
+    memset(&x, 0, sizeof x);
+    x.modl[0] = 1;
+    x.modl[1] = 9;
+    x.modl[2] = 1;
+    x.modl[3] = 1;
     for (j = 0; j < 9; j++) {
-        put32(quan + 8 * j, sc[j]);
-        put16(quan + 8 * j + 4, (uint32_t)(bi[j] & 0xffff));
-        lumq[j] = codes[j];
+        put32(x.quan + 8 * j, sc[j]);
+        put16(x.quan + 8 * j + 4, (uint32_t)(bi[j] & 0xffff));
+        x.lumq[j] = codes[j];
     }
-    memset(vdir, 0, sizeof vdir);
-    put32(vdir, 6);
-    put32(vdir + 4, 8);
+    x.hnrm[0] = 200;
+    x.hnrm[1] = 150;
+    memcpy(x.visb, visb, 6);
+    memcpy(x.chroma, chroma, 3);
+    put32(x.vdir, 6);
+    put32(x.vdir + 4, 8);
     for (j = 0; j < 6; j++)
         for (k = 0; k < 3; k++)
-            put16(vdir + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
+            put16(x.vdir + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
     for (j = 0; j < 8; j++)
         for (k = 0; k < 3; k++)
-            put16(vdir + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_OK);
-    assert_int_equal(s.l_q14[0], 5983);
-    assert_int_equal(s.l_q14[1], 2991);
-    assert_int_equal(s.l_q14[2], 14956);
+            put16(x.vdir + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
+    x.vdir_len = sizeof x.vdir;
+    assert_int_equal(open_example(&x, &o), PTLF_OK);
+    assert_int_equal(ptlf_get_model(&o.d, &mi), PTLF_OK);
+    assert_int_equal(mi.basis, 1);
+    assert_int_equal(mi.coef_count, 9);
+    assert_int_equal(mi.direction_count, 6);
+    assert_int_equal(mi.vdir_triangle_count, 8);
+    assert_int_equal(ptlf_relight_prepare_camera(&o.d, 0, L, &s), PTLF_OK);
+    assert_int_equal(s.lx_q14, 5983);
+    assert_int_equal(s.ly_q14, 2991);
+    assert_int_equal(s.lz_q14, 14956);
     assert_int_equal(s.w[3], 36514);
     assert_int_equal(s.w[8], 22498);
     assert_int_equal(s.omega[0], 4096);
     assert_int_equal(s.omega[1], 2047);
     assert_int_equal(s.omega[2], 10241);
-    ptlf_model_pixel(&s, &p, 0, out);
+    assert_int_equal(ptlf_relight_rows(&s, &o.p, 0, 1, PTLF_RGB888, out, 3), PTLF_OK);
     assert_int_equal(out[0], 121);
     assert_int_equal(out[1], 109);
     assert_int_equal(out[2], 97);
-    hnrm[0] = 20;
-    hnrm[1] = 10;
-    ptlf_model_pixel(&s, &p, 0, out);
+    close_scene(&o);
+    x.hnrm[0] = 20;
+    x.hnrm[1] = 10;
+    assert_int_equal(open_example(&x, &o), PTLF_OK);
+    assert_int_equal(ptlf_relight_prepare_camera(&o.d, 0, L, &s), PTLF_OK);
+    assert_int_equal(ptlf_relight_rows(&s, &o.p, 0, 1, PTLF_RGB888, out, 3), PTLF_OK);
     assert_int_equal(out[0] + out[1] + out[2], 0);
-    /* rules */
-    modl[0] = 2;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_MODEL); /* P1 */
-    modl[0] = 1;
-    modl[1] = 6;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_MODEL); /* P2 */
-    modl[1] = 9;
-    modl[3] = 2;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_MODEL); /* P4 */
-    modl[3] = 1;
-    modl[9] = 1;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_RESERVED);
-    modl[9] = 0;
-    put32(quan + 8 * 2, (1u << 27) / 383 + 1); /* 255 + |128| = 383 */
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_CAMERA); /* Q1 */
-    put32(quan + 8 * 2, 0);
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_CAMERA); /* Q1 */
-    put32(quan + 8 * 2, 30000);
-    put16(vdir + 56 + 2, 2); /* triangle 0 = (0, 2, 2) */
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_LIGHTS); /* V3 */
-    put16(vdir + 56 + 2, 9);
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_LIGHTS); /* V3 */
-    put16(vdir + 56, 1);
-    put16(vdir + 56 + 2, 0); /* (1, 0, 2): clockwise */
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_LIGHTS); /* V4 */
-    put16(vdir + 56, 0);
-    put16(vdir + 56 + 2, 1);
-    put16(vdir + 8, 16000); /* not unit */
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_LIGHTS); /* V2 */
-    put16(vdir + 8, 16384);
-    mp.vdir_length = sizeof vdir - 1;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_E_LIGHTS); /* V1 */
-    mp.vdir_length = sizeof vdir;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &s), PTLF_OK);
+    /* the same file in a mode other than §15.5's own: not defined */
+    {
+        ptlf_mode_params mp;
+        ptlf_camera cam;
+        ptlf_mode_defaults(&mp);
+        assert_int_equal(ptlf_get_camera(&o.d, 0, &cam), PTLF_OK);
+        assert_int_equal(ptlf_relight_rows_mode(&s, &cam, &o.p, &mp, 0, 1, PTLF_RGB888, out, 3),
+                         PTLF_OK);
+        mp.mode = PTLF_MODE_NORMALS;
+        assert_int_equal(ptlf_relight_rows_mode(&s, &cam, &o.p, &mp, 0, 1, PTLF_RGB888, out, 3),
+                         PTLF_E_UNSUPPORTED);
+    }
+    close_scene(&o);
+    /* the rules, at open */
+    x.modl[0] = 2;
+    assert_int_equal(example_status(&x), PTLF_E_MODEL); /* P1 */
+    x.modl[0] = 1;
+    x.modl[1] = 6;
+    assert_int_equal(example_status(&x), PTLF_E_MODEL); /* P2 */
+    x.modl[1] = 9;
+    x.modl[3] = 2;
+    assert_int_equal(example_status(&x), PTLF_E_MODEL); /* P4 (no VDIR either) */
+    x.modl[3] = 1;
+    x.modl[9] = 1;
+    assert_int_equal(example_status(&x), PTLF_E_RESERVED);
+    x.modl[9] = 0;
+    put32(x.quan + 8 * 2, (1u << 27) / 383 + 1); /* 255 + |128| = 383 */
+    assert_int_equal(example_status(&x), PTLF_E_CAMERA); /* Q1 */
+    put32(x.quan + 8 * 2, 0);
+    assert_int_equal(example_status(&x), PTLF_E_CAMERA); /* Q1 */
+    put32(x.quan + 8 * 2, 30000);
+    put16(x.quan + 8 * 2 + 6, 1);
+    assert_int_equal(example_status(&x), PTLF_E_RESERVED); /* QUAN reserved */
+    put16(x.quan + 8 * 2 + 6, 0);
+    put16(x.vdir + 56 + 2, 2); /* triangle 0 = (0, 2, 2) */
+    assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V3 */
+    put16(x.vdir + 56 + 2, 9);
+    assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V3 */
+    put16(x.vdir + 56, 1);
+    put16(x.vdir + 56 + 2, 0); /* (1, 0, 2): clockwise */
+    assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V4 */
+    put16(x.vdir + 56, 0);
+    put16(x.vdir + 56 + 2, 1);
+    put16(x.vdir + 8, 16000); /* not unit */
+    assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V2 */
+    put16(x.vdir + 8, 16384);
+    x.vdir_len = sizeof x.vdir - 1;
+    assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V1 */
+    x.vdir_len = sizeof x.vdir;
+    x.modl[2] = 0; /* no horizon: a file without HNRM is valid */
+    assert_int_equal(example_status(&x), PTLF_OK);
+    x.hnrm_always = 1; /* HNRM planes that MODL does not name: R12 */
+    assert_int_equal(example_status(&x), PTLF_E_CHUNK_UNKNOWN);
+    x.hnrm_always = 0;
+    x.modl[2] = 1;
+    assert_int_equal(example_status(&x), PTLF_OK);
 }
 
 static void test_strips_and_565(void **st)
 {
     static scene s;
-    ptlf_model_params mp;
-    ptlf_model_setup su;
-    ptlf_model_planes p;
+    ptlf_relight_setup su;
     int32_t L[3] = {-3000, 12000, 7000};
     uint8_t full[3 * PX], strip[3 * W];
     uint16_t c565[W];
     uint32_t r, i;
+    opened o;
     (void)st;
     ts_rng_state = 99;
     scene_random(&s, 1, 1);
-    mp.modl = s.modl;
-    mp.quan = s.quan;
-    mp.vdir = s.vs.bytes;
-    mp.vdir_length = s.vs.len;
-    assert_int_equal(ptlf_model_prepare(&mp, L, &su), PTLF_OK);
-    planes_of(&s, &p);
-    assert_int_equal(ptlf_model_rows(&su, &p, 0, H, PTLF_RGB888, full, 3 * W), PTLF_OK);
+    assert_int_equal(open_scene(&o, &s, W, H), PTLF_OK);
+    assert_int_equal(ptlf_relight_prepare_camera(&o.d, 0, L, &su), PTLF_OK);
+    assert_int_equal(ptlf_relight_rows(&su, &o.p, 0, H, PTLF_RGB888, full, 3 * W), PTLF_OK);
     for (r = 0; r < H; r++) {
-        assert_int_equal(ptlf_model_rows(&su, &p, r, 1, PTLF_RGB888, strip, sizeof strip), PTLF_OK);
+        assert_int_equal(ptlf_relight_rows(&su, &o.p, r, 1, PTLF_RGB888, strip, sizeof strip), PTLF_OK);
         assert_memory_equal(strip, full + 3 * W * r, sizeof strip);
-        assert_int_equal(ptlf_model_rows(&su, &p, r, 1, PTLF_RGB565, c565, sizeof c565), PTLF_OK);
+        assert_int_equal(ptlf_relight_rows(&su, &o.p, r, 1, PTLF_RGB565, c565, sizeof c565), PTLF_OK);
         for (i = 0; i < W; i++) {
             const uint8_t *c = full + 3 * (W * r + i);
             assert_int_equal(c565[i], (c[0] >> 3) << 11 | (c[1] >> 2) << 5 | (c[2] >> 3));
         }
     }
-    assert_int_equal(ptlf_model_rows(&su, &p, H, 1, PTLF_RGB888, strip, sizeof strip),
+    assert_int_equal(ptlf_relight_rows(&su, &o.p, H, 1, PTLF_RGB888, strip, sizeof strip),
                      PTLF_E_ARGUMENT);
-    assert_int_equal(ptlf_model_rows(&su, &p, 0, 1, PTLF_RGB888, strip, 3 * W - 1),
+    assert_int_equal(ptlf_relight_rows(&su, &o.p, 0, 1, PTLF_RGB888, strip, 3 * W - 1),
                      PTLF_E_BUFFER);
-    p.visb = NULL;
-    assert_int_equal(ptlf_model_rows(&su, &p, 0, 1, PTLF_RGB888, strip, sizeof strip),
+    o.p.visibility = NULL;
+    assert_int_equal(ptlf_relight_rows(&su, &o.p, 0, 1, PTLF_RGB888, strip, sizeof strip),
                      PTLF_E_ARGUMENT);
+    close_scene(&o);
 }
 
-/* R10a: a profile 3 file (v08's header with profile 3, header CRC
- * recomputed) is refused with PTLF_E_UNSUPPORTED on open, after phase A:
- * the same file with a bad header CRC is PTLF_E_HEADER_CRC. */
+/* R10a is a build option now: with PTLF_MODEL=1 (this build) a profile 3
+ * header opens past phase A; R6 and R4 still come first. */
 static void test_open_profile3(void **st)
 {
     FILE *fp = fopen("tests/conformance/valid/v08_lf_noback.ptlf", "rb");
@@ -410,11 +519,13 @@ static void test_open_profile3(void **st)
     fclose(fp);
     ptlf_limits_default(&lim);
     lim.use_zstd = 0;
+    assert_int_equal(PTLF_OPENS_PROFILE_MODEL, 1);
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_OK);
     put32(buf + 20, PTLF_PROFILE_LIGHT_FIELD_MODEL);
     put32(buf + 24, PTLF_FLAG_HAS_DEPTH);
     put32(buf + 60, ptlf_crc32c(0, buf, 60));
-    assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_UNSUPPORTED);
+    /* v08's LUMF is forbidden in profile 3 (R12, phase B) */
+    assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_CHUNK_UNKNOWN);
     put32(buf + 24, PTLF_FLAG_HAS_DEPTH | PTLF_FLAG_HAS_BACK); /* R6 first */
     put32(buf + 60, ptlf_crc32c(0, buf, 60));
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_HEADER);
