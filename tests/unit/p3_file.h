@@ -65,6 +65,47 @@ static inline void p3_camera(uint8_t *r, uint32_t w, uint32_t h, int axis)
     p3_put32(r + 68, 3 * 65536); /* far 3.0; scales and biases reserved */
 }
 
+/* A file of these chunks, RAW/NONE, in this order (the caller's: §5),
+ * laid out by §3 with every CRC (malloc'ed; version 1.1). */
+static inline uint8_t *p3_build(uint32_t profile, uint32_t flags,
+                                uint32_t cameras, const p3_chunk *ch, size_t n,
+                                size_t *size)
+{
+    uint8_t *f;
+    size_t i, off, pad;
+    off = (64 + 40 * n + 63) & ~(size_t)63;
+    for (i = 0; i < n; i++)
+        off = ((off + ch[i].len + 63) & ~(size_t)63);
+    *size = off - ((64 - ch[n - 1].len % 64) % 64); /* no pad after the last */
+    f = calloc(1, off);
+    off = (64 + 40 * n + 63) & ~(size_t)63;
+    for (i = 0; i < n; i++) {
+        uint8_t *e = f + 64 + 40 * i;
+        p3_put32(e, ch[i].type);
+        p3_put32(e + 4, ch[i].camera);
+        p3_put32(e + 12, ptlf_crc32c(0, ch[i].data, ch[i].len));
+        p3_put64(e + 16, off);
+        p3_put64(e + 24, ch[i].len);
+        p3_put64(e + 32, ch[i].len);
+        memcpy(f + off, ch[i].data, ch[i].len);
+        pad = (64 - ch[i].len % 64) % 64;
+        off += ch[i].len + pad;
+    }
+    memcpy(f, "\xab" "PTLF 1\xbb\r\n\x1a\n", 12);
+    p3_put16(f + 12, 1);
+    p3_put16(f + 14, 1);
+    p3_put32(f + 16, 64);
+    p3_put32(f + 20, profile);
+    p3_put32(f + 24, flags);
+    p3_put32(f + 28, cameras);
+    p3_put32(f + 32, (uint32_t)n);
+    p3_put64(f + 40, 64);
+    p3_put64(f + 48, *size);
+    p3_put32(f + 56, ptlf_crc32c(0, f + 64, 40 * n));
+    p3_put32(f + 60, ptlf_crc32c(0, f, 60));
+    return f;
+}
+
 /* The file (malloc'ed) and its size. */
 static inline uint8_t *p3_make(const p3_parts *pp, size_t *size)
 {
@@ -72,7 +113,7 @@ static inline uint8_t *p3_make(const p3_parts *pp, size_t *size)
     static uint8_t zero[3 * 2 * 1], dpth0[2], small_visb[2562];
     p3_chunk ch[32];
     uint8_t *f, *dp;
-    size_t n = 0, i, off, pad;
+    size_t n = 0;
     uint32_t c;
     int horizon = pp->modl[2] == 1 || pp->hnrm_always, vis = pp->vdir != NULL;
     p3_camera(cams, pp->w, pp->h, 2);
@@ -122,36 +163,8 @@ static inline uint8_t *p3_make(const p3_parts *pp, size_t *size)
                 c ? pp->d_count : pp->visb_len);
     }
 #undef ADD
-    off = (64 + 40 * n + 63) & ~(size_t)63;
-    for (i = 0; i < n; i++)
-        off = ((off + ch[i].len + 63) & ~(size_t)63);
-    *size = off - ((64 - ch[n - 1].len % 64) % 64); /* no pad after the last */
-    f = calloc(1, off);
-    off = (64 + 40 * n + 63) & ~(size_t)63;
-    for (i = 0; i < n; i++) {
-        uint8_t *e = f + 64 + 40 * i;
-        p3_put32(e, ch[i].type);
-        p3_put32(e + 4, ch[i].camera);
-        p3_put32(e + 12, ptlf_crc32c(0, ch[i].data, ch[i].len));
-        p3_put64(e + 16, off);
-        p3_put64(e + 24, ch[i].len);
-        p3_put64(e + 32, ch[i].len);
-        memcpy(f + off, ch[i].data, ch[i].len);
-        pad = (64 - ch[i].len % 64) % 64;
-        off += ch[i].len + pad;
-    }
-    memcpy(f, "\xab" "PTLF 1\xbb\r\n\x1a\n", 12);
-    p3_put16(f + 12, 1);
-    p3_put16(f + 14, 1);
-    p3_put32(f + 16, 64);
-    p3_put32(f + 20, PTLF_PROFILE_LIGHT_FIELD_MODEL);
-    p3_put32(f + 24, PTLF_FLAG_HAS_DEPTH);
-    p3_put32(f + 28, 3);
-    p3_put32(f + 32, (uint32_t)n);
-    p3_put64(f + 40, 64);
-    p3_put64(f + 48, *size);
-    p3_put32(f + 56, ptlf_crc32c(0, f + 64, 40 * n));
-    p3_put32(f + 60, ptlf_crc32c(0, f, 60));
+    f = p3_build(PTLF_PROFILE_LIGHT_FIELD_MODEL, PTLF_FLAG_HAS_DEPTH, 3, ch, n,
+                 size);
     free(dp);
     return f;
 }
