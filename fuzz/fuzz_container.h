@@ -91,6 +91,14 @@ void file_dims(const ctx *c, uint32_t i, uint64_t *w, uint64_t *h);
 void check_chunks(ctx *c);                                  /* _decode.c */
 void check_cameras(ctx *c);                                 /* _relight.c */
 void check_prepare_any(const uint8_t *data, size_t size, const params *p);
+/* Profile 3 (spec 1.1 §15, fuzz_container_model.c): R31-R34 and MODL's
+ * chunk presence on an accepted file, from its bytes; a camera's planes
+ * and relight against a §15.5 reference; the §9.1 light of the
+ * reference relight (fuzz_container_relight.c). */
+void oracle_model(const ctx *c);
+void check_model_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,
+                        const ptlf_planes *pr);
+void ref_light_q14(const int32_t L[3], int64_t l[3]);
 void check_in_place(ctx *c);                                /* _io.c */
 void check_verify(ctx *c);
 void check_faults(ctx *c);

@@ -73,7 +73,9 @@ static int within(i128 v, i128 tol) { return v <= tol && v >= -tol; }
 static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
 {
     const ptlf_info *in = &c->info;
-    int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD;
+    /* profile 3 is a light field whose front set is reserved (C6) */
+    int p3 = in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+    int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
     int back = (in->flags & PTLF_FLAG_HAS_BACK) != 0;
     const i128 one = (i128)1 << 60, tol = (i128)1 << 50;
     const int32_t(*a)[3] = (const int32_t(*)[3])cam->axis_q30;
@@ -117,9 +119,9 @@ static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
     for (h = 0; h < 2; h++)
         for (k = 0; k < 6; k++) {
             int64_t s = cam->scale_q24[h][k], b = cam->bias[h][k];
-            if (h == 1 && !back) {
-                FZ_ASSERT(s == 0 && b == 0, "camera %u: back set without "
-                                            "HAS_BACK", i);
+            if ((h == 1 && !back) || (h == 0 && p3)) {
+                FZ_ASSERT(s == 0 && b == 0, "camera %u: reserved set %d not 0",
+                          i, h);
                 continue;
             }
             FZ_ASSERT(s >= 1 && s * (255 + (b < 0 ? -b : b)) <= (1 << 27),
@@ -128,17 +130,25 @@ static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
         }
 }
 
+/* §5's order: CAMS LGHT TOPO META MODL QUAN VDIR; LUMF LUMB CHRM DPTH
+ * LUMQ HNRM VISB (ranks 0-6), then ancillary types by value. Without the
+ * model compiled in, the 1.1 types are unknown: refused anyway (R12). */
+#define KNOWN_TYPES 7u
 static uint64_t type_rank(uint32_t type, int global)
 {
-    static const uint32_t g[4] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
-                                  PTLF_CHUNK_TOPO, PTLF_CHUNK_META};
-    static const uint32_t p[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
-                                  PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+    static const uint32_t g[7] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
+                                  PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
+                                  PTLF_CHUNK_MODL, PTLF_CHUNK_QUAN,
+                                  PTLF_CHUNK_VDIR};
+    static const uint32_t p[7] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
+                                  PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
+                                  PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM,
+                                  PTLF_CHUNK_VISB};
     uint64_t i;
-    for (i = 0; i < 4; i++)
+    for (i = 0; i < KNOWN_TYPES; i++)
         if ((global ? g : p)[i] == type)
             return i;
-    return 4u + type;
+    return KNOWN_TYPES + type;
 }
 
 static uint64_t align64(uint64_t x) { return (x + 63u) & ~(uint64_t)63u; }
@@ -158,20 +168,27 @@ static void oracle_index(const ctx *c)
     const ptlf_info *in = &c->info;
     uint64_t expect = align64(64u + 40u * (uint64_t)in->chunk_count);
     uint64_t prev = 0, end = 0, i, group = 0;
-    unsigned seen = 0, need_g, need_c;
-    int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD;
-    /* R17: bit k = known type of rank k in the group. */
-    need_g = 1u | 2u | (lf ? 4u : 0u);
-    need_c = 1u | 4u | ((in->flags & PTLF_FLAG_HAS_BACK) ? 2u : 0u) |
-             ((in->flags & PTLF_FLAG_HAS_DEPTH) ? 8u : 0u);
+    unsigned seen = 0, need_g, need_c, may_g, may_c;
+    int p3 = in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+    int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
+    /* R17: bit k = known type of rank k in the group; profile 3's VDIR,
+     * HNRM, VISB follow MODL (oracle_model) */
+    need_g = 1u | 2u | (lf ? 4u : 0u) | (p3 ? 16u | 32u : 0u);
+    need_c = p3 ? 4u | 8u | 16u
+                : 1u | 4u | ((in->flags & PTLF_FLAG_HAS_BACK) ? 2u : 0u) |
+                      ((in->flags & PTLF_FLAG_HAS_DEPTH) ? 8u : 0u);
+    may_g = need_g | 8u | (p3 ? 64u : 0u);
+    may_c = need_c | (p3 ? 32u | 64u : 0u);
+    FZ_ASSERT(!p3 || PTLF_OPENS_PROFILE_MODEL,
+              "profile 3 opened by a runtime without it (R10a)");
     FZ_ASSERT(in->file_size == c->size, "file_size %llu of a %zu-byte file",
               (unsigned long long)in->file_size, c->size);
     FZ_ASSERT(in->version_major == 1, "version %u", in->version_major);
     FZ_ASSERT(in->camera_count >= 1 && in->camera_count <= c->p.lim.max_cameras &&
                   in->chunk_count >= 3 && in->chunk_count <= c->p.lim.max_chunks,
               "counts beyond limits");
-    FZ_ASSERT(in->profile == PTLF_PROFILE_LIGHT_FIELD
-                  ? in->camera_count >= 3 && (in->flags & ~1u) == 2u
+    FZ_ASSERT(lf ? in->camera_count >= 3 && (in->flags & ~1u) == 2u &&
+                       (!p3 || in->flags == 2u)
                   : in->profile == PTLF_PROFILE_PTM_2D && in->camera_count == 1 &&
                         in->flags == 0,
               "profile %u flags %u cameras %u", in->profile, in->flags,
@@ -208,11 +225,18 @@ static void oracle_index(const ctx *c)
                   (unsigned long long)i, (unsigned long long)off,
                   (unsigned long long)expect);
         if (b0 >= 'A' && b0 <= 'Z') {
-            FZ_ASSERT(type_rank(type, global) < 4,
-                      "entry %llu: critical type %08x accepted in %s group",
-                      (unsigned long long)i, type, global ? "global" : "camera");
+            FZ_ASSERT(type_rank(type, global) < KNOWN_TYPES &&
+                          ((global ? may_g : may_c) >> type_rank(type, global) & 1u),
+                      "entry %llu: critical type %08x accepted in %s group of "
+                      "profile %u",
+                      (unsigned long long)i, type, global ? "global" : "camera",
+                      in->profile);
         }
-        if (!global && type_rank(type, 0) < 4) {
+        FZ_ASSERT(type != PTLF_CHUNK_VISB || filter == PTLF_FILTER_NONE,
+                  "entry %llu: VISB with a filter", (unsigned long long)i);
+        if (!global && type_rank(type, 0) >= 4 && type_rank(type, 0) < KNOWN_TYPES) {
+            /* LUMQ, HNRM, VISB: R34, oracle_model */
+        } else if (!global && type_rank(type, 0) < 4) {
             uint64_t w, h, k = type == PTLF_CHUNK_CHRM   ? 3u
                                : type == PTLF_CHUNK_DPTH ? 2u
                                                          : 6u;
@@ -245,7 +269,7 @@ static void oracle_index(const ctx *c)
             group = key >> 34;
             seen = 0;
         }
-        if (type_rank(type, global) < 4)
+        if (type_rank(type, global) < KNOWN_TYPES)
             seen |= 1u << type_rank(type, global);
         prev = key;
         end = off + stored;
@@ -259,11 +283,11 @@ static void oracle_index(const ctx *c)
     FZ_ASSERT(in->profile != PTLF_PROFILE_PTM_2D || in->triangle_count == 0,
               "PTM_2D with triangles");
     FZ_ASSERT(in->tau_q14 < 16384u &&
-                  (in->profile != PTLF_PROFILE_PTM_2D || in->tau_q14 == 0),
+                  (in->profile == PTLF_PROFILE_LIGHT_FIELD || in->tau_q14 == 0),
               "tau %u", in->tau_q14);
     FZ_ASSERT(in->light_count <= 65536u && in->meta_count <= 256u,
               "light or meta count");
-    FZ_ASSERT(in->profile != PTLF_PROFILE_LIGHT_FIELD ||
+    FZ_ASSERT(!lf ||
                   (in->triangle_count >= 1 &&
                    in->triangle_count <= 2u * in->camera_count),
               "triangle count %u", in->triangle_count);
@@ -280,6 +304,7 @@ void check_accessors(ctx *c)
     uint32_t prev_len = 0;
 
     oracle_index(c);
+    oracle_model(c);
     {
         ptlf_chunk ch;
         size_t sz;

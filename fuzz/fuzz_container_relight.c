@@ -47,12 +47,12 @@ typedef struct ref_light {
     int64_t F[6], B[6];
 } ref_light;
 
-static void ref_prepare(const ptlf_camera *cam, int has_back, int64_t tau,
-                        const int32_t L[3], ref_light *r)
+/* §9.1 for a valid light (|component| <= 2^24, not all 0). */
+void ref_light_q14(const int32_t L[3], int64_t l[3])
 {
-    /* §9.1: scale up by 2^s, the largest s with max|L| * 2^s <= 2^24. */
-    int64_t Lp[3], mx = 0, S, n, m[6], wf[6], wb[6];
-    int k, front, back, sh = 0;
+    /* scale up by 2^s, the largest s with max|L| * 2^s <= 2^24 */
+    int64_t Lp[3], mx = 0, S, n;
+    int k, sh = 0;
     for (k = 0; k < 3; k++)
         if ((L[k] < 0 ? -(int64_t)L[k] : L[k]) > mx)
             mx = L[k] < 0 ? -(int64_t)L[k] : L[k];
@@ -62,9 +62,19 @@ static void ref_prepare(const ptlf_camera *cam, int has_back, int64_t tau,
         Lp[k] = (int64_t)L[k] * ((int64_t)1 << sh);
     S = Lp[0] * Lp[0] + Lp[1] * Lp[1] + Lp[2] * Lp[2];
     n = (int64_t)isqrt((uint64_t)S);
-    r->lx = rdiv(Lp[0] * 16384, n);
-    r->ly = rdiv(Lp[1] * 16384, n);
-    r->lz = rdiv(Lp[2] * 16384, n);
+    for (k = 0; k < 3; k++)
+        l[k] = rdiv(Lp[k] * 16384, n);
+}
+
+static void ref_prepare(const ptlf_camera *cam, int has_back, int64_t tau,
+                        const int32_t L[3], ref_light *r)
+{
+    int64_t m[6], wf[6], wb[6], l[3];
+    int k, front, back;
+    ref_light_q14(L, l);
+    r->lx = l[0];
+    r->ly = l[1];
+    r->lz = l[2];
     m[0] = rshr(r->lx * r->lx, 14);
     m[1] = rshr(r->ly * r->ly, 14);
     m[2] = rshr(r->lx * r->ly, 14);
@@ -475,6 +485,13 @@ void check_cameras(ctx *c)
                   pm.width, pm.height, pr.width, pr.height, cam.width,
                   cam.height);
         pixels = (size_t)cam.width * cam.height;
+        if (c->info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+            /* spec 1.1 §15.5: its own planes and relight */
+            check_model_camera(c, ci, &pm, &pr);
+            fz_buf_free(&bm);
+            fz_buf_free(&br);
+            continue;
+        }
         FZ_ASSERT(pm.lum_front && pm.chroma && pr.lum_front && pr.chroma &&
                       !pm.lum_back == !file_back && !pr.lum_back == !file_back &&
                       !pm.depth_le == !(c->info.flags & PTLF_FLAG_HAS_DEPTH) &&

@@ -2,8 +2,9 @@
 """make_seeds.py - write the hand-made fuzz seeds of fuzz/corpus/.
 
 Written from spec/ptlf-format.md alone (not from the encoder or the
-conformance generator): two small valid files with larger images than the
-conformance vectors (zstd and ROW_DELTA planes, ancillary chunks, META), and
+conformance generator): three small valid files with larger images than the
+conformance vectors (zstd and ROW_DELTA planes, ancillary chunks, META; one
+of profile 3, spec 1.1 §15, with horizon and visibility planes), and
 copies of them followed by a parameter trailer for fuzz_container.c (the
 bytes after file_size; layout in parse_params there).
 
@@ -198,6 +199,59 @@ def light_field():
     return container(1, flags, ncam, chunks, minor=0)
 
 
+def model_field():
+    """Profile 3 (§15): QUAD9 with a horizon and a visibility on the
+    octahedron's 6 directions; LUMQ zstd and ROW_DELTA, HNRM ROW_DELTA,
+    VISB zstd (filter NONE, §15.4)."""
+    dims = [(8, 6), (9, 4), (66, 2)]  # camera 2: a full relight block
+    ncam = 3
+    frames = [[(Q30, 0, 0), (0, Q30, 0), (0, 0, Q30)],
+              [(0, Q30, 0), (0, 0, Q30), (Q30, 0, 0)],
+              [(0, 0, Q30), (Q30, 0, 0), (0, Q30, 0)]]
+    cams = b"".join(
+        camera(dims[i][0], dims[i][1], 1, 30000, tuple(v * 4 >> 14 for v in frames[i][2]),
+               frames[i], 3 << 16, 5 << 16, [0] * 6, [0] * 6, [0] * 6, [0] * 6)
+        for i in range(ncam))
+    lights = [(0, 0, 16384, 1), (16384, 0, 0, 1), (0, 11585, 11585, 1)]
+    quan = b""
+    for c in range(ncam):
+        for j in range(9):
+            bias = [10, 128, 128, 100, 128, 128, 128, 128, 128][j] + c
+            scale = (1 << 27) // (255 + abs(bias)) // (3 if j else 1)
+            quan += struct.pack("<IhH", scale, bias, 0)
+    axes = [(16384, 0, 0), (0, 16384, 0), (0, 0, 16384), (-16384, 0, 0),
+            (0, -16384, 0), (0, 0, -16384)]
+    octa = [(0, 1, 2), (1, 3, 2), (3, 4, 2), (4, 0, 2), (1, 0, 5), (3, 1, 5),
+            (4, 3, 5), (0, 4, 5)]
+    vdir = struct.pack("<II", 6, 8) + b"".join(struct.pack("<3hH", *a, 0) for a in axes)
+    vdir += b"".join(struct.pack("<3H", *t) for t in octa)
+    chunks = [
+        chunk("CAMS", GLOBAL, cams),
+        chunk("LGHT", GLOBAL, lights_chunk(0, lights)),
+        chunk("TOPO", GLOBAL, struct.pack("<I3H3H", 2, 0, 1, 2, 2, 1, 0)),
+        chunk("MODL", GLOBAL, bytes([1, 9, 1, 1]) + bytes(12)),
+        chunk("QUAN", GLOBAL, quan),
+        chunk("VDIR", GLOBAL, vdir),
+    ]
+    for c in range(ncam):
+        w, h = dims[c]
+        depth = b"".join(struct.pack("<H", 0xFFFF if (x + y) % 7 == 0 else 1000 * y + 37 * x)
+                         for y in range(h) for x in range(w))
+        rb = (w + 7) // 8
+        visb = bytes(((x * 29 + d * 53 + y * 7) & 0xFF) for d in range(6)
+                     for y in range(h) for x in range(rb))
+        chunks += [
+            chunk("CHRM", c, planes(w, h, 30 + c, 3), codec=c % 2, filt=1, width=w),
+            chunk("DPTH", c, depth, codec=1, filt=1, width=w, sample=2),
+            chunk("LUMQ", c, planes(w, h, 50 + c, 9), codec=(c + 1) % 2, filt=c != 1, width=w),
+            chunk("HNRM", c, planes(w, h, 60 + c, 2), codec=0, filt=1, width=w),
+            chunk("VISB", c, visb, codec=c % 2, filt=0),
+        ]
+    w = dims[2][0]
+    chunks.append(chunk("side", 2, planes(w, 3, 40, 1), codec=1, filt=1, width=w))
+    return container(3, 2, ncam, chunks, minor=1)
+
+
 # ---- parameter trailers (fuzz_container.c, parse_params) ----
 def trailer(mode=0, trunc=0, fault_at=0, limit_bits=0, cams=0, w=0, h=0, chunks=0,
             io=0, ws_mode=0, light=(0, 0, 0), tau=0, relight_bits=0, fmt=0, row0=0,
@@ -235,7 +289,8 @@ VARIANTS = {
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "corpus")
     os.makedirs(out, exist_ok=True)
-    for name, data in (("ptm2d_70x5", ptm2d()), ("lf_3cam_back", light_field())):
+    for name, data in (("ptm2d_70x5", ptm2d()), ("lf_3cam_back", light_field()),
+                       ("p3_3cam_model", model_field())):
         with open(os.path.join(out, "seed_%s.ptlf" % name), "wb") as f:
             f.write(data)
         for v, t in VARIANTS.items():
