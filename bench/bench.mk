@@ -5,7 +5,7 @@
 # The runtime is built twice: -O3 -march=native (what a deployment on this
 # machine would use) and -O3 for generic x86-64 (SSE2; also what valgrind
 # can run: it has no AVX-512).
-BENCH_CFLAGS := -std=c11 -O2 -Iruntime
+BENCH_CFLAGS := -std=c11 -O2 -Iruntime -Itests/unit
 RT_BENCH_NATIVE := $(RT_SRC:runtime/%.c=$(B)/bench/native/%.o)
 RT_BENCH_GENERIC := $(RT_SRC:runtime/%.c=$(B)/bench/generic/%.o)
 
@@ -17,11 +17,11 @@ $(B)/bench/generic/%.o: runtime/%.c $(RT_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(RT_WARN) -O3 -Iruntime -c $< -o $@
 
-$(B)/bench/relight_bench_native: bench/relight_bench.c $(RT_BENCH_NATIVE)
-	$(CC) $(BENCH_CFLAGS) -o $@ $^ -lzstd
+$(B)/bench/relight_bench_native: bench/relight_bench.c tests/unit/p3_file.h $(RT_BENCH_NATIVE)
+	$(CC) $(BENCH_CFLAGS) -o $@ $(filter-out %.h,$^) -lzstd
 
-$(B)/bench/relight_bench_generic: bench/relight_bench.c $(RT_BENCH_GENERIC)
-	$(CC) $(BENCH_CFLAGS) -o $@ $^ -lzstd
+$(B)/bench/relight_bench_generic: bench/relight_bench.c tests/unit/p3_file.h $(RT_BENCH_GENERIC)
+	$(CC) $(BENCH_CFLAGS) -o $@ $(filter-out %.h,$^) -lzstd
 
 .PHONY: bench bench-relight
 bench: bench-relight
@@ -40,6 +40,24 @@ bench-relight: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
 	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind0.log); \
 	  echo "callgrind (generic build): $$(( (t4 - t0) / 4 )) instructions per 512x512 frame, $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 per pixel"; \
 	fi
+
+# Camera relight of a profile 1 camera (§9, front set) and of a profile 3
+# camera (§15.5 with horizon and visibility) side by side: callgrind
+# instructions per pixel of the generic build, 4 frames minus 0 frames.
+.PHONY: bench-relight-model
+bench: bench-relight-model
+bench-relight-model: $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic
+	@$(B)/bench/relight_bench_native --model | head -1
+	@command -v valgrind >/dev/null || { echo "bench-relight-model: no valgrind"; exit 0; }; \
+	for m in "" --model; do \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.rm4 \
+	    $(B)/bench/relight_bench_generic $$m --callgrind 4 >/dev/null 2>$(B)/bench/callgrind.rm4.log || exit 1; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.rm0 \
+	    $(B)/bench/relight_bench_generic $$m --callgrind 0 >/dev/null 2>$(B)/bench/callgrind.rm0.log || exit 1; \
+	  t4=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.rm4.log); \
+	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.rm0.log); \
+	  echo "callgrind, camera relight 512x512 RGB888 of a profile $$( [ -n "$$m" ] && echo 3 || echo 1 ) camera: $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 instructions per pixel"; \
+	done
 
 # Novel views against the analytic ground truth, and their speed.
 $(B)/bench/view_quality: bench/view_quality.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)

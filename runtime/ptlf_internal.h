@@ -258,11 +258,12 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 
 #if PTLF_MODEL
 /* §15.5 after the dot product: acc = K + sum W_j c_j modulo 2^32 (the
- * true L is below 2^31 in magnitude, Q1), to Y' of pixel q: Y clamped to
- * [0, 8], cut at the pixel's horizon, times its visibility V. */
-static inline uint32_t ptlf_model_y(const ptlf_relight_setup *s,
-                                    const ptlf_planes *p, size_t q,
-                                    uint32_t acc)
+ * true L is below 2^31 in magnitude, Q1), to Y' of pixel q (column col,
+ * row row): Y clamped to [0, 8], cut at the pixel's horizon, times its
+ * visibility V. */
+static inline uint32_t ptlf_model_y_at(const ptlf_relight_setup *s,
+                                       const ptlf_planes *p, size_t q,
+                                       size_t col, size_t row, uint32_t acc)
 {
     int32_t L = acc < 0x80000000u ? (int32_t)acc : -(int32_t)(~acc) - 1;
     uint32_t y, v = 16384;
@@ -286,17 +287,24 @@ static inline uint32_t ptlf_model_y(const ptlf_relight_setup *s,
             return 0;
     }
     if (s->visibility && !s->vis_all) {
-        size_t r = ((size_t)p->width + 7) / 8, i = q % p->width,
-               row = q / p->width, base = row * r + i / 8;
+        size_t r = ((size_t)p->width + 7) / 8, base = row * r + col / 8;
         size_t bits = r * p->height;
         int k;
         v = 0;
         for (k = 0; k < 3; k++)
             v += ((uint32_t)p->visibility[(size_t)s->dir[k] * bits + base] >>
-                      (i % 8) & 1u) *
+                      (col % 8) & 1u) *
                  s->omega[k];
     }
     return (y * v + 8192u) >> 14; /* y v <= 2^31 */
+}
+
+/* The same for pixel q = row * width + col. */
+static inline uint32_t ptlf_model_y(const ptlf_relight_setup *s,
+                                    const ptlf_planes *p, size_t q,
+                                    uint32_t acc)
+{
+    return ptlf_model_y_at(s, p, q, q % p->width, q / p->width, acc);
 }
 
 /* §15.5 for one pixel q: out[0..2] = R, G, B. */

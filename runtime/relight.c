@@ -173,32 +173,84 @@ static void accumulate(uint32_t *acc, const int32_t *w, int nw,
     }
 }
 
-/* spec §9.4: Y = max(0, rshr(L, 10)), in place. */
-static void paper_y(uint32_t *acc, uint32_t n)
+/* §9.4 from L: Y = max(0, rshr(L, 10)), then out as to_bytes, fused (a
+ * separate Y pass measured 9% more instructions per pixel). Unsigned: acc
+ * is L modulo 2^32 and |L| < 2^31 - 512 (C5), so L + 512 < 0 exactly when
+ * the top bit of acc + 512 is set. */
+static void paper_bytes(const uint32_t *acc, const uint8_t *ch, uint8_t *out,
+                        uint32_t n)
 {
     uint32_t j;
     for (j = 0; j < n; j++) {
-        uint32_t u = acc[j];
-        int32_t t = (u < 0x80000000u ? (int32_t)u : -(int32_t)(~u) - 1) + 512;
-        acc[j] = t < 0 ? 0u : (uint32_t)t >> 10;
+        uint32_t t = acc[j] + 512u;
+        int32_t y = t >= 0x80000000u ? 0 : (int32_t)(t >> 10);
+        int32_t v = (y * (int32_t)ch[j] + 8192) >> 14;
+        out[j] = (uint8_t)(v > 255 ? 255 : v);
     }
 }
 
-/* §9.4 and §15.5: out = min(255, rshr(Y * c, 14)). */
-static void to_bytes(const uint32_t *y, const uint8_t *ch, uint8_t *out,
+/* §9.4 and §15.5: out = min(255, rshr(Y * c, 14)). Y * c < 2^31 (Y below
+ * 2^21, and 2^17 for §15.5): signed arithmetic, which SSE2 has compares
+ * for (y is the luminance array read as int32_t, its signed twin type). */
+static void to_bytes(const int32_t *y, const uint8_t *ch, uint8_t *out,
                      uint32_t n)
 {
     uint32_t j;
     for (j = 0; j < n; j++) {
-        uint32_t v = (y[j] * ch[j] + 8192u) >> 14;
-        out[j] = (uint8_t)(v > 255u ? 255u : v);
+        int32_t v = (y[j] * (int32_t)ch[j] + 8192) >> 14;
+        out[j] = (uint8_t)(v > 255 ? 255 : v);
     }
 }
+
+#if PTLF_MODEL
+/* §15.5 after the dot products, for n pixels of one row from q (column
+ * col) in passes the compiler can vectorise, as ptlf_model_y_at computes
+ * it pixel by pixel: Y clamped; the horizon test; V from the three bit
+ * planes' rows; Y'. */
+static void model_block(const ptlf_relight_setup *s, const ptlf_planes *p,
+                        size_t plane, size_t q, uint32_t row, uint32_t col,
+                        uint32_t n, uint32_t *y)
+{
+    uint32_t j;
+    for (j = 0; j < n; j++) { /* as paper_y (|L| < 9 2^27, Q1), then <= 8 */
+        uint32_t t = y[j] + 512u;
+        t = t >= 0x80000000u ? 0u : t >> 10;
+        y[j] = t > (1u << 17) ? 1u << 17 : t;
+    }
+    if (s->horizon) {
+        const uint8_t *hu = p->horizon + q, *hv = p->horizon + plane + q;
+        int32_t lx = s->lx_q14, ly = s->ly_q14, lz = s->lz_q14;
+        for (j = 0; j < n; j++) {
+            int32_t U = 2 * (int32_t)hu[j] - 255, V = 2 * (int32_t)hv[j] - 255;
+            int32_t au = U < 0 ? -U : U, av = V < 0 ? -V : V;
+            int32_t nz = 255 - au - av;
+            int32_t nx = nz < 0 ? (U < 0 ? av - 255 : 255 - av) : U;
+            int32_t ny = nz < 0 ? (V < 0 ? au - 255 : 255 - au) : V;
+            y[j] = nx * lx + ny * ly + nz * lz > 0 ? y[j] : 0u;
+        }
+    }
+    if (s->visibility && !s->vis_all) {
+        size_t r = ((size_t)p->width + 7) / 8, bits = r * p->height;
+        const uint8_t *b0 = p->visibility + (size_t)s->dir[0] * bits + row * r,
+                      *b1 = p->visibility + (size_t)s->dir[1] * bits + row * r,
+                      *b2 = p->visibility + (size_t)s->dir[2] * bits + row * r;
+        uint32_t w0 = s->omega[0], w1 = s->omega[1], w2 = s->omega[2];
+        for (j = 0; j < n; j++) {
+            uint32_t i = col + j, sh = i % 8;
+            uint32_t v = ((uint32_t)b0[i / 8] >> sh & 1u) * w0 +
+                         ((uint32_t)b1[i / 8] >> sh & 1u) * w1 +
+                         ((uint32_t)b2[i / 8] >> sh & 1u) * w2;
+            y[j] = (y[j] * v + 8192u) >> 14; /* y v <= 2^31 */
+        }
+    }
+}
+#endif
 
 /* The luminance of n pixels from q on (one row): Y of §9.4, or Y' of
  * §15.5, into y. */
 static void block_y(const ptlf_relight_setup *s, const ptlf_planes *p,
-                    size_t plane, size_t q, uint32_t n, uint32_t *y)
+                    size_t plane, size_t q, uint32_t row, uint32_t col,
+                    uint32_t n, uint32_t *y)
 {
     uint32_t j;
     for (j = 0; j < n; j++)
@@ -206,16 +258,17 @@ static void block_y(const ptlf_relight_setup *s, const ptlf_planes *p,
 #if PTLF_MODEL
     if (s->model) {
         accumulate(y, s->w, PTLF_MODEL_K_MAX, p->lum_model + q, plane, n);
-        for (j = 0; j < n; j++)
-            y[j] = ptlf_model_y(s, p, q + j, y[j]);
+        model_block(s, p, plane, q, row, col, n, y);
         return;
     }
+#else
+    (void)row;
+    (void)col;
 #endif
     if (s->use_front)
         accumulate(y, s->wf, 6, p->lum_front + q, plane, n);
     if (s->use_back)
         accumulate(y, s->wb, 6, p->lum_back + q, plane, n);
-    paper_y(y, n);
 }
 
 #endif
@@ -273,9 +326,16 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
             uint32_t n = w - i0 < BLOCK ? w - i0 : BLOCK;
             size_t q = base + i0;
             int c;
-            block_y(s, p, plane, q, n, y);
+            block_y(s, p, plane, q, row0 + r, i0, n, y);
+#if PTLF_MODEL
+            if (s->model)
+                for (c = 0; c < 3; c++)
+                    to_bytes((const int32_t *)y, p->chroma + (size_t)c * plane + q,
+                             rgb[c], n);
+            else
+#endif
             for (c = 0; c < 3; c++)
-                to_bytes(y, p->chroma + (size_t)c * plane + q, rgb[c], n);
+                paper_bytes(y, p->chroma + (size_t)c * plane + q, rgb[c], n);
             if (fmt == PTLF_RGB888) {
                 uint8_t *d = o + 3 * (size_t)i0;
                 for (j = 0; j < n; j++) {

@@ -9,7 +9,11 @@
 #ifndef P3_FILE_H
 #define P3_FILE_H
 
-#include "test_support.h"
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ptlf.h"
 
 typedef struct p3_parts {
     uint32_t w, h;
@@ -45,22 +49,19 @@ static inline void p3_put64(uint8_t *p, uint64_t v)
     p3_put32(p + 4, (uint32_t)(v >> 32));
 }
 
+/* A camera at 2 on axis `axis` looking at the origin: its frame the
+ * identity's rows cyclically permuted so that z is that axis (exact, C3). */
 static inline void p3_camera(uint8_t *r, uint32_t w, uint32_t h, int axis)
 {
-    ptlf_camera c;
-    int i, j;
-    memset(&c, 0, sizeof c);
-    ts_camera_frame(&c, axis == 0, axis == 1, axis == 2);
+    int i;
     memset(r, 0, 144);
     p3_put32(r, w);
     p3_put32(r + 4, h);
     r[8] = PTLF_PROJ_PARABOLIC;
     p3_put32(r + 12, 40000);
-    for (i = 0; i < 3; i++)
-        p3_put32(r + 16 + 4 * i, (uint32_t)c.position_q16[i]);
-    for (i = 0; i < 3; i++)
-        for (j = 0; j < 3; j++)
-            p3_put32(r + 28 + 12 * i + 4 * j, (uint32_t)c.axis_q30[i][j]);
+    p3_put32(r + 16 + 4 * axis, 2 * 65536);
+    for (i = 0; i < 3; i++) /* axis i of the frame is world axis axis+1+i */
+        p3_put32(r + 28 + 12 * i + 4 * ((axis + 1 + i) % 3), 1u << 30);
     p3_put32(r + 64, 65536);     /* depth near 1.0 */
     p3_put32(r + 68, 3 * 65536); /* far 3.0; scales and biases reserved */
 }

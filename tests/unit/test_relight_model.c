@@ -17,6 +17,7 @@
 
 #include <cmocka.h>
 
+#include "test_support.h"
 #include "p3_file.h"
 
 #define W 37

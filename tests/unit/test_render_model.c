@@ -16,6 +16,7 @@
 
 #include <cmocka.h>
 
+#include "test_support.h"
 #include "p3_file.h"
 #include "scene_builtin.h"
 #include "view_setup.h"
