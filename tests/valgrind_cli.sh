@@ -24,12 +24,8 @@ V=tests/conformance/valid
 run 0 synth --cameras 12 --lights 12 --size 8 -q -o "$T/lf2.ptlf"
 run 0 info "$T/lf.ptlf"
 run 0 info --json "$V/v05_lf_octa_raw.ptlf"
-# every valid vector this runtime opens (profile 3 ones, spec 1.1 §15, it
-# refuses until it opens profile 3: their .expect says so), then those
-v_open=$(for f in "$V"/*.ptlf; do grep -q '^status_without_profile3' "${f%.ptlf}.expect" || echo "$f"; done)
-v_p3=$(for f in "$V"/*.ptlf; do grep -q '^status_without_profile3' "${f%.ptlf}.expect" && echo "$f"; done)
-run 0 verify $v_open
-[ -z "$v_p3" ] || run 1 verify $v_p3
+# every valid vector, profile 3 ones (spec 1.1 §15) included
+run 0 verify "$V"/*.ptlf
 run 1 verify tests/conformance/invalid/r28_bad_magic.ptlf tests/conformance/invalid/r10_index_crc.ptlf
 run 0 relight "$T/lf.ptlf" --camera 3 --light 0.3,0.4,0.8 -o "$T/r.png"
 run 0 relight "$T/lf.ptlf" --light 0,0,1 --mode specular -o "$T/s.png"

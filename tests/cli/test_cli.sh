@@ -41,14 +41,8 @@ grep -q "PTLF_E_SIGNATURE" "$T/err" && ok || no "text file: not reported as bad 
 
 for f in "$V"/*.ptlf; do
     [ -e "$f" ] || { no "no valid vectors in $V"; break; }
-    # profile 3 (spec 1.1 §15): this runtime does not open it yet, and says
-    # so with the status the vector gives a decoder without the feature
-    no_p3=$(sed -n 's/^status_without_profile3 //p' "${f%.ptlf}.expect")
-    if [ -n "$no_p3" ]; then
-        expect 1 "$PTLF" verify "$f"
-        grep -q "$no_p3" "$T/err" && ok || no "verify $f: message lacks $no_p3: $(cat "$T/err")"
-        continue
-    fi
+    # profile 3 (spec 1.1 §15) included: the runtime opens it (PTLF_MODEL
+    # is on in the tool's build)
     expect 0 "$PTLF" verify "$f"
     expect 0 "$PTLF" info "$f"
     expect 0 "$PTLF" info --json "$f"
@@ -58,8 +52,7 @@ for f in "$I"/*.ptlf; do
     [ -e "$f" ] || { no "no invalid vectors in $I"; break; }
     # verify's status: verify_status where its passes (spec §10) find
     # another fault first than decoding does, else status
-    status=$(sed -n 's/^status_without_profile3 //p' "${f%.ptlf}.expect")
-    [ -n "$status" ] || status=$(sed -n 's/^verify_status //p' "${f%.ptlf}.expect")
+    status=$(sed -n 's/^verify_status //p' "${f%.ptlf}.expect")
     [ -n "$status" ] || status=$(sed -n 's/^status //p' "${f%.ptlf}.expect")
     expect 1 "$PTLF" verify "$f"
     grep -q "$status" "$T/err" && ok || no "verify $f: message lacks $status: $(cat "$T/err")"
