@@ -92,6 +92,14 @@ static uint32_t crc_setup(const ptlf_relight_setup *s)
     crc = crc_u32(crc, (uint32_t)(int32_t)s->lx_q14);
     crc = crc_u32(crc, (uint32_t)(int32_t)s->ly_q14);
     crc = crc_u32(crc, (uint32_t)(int32_t)s->lz_q14);
+    if (s->model) { /* profile 3 (spec 1.1 §15.5) */
+        for (k = 0; k < PTLF_MODEL_K_MAX; k++)
+            crc = crc_u32(crc, (uint32_t)s->w[k]);
+        for (k = 0; k < 3; k++)
+            crc = crc_u32(crc, s->omega[k] | (uint32_t)s->dir[k] << 16);
+        crc = crc_u32(crc, s->horizon | (uint32_t)s->visibility << 8 |
+                               (uint32_t)s->vis_all << 16);
+    }
     return crc;
 }
 
@@ -123,9 +131,13 @@ static void check_relight(ptlf_decoder *d, const ptlf_info *in, uint32_t ci,
         ptlf_relight_setup rs;
         uint32_t c888 = 0, c565 = 0;
         int f;
+        /* profile 3 through the decoder (its QUAN and VDIR), the others
+         * through the camera record */
         ptlf_status s =
-            ptlf_relight_prepare(&cam, in->flags & PTLF_FLAG_HAS_BACK,
-                                 in->tau_q14, lights[li], &rs);
+            in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL
+                ? ptlf_relight_prepare_camera(d, ci, lights[li], &rs)
+                : ptlf_relight_prepare(&cam, in->flags & PTLF_FLAG_HAS_BACK,
+                                       in->tau_q14, lights[li], &rs);
         if (s != PTLF_OK) {
             printf("  relight %u light %u: %s\n", ci, (unsigned)li,
                    ptlf_status_name(s));
@@ -343,10 +355,24 @@ static void check_file(const char *path)
             const ptlf_planes *p = path_i ? &pr : &pm;
             if ((path_i ? s2 : s) != PTLF_OK)
                 continue;
-            crc[path_i][0] = ptlf_crc32c(0, p->lum_front, 6 * px);
+            /* profile 3: LUMQ and HNRM in the places of LUMF and LUMB,
+             * VISB folded into the CHRM CRC */
+            crc[path_i][0] =
+                p->lum_front ? ptlf_crc32c(0, p->lum_front, 6 * px)
+                             : ptlf_crc32c(0, p->lum_model, 9 * px);
             crc[path_i][1] =
-                p->lum_back ? ptlf_crc32c(0, p->lum_back, 6 * px) : 0;
+                p->lum_back    ? ptlf_crc32c(0, p->lum_back, 6 * px)
+                : p->horizon   ? ptlf_crc32c(0, p->horizon, 2 * px)
+                               : 0;
             crc[path_i][2] = ptlf_crc32c(0, p->chroma, 3 * px);
+            if (p->visibility) {
+                ptlf_model_info mi;
+                ptlf_get_model(&dm, &mi);
+                crc[path_i][2] = ptlf_crc32c(
+                    crc[path_i][2], p->visibility,
+                    (size_t)mi.direction_count * ((cam.width + 7) / 8) *
+                        cam.height);
+            }
             crc[path_i][3] =
                 p->depth_le ? ptlf_crc32c(0, p->depth_le, 2 * px) : 0;
         }
@@ -366,7 +392,7 @@ static void check_file(const char *path)
         free(bm);
         free(br);
     }
-    if (in.profile == PTLF_PROFILE_LIGHT_FIELD) {
+    if (in.profile != PTLF_PROFILE_PTM_2D) { /* light fields, profile 3 too */
         check_render(data, size, &in, maxw, maxh, 0, 3, 1);
         check_render(data, size, &in, maxw, maxh, 1, 4, 0);
     }
