@@ -189,9 +189,11 @@ static void paper_bytes(const uint32_t *acc, const uint8_t *ch, uint8_t *out,
     }
 }
 
-/* §9.4 and §15.5: out = min(255, rshr(Y * c, 14)). Y * c < 2^31 (Y below
- * 2^21, and 2^17 for §15.5): signed arithmetic, which SSE2 has compares
- * for (y is the luminance array read as int32_t, its signed twin type). */
+#if PTLF_MODEL
+/* §15.5's last step (§9.4's, from Y' instead of L): out = min(255,
+ * rshr(Y' c, 14)). Y' c < 2^31 (Y' <= 2^17): signed arithmetic, which
+ * SSE2 has compares for (y is the luminance array read as int32_t, its
+ * signed twin type). */
 static void to_bytes(const int32_t *y, const uint8_t *ch, uint8_t *out,
                      uint32_t n)
 {
@@ -201,6 +203,7 @@ static void to_bytes(const int32_t *y, const uint8_t *ch, uint8_t *out,
         out[j] = (uint8_t)(v > 255 ? 255 : v);
     }
 }
+#endif
 
 #if PTLF_MODEL
 /* §15.5 after the dot products, for n pixels of one row from q (column
