@@ -9,7 +9,9 @@
 #   make bench-web  frames/s in headless chromium against the native
 #                   runtime, module sizes, time to first image
 #
-# The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1,
+# The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
+# and -DPTLF_MODEL=0 (web/ptlf_web.c relights and renders profiles 1 and 2;
+# a profile 3 file is refused on open with PTLF_E_UNSUPPORTED, R10a),
 # and linked with LTO: the module is one artifact, and calls between the
 # renderer's files (render.c, render_depth.c, render_rows.c) are real calls
 # in WebAssembly (novel views 5.1 -> 7.4 frames/s under node, one run).
@@ -20,7 +22,7 @@
 WEB_B := $(B)/web
 WASM_CC ?= $(CLANG)
 WASM_FLAGS := --target=wasm32 -ffreestanding -nostdlib -O3 -flto -mbulk-memory \
-    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -Iweb/include -Iruntime \
+    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -DPTLF_MODEL=0 -Iweb/include -Iruntime \
     -Wl,--no-entry -Wl,--strip-all -Wl,--gc-sections
 WEB_C := web/ptlf_web.c web/include/string.h
 WEB_STATIC := web/index.html web/viewer.js web/ptlf.js

@@ -37,8 +37,8 @@ function runVector(p, dir, name, reader) {
   const bad = [];
   const sname = (s) => p.statusName(s);
   let s = reader ? p.openReader(bytes) : p.open(bytes);
-  // Profile 3 (spec 1.1 §15): the runtime does not open it yet
-  // (PTLF_OPENS_PROFILE_MODEL 0), so it must give what a decoder without
+  // Profile 3 (spec 1.1 §15): the module is built without it
+  // (-DPTLF_MODEL=0, web/web.mk), so it must give what a decoder without
   // the feature gives (R10a).
   const noP3 = field(e, 'status_without_profile3');
   if (noP3) {
