@@ -134,7 +134,7 @@ int main(int argc, char **argv)
     img = malloc(3 * (size_t)size * size);
     for (;;) {
         ptlf_status s = PTLF_OK;
-        wn = ptlf_render_workspace_size(&lim, SLOTS, in_place);
+        wn = ptlf_render_workspace_size_for(&dec, SLOTS, in_place);
         for (i = 0; i < 2; i++) {
             wsr[i] = alloc64(wn);
             if (s == PTLF_OK)

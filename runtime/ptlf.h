@@ -472,6 +472,14 @@ typedef struct ptlf_renderer {
  * with PTLF_E_UNSUPPORTED. 0 when the arguments are invalid. */
 size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
                                   uint32_t in_place_only);
+/* The same for an open file: what ptlf_render_init will ask of it. Equal
+ * to the above for profiles 1 and 2 (and whenever in_place_only); larger
+ * for a profile 3 file whose cameras carry visibility bit planes (16 bytes
+ * a pixel plus D/8, D its VDIR directions), which the limits alone do not
+ * tell: ptlf_render_init refuses such a file with PTLF_E_WORKSPACE in a
+ * workspace sized by the limits. 0 when the arguments are invalid. */
+size_t ptlf_render_workspace_size_for(ptlf_decoder *d, uint32_t slots,
+                                      uint32_t in_place_only);
 
 /* Bind a renderer to an open LIGHT_FIELD or LIGHT_FIELD_MODEL decoder
  * (profile 3: taps relit by §15.5; PTLF_E_UNSUPPORTED for

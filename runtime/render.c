@@ -57,8 +57,31 @@ static size_t slot_buffer_size(const ptlf_limits *lim)
     return a64(6 * px) * 2 + a64(3 * px) + a64(2 * px);
 }
 
-size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
-                                  uint32_t in_place_only)
+#if PTLF_MODEL
+/* A slot's plane buffer for this file: the limits' profile 1 need (17
+ * bytes a pixel), or the largest camera's when a profile 3 file carries
+ * more (16 bytes a pixel plus its visibility bit planes); 0 on error. */
+static size_t slot_size(ptlf_decoder *d)
+{
+    size_t b = slot_buffer_size(&d->lim), need;
+    uint32_t c;
+    if (d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL)
+        return b;
+    for (c = 0; c < d->camera_count; c++) {
+        if (ptlf_camera_buffer_size(d, c, &need) != PTLF_OK ||
+            need > (size_t)-1 - 64)
+            return 0;
+        if (a64(need) > b)
+            b = a64(need);
+    }
+    return b;
+}
+#else
+#define slot_size(d) slot_buffer_size(&(d)->lim)
+#endif
+
+static size_t workspace_size(const ptlf_limits *lim, uint32_t slots,
+                             uint32_t in_place_only, size_t slot_bytes)
 {
     size_t n;
     if (!lim || slots < 3 || slots > 4096 || lim->max_cameras < 3 ||
@@ -70,12 +93,27 @@ size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
         a64(sizeof(rtri) * 2u * lim->max_cameras) +
         a64(sizeof(rslot) * slots) + cache_size(lim) * slots;
     if (!in_place_only) {
-        size_t b = slot_buffer_size(lim);
-        if (b > ((size_t)-1 - n) / slots)
+        size_t b = slot_bytes;
+        if (b == 0 || b > ((size_t)-1 - n) / slots)
             return 0; /* does not fit this address space */
         n += b * slots;
     }
     return n;
+}
+
+size_t ptlf_render_workspace_size(const ptlf_limits *lim, uint32_t slots,
+                                  uint32_t in_place_only)
+{
+    return lim ? workspace_size(lim, slots, in_place_only, slot_buffer_size(lim)) : 0;
+}
+
+size_t ptlf_render_workspace_size_for(ptlf_decoder *d, uint32_t slots,
+                                      uint32_t in_place_only)
+{
+    if (ptlf_check_open(d) != PTLF_OK)
+        return 0;
+    return workspace_size(&d->lim, slots, in_place_only,
+                          in_place_only ? 1 : slot_size(d));
 }
 
 /* 2^15 / sqrt((i + 1/2) / 16) for i = 16 .. 63, midpoints of [1, 4) in
@@ -193,7 +231,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
                              uint32_t in_place_only)
 {
     ptlf_info in;
-    size_t need, off = 0;
+    size_t need, off = 0, slot_bytes;
     uint8_t *w = (uint8_t *)ws;
     rcam *cams;
     rtri *tris;
@@ -213,7 +251,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     if (in.profile == PTLF_PROFILE_PTM_2D || in.triangle_count == 0 ||
         !(in.flags & PTLF_FLAG_HAS_DEPTH))
         return PTLF_E_UNSUPPORTED; /* no depth or topology: no novel views */
-    need = ptlf_render_workspace_size(&d->lim, slots, in_place_only);
+    slot_bytes = in_place_only ? 0 : slot_size(d);
+    need = workspace_size(&d->lim, slots, in_place_only, slot_bytes);
     if (need == 0)
         return PTLF_E_ARGUMENT;
     if (!ws || ws_size < need || ((uintptr_t)ws & 63u) != 0)
@@ -285,7 +324,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         sl[i].cache = (rcache *)(void *)(caches + (size_t)i * cache_size(&d->lim));
         sl[i].buf = in_place_only
                         ? 0
-                        : w + off + (size_t)i * slot_buffer_size(&d->lim);
+                        : w + off + (size_t)i * slot_bytes;
     }
     r->dec = d;
     r->cams = cams;
@@ -293,7 +332,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     r->slots = sl;
     r->slot_count = slots;
     r->in_place_only = in_place_only;
-    r->slot_buffer = in_place_only ? 0 : slot_buffer_size(&d->lim);
+    r->slot_buffer = slot_bytes;
     r->camera_count = in.camera_count;
     r->triangle_count = in.triangle_count;
     r->has_back = in.flags & PTLF_FLAG_HAS_BACK;

@@ -141,7 +141,6 @@ int cmd_view(int argc, char **argv)
         container_close(&c);
         return 1;
     }
-    wsn = ptlf_render_workspace_size(&c.dec.lim, (uint32_t)slots, 0);
     {
         /* Size the slot buffers by the file's cameras, not the format's
          * maximum: the limits passed to open decide the workspace. */
@@ -162,7 +161,7 @@ int cmd_view(int argc, char **argv)
         lim.max_height = mh;
         lim.max_cameras = in.camera_count < 3 ? 3 : in.camera_count;
         c.dec.lim = lim;
-        wsn = ptlf_render_workspace_size(&lim, (uint32_t)slots, 0);
+        wsn = ptlf_render_workspace_size_for(&c.dec, (uint32_t)slots, 0);
     }
     ws = wsn ? aligned_alloc(64, (wsn + 63) & ~(size_t)63) : NULL;
     if (!ws) {
