@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "part_file.h"
+#include "acquire_model.h"
 #include "camera_pass.h"
 #include "gl_context.h"
 #include "quantize.h"
@@ -46,6 +47,9 @@ typedef struct cam_work {
     double err_fit[MAX_THREADS], err_q[MAX_THREADS];
     uint64_t fg[MAX_THREADS], fg_err[MAX_THREADS];
     int oom;
+    acq_model *am;   /* profile 3, or NULL */
+    int b;           /* its render buffer */
+    uint32_t c;      /* the camera */
 } cam_work;
 
 static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
@@ -72,6 +76,10 @@ static void fit_pixel(cam_work *w, size_t q, double *lum, uint32_t tid,
     w->factor[q] = (float)f;
     for (l = 0; l < n; l++)
         lum[l] = w->lum[l * px + q] * (double)w->factor[q];
+    if (w->am) { /* profile 3 */
+        acq_model_pixel(w->am, w->b, r, w->c, q, lum, ef, measure);
+        return;
+    }
     ptm_relit_apply(&r->relit, lum, cf, cb, lum + n);
     for (k = 0; k < 6; k++) {
         float a = (float)cf[k], b = (float)cb[k];
@@ -166,10 +174,12 @@ static void run_rows(cam_work *w, int phase)
     cam_pass_run(w, w->nthreads, work_rows);
 }
 
-/* Render camera c: geometry and all lights. */
+/* Render camera c: geometry and all lights (and profile 3's normal and
+ * visibility passes into am's buffer b). */
 static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
                          double (*lw)[3], float *dist, float *chroma,
-                         float *lum, char *err, size_t cap)
+                         float *lum, acq_model *am, int b, double *t_vis,
+                         char *err, size_t cap)
 {
     gl_view v;
     uint32_t i;
@@ -180,6 +190,9 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
         gl_ptm_read_geometry(g, dist, chroma, NULL, err, cap) != 0 ||
         gl_ptm_luminance(g, (const double(*)[3])lw, r->light_count, lum, err,
                          cap) != 0)
+        return -1;
+    if (am && acq_model_render(g, am, b, r, c, (const double(*)[3])lw, t_vis,
+                               err, cap) != 0)
         return -1;
     return 0;
 }
@@ -216,12 +229,32 @@ static void *camera_cpu(void *arg)
     double t;
     j->rc = -1;
     t = now();
+    if (w->am)
+        model_camera_clear(&w->am->mc);
     run_rows(w, 1);
     if (w->oom) {
         msg(j->err, sizeof j->err, "out of memory");
         return NULL;
     }
     st->t_fit += now() - t;
+    if (w->am) { /* profile 3: quantise and write */
+        uint32_t sat = 0;
+        for (th = 0; th < w->nthreads; th++) {
+            j->sum_f += w->err_fit[th];
+            st->foreground += w->fg[th];
+            j->n_err += w->fg_err[th];
+        }
+        t = now();
+        if (acq_model_write(w->am, j->wr, c, w->chrm, w->depth, &sat, j->err,
+                            sizeof j->err) != 0)
+            return NULL;
+        st->clamped_planes += sat;
+        st->t_writer += now() - t;
+        st->raw_bytes += (3 + 2 + MODEL_K) * j->px +
+                         (w->am->mc.hnrm ? 2 * j->px : 0) + w->am->mc.visb_size;
+        j->rc = 0;
+        return NULL;
+    }
     t = now();
     st->clamped_planes += cam_pass_choose((const quant_range(*)[12])w->range,
                                           w->nthreads, &j->r->cams[c]);
@@ -306,6 +339,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     gl_context ctx;
     gl_ptm *g = NULL;
     gl_ptm_options go;
+    acq_model am, *amp = NULL;
+    ptlfw_light *lights3 = NULL;
     cam_work w;
     cam_job job;
     pthread_t job_thread;
@@ -332,6 +367,22 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
         return -1;
     if (acq_rig_init(&r, cfg, acq_object_radius(m), err, cap) != 0)
         return -1;
+    memset(&am, 0, sizeof am);
+    if (cfg->model.kind == MODEL_QUAD9) {
+        if (acq_model_init(&am, &cfg->model, &r, err, cap) != 0)
+            goto out;
+        amp = &am;
+        /* spec §15: every light is used (in the one, front, fit) */
+        lights3 = malloc(r.light_count * sizeof *lights3);
+        if (!lights3) {
+            msg(err, cap, "out of memory");
+            goto out;
+        }
+        for (i = 0; i < r.light_count; i++) {
+            lights3[i] = r.lght[i];
+            lights3[i].use = 1;
+        }
+    }
     first = cfg->part_end ? cfg->part_first : 0;
     end = cfg->part_end ? cfg->part_end : r.camera_count;
     if (first >= end || end > r.camera_count) {
@@ -381,6 +432,7 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
     job.w = &w;
     job.st = st;
     job.px = px;
+    w.am = amp;
 
     if (gl_context_init(&ctx, cfg->threads, err, cap) != 0)
         goto out;
@@ -460,23 +512,31 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
         if (c < first || c >= end)
             placeholder_record(&desc_cams[c]);
     t = now();
-    wr = cam_pass_open_extra(path, desc_cams, r.camera_count, r.tau_q14,
-                             r.lght, r.light_count, &r.cam_sphere, meta, nmeta,
-                             cfg->zstd_level, cfg->part_end ? &extra : NULL,
-                             cfg->part_end ? 1 : 0, err, cap);
+    if (amp)
+        wr = cam_pass_open_model(path, desc_cams, r.camera_count, lights3,
+                                 r.light_count, &r.cam_sphere, meta, nmeta,
+                                 cfg->zstd_level, cfg->part_end ? &extra : NULL,
+                                 cfg->part_end ? 1 : 0, &am.desc, err, cap);
+    else
+        wr = cam_pass_open_extra(path, desc_cams, r.camera_count, r.tau_q14,
+                                 r.lght, r.light_count, &r.cam_sphere, meta,
+                                 nmeta, cfg->zstd_level,
+                                 cfg->part_end ? &extra : NULL,
+                                 cfg->part_end ? 1 : 0, err, cap);
     st->t_writer += now() - t;
     if (!wr)
         goto out;
     job.wr = wr;
     for (c = 0; c < first; c++)
-        if (put_placeholder(wr, err, cap) != 0)
+        if ((amp ? acq_model_placeholder(amp, wr, err, cap)
+                 : put_placeholder(wr, err, cap)) != 0)
             goto out;
     for (c = first; c <= end; c++) {
         b = (int)(c & 1);
         if (c < end) {
             t = now();
-            if (render_camera(g, &r, c, lw, dist[b], chroma[b], lum[b], err,
-                              cap) != 0)
+            if (render_camera(g, &r, c, lw, dist[b], chroma[b], lum[b], amp,
+                              b, &st->t_visibility, err, cap) != 0)
                 goto out;
             st->t_render += now() - t;
         }
@@ -494,6 +554,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
             break;
         job.c = c;
         w.dist = dist[b];
+        w.b = b;
+        w.c = c;
         w.chroma = chroma[b];
         w.lum = lum[b];
         if (pthread_create(&job_thread, NULL, camera_cpu, &job) == 0) {
@@ -509,7 +571,8 @@ int acquire_run(const mesh *m, const material *mat, const acquire_config *cfg,
         }
     }
     for (c = end; c < r.camera_count; c++)
-        if (put_placeholder(wr, err, cap) != 0)
+        if ((amp ? acq_model_placeholder(amp, wr, err, cap)
+                 : put_placeholder(wr, err, cap)) != 0)
             goto out;
     st->file_size = ptlfw_bytes_written(wr);
     t = now();
@@ -550,6 +613,8 @@ out:
     free(w.factor);
     free(planes);
     free(desc_cams);
+    free(lights3);
+    acq_model_free(&am);
     acq_rig_free(&r);
     return rc;
 }

@@ -47,6 +47,7 @@
 #include "ptm_fit.h"
 #include "ptm_fit_relit.h"
 #include "part_chunk.h"
+#include "model_config.h"
 
 #define ACQ_CAMERA_RADIUS 3.0
 #define ACQ_TAU 0.15
@@ -68,6 +69,8 @@ typedef struct acquire_config {
     double camera_radius;
     double tau, seam_margin;
     gl_ptm_options gl; /* shadow_size 0: the image size (256 .. 2048) */
+    model_config model; /* the per-pixel model (model_config.h): paper =
+                           profile 1, quad9 = profile 3 (acquire_model.h) */
     /* Called after each camera (pass 1; done cameras of the part, of
      * cameras in the part). */
     void (*progress)(void *user, int pass, uint32_t camera, uint32_t cameras);
@@ -93,6 +96,8 @@ typedef struct acquire_stats {
      * The CPU stages of a camera run while the next camera renders, so
      * they overlap t_render. */
     double t_render, t_fit, t_quant, t_writer, t_finish, t_setup, seconds;
+    double t_visibility;       /* profile 3: GL seconds of the visibility
+                                  passes (part of t_render) */
     uint64_t raw_bytes;        /* bytes of planes handed to the writer */
     int skipped;               /* resume: the part existed and verified */
     char note[2048];           /* resume: why an existing destination was

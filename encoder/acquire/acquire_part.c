@@ -64,4 +64,12 @@ void acq_part_identity(const mesh *m, const material *mat,
              c->zstd_level, c->camera_radius, c->tau, c->seam_margin,
              go.shadows, go.shadow_size, go.specular, go.exponent,
              go.uv_scale, go.horizon_fade, go.tess_tolerance);
+    if (c->model.kind == MODEL_QUAD9) /* profile 3's settings (paper: none) */
+        snprintf(p->options + strlen(p->options),
+                 sizeof p->options - strlen(p->options),
+                 " model=quad9 horizon=%d visibility=%d vis_dirs=%u "
+                 "vis_below=%d",
+                 c->model.horizon, c->model.visibility,
+                 c->model.visibility ? c->model.vis_dirs : 0,
+                 (int)c->model.below);
 }

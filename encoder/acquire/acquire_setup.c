@@ -25,6 +25,7 @@ void acquire_config_default(acquire_config *c)
     c->seam_margin = PTM_FIT_SEAM_MARGIN;
     gl_ptm_options_default(&c->gl);
     c->gl.shadow_size = 0;
+    model_config_default(&c->model);
 }
 
 void acq_rig_free(acq_rig *r)

@@ -86,6 +86,14 @@ ptlfw_writer *cam_pass_open(const char *path, const ptlf_camera *cams,
                                zstd_level, NULL, 0, err, cap);
 }
 
+static ptlfw_writer *open_any(const char *path, const ptlf_camera *cams,
+                              uint32_t camera_count, uint16_t tau_q14,
+                              const ptlfw_light *lights, uint32_t light_count,
+                              const icosphere *cam_sphere, ptlfw_meta *meta,
+                              uint32_t meta_count, int zstd_level,
+                              const ptlfw_extra *extra, uint32_t extra_count,
+                              const ptlfw_model *model, char *err, size_t cap);
+
 ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
                                   uint32_t camera_count, uint16_t tau_q14,
                                   const ptlfw_light *lights,
@@ -94,6 +102,35 @@ ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
                                   uint32_t meta_count, int zstd_level,
                                   const ptlfw_extra *extra,
                                   uint32_t extra_count, char *err, size_t cap)
+{
+    return open_any(path, cams, camera_count, tau_q14, lights, light_count,
+                    cam_sphere, meta, meta_count, zstd_level, extra,
+                    extra_count, NULL, err, cap);
+}
+
+ptlfw_writer *cam_pass_open_model(const char *path, const ptlf_camera *cams,
+                                  uint32_t camera_count,
+                                  const ptlfw_light *lights,
+                                  uint32_t light_count,
+                                  const icosphere *cam_sphere, ptlfw_meta *meta,
+                                  uint32_t meta_count, int zstd_level,
+                                  const ptlfw_extra *extra,
+                                  uint32_t extra_count,
+                                  const ptlfw_model *model, char *err,
+                                  size_t cap)
+{
+    return open_any(path, cams, camera_count, 0, lights, light_count,
+                    cam_sphere, meta, meta_count, zstd_level, extra,
+                    extra_count, model, err, cap);
+}
+
+static ptlfw_writer *open_any(const char *path, const ptlf_camera *cams,
+                              uint32_t camera_count, uint16_t tau_q14,
+                              const ptlfw_light *lights, uint32_t light_count,
+                              const icosphere *cam_sphere, ptlfw_meta *meta,
+                              uint32_t meta_count, int zstd_level,
+                              const ptlfw_extra *extra, uint32_t extra_count,
+                              const ptlfw_model *model, char *err, size_t cap)
 {
     ptlfw_desc desc;
     ptlfw_options opt;
@@ -114,6 +151,11 @@ ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
     desc.meta = meta;
     desc.extra_count = extra_count;
     desc.extra = extra;
+    if (model) {
+        desc.profile = PTLF_PROFILE_LIGHT_FIELD_MODEL;
+        desc.flags = PTLF_FLAG_HAS_DEPTH;
+        desc.model = model;
+    }
     memset(&opt, 0, sizeof opt);
     opt.zstd_level = zstd_level;
     opt.filter = PTLFW_FILTER_AUTO;

@@ -70,4 +70,17 @@ ptlfw_writer *cam_pass_open_extra(const char *path, const ptlf_camera *cams,
                                   const ptlfw_extra *extra,
                                   uint32_t extra_count, char *err, size_t cap);
 
+/* Profile 3 (spec 1.1 §15): the same with the model (writer.h); HAS_DEPTH
+ * alone, tau 0, the lights as given (their use 1). */
+ptlfw_writer *cam_pass_open_model(const char *path, const ptlf_camera *cams,
+                                  uint32_t camera_count,
+                                  const ptlfw_light *lights,
+                                  uint32_t light_count,
+                                  const icosphere *cam_sphere, ptlfw_meta *meta,
+                                  uint32_t meta_count, int zstd_level,
+                                  const ptlfw_extra *extra,
+                                  uint32_t extra_count,
+                                  const ptlfw_model *model, char *err,
+                                  size_t cap);
+
 #endif

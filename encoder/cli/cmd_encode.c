@@ -50,6 +50,16 @@ static void usage(FILE *f)
             "  --metallic M        metalness of that material, 0..1 (default 0)\n"
             "  --roughness R       roughness of that material, 0..1 (default 1)\n"
             "  --material-size N   largest converted material texture (default 1024)\n"
+            "  --model M           paper (profile 1, default) or quad9: spec 1.1\n"
+            "                      §15's 9-term model fitted on the lit samples\n"
+            "                      (profile 3)\n"
+            "  --horizon H         quad9: oct8 (default; output cut below the\n"
+            "                      pixel's normal) or none\n"
+            "  --visibility V      quad9: bits (default; cast shadows as one bit\n"
+            "                      per direction) or none\n"
+            "  --vis-dirs N        quad9: 42, 162 (default) or 642 directions\n"
+            "  --vis-below B       quad9: bits below the horizon: lit (default),\n"
+            "                      shadow or test (the shadow test's own)\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 6)\n"
             "  --part K/N          only part K (0..N-1) of N: cameras\n"
             "                      K*C/N .. (K+1)*C/N-1 of the C, into a part file\n"
@@ -119,7 +129,7 @@ bad:
 }
 
 enum { O_HELP, O_QUIET, O_TWO_PASS, O_FORCE, O_OUTPUT, O_CAMERAS, O_LIGHTS,
-       O_LIGHTS_FILE, O_SIZE, O_ZSTD, O_THREADS, O_PART, O_RANGE };
+       O_LIGHTS_FILE, O_SIZE, O_ZSTD, O_THREADS, O_PART, O_RANGE, O_MODEL };
 /* and the scene options (scene_args.h) */
 static const cli_opt encode_opts[] = {
     {"--help", "-h", O_HELP, 0},           {"--quiet", "-q", O_QUIET, 0},
@@ -128,7 +138,10 @@ static const cli_opt encode_opts[] = {
     {"--lights-file", NULL, O_LIGHTS_FILE, 1}, {"--size", NULL, O_SIZE, 1},
     {"--zstd", NULL, O_ZSTD, 1},           {"--threads", NULL, O_THREADS, 1},
     {"--part", NULL, O_PART, 1},           {"--cameras-range", NULL, O_RANGE, 1},
-    {"--force", NULL, O_FORCE, 0},         {NULL, NULL, 0, 0}};
+    {"--force", NULL, O_FORCE, 0},         {"--model", NULL, O_MODEL, 1},
+    {"--horizon", NULL, O_MODEL, 1},       {"--visibility", NULL, O_MODEL, 1},
+    {"--vis-dirs", NULL, O_MODEL, 1},      {"--vis-below", NULL, O_MODEL, 1},
+    {NULL, NULL, 0, 0}};
 
 int cmd_encode(int argc, char **argv)
 {
@@ -197,6 +210,11 @@ int cmd_encode(int argc, char **argv)
                 return 2;
         } else if (o->id == O_OUTPUT) {
             out = val;
+        } else if (o->id == O_MODEL) {
+            if (model_parse_option(&cfg.model, a, val, err, sizeof err) != 0) {
+                fprintf(stderr, "ptlf encode: %s\n", err);
+                return 1;
+            }
         } else if (o->id == O_LIGHTS_FILE) {
             lights_file = val;
         } else if (o->id == O_PART || o->id == O_RANGE) {
@@ -336,6 +354,14 @@ int cmd_encode(int argc, char **argv)
                 st.t_render, st.t_fit, st.t_quant, st.t_writer + st.t_finish,
                 st.rms_fit, st.rms_quant,
                 st.clamped_planes ? "; some coefficient planes clamped" : "");
+    if (!quiet && cfg.model.kind == MODEL_QUAD9)
+        fprintf(stderr, "ptlf encode: model quad9 (horizon %s, visibility "
+                        "%s%s%u%s): visibility passes %.2f s, %.3f s a camera\n",
+                cfg.model.horizon ? "oct8" : "none",
+                cfg.model.visibility ? "bits on " : "none",
+                "", cfg.model.visibility ? cfg.model.vis_dirs : 0,
+                cfg.model.visibility ? " directions" : "", st.t_visibility,
+                st.cameras ? st.t_visibility / st.cameras : 0);
     if (!quiet && conv.texels)
         fprintf(stderr, "ptlf encode: materials: %llu texels converted in %.2f s "
                         "(%.2f Mtexels/s), %.1f%% of the encode (%.1f s with "

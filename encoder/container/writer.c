@@ -29,7 +29,20 @@ struct ptlfw_writer {
     uint8_t *scratch[2];
     size_t scratch_cap;
     ptlfw_extra *extra;
+    /* profile 3: copies of the model's arrays, the QUAN records and where
+     * their chunk goes (written at finish, like CAMS) */
+    ptlfw_model model;
+    int16_t (*dirs)[3];
+    uint16_t (*dtri)[3];
+    ptlfw_quan *quan;
+    uint32_t quan_entry;
+    uint64_t quan_offset;
 };
+
+static int is_model(const ptlfw_writer *w)
+{
+    return w->desc.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+}
 
 static void put16(uint8_t *p, uint32_t v)
 {
@@ -163,9 +176,11 @@ static int put_plane(ptlfw_writer *w, uint32_t type, const uint8_t *raw,
                          PTLF_FILTER_NONE, raw, len, len, err, cap);
     if (ensure_scratch(w, bound > len ? bound : len, err, cap) != 0)
         return -1;
-    if (w->opt.filter != PTLFW_FILTER_ON)
+    if (w->opt.filter != PTLFW_FILTER_ON || type == PTLF_CHUNK_VISB)
         best = compress_into(w, 0, raw, len);
-    if (w->opt.filter != PTLFW_FILTER_OFF) {
+    if (w->opt.filter != PTLFW_FILTER_OFF && type != PTLF_CHUNK_VISB) {
+        /* ROW_DELTA is defined on byte samples of whole pixels: never for
+         * VISB's bits (spec §15.4) */
         filtered = malloc(len);
         if (!filtered) {
             msg(err, cap, "out of memory (%zu bytes)", len);
@@ -272,6 +287,59 @@ static int put_meta(ptlfw_writer *w, char *err, size_t cap)
     return rc;
 }
 
+/* Profile 3's MODL, QUAN (its place only: written at finish) and VDIR. */
+static int put_model(ptlfw_writer *w, char *err, size_t cap)
+{
+    const ptlfw_model *m = &w->model;
+    uint8_t modl[16], *buf, *e;
+    size_t n, i;
+    int rc;
+    memset(modl, 0, sizeof modl);
+    modl[0] = m->basis;
+    modl[1] = m->coef_count;
+    modl[2] = m->horizon;
+    modl[3] = m->visibility;
+    if (put_chunk(w, PTLF_CHUNK_MODL, PTLF_GLOBAL, 0, 0, modl, sizeof modl,
+                  sizeof modl, err, cap) != 0)
+        return -1;
+    n = (size_t)8 * m->coef_count * w->desc.camera_count;
+    w->quan_entry = w->next_chunk;
+    w->quan_offset = w->next_offset;
+    e = w->entries[w->next_chunk++];
+    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
+    put32(e, PTLF_CHUNK_QUAN);
+    put32(e + 4, PTLF_GLOBAL);
+    put64(e + 16, w->next_offset);
+    put64(e + 24, n);
+    put64(e + 32, n);
+    w->end = w->next_offset + n;
+    w->next_offset = align64(w->end);
+    if (!m->visibility)
+        return 0;
+    n = 8 + 8 * (size_t)m->dir_count + 6 * (size_t)m->dir_triangle_count;
+    buf = calloc(1, n);
+    if (!buf) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    put32(buf, m->dir_count);
+    put32(buf + 4, m->dir_triangle_count);
+    for (i = 0; i < m->dir_count; i++) {
+        put16(buf + 8 + 8 * i, (uint16_t)m->dirs[i][0]);
+        put16(buf + 10 + 8 * i, (uint16_t)m->dirs[i][1]);
+        put16(buf + 12 + 8 * i, (uint16_t)m->dirs[i][2]);
+    }
+    for (i = 0; i < m->dir_triangle_count; i++) {
+        uint8_t *t = buf + 8 + 8 * (size_t)m->dir_count + 6 * i;
+        put16(t, m->dir_triangles[i][0]);
+        put16(t + 2, m->dir_triangles[i][1]);
+        put16(t + 4, m->dir_triangles[i][2]);
+    }
+    rc = put_chunk(w, PTLF_CHUNK_VDIR, PTLF_GLOBAL, 0, 0, buf, n, n, err, cap);
+    free(buf);
+    return rc;
+}
+
 static int put_globals(ptlfw_writer *w, char *err, size_t cap)
 {
     const ptlfw_desc *d = &w->desc;
@@ -312,7 +380,7 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     if (rc)
         return rc;
 
-    if (d->profile == PTLF_PROFILE_LIGHT_FIELD) {
+    if (d->profile != PTLF_PROFILE_PTM_2D) {
         n = 4 + 6 * (size_t)d->triangle_count;
         buf = malloc(n);
         if (!buf) {
@@ -333,6 +401,8 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     }
     if (d->meta_count && put_meta(w, err, cap) != 0)
         return -1;
+    if (is_model(w) && put_model(w, err, cap) != 0)
+        return -1;
     for (i = 0; i < d->extra_count; i++)
         if (put_chunk(w, d->extra[i].type, PTLF_GLOBAL, PTLF_CODEC_RAW,
                       PTLF_FILTER_NONE, d->extra[i].data, d->extra[i].len,
@@ -341,15 +411,58 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     return 0;
 }
 
+/* Rule Q1 (spec 1.1 §15.2). */
+static int q1_ok(const ptlfw_quan *q)
+{
+    uint64_t b = (uint64_t)(q->bias < 0 ? -(int32_t)q->bias : q->bias);
+    return q->scale_q24 >= 1 && (uint64_t)q->scale_q24 * (255 + b) <= (1u << 27);
+}
+
+static int check_model(const ptlfw_desc *d, char *err, size_t cap)
+{
+    const ptlfw_model *m = d->model;
+    uint32_t i;
+    if (!m || m->basis != 1 || m->coef_count != 9 || m->horizon > 1 ||
+        m->visibility > 1) {
+        msg(err, cap, "profile 3 needs a model of basis 1 (QUAD9), 9 "
+                      "coefficients, horizon and visibility 0 or 1");
+        return -1;
+    }
+    if (d->flags != PTLF_FLAG_HAS_DEPTH || d->tau_q14 != 0) {
+        msg(err, cap, "profile 3: flags must be HAS_DEPTH alone and tau 0");
+        return -1;
+    }
+    if (m->visibility &&
+        (m->dir_count < 4 || m->dir_count > 2562 || !m->dirs ||
+         m->dir_triangle_count < 1 || m->dir_triangle_count > 2 * m->dir_count ||
+         !m->dir_triangles)) {
+        msg(err, cap, "profile 3: 4..2562 visibility directions and 1..2D "
+                      "triangles");
+        return -1;
+    }
+    for (i = 0; d->quan && i < 9 * d->camera_count; i++)
+        if (!q1_ok(&d->quan[i])) {
+            msg(err, cap, "QUAN record %u: scale %u, bias %d break rule Q1",
+                i, d->quan[i].scale_q24, d->quan[i].bias);
+            return -1;
+        }
+    return 0;
+}
+
 static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
 {
     uint32_t i;
-    int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD;
+    int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
+             d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     if (d->profile != PTLF_PROFILE_LIGHT_FIELD &&
-        d->profile != PTLF_PROFILE_PTM_2D) {
+        d->profile != PTLF_PROFILE_PTM_2D &&
+        d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
         msg(err, cap, "unknown profile %u", d->profile);
         return -1;
     }
+    if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL &&
+        check_model(d, err, cap) != 0)
+        return -1;
     if (d->camera_count < (lf ? 3u : 1u) ||
         d->camera_count > (lf ? PTLF_MAX_CAMERAS : 1u) || !d->cameras) {
         msg(err, cap, "%u cameras: a %s needs %s", d->camera_count,
@@ -400,9 +513,42 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
     w->cameras = malloc(desc->camera_count * sizeof *w->cameras);
     per_camera = 2u + ((desc->flags & PTLF_FLAG_HAS_BACK) ? 1u : 0u) +
                  ((desc->flags & PTLF_FLAG_HAS_DEPTH) ? 1u : 0u);
-    w->chunk_count = 2u + (desc->profile == PTLF_PROFILE_LIGHT_FIELD) +
+    if (is_model(w)) /* CHRM, DPTH, LUMQ, HNRM?, VISB? */
+        per_camera = 3u + desc->model->horizon + desc->model->visibility;
+    w->chunk_count = 2u + (desc->profile != PTLF_PROFILE_PTM_2D) +
                      (desc->meta_count > 0) + desc->extra_count +
+                     (is_model(w) ? 2u + desc->model->visibility : 0u) +
                      per_camera * desc->camera_count;
+    if (is_model(w)) {
+        const ptlfw_model *m = desc->model;
+        uint32_t i, nq = m->coef_count * desc->camera_count;
+        w->model = *m;
+        w->quan = malloc(nq * sizeof *w->quan);
+        if (m->visibility) {
+            w->dirs = malloc(m->dir_count * sizeof *w->dirs);
+            w->dtri = malloc(m->dir_triangle_count * sizeof *w->dtri);
+        }
+        if (!w->quan || (m->visibility && (!w->dirs || !w->dtri))) {
+            msg(err, cap, "out of memory");
+            goto fail_mem;
+        }
+        for (i = 0; i < nq; i++) {
+            w->quan[i].scale_q24 = desc->quan ? desc->quan[i].scale_q24 : 1;
+            w->quan[i].bias = desc->quan ? desc->quan[i].bias : 0;
+        }
+        if (m->visibility) {
+            memcpy(w->dirs, m->dirs, m->dir_count * sizeof *w->dirs);
+            memcpy(w->dtri, m->dir_triangles,
+                   m->dir_triangle_count * sizeof *w->dtri);
+            w->model.dirs = (const int16_t(*)[3])w->dirs;
+            w->model.dir_triangles = (const uint16_t(*)[3])w->dtri;
+        }
+        w->desc.model = &w->model;
+        w->desc.quan = NULL;
+        /* spec §4: profile 3 is written as 1.1 or later */
+        if (w->opt.version_minor < 1)
+            w->opt.version_minor = 1;
+    }
     w->extra = desc->extra_count
                    ? malloc(desc->extra_count * sizeof *w->extra) : NULL;
     if (desc->extra_count && w->extra) {
@@ -446,10 +592,16 @@ fail_mem:
     free(w->cameras);
     free(w->entries);
     free(w->extra);
+    free(w->quan);
+    free(w->dirs);
+    free(w->dtri);
     ZSTD_freeCCtx(w->zc);
     free(w);
     return NULL;
 }
+
+static int put_depth(ptlfw_writer *w, const uint16_t *depth, size_t px,
+                     uint32_t width, char *err, size_t cap);
 
 int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
                      const uint8_t *lum_back, const uint8_t *chroma,
@@ -461,6 +613,11 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
     int dep = (w->desc.flags & PTLF_FLAG_HAS_DEPTH) != 0;
     if (w->next_camera >= w->desc.camera_count) {
         msg(err, cap, "more cameras than declared (%u)", w->desc.camera_count);
+        return -1;
+    }
+    if (is_model(w)) {
+        msg(err, cap, "internal: a profile 3 camera goes through "
+                      "ptlfw_add_camera_model");
         return -1;
     }
     if (!lum_front || !chroma || (back && !lum_back) || (dep && !depth)) {
@@ -477,22 +634,84 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
         return -1;
     if (put_plane(w, PTLF_CHUNK_CHRM, chroma, 3 * px, c->width, err, cap))
         return -1;
-    if (dep) {
-        uint8_t *le = malloc(2 * px);
-        size_t i;
-        int rc;
-        if (!le) {
-            msg(err, cap, "out of memory");
+    if (dep && put_depth(w, depth, px, c->width, err, cap))
+        return -1;
+    w->next_camera++;
+    return 0;
+}
+
+/* DPTH's little-endian bytes from native samples. */
+static int put_depth(ptlfw_writer *w, const uint16_t *depth, size_t px,
+                     uint32_t width, char *err, size_t cap)
+{
+    uint8_t *le = malloc(2 * px);
+    size_t i;
+    int rc;
+    if (!le) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    for (i = 0; i < px; i++)
+        put16(le + 2 * i, depth[i]);
+    rc = put_plane(w, PTLF_CHUNK_DPTH, le, 2 * px, width, err, cap);
+    free(le);
+    return rc;
+}
+
+int ptlfw_add_camera_model(ptlfw_writer *w, const ptlfw_model_planes *p,
+                           char *err, size_t cap)
+{
+    const ptlf_camera *c;
+    const ptlfw_model *m = &w->model;
+    size_t px;
+    if (!is_model(w)) {
+        msg(err, cap, "internal: not a profile 3 file");
+        return -1;
+    }
+    if (w->next_camera >= w->desc.camera_count) {
+        msg(err, cap, "more cameras than declared (%u)", w->desc.camera_count);
+        return -1;
+    }
+    if (!p->lumq || !p->chroma || !p->depth || (m->horizon && !p->hnrm) ||
+        (m->visibility && !p->visb)) {
+        msg(err, cap, "camera %u: a plane the model requires is missing",
+            w->next_camera);
+        return -1;
+    }
+    c = &w->cameras[w->next_camera];
+    px = (size_t)c->width * c->height;
+    /* spec §5's camera group order: CHRM, DPTH, LUMQ, HNRM, VISB */
+    if (put_plane(w, PTLF_CHUNK_CHRM, p->chroma, 3 * px, c->width, err, cap) ||
+        put_depth(w, p->depth, px, c->width, err, cap) ||
+        put_plane(w, PTLF_CHUNK_LUMQ, p->lumq, m->coef_count * px, c->width,
+                  err, cap) ||
+        (m->horizon && put_plane(w, PTLF_CHUNK_HNRM, p->hnrm, 2 * px,
+                                 c->width, err, cap)) ||
+        (m->visibility &&
+         put_plane(w, PTLF_CHUNK_VISB, p->visb,
+                   (size_t)m->dir_count * ((c->width + 7) / 8) * c->height,
+                   c->width, err, cap)))
+        return -1;
+    w->next_camera++;
+    return 0;
+}
+
+int ptlfw_set_quan(ptlfw_writer *w, uint32_t c, const ptlfw_quan *rec,
+                   char *err, size_t cap)
+{
+    uint32_t j;
+    if (!is_model(w) || c >= w->desc.camera_count) {
+        msg(err, cap, "internal: QUAN records of camera %u", c);
+        return -1;
+    }
+    for (j = 0; j < w->model.coef_count; j++)
+        if (!q1_ok(&rec[j])) {
+            msg(err, cap, "camera %u coefficient %u: scale %u, bias %d break "
+                          "rule Q1", c, j, rec[j].scale_q24, rec[j].bias);
             return -1;
         }
-        for (i = 0; i < px; i++)
-            put16(le + 2 * i, depth[i]);
-        rc = put_plane(w, PTLF_CHUNK_DPTH, le, 2 * px, c->width, err, cap);
-        free(le);
-        if (rc)
-            return -1;
-    }
-    w->next_camera++;
+    memcpy(w->quan + (size_t)c * w->model.coef_count, rec,
+           w->model.coef_count * sizeof *rec);
     return 0;
 }
 
@@ -514,10 +733,21 @@ int ptlfw_set_camera(ptlfw_writer *w, uint32_t c, const ptlf_camera *cam,
     return 0;
 }
 
-/* The chunk types of a camera group, in order, for the file's flags. */
-static uint32_t group_types(uint32_t flags, uint32_t t[4])
+/* The chunk types of a camera group, in order, for the file's flags
+ * and model. */
+static uint32_t group_types(const ptlfw_writer *w, uint32_t t[5])
 {
-    uint32_t n = 0;
+    uint32_t n = 0, flags = w->desc.flags;
+    if (is_model(w)) {
+        t[n++] = PTLF_CHUNK_CHRM;
+        t[n++] = PTLF_CHUNK_DPTH;
+        t[n++] = PTLF_CHUNK_LUMQ;
+        if (w->model.horizon)
+            t[n++] = PTLF_CHUNK_HNRM;
+        if (w->model.visibility)
+            t[n++] = PTLF_CHUNK_VISB;
+        return n;
+    }
     t[n++] = PTLF_CHUNK_LUMF;
     if (flags & PTLF_FLAG_HAS_BACK)
         t[n++] = PTLF_CHUNK_LUMB;
@@ -544,7 +774,7 @@ int ptlfw_add_camera_stored(ptlfw_writer *w, const ptlfw_stored *chunks,
 {
     enum { BLOCK = 1u << 20 };
     const ptlf_camera *c;
-    uint32_t types[4], nt, k;
+    uint32_t types[5], nt, k;
     uint64_t px;
     uint8_t *buf;
     char name[5];
@@ -554,18 +784,25 @@ int ptlfw_add_camera_stored(ptlfw_writer *w, const ptlfw_stored *chunks,
     }
     c = &w->cameras[w->next_camera];
     px = (uint64_t)c->width * c->height;
-    nt = group_types(w->desc.flags, types);
+    nt = group_types(w, types);
     if (n != nt) {
         msg(err, cap, "%u chunks, the file's flags need %u", n, nt);
         return -1;
     }
     for (k = 0; k < n; k++) {
         uint32_t t = chunks[k].type;
-        uint64_t raw = t == PTLF_CHUNK_CHRM ? 3 * px
-                       : t == PTLF_CHUNK_DPTH ? 2 * px : 6 * px;
+        uint64_t raw = t == PTLF_CHUNK_CHRM   ? 3 * px
+                       : t == PTLF_CHUNK_DPTH ? 2 * px
+                       : t == PTLF_CHUNK_LUMQ ? (uint64_t)w->model.coef_count * px
+                       : t == PTLF_CHUNK_HNRM ? 2 * px
+                       : t == PTLF_CHUNK_VISB
+                           ? (uint64_t)w->model.dir_count *
+                                 ((c->width + 7) / 8) * c->height
+                           : 6 * px;
         if (t != types[k] || chunks[k].raw_length != raw ||
             chunks[k].stored_length < 1 || chunks[k].codec > 1 ||
-            chunks[k].filter > 1) {
+            chunks[k].filter > 1 ||
+            (t == PTLF_CHUNK_VISB && chunks[k].filter != 0)) {
             msg(err, cap, "chunk %s: not what camera %u's record and the "
                           "file's flags need", fourcc_name(t, name),
                 w->next_camera);
@@ -635,6 +872,9 @@ uint64_t ptlfw_bytes_written(const ptlfw_writer *w) { return w->end; }
 
 static void free_writer(ptlfw_writer *w)
 {
+    free(w->quan);
+    free(w->dirs);
+    free(w->dtri);
     free(w->extra);
     free(w->cameras);
     free(w->entries);
@@ -642,6 +882,26 @@ static void free_writer(ptlfw_writer *w)
     free(w->scratch[1]);
     ZSTD_freeCCtx(w->zc);
     free(w);
+}
+
+/* QUAN's bytes at the place put_model kept, and its CRC. */
+static int put_quan(ptlfw_writer *w, char *err, size_t cap)
+{
+    size_t n = (size_t)w->model.coef_count * w->desc.camera_count, i;
+    uint8_t *buf = calloc(n ? n : 1, 8);
+    int rc;
+    if (!buf) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        put32(buf + 8 * i, w->quan[i].scale_q24);
+        put16(buf + 8 * i + 4, (uint16_t)w->quan[i].bias);
+    }
+    put32(w->entries[w->quan_entry] + 12, ptlf_crc32c(0, buf, 8 * n));
+    rc = atomic_file_write_at(&w->out, w->quan_offset, buf, 8 * n, err, cap);
+    free(buf);
+    return rc;
 }
 
 int ptlfw_finish(ptlfw_writer *w, char *err, size_t cap)
@@ -667,8 +927,13 @@ int ptlfw_finish(ptlfw_writer *w, char *err, size_t cap)
             ptlfw_abort(w);
             return -1;
         }
-        for (i = 0; i < w->desc.camera_count; i++)
-            encode_camera(buf + i * PTLF_CAMERA_RECORD_SIZE, &w->cameras[i]);
+        for (i = 0; i < w->desc.camera_count; i++) {
+            ptlf_camera cam = w->cameras[i];
+            if (is_model(w)) /* C6: the scales and biases are reserved */
+                memset(cam.scale_q24, 0, sizeof cam.scale_q24),
+                    memset(cam.bias, 0, sizeof cam.bias);
+            encode_camera(buf + i * PTLF_CAMERA_RECORD_SIZE, &cam);
+        }
         put32(e + 12, ptlf_crc32c(0, buf, n));
         rc = atomic_file_write_at(&w->out, align64(at), buf, n, err, cap);
         free(buf);
@@ -676,6 +941,10 @@ int ptlfw_finish(ptlfw_writer *w, char *err, size_t cap)
             ptlfw_abort(w);
             return -1;
         }
+    }
+    if (is_model(w) && put_quan(w, err, cap) != 0) {
+        ptlfw_abort(w);
+        return -1;
     }
     memset(h, 0, sizeof h);
     memcpy(h, ident, sizeof ident);

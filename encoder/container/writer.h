@@ -7,7 +7,9 @@
  * fixed size (144 bytes a camera), so its place is known from the start;
  * writing it last lets a camera's quantisation (its record's scales and
  * biases, ptlfw_set_camera) be decided as the camera is finished, with
- * no copy of the planes kept anywhere. Output goes to a temporary file beside the
+ * no copy of the planes kept anywhere. Profile 3 (spec 1.1 §15) works the
+ * same way: its `QUAN` chunk (8 bytes a camera and coefficient) is
+ * written at finish too, after ptlfw_set_quan for each camera. Output goes to a temporary file beside the
  * destination that is renamed over it only when complete, so a destination
  * is either the whole new file or untouched. The same planes and options
  * always give the same bytes.
@@ -19,6 +21,16 @@
 #include <stdint.h>
 #include "ptlf.h"
 
+/* Spec 1.1's chunk types (§15), until the runtime's header names them. */
+#ifndef PTLF_CHUNK_MODL
+#define PTLF_CHUNK_MODL PTLF_FOURCC('M', 'O', 'D', 'L')
+#define PTLF_CHUNK_QUAN PTLF_FOURCC('Q', 'U', 'A', 'N')
+#define PTLF_CHUNK_VDIR PTLF_FOURCC('V', 'D', 'I', 'R')
+#define PTLF_CHUNK_LUMQ PTLF_FOURCC('L', 'U', 'M', 'Q')
+#define PTLF_CHUNK_HNRM PTLF_FOURCC('H', 'N', 'R', 'M')
+#define PTLF_CHUNK_VISB PTLF_FOURCC('V', 'I', 'S', 'B')
+#endif
+
 typedef enum ptlfw_filter_mode {
     PTLFW_FILTER_AUTO = 0, /* per plane, keep whichever stores smaller */
     PTLFW_FILTER_OFF = 1,
@@ -28,7 +40,7 @@ typedef enum ptlfw_filter_mode {
 typedef struct ptlfw_options {
     int zstd_level;                /* 0: store planes raw; 1..22: zstd */
     ptlfw_filter_mode filter;      /* ROW_DELTA use, with zstd only */
-    uint16_t version_minor;        /* 0 */
+    uint16_t version_minor;        /* 0; profile 3 is written as 1.1 at least */
 } ptlfw_options;
 
 typedef struct ptlfw_meta {
@@ -41,6 +53,29 @@ typedef struct ptlfw_light {
     int16_t dir_q14[3];
     uint8_t use; /* bit 0 front fit, bit 1 back fit */
 } ptlfw_light;
+
+/* Profile 3's model (spec 1.1 §15.1, §15.3): MODL's fields and, with a
+ * visibility, the VDIR directions and triangles. */
+typedef struct ptlfw_model {
+    uint8_t basis, coef_count, horizon, visibility;
+    uint32_t dir_count, dir_triangle_count;
+    const int16_t (*dirs)[3];            /* q14, camera frame */
+    const uint16_t (*dir_triangles)[3];
+} ptlfw_model;
+
+/* One QUAN record (spec 1.1 §15.2). */
+typedef struct ptlfw_quan {
+    uint32_t scale_q24;
+    int16_t bias;
+} ptlfw_quan;
+
+/* A profile 3 camera's planes (spec §6.5, §15.4): lumq coef_count*w*h
+ * bytes, chroma 3*w*h, depth w*h native uint16, hnrm 2*w*h (with a
+ * horizon), visb dir_count*ceil(w/8)*h (with a visibility). */
+typedef struct ptlfw_model_planes {
+    const uint8_t *lumq, *chroma, *hnrm, *visb;
+    const uint16_t *depth;
+} ptlfw_model_planes;
 
 /* Everything global, known before the first camera is written. */
 typedef struct ptlfw_desc {
@@ -59,6 +94,12 @@ typedef struct ptlfw_desc {
      * after META, in strictly increasing order of type. */
     uint32_t extra_count;
     const struct ptlfw_extra *extra;
+    /* Profile 3 only: the model, and the QUAN records to start from
+     * (camera_count * coef_count; NULL: scale 1, bias 0 until
+     * ptlfw_set_quan). In profile 3 the records' scales and biases are
+     * reserved and written 0 whatever the cameras say. */
+    const ptlfw_model *model;
+    const ptlfw_quan *quan;
 } ptlfw_desc;
 
 typedef struct ptlfw_extra {
@@ -92,6 +133,15 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
 int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
                      const uint8_t *lum_back, const uint8_t *chroma,
                      const uint16_t *depth, char *err, size_t err_cap);
+
+/* Profile 3: the next camera's planes (as ptlfw_add_camera). */
+int ptlfw_add_camera_model(ptlfw_writer *w, const ptlfw_model_planes *p,
+                           char *err, size_t err_cap);
+
+/* Profile 3: camera c's coef_count QUAN records, before ptlfw_finish.
+ * Returns 0, or -1 with the message in err (a record breaking rule Q1). */
+int ptlfw_set_quan(ptlfw_writer *w, uint32_t c, const ptlfw_quan *rec,
+                   char *err, size_t err_cap);
 
 /* Replace camera c's record before ptlfw_finish (width, height and
  * projection must stay those declared: the layout depends on them).

@@ -399,9 +399,12 @@ void gl_ptm_destroy(gl_ptm *r)
         glDeleteProgram(r->prog_persp);
     if (r->prog_para)
         glDeleteProgram(r->prog_para);
-    for (int k = 0; k < 9; k++)
+    for (int k = 0; k < 9; k++) {
         if (r->prog_light[k])
             glDeleteProgram(r->prog_light[k]);
+        if (r->prog_vis[k])
+            glDeleteProgram(r->prog_vis[k]);
+    }
     if (r->prog_shadow)
         glDeleteProgram(r->prog_shadow);
     if (r->tex[0])

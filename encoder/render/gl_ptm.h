@@ -115,6 +115,15 @@ int gl_ptm_read_normal(gl_ptm *r, float *nrm, char *err, size_t cap);
 int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
                      float *lum, char *err, size_t cap);
 
+/* The cast-shadow visibility (0..1) of every pixel for each of n world
+ * directions: the lighting's own shadow test (the same shadow maps,
+ * normal offset, bias and 2x2 PCF) without the shading, at any elevation
+ * (1 everywhere with shadows off; 0 on background). Planes as
+ * gl_ptm_luminance's. A depth-only shadow-map pass per direction and a
+ * cheap full-screen pass per 32 directions. */
+int gl_ptm_visibility(gl_ptm *r, const double (*dir)[3], uint32_t n,
+                      float *vis, char *err, size_t cap);
+
 /* Linear RGB (unclamped) under one world light: width*height*3 floats,
  * rows top first, interleaved. */
 int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,

@@ -17,7 +17,7 @@ struct gl_ptm {
     gl_ptm_options opt;
     GLuint vao, vbo, ibo, empty_vao;
     GLsizei index_count;
-    GLuint prog_persp, prog_para, prog_light[9], prog_shadow;
+    GLuint prog_persp, prog_para, prog_light[9], prog_vis[9], prog_shadow;
     GLuint tex[4];
     GLuint shadow_tex, shadow_fbo;
     uint32_t atlas_cols, atlas_rows; /* shadow atlas tiles, 0: none yet */
@@ -41,8 +41,10 @@ typedef struct gl_ptm_glsl {
 } gl_ptm_glsl;
 extern const gl_ptm_glsl gl_ptm_src;
 
-/* Fragment source of lighting variant k into buf. */
-void gl_ptm_light_source(int k, int shadows, int spec, char *buf, size_t cap);
+/* Fragment source of lighting variant k into buf; vis: the visibility
+ * pass (the shadow test alone, gl_ptm_visibility). */
+void gl_ptm_light_source(int k, int shadows, int spec, int vis, char *buf,
+                         size_t cap);
 
 /* gl_ptm.c's helpers the lighting uses: the view's uniforms of program
  * p, read attachment att of fbo into readbuf, channel c of readbuf. */

@@ -89,29 +89,31 @@ static int ensure_atlas(gl_ptm *r, uint32_t n, char *err, size_t cap)
     return gl_check("shadow atlas", err, cap);
 }
 
-/* Shadow maps for n <= r->batch lights and the lighting pass. */
+/* Shadow maps for n <= r->batch lights and the lighting pass; vis: the
+ * visibility pass instead (colour 0). */
 static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
-                      int colour, char *err, size_t cap)
+                      int colour, int vis, char *err, size_t cap)
 {
     float smat[GL_PTM_BATCH][16], lv[GL_PTM_BATCH][3];
     double texel = 2 * (r->radius * 1.02) / r->opt.shadow_size;
     double tprof = now();
     uint32_t i;
     int variant = colour ? 0 : (int)(n + 3) / 4;
-    GLuint p;
-    if (!r->prog_light[variant]) {
+    GLuint p, *prog = vis ? r->prog_vis : r->prog_light;
+    if (!prog[variant]) {
         char src[16384], sub[2048];
-        gl_ptm_light_source(variant, r->opt.shadows, r->spec_on, src, sizeof src);
-        r->prog_light[variant] =
+        gl_ptm_light_source(variant, r->opt.shadows, r->spec_on, vis, src,
+                            sizeof src);
+        prog[variant] =
             gl_program(r->layered ? gl_ptm_src.hdr_layers : gl_ptm_src.hdr,
                        gl_ptm_src.vs_full, NULL, NULL, NULL,
                        src, sub, sizeof sub);
-        if (!r->prog_light[variant]) {
+        if (!prog[variant]) {
             msg(err, cap, "%s", sub);
             return -1;
         }
     }
-    p = r->prog_light[variant];
+    p = prog[variant];
     if (r->opt.shadows) {
         if (ensure_atlas(r, n, err, cap) != 0)
             return -1;
@@ -214,8 +216,8 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
     return gl_check("lighting pass", err, cap);
 }
 
-int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
-                     float *lum, char *err, size_t cap)
+static int passes(gl_ptm *r, const double (*light)[3], uint32_t n,
+                  float *lum, int vis, char *err, size_t cap)
 {
     uint32_t b, i;
     size_t px;
@@ -227,7 +229,7 @@ int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
     px = (size_t)r->w * r->h;
     for (b = 0; b < n; b += r->batch) {
         uint32_t m = n - b < r->batch ? n - b : r->batch;
-        if (light_pass(r, light + b, m, 0, err, cap) != 0)
+        if (light_pass(r, light + b, m, 0, vis, err, cap) != 0)
             return -1;
         for (i = 0; i < (m + 3) / 4; i++) {
             uint32_t c;
@@ -240,6 +242,18 @@ int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
     return gl_check("luminance readback", err, cap);
 }
 
+int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
+                     float *lum, char *err, size_t cap)
+{
+    return passes(r, light, n, lum, 0, err, cap);
+}
+
+int gl_ptm_visibility(gl_ptm *r, const double (*dir)[3], uint32_t n,
+                      float *vis, char *err, size_t cap)
+{
+    return passes(r, dir, n, vis, 1, err, cap);
+}
+
 int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,
                   size_t cap)
 {
@@ -249,7 +263,7 @@ int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,
         msg(err, cap, "internal: no view");
         return -1;
     }
-    if (light_pass(r, (const double(*)[3])light, 1, 1, err, cap) != 0)
+    if (light_pass(r, (const double(*)[3])light, 1, 1, 0, err, cap) != 0)
         return -1;
     gl_ptm_read_att(r, r->lfbo, 0);
     for (y = 0; y < r->h; y++)

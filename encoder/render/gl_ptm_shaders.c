@@ -233,6 +233,16 @@ static const char fs_light_common[] =
     "}\n"
     "float shade(int i) {\n"
     "  if (i >= u_nl) return 0.0;\n"
+    "#if VISIBILITY\n"
+    /* the lighting's own shadow test (same offset, bias and PCF), at any
+     * elevation: the cast-shadow visibility of spec 1.1 §15 */
+    "#if SHADOWS\n"
+    "  vec4 vp = u_smat[i] * vec4(P + N * u_offset, 1.0);\n"
+    "  return texture(u_shadow, vec3(vp.xy, vp.z - u_bias));\n"
+    "#else\n"
+    "  return 1.0;\n"
+    "#endif\n"
+    "#endif\n"
     "  vec3 lw = u_light[i];\n"
     "  vec3 l = vec3(dot(T, lw), dot(B, lw), dot(N, lw));\n"
     "  if (l.z <= 0.0) return 0.0;\n"
@@ -272,12 +282,13 @@ static const char fs_light_common[] =
     "}\n";
 
 /* Fragment source of lighting variant k into buf. */
-void gl_ptm_light_source(int k, int shadows, int spec, char *buf, size_t cap)
+void gl_ptm_light_source(int k, int shadows, int spec, int vis, char *buf,
+                         size_t cap)
 {
     size_t n = 0;
     int i;
-    n += (size_t)snprintf(buf + n, cap - n, "#define SHADOWS %d\n#define SPEC %d\n%s",
-                          shadows, spec, fs_light_common);
+    n += (size_t)snprintf(buf + n, cap - n, "#define SHADOWS %d\n#define SPEC %d\n#define VISIBILITY %d\n%s",
+                          shadows, spec, vis, fs_light_common);
     if (k == 0) {
         snprintf(buf + n, cap - n,
                  "layout(location = 0) out vec4 o0;\n"
