@@ -3,6 +3,7 @@
  * topology, metadata and the chunk index of a container.
  */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli_args.h"
@@ -13,6 +14,7 @@ static const char *profile_name(uint32_t p)
 {
     return p == PTLF_PROFILE_LIGHT_FIELD ? "LIGHT_FIELD"
            : p == PTLF_PROFILE_PTM_2D    ? "PTM_2D"
+           : p == PTLF_PROFILE_LIGHT_FIELD_MODEL ? "LIGHT_FIELD_MODEL"
                                          : "?";
 }
 
@@ -40,6 +42,42 @@ static void json_string(const uint8_t *s, size_t n)
             putchar(ch);
     }
     putchar('"');
+}
+
+/* Profile 3's model (spec 1.1 §15.1, §15.3) from MODL and VDIR: 0, or -1
+ * when the file has none. */
+typedef struct model_desc {
+    unsigned basis, k, horizon, visibility, dirs, tris;
+} model_desc;
+
+static int read_model(ptlf_decoder *d, model_desc *m)
+{
+    ptlf_chunk ch;
+    uint8_t modl[16], head[8];
+    memset(m, 0, sizeof *m);
+    if (ptlf_find_chunk(d, PTLF_GLOBAL, PTLF_FOURCC('M', 'O', 'D', 'L'), &ch) !=
+            PTLF_OK ||
+        ch.raw_length != 16 || ptlf_decode_chunk(d, &ch, modl, 16, 0) != PTLF_OK)
+        return -1;
+    m->basis = modl[0];
+    m->k = modl[1];
+    m->horizon = modl[2];
+    m->visibility = modl[3];
+    if (m->visibility &&
+        ptlf_find_chunk(d, PTLF_GLOBAL, PTLF_FOURCC('V', 'D', 'I', 'R'), &ch) ==
+            PTLF_OK &&
+        ch.raw_length >= 8) {
+        uint8_t *b = malloc((size_t)ch.raw_length);
+        if (b && ptlf_decode_chunk(d, &ch, b, (size_t)ch.raw_length, 0) == PTLF_OK) {
+            memcpy(head, b, 8);
+            m->dirs = head[0] | head[1] << 8 | (unsigned)head[2] << 16 |
+                      (unsigned)head[3] << 24;
+            m->tris = head[4] | head[5] << 8 | (unsigned)head[6] << 16 |
+                      (unsigned)head[7] << 24;
+        }
+        free(b);
+    }
+    return 0;
 }
 
 static int print_info(container *c, int json)
@@ -73,6 +111,22 @@ static int print_info(container *c, int json)
                in.tau_q14 / 16384.0);
         printf("triangles:     %u\n", in.triangle_count);
         printf("metadata:      %u entries\n", in.meta_count);
+        if (in.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+            model_desc md;
+            if (read_model(d, &md) == 0) {
+                printf("model:         %s, %u coefficients\n",
+                       md.basis == 1 ? "quad9" : "unknown", md.k);
+                printf("horizon:       %s\n", md.horizon ? "oct8" : "none");
+                if (md.visibility)
+                    printf("visibility:    bits, %u directions (%u "
+                           "triangles)\n", md.dirs, md.tris);
+                else
+                    printf("visibility:    none\n");
+            }
+        } else if (in.profile == PTLF_PROFILE_LIGHT_FIELD) {
+            printf("model:         paper (front%s PTMs)\n",
+                   in.flags & PTLF_FLAG_HAS_BACK ? " and back" : "");
+        }
     } else {
         printf("{\n  \"file\": ");
         json_string((const uint8_t *)c->path, strlen(c->path));
@@ -88,6 +142,18 @@ static int print_info(container *c, int json)
                (unsigned long long)in.file_size, (unsigned long long)raw_total,
                in.camera_count, in.chunk_count, in.tau_q14, in.light_count,
                in.triangle_count);
+        if (in.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+            model_desc md;
+            if (read_model(d, &md) == 0)
+                printf("  \"model\": \"%s\",\n  \"coef_count\": %u,\n"
+                       "  \"horizon\": \"%s\",\n  \"visibility\": \"%s\",\n"
+                       "  \"direction_count\": %u,\n",
+                       md.basis == 1 ? "quad9" : "unknown", md.k,
+                       md.horizon ? "oct8" : "none",
+                       md.visibility ? "bits" : "none", md.dirs);
+        } else if (in.profile == PTLF_PROFILE_LIGHT_FIELD) {
+            printf("  \"model\": \"paper\",\n");
+        }
     }
 
     /* metadata */
