@@ -103,6 +103,14 @@ static void quantise_pixel(cam_work *w, size_t q, double *lum, double *eq,
     uint32_t n = r->light_count, l;
     double cf[6], cb[6], qf[6], qb[6];
     int k;
+    if (w->am) { /* profile 3: only the error of the quantised model */
+        if (measure) {
+            for (l = 0; l < n; l++)
+                lum[l] = w->lum[l * px + q] * (double)w->factor[q];
+            acq_model_measure(w->am, w->b, r, w->c, q, lum, eq);
+        }
+        return;
+    }
     for (k = 0; k < 6; k++) {
         cf[k] = w->coef[k * px + q];
         cb[k] = w->coef[(6 + k) * px + q];
@@ -245,10 +253,17 @@ static void *camera_cpu(void *arg)
             j->n_err += w->fg_err[th];
         }
         t = now();
-        if (acq_model_write(w->am, j->wr, c, w->chrm, w->depth, &sat, j->err,
+        if (model_camera_quantise(&w->am->mc, &sat, j->err, sizeof j->err))
+            return NULL;
+        run_rows(w, 2);
+        for (th = 0; th < w->nthreads; th++)
+            j->sum_q += w->err_q[th];
+        st->clamped_planes += sat;
+        st->t_quant += now() - t;
+        t = now();
+        if (acq_model_write(w->am, j->wr, c, w->chrm, w->depth, j->err,
                             sizeof j->err) != 0)
             return NULL;
-        st->clamped_planes += sat;
         st->t_writer += now() - t;
         st->raw_bytes += (3 + 2 + MODEL_K) * j->px +
                          (w->am->mc.hnrm ? 2 * j->px : 0) + w->am->mc.visb_size;

@@ -118,23 +118,46 @@ double acq_q9_lum(const double a[MODEL_K], const double l[3],
     return y > 0 ? y : 0;
 }
 
+/* The pixel's camera-frame normal from buffer b. */
+static void normal_cam(const acq_model *am, int b, const acq_rig *r,
+                       uint32_t c, size_t q, double nc[3])
+{
+    double nw[3];
+    int k;
+    for (k = 0; k < 3; k++)
+        nw[k] = am->nrm[b][(size_t)k * am->px + q];
+    for (k = 0; k < 3; k++) /* world -> camera frame */
+        nc[k] = dot3(nw, r->frame[c][k + 1]);
+    normalize3(nc);
+}
+
+void acq_model_measure(const acq_model *am, int b, const acq_rig *r,
+                       uint32_t c, size_t q, const double *lum, double *eq)
+{
+    double nc[3], a[MODEL_K];
+    uint32_t l;
+    normal_cam(am, b, r, c, q, nc);
+    model_camera_dequant(&am->mc, q, a);
+    for (l = 0; l < r->light_count; l++) {
+        double e = acq_q9_lum(a, r->light[l], am->cfg->horizon ? nc : NULL,
+                              am->vis_l[b][(size_t)l * am->px + q]) - lum[l];
+        *eq += e * e;
+    }
+}
+
 void acq_model_pixel(acq_model *am, int b, const acq_rig *r, uint32_t c,
                      size_t q, double *lum, double *ef, int measure)
 {
     uint32_t n = r->light_count, l;
     size_t px = am->px;
     float *vl = (float *)(lum + n); /* the work space after the samples */
-    double nw[3], nc[3], a[MODEL_K];
+    double nc[3], a[MODEL_K];
     const float *vis_dir = NULL;
     float vdf[2562];
     int k;
     for (l = 0; l < n; l++)
         vl[l] = am->vis_l[b][(size_t)l * px + q];
-    for (k = 0; k < 3; k++)
-        nw[k] = am->nrm[b][(size_t)k * px + q];
-    for (k = 0; k < 3; k++) /* world -> camera frame */
-        nc[k] = dot3(nw, r->frame[c][k + 1]);
-    normalize3(nc);
+    normal_cam(am, b, r, c, q, nc);
     if (am->vdir.count) {
         uint32_t d;
         for (d = 0; d < am->vdir.count; d++)
@@ -154,14 +177,12 @@ void acq_model_pixel(acq_model *am, int b, const acq_rig *r, uint32_t c,
 }
 
 int acq_model_write(acq_model *am, ptlfw_writer *wr, uint32_t c,
-                    const uint8_t *chroma, const uint16_t *depth,
-                    uint32_t *saturated, char *err, size_t cap)
+                    const uint8_t *chroma, const uint16_t *depth, char *err,
+                    size_t cap)
 {
     ptlfw_quan rec[MODEL_K];
     ptlfw_model_planes p;
     int j;
-    if (model_camera_quantise(&am->mc, saturated, err, cap) != 0)
-        return -1;
     for (j = 0; j < MODEL_K; j++) {
         rec[j].scale_q24 = am->mc.qp[j].scale_q24;
         rec[j].bias = am->mc.qp[j].bias;

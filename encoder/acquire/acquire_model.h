@@ -57,10 +57,15 @@ int acq_model_render(gl_ptm *g, acq_model *am, int b, const acq_rig *r,
 void acq_model_pixel(acq_model *am, int b, const acq_rig *r, uint32_t c,
                      size_t q, double *lum, double *ef, int measure);
 
-/* After every pixel: quantise, QUAN records and planes to the writer. */
+/* After model_camera_quantise: *eq += the squared error of the quantised
+ * model at the lights of pixel q (luminances lum). */
+void acq_model_measure(const acq_model *am, int b, const acq_rig *r,
+                       uint32_t c, size_t q, const double *lum, double *eq);
+
+/* After model_camera_quantise: QUAN records and planes to the writer. */
 int acq_model_write(acq_model *am, ptlfw_writer *wr, uint32_t c,
-                    const uint8_t *chroma, const uint16_t *depth,
-                    uint32_t *saturated, char *err, size_t cap);
+                    const uint8_t *chroma, const uint16_t *depth, char *err,
+                    size_t cap);
 
 /* A camera outside the part (spec §6.6): one background pixel. */
 int acq_model_placeholder(const acq_model *am, ptlfw_writer *wr, char *err,

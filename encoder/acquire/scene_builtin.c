@@ -238,14 +238,10 @@ int scene_intersect(const double o[3], const double d[3], scene_hit *h)
 
 #define PENUMBRA 0.04 /* half width, in sine of elevation */
 
-void scene_shade(const scene_hit *h, const double l[3], const double v[3],
-                 double rgb[3])
+double scene_visibility(const scene_hit *h, const double l[3])
 {
-    double ndl = dot3(h->n, l), se, lt[3], x, y, hor, vis, hv[3], ndh, spec;
+    double se, lt[3], x, y, hor, vis;
     int i, j0;
-    rgb[0] = rgb[1] = rgb[2] = 0;
-    if (ndl <= 0)
-        return;
     /* Self-shadowing by the relief's horizon. */
     se = dot3(h->n0, l);
     for (i = 0; i < 3; i++)
@@ -267,7 +263,18 @@ void scene_shade(const scene_hit *h, const double l[3], const double v[3],
     }
     vis = (se - (hor - PENUMBRA)) / (2 * PENUMBRA);
     vis = vis < 0 ? 0 : (vis > 1 ? 1 : vis);
-    vis = vis * vis * (3 - 2 * vis);
+    return vis * vis * (3 - 2 * vis);
+}
+
+void scene_shade(const scene_hit *h, const double l[3], const double v[3],
+                 double rgb[3])
+{
+    double ndl = dot3(h->n, l), vis, hv[3], ndh, spec;
+    int i;
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    if (ndl <= 0)
+        return;
+    vis = scene_visibility(h, l);
     if (vis <= 0)
         return;
     for (i = 0; i < 3; i++)

@@ -52,6 +52,7 @@
 #include "ptm_fit.h"
 #include "ptm_fit_relit.h"
 #include "writer.h"
+#include "model_config.h"
 
 /* ---- The object ---- */
 
@@ -85,6 +86,10 @@ int scene_intersect(const double o[3], const double d[3], scene_hit *h);
  * to light), world coordinates. */
 void scene_shade(const scene_hit *h, const double l[3], const double v[3],
                  double rgb[3]);
+/* The self-shadowing factor scene_shade multiplies by (0..1: the relief's
+ * horizon with its soft edge), at any elevation: the scene's cast-shadow
+ * visibility of unit world direction l (spec 1.1 §15's VISB). */
+double scene_visibility(const scene_hit *h, const double l[3]);
 
 /* ---- The acquisition rig ---- */
 
@@ -94,6 +99,8 @@ typedef struct synth_config {
     uint32_t size;     /* image width = height, 4 .. 4096 */
     int zstd_level;    /* 0: raw planes; 1..22 */
     int threads;       /* >= 1 */
+    model_config model; /* paper (profile 1) or quad9 (profile 3, one
+                           pass: synth_model.c) */
     /* Called from the calling thread after each camera of each pass. */
     void (*progress)(void *user, int pass, uint32_t camera, uint32_t cameras);
     void *user;
@@ -180,5 +187,19 @@ typedef struct synth_stats {
  * the number of cameras. Returns 0, or -1 with a message. */
 int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
               char *err, size_t err_cap);
+
+/* synth_run for cfg->model QUAD9 (spec 1.1 §15): per camera and pixel the
+ * luminances at the lights, the analytic normal (the horizon) and
+ * scene_visibility at the lights and the VDIR directions; the fit, the
+ * bits and the quantisation of model_camera.h; one pass. */
+int synth_run_model(const synth_config *cfg, const char *path,
+                    synth_stats *st, char *err, size_t err_cap);
+
+/* Trace pixel q of camera c: 1 and the hit (d the world ray), or 0. */
+int synth_trace(const synth_rig *r, uint32_t c, size_t q, scene_hit *h,
+                double d[3]);
+/* Per light the luminance reproducing rgb best as L * chroma bytes. */
+void synth_project_lum(const double (*rgb)[3], uint32_t n,
+                       const uint8_t ch[3], double *lum);
 
 #endif

@@ -27,6 +27,7 @@ void synth_config_default(synth_config *c)
     c->size = 64;
     c->zstd_level = 3;
     c->threads = 1;
+    model_config_default(&c->model);
 }
 
 void synth_camera_to_world(const synth_rig *r, uint32_t c, const double in[3],
@@ -166,6 +167,12 @@ static int trace(const synth_rig *r, uint32_t c, size_t q, scene_hit *h,
     return scene_intersect(r->frame[c][0], d, h);
 }
 
+int synth_trace(const synth_rig *r, uint32_t c, size_t q, scene_hit *h,
+                double d[3])
+{
+    return trace(r, c, q, h, d);
+}
+
 int synth_render_lights(const synth_rig *r, uint32_t c, uint32_t i,
                         uint32_t j, const double (*l)[3], uint32_t n,
                         double (*rgb)[3])
@@ -254,8 +261,8 @@ double synth_model_lum(const synth_rig *r, double lx, double ly, double lz,
 
 /* The luminance that reproduces rgb best as L * chroma bytes (least
  * squares over the three channels): 255 (chroma . rgb) / (chroma . chroma). */
-static void project_lum(const double (*rgb)[3], uint32_t n,
-                        const uint8_t ch[3], double *lum)
+void synth_project_lum(const double (*rgb)[3], uint32_t n,
+                       const uint8_t ch[3], double *lum)
 {
     double cc = (double)ch[0] * ch[0] + (double)ch[1] * ch[1] +
                 (double)ch[2] * ch[2];
@@ -297,7 +304,7 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
         synth_camera_to_world(r, c, r->light[l], lw);
         scene_shade(&h, lw, v, rgbs[l]);
     }
-    project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
+    synth_project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
     ptm_relit_apply(&r->relit, lum, front, back, work);
     {
         double num[3] = {0, 0, 0}, den = 0, pk;
@@ -312,7 +319,7 @@ int synth_fit_pixel(const synth_rig *r, uint32_t c, uint32_t i, uint32_t j,
         if (den > 0 && pk > 0) {
             for (k = 0; k < 3; k++)
                 chroma[k] = (uint8_t)lround(255 * num[k] / pk);
-            project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
+            synth_project_lum((const double(*)[3])rgbs, r->light_count, chroma, lum);
             ptm_relit_apply(&r->relit, lum, front, back, work);
         }
     }
@@ -395,6 +402,8 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     uint32_t c, row, size;
     size_t plane;
     int rc = -1;
+    if (cfg->model.kind == MODEL_QUAD9)
+        return synth_run_model(cfg, path, st, err, cap);
     memset(st, 0, sizeof *st);
     memset(&jb, 0, sizeof jb);
     if (cam_pass_check(cfg->threads, cfg->zstd_level, err, cap) != 0)

@@ -27,6 +27,14 @@ static void usage(FILE *f)
             "  --cameras N         12, 42, 162 or 642 (default 12)\n"
             "  --lights N          lights per camera: 12, 42 or 162 (default 42)\n"
             "  --size N            image width and height, 4..4096 (default 64)\n"
+            "  --model M           paper (profile 1, default) or quad9 (spec 1.1\n"
+            "                      §15, profile 3: the scene's exact normals and\n"
+            "                      self-shadowing as horizon and visibility)\n"
+            "  --horizon H         quad9: oct8 (default) or none\n"
+            "  --visibility V      quad9: bits (default) or none\n"
+            "  --vis-dirs N        quad9: 42, 162 (default) or 642 directions\n"
+            "  --vis-below B       quad9: bits below the horizon: lit (default),\n"
+            "                      shadow or test\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 3)\n"
             "  --threads N         1..64 (default: the online CPUs, at most 8)\n"
             "  -q, --quiet         no progress on stderr\n");
@@ -69,13 +77,16 @@ static void progress(void *user, int pass, uint32_t cam, uint32_t n)
     p->last_pass = pass;
 }
 
-enum { O_HELP, O_QUIET, O_OUTPUT, O_CAMERAS, O_LIGHTS, O_SIZE, O_ZSTD, O_THREADS };
+enum { O_HELP, O_QUIET, O_OUTPUT, O_CAMERAS, O_LIGHTS, O_SIZE, O_ZSTD, O_THREADS,
+       O_MODEL };
 static const cli_opt synth_opts[] = {
     {"--help", "-h", O_HELP, 0},       {"--quiet", "-q", O_QUIET, 0},
     {"--output", "-o", O_OUTPUT, 1},   {"--cameras", NULL, O_CAMERAS, 1},
     {"--lights", NULL, O_LIGHTS, 1},   {"--size", NULL, O_SIZE, 1},
     {"--zstd", NULL, O_ZSTD, 1},       {"--threads", NULL, O_THREADS, 1},
-    {NULL, NULL, 0, 0}};
+    {"--model", NULL, O_MODEL, 1},     {"--horizon", NULL, O_MODEL, 1},
+    {"--visibility", NULL, O_MODEL, 1}, {"--vis-dirs", NULL, O_MODEL, 1},
+    {"--vis-below", NULL, O_MODEL, 1}, {NULL, NULL, 0, 0}};
 
 int cmd_synth(int argc, char **argv)
 {
@@ -109,6 +120,11 @@ int cmd_synth(int argc, char **argv)
         i++;
         if (o->id == O_OUTPUT) {
             out = argv[i];
+        } else if (o->id == O_MODEL) {
+            if (model_parse_option(&cfg.model, a, argv[i], err, sizeof err)) {
+                fprintf(stderr, "ptlf synth: %s\n", err);
+                return 1;
+            }
         } else if (o->id == O_CAMERAS) {
             if (parse_int(a, argv[i], 1, INT_MAX, &v))
                 return 2;

@@ -93,6 +93,13 @@ int model_camera_pixel(model_camera *m, size_t q, const double *lum,
     return lit;
 }
 
+void model_camera_dequant(const model_camera *m, size_t q, double a[MODEL_K])
+{
+    int j;
+    for (j = 0; j < MODEL_K; j++)
+        a[j] = quant_decode(m->lumq[(size_t)j * m->px + q], m->qp[j]);
+}
+
 int model_camera_quantise(model_camera *m, uint32_t *saturated, char *err,
                           size_t cap)
 {

@@ -59,6 +59,9 @@ static inline double model_camera_coef(const model_camera *m, size_t q, int j)
     return m->coef[(size_t)j * m->px + q];
 }
 
+/* The dequantised coefficients of pixel q (after model_camera_quantise). */
+void model_camera_dequant(const model_camera *m, size_t q, double a[MODEL_K]);
+
 /* QUAN records and LUMQ codes; *saturated (may be NULL) gets the planes
  * with saturated values. 0, or -1 with a message. */
 int model_camera_quantise(model_camera *m, uint32_t *saturated, char *err,

@@ -29,7 +29,7 @@ int model_quant_choose(float *v, size_t n, quant_param *q)
     static const double trim[] = {0, 1e-4, 1e-3, 3e-3, 1e-2};
     double best = -1;
     size_t t;
-    int sat = 0;
+    int sat;
     if (n == 0) {
         quant_choose(0, 0, q, NULL, NULL);
         return 0;
@@ -51,10 +51,8 @@ int model_quant_choose(float *v, size_t n, quant_param *q)
         }
     }
     {
-        /* saturated: an extreme off its code by more than half a step */
-        double half = q->scale_q24 / 33554432.0 * 1.0001;
-        sat = fabs(quant_decode(quant_encode(v[0], *q), *q) - v[0]) > half ||
-              fabs(quant_decode(quant_encode(v[n - 1], *q), *q) - v[n - 1]) > half;
+        quant_param full;
+        sat = quant_choose(v[0], v[n - 1], &full, NULL, NULL);
     }
     return sat;
 }

@@ -21,8 +21,9 @@
 
 #include "quantize.h"
 
-/* Parameters for the n values v (sorted in place). Returns 1 when some
- * value saturates, 0 when every one is held. Always Q1. */
+/* Parameters for the n values v (sorted in place). Returns 1 when the
+ * plane's whole range cannot be held under Q1 (as quant_choose: |a| > 8
+ * or so), 0 otherwise (trimmed tails saturate by choice). Always Q1. */
 int model_quant_choose(float *v, size_t n, quant_param *q);
 
 /* Summed squared error of coding v[0..n-1] with q. */
