@@ -8,7 +8,7 @@
  * the shadows are left to HNRM and VISB.
  *
  * Normal equations (9x9, the pixel's subset of the lights) solved by
- * LAPACKE (Cholesky, dppsv) with a ridge relative to their trace: 1e-3
+ * LAPACKE (Cholesky, dppsv) with a ridge relative to their trace: 1e-4
  * with MODEL_FIT_FEW or more lit samples; with fewer (a pixel lit from a
  * narrow cone only) 0.1 on the eight non-constant terms, so the fit
  * tends to a constant plus a gentle slope instead of extrapolating a
@@ -23,7 +23,7 @@
 
 #include "model_basis.h"
 
-#define MODEL_FIT_RIDGE 1e-3
+#define MODEL_FIT_RIDGE 1e-4
 #define MODEL_FIT_RIDGE_FEW 0.1
 #define MODEL_FIT_FEW 12
 

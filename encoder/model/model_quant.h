@@ -12,7 +12,9 @@
  * up), keeping the one whose codes have the smallest summed squared
  * error over the plane, saturation included: the error minimised is the
  * coefficient's, which the relight scales by a basis function of at
- * most 1 in magnitude.
+ * most 1 in magnitude. (Under that squared error a saturated value costs
+ * far more than a coarser step spread over the plane, so the whole range
+ * wins unless it cannot be held under Q1 anyway.)
  */
 #ifndef PTLF_MODEL_QUANT_H
 #define PTLF_MODEL_QUANT_H
