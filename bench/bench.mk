@@ -114,7 +114,7 @@ bench-budget: $(B)/bench/acq_budget
 
 # The ceiling of a mesh light field's novel views: each acquisition camera
 # relit against the direct render of that camera (no view synthesis).
-$(B)/bench/mesh_budget: bench/mesh_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+$(B)/bench/mesh_budget: bench/mesh_budget.c bench/budget_common.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/mesh_budget.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 
@@ -130,7 +130,7 @@ bench-mesh-budget: $(B)/bench/mesh_budget
 # per-pixel models in double precision (quadratic on lit samples, horizon,
 # cast-shadow visibility in compact forms from dense shadow-map queries)
 # against the paper's model, at the novel lights of bench-mesh-budget.
-$(B)/bench/model_budget: bench/model_budget.c bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+$(B)/bench/model_budget: bench/model_budget.c bench/budget_common.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/model_budget.c \
 	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
 

@@ -7,8 +7,12 @@
  *
  * Novel views blend these very camera pixels, so their error against
  * render-mesh cannot be expected to beat this one's; what it says is how
- * much of bench-mesh-views' error is the per-pixel model (PTM fit of the
+ * much of bench-mesh-views' error is the per-pixel model (fit of the
  * rendered shading, 8-bit quantisation) and how much the view synthesis.
+ *
+ * Models: the paper's (profile 1) and spec 1.1 §15's quad9 (profile 3,
+ * with the model options given), each through the real file and the
+ * runtime, scored against the same renders; --model picks one.
  *
  * Lights: "train" are the acquisition lights (the fit's own samples),
  * "test" the 20 world directions of bench/mesh_view_quality.sh, taken
@@ -16,239 +20,135 @@
  * front (lz > 0.15), seam band and back (lz < -0.15). PSNR of the summed
  * squared error over each camera's foreground pixels (depth plane).
  *
- * usage: mesh_budget [MESH] [--uv MODE] [--no-shadows] [--no-specular]
- *                    [--cameras N] [--lights N] [--size S] [--every K]
+ * usage: mesh_budget [MESH] [options of budget_common.h] [--model
+ *                    paper|quad9|both]
  * MESH: a mesh file or builtin (default); --every K: only every Kth camera.
  */
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <unistd.h>
+#include "budget_common.h"
 
-#include "acquire.h"
-#include "bench_common.h"
-#include "ptlf.h"
-#include "render_mesh.h"
-#include "view_setup.h"
+typedef struct which {
+    int paper, quad9;
+} which;
 
-#define NTEST 20
-
-typedef struct acc {
-    double se, n;
-} acc;
-
-static double psnr(const acc *a)
+static int extra(int argc, char **argv, int *a, void *user)
 {
-    return a->se == 0 ? 99 : 10 * log10(255.0 * 255.0 * a->n / a->se);
-}
-
-/* The mesh_view_quality.sh light spiral (world directions). */
-static void test_light(int i, double l[3])
-{
-    double z = 1 - 2 * (i + 0.5) / NTEST, r = sqrt(1 - z * z),
-           a = i * 2.39996323 + 1.9;
-    l[0] = r * cos(a);
-    l[1] = z;
-    l[2] = r * sin(a);
-}
-
-/* The runtime's relight of a decoded camera under camera-frame light l. */
-static int relight(const ptlf_info *info, const ptlf_camera *cam,
-                   const ptlf_planes *pl, const double l[3], uint8_t *rgb)
-{
-    return view_relight_camera(cam, pl, info->flags & PTLF_FLAG_HAS_BACK,
-                               info->tau_q14, l, rgb);
-}
-
-static void compare(const uint8_t *a, const uint8_t *b, const uint8_t *depth,
-                    size_t px, acc *out)
-{
-    size_t q;
-    for (q = 0; q < px; q++) {
-        int k;
-        if ((depth[2 * q] | depth[2 * q + 1] << 8) == PTLF_DEPTH_NONE)
-            continue;
-        for (k = 0; k < 3; k++) {
-            double e = (double)a[3 * q + k] - b[3 * q + k];
-            out->se += e * e;
+    which *w = user;
+    if (*a + 1 < argc && !strcmp(argv[*a], "--model")) {
+        const char *v = argv[++*a];
+        w->paper = !strcmp(v, "paper") || !strcmp(v, "both");
+        w->quad9 = !strcmp(v, "quad9") || !strcmp(v, "both");
+        if (!w->paper && !w->quad9) {
+            fprintf(stderr, "mesh_budget: --model %s: paper, quad9 or both\n", v);
+            exit(2);
         }
-        out->n += 3;
+        return 1;
     }
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
-    scene_source src;
-    acquire_config cfg;
-    acquire_stats st;
-    acq_rig rig;
-    render_session rs;
-    gl_ptm_options go;
-    mesh m;
-    material mat;
-    ptlf_decoder dec;
-    ptlf_limits lim;
-    ptlf_info info;
-    char err[2048], path[128];
-    uint8_t *data, *ws, *planes = NULL, *relit, *direct;
+    static const char *names[3] = {"front", "seam band", "back"};
+    budget b;
+    budget_lf lf[2];
+    model_config mc[2];
+    which w = {1, 1};
+    uint8_t *relit, *direct;
     float *rgbf;
-    size_t size = 0, px, need;
-    acc tr[3], te[3], all_tr = {0, 0}, all_te = {0, 0};
-    uint32_t c, every = 1;
-    int i, a;
-    const char *names[3] = {"front", "seam band", "back"};
-
-    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-    scene_source_default(&src);
-    acquire_config_default(&cfg);
-    cfg.cameras = 42;
-    cfg.lights = 42;
-    cfg.size = 128;
-    cfg.threads = 2;
-    cfg.zstd_level = 0;
-    for (a = 1; a < argc; a++) {
-        const char *s = argv[a];
-        if (!strcmp(s, "--no-shadows"))
-            cfg.gl.shadows = 0;
-        else if (!strcmp(s, "--no-specular"))
-            cfg.gl.specular = 0;
-        else if (a + 1 < argc && !strcmp(s, "--uv")) {
-            int mode = mesh_uv_mode_parse(argv[++a]);
-            if (mode < 0) {
-                fprintf(stderr, "mesh_budget: --uv %s: unknown\n", argv[a]);
-                return 2;
-            }
-            src.prep.uv = (mesh_uv_mode)mode;
-        } else if (a + 1 < argc && !strcmp(s, "--cameras"))
-            cfg.cameras = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--lights"))
-            cfg.lights = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--size"))
-            cfg.size = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--every"))
-            every = (uint32_t)atoi(argv[++a]);
-        else if (s[0] != '-')
-            src.mesh_path = s;
-        else {
-            fprintf(stderr, "usage: mesh_budget [MESH] [--uv MODE] "
-                            "[--no-shadows] [--no-specular] [--cameras N] "
-                            "[--lights N] [--size S] [--every K]\n");
-            return 2;
-        }
-    }
-    if (every < 1)
-        every = 1;
-    if (scene_load(&src, &m, &mat, err, sizeof err) != 0) {
-        fprintf(stderr, "mesh_budget: %s\n", err);
+    budget_acc tr[2][3], te[2][3];
+    uint32_t c;
+    int i, k, on[2];
+    if (budget_args(&b, "mesh_budget", argc, argv, extra, &w,
+                    " [--model paper|quad9|both]") != 0)
+        return 2;
+    if (budget_setup(&b) != 0)
         return 1;
-    }
-    snprintf(path, sizeof path, "/tmp/ptlf-mesh-budget-%d.ptlf", (int)getpid());
-    if (acquire_run(&m, &mat, &cfg, path, &st, err, sizeof err) != 0) {
-        fprintf(stderr, "mesh_budget: %s\n", err);
-        return 1;
-    }
-    data = bench_read_file(path, &size);
-    unlink(path);
-    if (!data) {
-        fprintf(stderr, "mesh_budget: cannot read back the light field\n");
-        return 1;
-    }
-    ptlf_limits_default(&lim);
-    lim.max_width = lim.max_height = cfg.size;
-    lim.max_cameras = cfg.cameras;
-    ws = alloc64(ptlf_workspace_size(&lim));
-    if (!ws ||
-        ptlf_open_memory(&dec, data, size, &lim, ws, ptlf_workspace_size(&lim)) != PTLF_OK ||
-        ptlf_get_info(&dec, &info) != PTLF_OK) {
-        fprintf(stderr, "mesh_budget: cannot open the light field\n");
-        return 1;
-    }
-    /* the rig and shadow maps acquire_run used */
-    if (acq_rig_init(&rig, &cfg, acq_object_radius(&m), err, sizeof err) != 0) {
-        fprintf(stderr, "mesh_budget: %s\n", err);
-        return 1;
-    }
-    go = acq_render_options(&cfg);
-    if (render_session_init(&rs, &m, &mat, &go, cfg.threads, err, sizeof err) != 0) {
-        fprintf(stderr, "mesh_budget: %s\n", err);
-        return 1;
-    }
-    px = (size_t)cfg.size * cfg.size;
-    relit = malloc(3 * px);
-    direct = malloc(3 * px);
-    rgbf = malloc(3 * px * sizeof *rgbf);
+    on[0] = w.paper;
+    on[1] = w.quad9;
+    mc[0] = mc[1] = b.cfg.model;
+    mc[0].kind = MODEL_PAPER;
+    mc[1].kind = MODEL_QUAD9;
     memset(tr, 0, sizeof tr);
     memset(te, 0, sizeof te);
-    printf("budget of %s (%s%s): %u cameras %ux%u, %u lights; fit rms %.2f, "
-           "quantised %.2f luminance bytes\n",
-           src.mesh_path ? src.mesh_path : "builtin", cfg.gl.shadows ? "shadows" : "no shadows",
-           cfg.gl.specular ? ", specular" : ", no specular", cfg.cameras,
-           cfg.size, cfg.size, rig.light_count, st.rms_fit, st.rms_quant);
-    for (c = 0; c < info.camera_count; c += every) {
-        ptlf_camera cam;
-        ptlf_planes pl;
+    for (k = 0; k < 2; k++)
+        if (on[k] && budget_lf_make(&b, &mc[k], &lf[k]) != 0)
+            return 1;
+    if (budget_render_init(&b) != 0)
+        return 1;
+    relit = malloc(3 * b.px);
+    direct = malloc(3 * b.px);
+    rgbf = malloc(3 * b.px * sizeof *rgbf);
+    if (!relit || !direct || !rgbf)
+        return 1;
+    printf("budget of %s (%s%s): %u cameras %ux%u, %u lights\n",
+           b.src.mesh_path ? b.src.mesh_path : "builtin",
+           b.cfg.gl.shadows ? "shadows" : "no shadows",
+           b.cfg.gl.specular ? ", specular" : ", no specular", b.cfg.cameras,
+           b.cfg.size, b.cfg.size, b.rig.light_count);
+    for (k = 0; k < 2; k++)
+        if (on[k])
+            printf("  %-6s %9llu bytes, %.3f B a camera-pixel (zstd 6), fit "
+                   "rms %.2f, quantised %.2f luminance bytes%s\n",
+                   k ? "quad9" : "paper", (unsigned long long)lf[k].st.file_size,
+                   (double)lf[k].st.file_size / (double)lf[k].st.pixels,
+                   lf[k].st.rms_fit, lf[k].st.rms_quant,
+                   k && lf[k].opened ? "" : (k ? " (read by the bench)" : ""));
+    for (c = 0; c < b.rig.camera_count; c += b.every) {
         gl_view v;
         uint32_t l;
-        if (ptlf_get_camera(&dec, c, &cam) != PTLF_OK ||
-            ptlf_camera_buffer_size(&dec, c, &need) != PTLF_OK) {
-            fprintf(stderr, "mesh_budget: camera %u\n", c);
-            return 1;
-        }
-        free(planes);
-        planes = malloc(need);
-        if (!planes || ptlf_decode_camera(&dec, c, &pl, planes, need, 0) != PTLF_OK) {
-            fprintf(stderr, "mesh_budget: camera %u does not decode\n", c);
-            return 1;
-        }
-        acq_rig_view(&rig, c, &v);
-        for (l = 0; l < rig.light_count + NTEST; l++) {
+        char err[2048];
+        acq_rig_view(&b.rig, c, &v);
+        for (l = 0; l < b.rig.light_count + BUDGET_NTEST; l++) {
             double lw[3], lc[3];
-            int cls, k;
-            acc *bin;
-            if (l < rig.light_count) {
-                acq_rig_light_world(&rig, c, l, lw);
-                for (k = 0; k < 3; k++)
-                    lc[k] = rig.light[l][k];
+            int cls;
+            if (l < b.rig.light_count) {
+                acq_rig_light_world(&b.rig, c, l, lw);
+                memcpy(lc, b.rig.light[l], sizeof lc);
             } else {
-                test_light((int)(l - rig.light_count), lw);
-                for (k = 0; k < 3; k++)
-                    lc[k] = lw[0] * rig.frame[c][k + 1][0] + lw[1] * rig.frame[c][k + 1][1] +
-                            lw[2] * rig.frame[c][k + 1][2];
+                budget_test_light((int)(l - b.rig.light_count), lw);
+                budget_to_camera(&b.rig, c, lw, lc);
             }
-            if (render_session_view(&rs, &v, lw, rgbf, err, sizeof err) != 0) {
+            if (render_session_view(&b.rs, &v, lw, rgbf, err, sizeof err) != 0) {
                 fprintf(stderr, "mesh_budget: %s\n", err);
                 return 1;
             }
-            render_to_rgb8(rgbf, px, direct);
-            if (relight(&info, &cam, &pl, lc, relit) != 0) {
-                fprintf(stderr, "mesh_budget: relight of camera %u fails\n", c);
-                return 1;
-            }
+            render_to_rgb8(rgbf, b.px, direct);
             cls = lc[2] > 0.15 ? 0 : (lc[2] < -0.15 ? 2 : 1);
-            bin = l < rig.light_count ? &tr[cls] : &te[cls];
-            compare(relit, direct, pl.depth_le, px, bin);
+            for (k = 0; k < 2; k++) {
+                const uint8_t *depth;
+                if (!on[k])
+                    continue;
+                if (budget_lf_relight(&lf[k], c, lc, relit, &depth) != 0) {
+                    fprintf(stderr, "mesh_budget: relight of camera %u fails\n", c);
+                    return 1;
+                }
+                budget_compare(relit, direct, depth, b.px,
+                               l < b.rig.light_count ? &tr[k][cls] : &te[k][cls]);
+            }
         }
     }
-    for (i = 0; i < 3; i++) {
-        all_tr.se += tr[i].se;
-        all_tr.n += tr[i].n;
-        all_te.se += te[i].se;
-        all_te.n += te[i].n;
+    for (k = 0; k < 2; k++) {
+        budget_acc at = {0, 0}, ae = {0, 0};
+        if (!on[k])
+            continue;
+        for (i = 0; i < 3; i++) {
+            at.se += tr[k][i].se;
+            at.n += tr[k][i].n;
+            ae.se += te[k][i].se;
+            ae.n += te[k][i].n;
+        }
+        printf("  %-6s %-10s %12s %12s\n", k ? "quad9" : "paper", "lights",
+               "train PSNR", "test PSNR");
+        for (i = 0; i < 3; i++)
+            printf("  %-6s %-10s %9.2f dB %9.2f dB\n", "", names[i],
+                   budget_psnr(&tr[k][i]), budget_psnr(&te[k][i]));
+        printf("  %-6s %-10s %9.2f dB %9.2f dB\n", "", "all", budget_psnr(&at),
+               budget_psnr(&ae));
+        budget_lf_free(&lf[k]);
     }
-    printf("  %-10s %12s %12s\n", "lights", "train PSNR", "test PSNR");
-    for (i = 0; i < 3; i++)
-        printf("  %-10s %9.2f dB %9.2f dB\n", names[i], psnr(&tr[i]), psnr(&te[i]));
-    printf("  %-10s %9.2f dB %9.2f dB\n", "all", psnr(&all_tr), psnr(&all_te));
-    render_session_free(&rs);
-    acq_rig_free(&rig);
-    free(planes);
     free(relit);
     free(direct);
     free(rgbf);
-    free(ws);
-    free(data);
-    mesh_free(&m);
-    material_free(&mat);
+    budget_free(&b);
     return 0;
 }

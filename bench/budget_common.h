@@ -1,0 +1,441 @@
+/*
+ * budget_common.h - what bench/mesh_budget.c and bench/model_budget.c
+ * share: their options, the scene and the acquisition (`ptlf encode`'s
+ * acquire_run, into a temporary file read back whole), the rig and the
+ * renderer session the ground truth comes from, the 20 test lights of
+ * mesh_view_quality.sh, the runtime relight of a camera of the file (any
+ * profile) and PSNR sums over the foreground.
+ *
+ * Profile 3 files go through the runtime when it opens them
+ * (PTLF_OPENS_PROFILE_MODEL); before that, through a reader of the
+ * container written here for the benchmarks (index, zstd, ROW_DELTA) and
+ * the runtime's §15.5 kernel on the chunks' bytes.
+ */
+#ifndef PTLF_BUDGET_COMMON_H
+#define PTLF_BUDGET_COMMON_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <zstd.h>
+
+#include "acquire.h"
+#include "bench_common.h"
+#include "ptlf.h"
+#include "render_mesh.h"
+#include "view_setup.h"
+
+#define BUDGET_NTEST 20
+
+typedef struct budget_acc {
+    double se, n;
+} budget_acc;
+
+static inline double budget_psnr(const budget_acc *a)
+{
+    return a->se == 0 ? 99 : 10 * log10(255.0 * 255.0 * a->n / a->se);
+}
+
+/* The mesh_view_quality.sh light spiral (world directions). */
+static inline void budget_test_light(int i, double l[3])
+{
+    double z = 1 - 2 * (i + 0.5) / BUDGET_NTEST, r = sqrt(1 - z * z),
+           a = i * 2.39996323 + 1.9;
+    l[0] = r * cos(a);
+    l[1] = z;
+    l[2] = r * sin(a);
+}
+
+/* World direction w in camera c's frame. */
+static inline void budget_to_camera(const acq_rig *rig, uint32_t c,
+                                    const double w[3], double l[3])
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        l[k] = w[0] * rig->frame[c][k + 1][0] + w[1] * rig->frame[c][k + 1][1] +
+               w[2] * rig->frame[c][k + 1][2];
+}
+
+/* ---- the options and the scene ---- */
+
+typedef struct budget {
+    const char *prog;
+    scene_source src;
+    acquire_config cfg;
+    uint32_t every;
+    mesh m;
+    material mat;
+    acq_rig rig;
+    render_session rs;
+    gl_ptm_options go;
+    size_t px;
+} budget;
+
+/* The shared options (MESH, --uv, --flip-v, --no-shadows, --no-specular,
+ * --cameras, --lights, --size, --every, and the model options of
+ * model_config.h); others go to extra(argc, argv, &i, user), which
+ * returns 1 when it took argv[i] (and its values), 0 for unknown. 0, or
+ * -1 after printing usage. */
+static inline int budget_args(budget *b, const char *prog, int argc,
+                              char **argv,
+                              int (*extra)(int, char **, int *, void *),
+                              void *user, const char *more)
+{
+    int a;
+    memset(b, 0, sizeof *b);
+    b->prog = prog;
+    b->every = 1;
+    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
+    scene_source_default(&b->src);
+    acquire_config_default(&b->cfg);
+    b->cfg.cameras = 42;
+    b->cfg.lights = 42;
+    b->cfg.size = 128;
+    b->cfg.threads = 2;
+    b->cfg.zstd_level = 6; /* the sizes printed are those of `ptlf encode` */
+    for (a = 1; a < argc; a++) {
+        const char *s = argv[a];
+        char err[256];
+        if (!strcmp(s, "--no-shadows"))
+            b->cfg.gl.shadows = 0;
+        else if (!strcmp(s, "--no-specular"))
+            b->cfg.gl.specular = 0;
+        else if (!strcmp(s, "--flip-v"))
+            b->src.prep.flip_v = 1;
+        else if (a + 1 < argc && !strcmp(s, "--uv")) {
+            int mode = mesh_uv_mode_parse(argv[++a]);
+            if (mode < 0) {
+                fprintf(stderr, "%s: --uv %s: unknown\n", prog, argv[a]);
+                return -1;
+            }
+            b->src.prep.uv = (mesh_uv_mode)mode;
+        } else if (a + 1 < argc && !strcmp(s, "--cameras"))
+            b->cfg.cameras = (uint32_t)atoi(argv[++a]);
+        else if (a + 1 < argc && !strcmp(s, "--lights"))
+            b->cfg.lights = (uint32_t)atoi(argv[++a]);
+        else if (a + 1 < argc && !strcmp(s, "--size"))
+            b->cfg.size = (uint32_t)atoi(argv[++a]);
+        else if (a + 1 < argc && !strcmp(s, "--every"))
+            b->every = (uint32_t)atoi(argv[++a]);
+        else if (a + 1 < argc &&
+                 (!strcmp(s, "--horizon") || !strcmp(s, "--visibility") ||
+                  !strcmp(s, "--vis-dirs") || !strcmp(s, "--vis-below"))) {
+            if (model_parse_option(&b->cfg.model, s, argv[++a], err, sizeof err)) {
+                fprintf(stderr, "%s: %s\n", prog, err);
+                return -1;
+            }
+        } else if (extra && extra(argc, argv, &a, user))
+            continue;
+        else if (s[0] != '-')
+            b->src.mesh_path = s;
+        else {
+            fprintf(stderr, "usage: %s [MESH] [--uv MODE] [--flip-v] "
+                            "[--no-shadows] [--no-specular] [--cameras N] "
+                            "[--lights N] [--size S] [--every K] [--horizon H] "
+                            "[--visibility V] [--vis-dirs N] [--vis-below B]%s\n",
+                    prog, more ? more : "");
+            return -1;
+        }
+    }
+    if (b->every < 1)
+        b->every = 1;
+    return 0;
+}
+
+/* Load the scene and build the rig. 0, or -1 with a message on stderr. */
+static inline int budget_setup(budget *b)
+{
+    char err[2048];
+    if (scene_load(&b->src, &b->m, &b->mat, err, sizeof err) != 0 ||
+        acq_rig_init(&b->rig, &b->cfg, acq_object_radius(&b->m), err,
+                     sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", b->prog, err);
+        return -1;
+    }
+    return 0;
+}
+
+/* The renderer session of the ground truth, with acquire_run's options:
+ * after the encodes (acquire_run makes and ends a GL context of its own). */
+static inline int budget_render_init(budget *b)
+{
+    char err[2048];
+    b->go = acq_render_options(&b->cfg);
+    if (render_session_init(&b->rs, &b->m, &b->mat, &b->go, b->cfg.threads,
+                            err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", b->prog, err);
+        return -1;
+    }
+    b->px = (size_t)b->cfg.size * b->cfg.size;
+    return 0;
+}
+
+static inline void budget_free(budget *b)
+{
+    render_session_free(&b->rs);
+    acq_rig_free(&b->rig);
+    mesh_free(&b->m);
+    material_free(&b->mat);
+}
+
+/* ---- a light field of the scene, and its runtime relight ---- */
+
+typedef struct budget_lf {
+    uint8_t *data, *ws, *planes;
+    size_t size;
+    acquire_stats st;
+    ptlf_decoder dec;
+    ptlf_info info;
+    int profile, opened;
+    uint32_t camera;        /* decoded in planes, or UINT32_MAX */
+    ptlf_camera cam;
+    ptlf_planes pl;
+    /* profile 3 without the runtime's open: the chunks by hand */
+    uint32_t nch;
+    const uint8_t *modl, *quan, *vdir;
+    size_t vdir_len;
+    uint8_t *p3[5];         /* CHRM, DPTH, LUMQ, HNRM, VISB of `camera` */
+} budget_lf;
+
+static inline uint32_t budget_le32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+           (uint32_t)p[3] << 24;
+}
+static inline uint64_t budget_le64(const uint8_t *p)
+{
+    return budget_le32(p) | (uint64_t)budget_le32(p + 4) << 32;
+}
+
+/* Encode the scene with model `model` into memory and open it. */
+static inline int budget_lf_make(budget *b, const model_config *model,
+                                 budget_lf *f)
+{
+    acquire_config cfg = b->cfg;
+    ptlf_limits lim;
+    char err[2048], path[160];
+    memset(f, 0, sizeof *f);
+    f->camera = UINT32_MAX;
+    cfg.model = *model;
+    snprintf(path, sizeof path, "/tmp/ptlf-budget-%d-%d.ptlf", (int)getpid(),
+             (int)model->kind);
+    if (acquire_run(&b->m, &b->mat, &cfg, path, &f->st, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", b->prog, err);
+        return -1;
+    }
+    f->data = bench_read_file(path, &f->size);
+    unlink(path);
+    if (!f->data || f->size < 64) {
+        fprintf(stderr, "%s: cannot read back the light field\n", b->prog);
+        return -1;
+    }
+    f->profile = (int)budget_le32(f->data + 20);
+    ptlf_limits_default(&lim);
+    lim.max_width = lim.max_height = cfg.size;
+    lim.max_cameras = cfg.cameras;
+    f->ws = alloc64(ptlf_workspace_size(&lim));
+    if (f->ws && ptlf_open_memory(&f->dec, f->data, f->size, &lim, f->ws,
+                                  ptlf_workspace_size(&lim)) == PTLF_OK &&
+        ptlf_get_info(&f->dec, &f->info) == PTLF_OK) {
+        f->opened = 1;
+        return 0;
+    }
+    if (f->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+        fprintf(stderr, "%s: cannot open the light field\n", b->prog);
+        return -1;
+    }
+    /* the runtime does not open profile 3 yet: the globals by hand */
+    f->nch = budget_le32(f->data + 32);
+    {
+        uint32_t i;
+        for (i = 0; i < f->nch; i++) {
+            const uint8_t *e = f->data + 64 + 40 * (size_t)i;
+            uint32_t t = budget_le32(e);
+            const uint8_t *at = f->data + budget_le64(e + 16);
+            if (budget_le32(e + 4) != PTLF_GLOBAL)
+                break;
+            if (t == PTLF_FOURCC('M', 'O', 'D', 'L'))
+                f->modl = at;
+            else if (t == PTLF_FOURCC('Q', 'U', 'A', 'N'))
+                f->quan = at;
+            else if (t == PTLF_FOURCC('V', 'D', 'I', 'R')) {
+                f->vdir = at;
+                f->vdir_len = (size_t)budget_le64(e + 32);
+            }
+        }
+    }
+    return f->modl && f->quan ? 0 : -1;
+}
+
+static inline void budget_lf_free(budget_lf *f)
+{
+    int k;
+    for (k = 0; k < 5; k++)
+        free(f->p3[k]);
+    free(f->planes);
+    free(f->ws);
+    free(f->data);
+}
+
+/* A per-camera chunk of the hand reader, decompressed and unfiltered. */
+static inline uint8_t *budget_chunk(budget_lf *f, uint32_t c, uint32_t type,
+                                    uint32_t width)
+{
+    uint32_t i;
+    for (i = 0; i < f->nch; i++) {
+        const uint8_t *e = f->data + 64 + 40 * (size_t)i;
+        size_t raw = (size_t)budget_le64(e + 32), st = (size_t)budget_le64(e + 24);
+        const uint8_t *at = f->data + budget_le64(e + 16);
+        uint8_t *out;
+        if (budget_le32(e) != type || budget_le32(e + 4) != c)
+            continue;
+        out = malloc(raw ? raw : 1);
+        if (!out)
+            return NULL;
+        if (e[8] == PTLF_CODEC_ZSTD) {
+            if (ZSTD_decompress(out, raw, at, st) != raw) {
+                free(out);
+                return NULL;
+            }
+        } else {
+            memcpy(out, at, raw);
+        }
+        if (e[9] == PTLF_FILTER_ROW_DELTA) {
+            unsigned ss = type == PTLF_CHUNK_DPTH ? 2 : 1;
+            size_t row = (size_t)width * ss, r, k;
+            for (r = 0; r + row <= raw; r += row)
+                for (k = ss; k < row; k++) /* byte-wise with carries below */
+                    if (ss == 1)
+                        out[r + k] = (uint8_t)(out[r + k] + out[r + k - 1]);
+            if (ss == 2)
+                for (r = 0; r + row <= raw; r += row)
+                    for (k = 1; k < width; k++) {
+                        unsigned p = out[r + 2 * k - 2] | out[r + 2 * k - 1] << 8;
+                        unsigned v = (out[r + 2 * k] | out[r + 2 * k + 1] << 8) + p;
+                        out[r + 2 * k] = (uint8_t)v;
+                        out[r + 2 * k + 1] = (uint8_t)(v >> 8);
+                    }
+        }
+        return out;
+    }
+    return NULL;
+}
+
+/* Decode camera c (once). 0, or -1. */
+static inline int budget_lf_camera(budget_lf *f, uint32_t c)
+{
+    size_t need;
+    if (f->camera == c)
+        return 0;
+    f->camera = UINT32_MAX;
+    if (f->opened) {
+        if (ptlf_get_camera(&f->dec, c, &f->cam) != PTLF_OK ||
+            ptlf_camera_buffer_size(&f->dec, c, &need) != PTLF_OK)
+            return -1;
+        free(f->planes);
+        f->planes = malloc(need);
+        if (!f->planes ||
+            ptlf_decode_camera(&f->dec, c, &f->pl, f->planes, need, 0) != PTLF_OK)
+            return -1;
+    } else {
+        static const uint32_t types[5] = {
+            PTLF_FOURCC('C', 'H', 'R', 'M'), PTLF_FOURCC('D', 'P', 'T', 'H'),
+            PTLF_FOURCC('L', 'U', 'M', 'Q'), PTLF_FOURCC('H', 'N', 'R', 'M'),
+            PTLF_FOURCC('V', 'I', 'S', 'B')};
+        const uint8_t *rec = NULL;
+        uint32_t i, k;
+        for (i = 0; i < f->nch; i++) {
+            const uint8_t *e = f->data + 64 + 40 * (size_t)i;
+            if (budget_le32(e) == PTLF_CHUNK_CAMS)
+                rec = f->data + budget_le64(e + 16) + 144 * (size_t)c;
+        }
+        if (!rec)
+            return -1;
+        memset(&f->cam, 0, sizeof f->cam);
+        f->cam.width = budget_le32(rec);
+        f->cam.height = budget_le32(rec + 4);
+        for (k = 0; k < 5; k++) {
+            free(f->p3[k]);
+            f->p3[k] = budget_chunk(f, c, types[k], f->cam.width);
+        }
+        if (!f->p3[0] || !f->p3[1] || !f->p3[2])
+            return -1;
+        memset(&f->pl, 0, sizeof f->pl);
+        f->pl.depth_le = f->p3[1];
+    }
+    f->camera = c;
+    return 0;
+}
+
+/* Camera c of the file relit by the runtime under camera-frame light l:
+ * rgb (RGB888); *depth_le its depth plane. 0, or -1. */
+static inline int budget_lf_relight(budget_lf *f, uint32_t c, const double l[3],
+                                    uint8_t *rgb, const uint8_t **depth_le)
+{
+    int32_t q[3];
+    int k;
+    if (budget_lf_camera(f, c) != 0)
+        return -1;
+    *depth_le = f->pl.depth_le;
+    for (k = 0; k < 3; k++)
+        q[k] = (int32_t)lround(l[k] * 65536);
+    if (f->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL)
+        return view_relight_camera(&f->cam, &f->pl,
+                                   f->info.flags & PTLF_FLAG_HAS_BACK,
+                                   f->info.tau_q14, l, rgb);
+#if PTLF_OPENS_PROFILE_MODEL
+    {
+        ptlf_relight_setup s;
+        if (ptlf_relight_prepare_camera(&f->dec, c, q, &s) != PTLF_OK)
+            return -1;
+        return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888,
+                                 rgb, 3 * (size_t)f->cam.width) == PTLF_OK
+                   ? 0
+                   : -1;
+    }
+#else
+    {
+        ptlf_model_params mp;
+        ptlf_model_setup s;
+        ptlf_model_planes p;
+        mp.modl = f->modl;
+        mp.quan = f->quan + 8 * (size_t)f->modl[1] * c;
+        mp.vdir = f->modl[3] ? f->vdir : NULL;
+        mp.vdir_length = f->vdir_len;
+        if (ptlf_model_prepare(&mp, q, &s) != PTLF_OK)
+            return -1;
+        p.width = f->cam.width;
+        p.height = f->cam.height;
+        p.lumq = f->p3[2];
+        p.hnrm = f->p3[3];
+        p.visb = f->p3[4];
+        p.chroma = f->p3[0];
+        return ptlf_model_rows(&s, &p, 0, f->cam.height, PTLF_RGB888, rgb,
+                               3 * (size_t)f->cam.width) == PTLF_OK
+                   ? 0
+                   : -1;
+    }
+#endif
+}
+
+/* Sum the squared RGB errors of a against b over the foreground (depth). */
+static inline void budget_compare(const uint8_t *a, const uint8_t *b,
+                                  const uint8_t *depth, size_t px,
+                                  budget_acc *out)
+{
+    size_t q;
+    for (q = 0; q < px; q++) {
+        int k;
+        if ((depth[2 * q] | depth[2 * q + 1] << 8) == PTLF_DEPTH_NONE)
+            continue;
+        for (k = 0; k < 3; k++) {
+            double e = (double)a[3 * q + k] - b[3 * q + k];
+            out->se += e * e;
+        }
+        out->n += 3;
+    }
+}
+
+#endif
