@@ -72,11 +72,14 @@ static int check_against(part_file *ref, part_file *f, char *err, size_t cap)
 {
     char d[1200];
     uint32_t c;
-    static const uint32_t globals[3] = {PTLF_CHUNK_LGHT, PTLF_CHUNK_TOPO,
-                                        PTLF_CHUNK_META};
-    static const char *const gname[3] = {"lights (LGHT)",
+    static const uint32_t globals[5] = {PTLF_CHUNK_LGHT, PTLF_CHUNK_TOPO,
+                                        PTLF_CHUNK_META, PTLF_CHUNK_MODL,
+                                        PTLF_CHUNK_VDIR};
+    static const char *const gname[5] = {"lights (LGHT)",
                                          "camera triangles (TOPO)",
-                                         "metadata (META)"};
+                                         "metadata (META)",
+                                         "per-pixel model (MODL)",
+                                         "visibility directions (VDIR)"};
     int k;
     if (part_info_differs(&ref->part, &f->part, d, sizeof d)) {
         msg(err, cap, "%s: not from the same encode as %s (%s)", f->path,
@@ -84,15 +87,16 @@ static int check_against(part_file *ref, part_file *f, char *err, size_t cap)
         return -1;
     }
     if (f->info.camera_count != ref->info.camera_count ||
+        f->info.profile != ref->info.profile ||
         f->info.flags != ref->info.flags ||
         f->info.tau_q14 != ref->info.tau_q14 ||
         f->info.version_minor != ref->info.version_minor) {
         msg(err, cap, "%s: not from the same encode as %s: its camera count, "
-                      "flags, tau or format version differ", f->path,
+                      "profile, flags, tau or format version differ", f->path,
             ref->path);
         return -1;
     }
-    for (k = 0; k < 3; k++)
+    for (k = 0; k < 5; k++)
         if (!same_global(ref, f, globals[k])) {
             msg(err, cap, "%s: not from the same encode as %s: its %s differ",
                 f->path, ref->path, gname[k]);
@@ -211,11 +215,97 @@ static int open_all(const char *const *paths, uint32_t n, part_file **out,
     return 0;
 }
 
+/* Profile 3: the model of part f (MODL, VDIR) into m, its arrays
+ * malloc'ed in *dirs, *tri. 0, or -1 with a message. */
+static int model_of(part_file *f, ptlfw_model *m, int16_t (**dirs)[3],
+                    uint16_t (**tri)[3], char *err, size_t cap)
+{
+    size_t len, i;
+    uint8_t *b = global_bytes(f, PTLF_CHUNK_MODL, &len);
+    memset(m, 0, sizeof *m);
+    if (!b || len != 16) {
+        free(b);
+        msg(err, cap, "%s: no MODL chunk", f->path);
+        return -1;
+    }
+    m->basis = b[0];
+    m->coef_count = b[1];
+    m->horizon = b[2];
+    m->visibility = b[3];
+    free(b);
+    if (!m->visibility)
+        return 0;
+    b = global_bytes(f, PTLF_CHUNK_VDIR, &len);
+    if (!b || len < 8) {
+        free(b);
+        msg(err, cap, "%s: no VDIR chunk", f->path);
+        return -1;
+    }
+    m->dir_count = (uint32_t)b[0] | (uint32_t)b[1] << 8 |
+                   (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+    m->dir_triangle_count = (uint32_t)b[4] | (uint32_t)b[5] << 8 |
+                            (uint32_t)b[6] << 16 | (uint32_t)b[7] << 24;
+    *dirs = malloc((m->dir_count ? m->dir_count : 1) * sizeof **dirs);
+    *tri = malloc((m->dir_triangle_count ? m->dir_triangle_count : 1) * sizeof **tri);
+    if (!*dirs || !*tri ||
+        len != 8 + 8 * (size_t)m->dir_count + 6 * (size_t)m->dir_triangle_count) {
+        free(b);
+        msg(err, cap, "%s: VDIR unreadable", f->path);
+        return -1;
+    }
+    for (i = 0; i < m->dir_count; i++) {
+        const uint8_t *d = b + 8 + 8 * i;
+        int k;
+        for (k = 0; k < 3; k++)
+            (*dirs)[i][k] = (int16_t)(d[2 * k] | d[2 * k + 1] << 8);
+    }
+    for (i = 0; i < m->dir_triangle_count; i++) {
+        const uint8_t *t = b + 8 + 8 * (size_t)m->dir_count + 6 * i;
+        int k;
+        for (k = 0; k < 3; k++)
+            (*tri)[i][k] = (uint16_t)(t[2 * k] | t[2 * k + 1] << 8);
+    }
+    m->dirs = (const int16_t(*)[3]) * dirs;
+    m->dir_triangles = (const uint16_t(*)[3]) * tri;
+    free(b);
+    return 0;
+}
+
+/* Camera c's k QUAN records in part f into q. 0, or -1 with a message. */
+static int quan_of(part_file *f, uint32_t c, uint32_t k, ptlfw_quan *q,
+                   char *err, size_t cap)
+{
+    size_t len, j;
+    uint8_t *b = global_bytes(f, PTLF_CHUNK_QUAN, &len);
+    if (!b || len < 8 * (size_t)k * (c + 1)) {
+        free(b);
+        msg(err, cap, "%s: no QUAN records of camera %u", f->path, c);
+        return -1;
+    }
+    for (j = 0; j < k; j++) {
+        const uint8_t *r = b + 8 * ((size_t)k * c + j);
+        q[j].scale_q24 = (uint32_t)r[0] | (uint32_t)r[1] << 8 |
+                         (uint32_t)r[2] << 16 | (uint32_t)r[3] << 24;
+        q[j].bias = (int16_t)(r[4] | r[5] << 8);
+    }
+    free(b);
+    return 0;
+}
+
 int ptlf_merge(const char *const *paths, uint32_t n, const char *out,
                merge_stats *st, char *err, size_t cap)
 {
-    static const uint32_t types[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
-                                      PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+    static const uint32_t types1[4] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
+                                       PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH};
+    static const uint32_t types3[5] = {PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
+                                       PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM,
+                                       PTLF_CHUNK_VISB};
+    const uint32_t *types = types1;
+    uint32_t ntypes = 4;
+    ptlfw_model model;
+    ptlfw_quan *quan = NULL;
+    int16_t (*vdirs)[3] = NULL;
+    uint16_t (*vtri)[3] = NULL;
     part_file *p = NULL;
     int32_t *owner = NULL;
     ptlf_camera *cams = NULL;
@@ -233,6 +323,7 @@ int ptlf_merge(const char *const *paths, uint32_t n, const char *out,
     double t0 = seconds_now();
     int rc = -1;
     memset(st, 0, sizeof *st);
+    memset(&model, 0, sizeof model);
     if (n == 0) {
         msg(err, cap, "no part files");
         return -1;
@@ -290,6 +381,26 @@ int ptlf_merge(const char *const *paths, uint32_t n, const char *out,
     desc.triangles = (const uint16_t(*)[3])tri;
     desc.meta_count = info->meta_count;
     desc.meta = meta;
+    if (info->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+        /* the model of the parts (checked equal) and each camera's QUAN
+         * records from the part that holds it */
+        if (model_of(&p[0], &model, &vdirs, &vtri, err, cap) != 0)
+            goto out;
+        quan = malloc((size_t)info->camera_count * model.coef_count *
+                      sizeof *quan);
+        if (!quan) {
+            msg(err, cap, "out of memory");
+            goto out;
+        }
+        for (c = 0; c < info->camera_count; c++)
+            if (quan_of(&p[owner[c]], c, model.coef_count,
+                        quan + (size_t)c * model.coef_count, err, cap) != 0)
+                goto out;
+        desc.model = &model;
+        desc.quan = quan;
+        types = types3;
+        ntypes = 5;
+    }
     memset(&opt, 0, sizeof opt);
     opt.version_minor = info->version_minor;
     w = ptlfw_open(out, &desc, &opt, err, cap);
@@ -297,14 +408,16 @@ int ptlf_merge(const char *const *paths, uint32_t n, const char *out,
         goto out;
     for (c = 0; c < info->camera_count; c++) {
         part_file *f = &p[owner[c]];
-        ptlfw_stored s[4];
+        ptlfw_stored s[5];
         uint32_t k, m = 0;
-        for (k = 0; k < 4; k++) {
+        for (k = 0; k < ntypes; k++) {
             ptlf_chunk ch;
             if ((types[k] == PTLF_CHUNK_LUMB &&
                  !(info->flags & PTLF_FLAG_HAS_BACK)) ||
                 (types[k] == PTLF_CHUNK_DPTH &&
-                 !(info->flags & PTLF_FLAG_HAS_DEPTH)))
+                 !(info->flags & PTLF_FLAG_HAS_DEPTH)) ||
+                (types[k] == PTLF_CHUNK_HNRM && !model.horizon) ||
+                (types[k] == PTLF_CHUNK_VISB && !model.visibility))
                 continue;
             if (ptlf_find_chunk(&f->dec, c, types[k], &ch) != PTLF_OK) {
                 msg(err, cap, "%s: camera %u: a plane is missing", f->path, c);
@@ -339,6 +452,9 @@ out:
         for (i = 0; i < info->meta_count; i++)
             free(values[i]);
     free(values);
+    free(quan);
+    free(vdirs);
+    free(vtri);
     free(keys);
     free(meta);
     free(tri);

@@ -115,5 +115,21 @@ if command -v parallel >/dev/null; then
 else
     no "GNU parallel missing (tools/deps.sh installs it)"
 fi
+# profile 3 (spec 1.1 §15, --model quad9): parts merge to the one-run file
+# too (QUAN records from the part holding each camera, MODL and VDIR
+# checked equal); a paper part and a quad9 part do not mix
+q9="--model quad9 --vis-dirs 42"
+# shellcheck disable=SC2086
+enc $q9 -o "$t/q.ptlf" || no "quad9 one-run encode"
+if "$ptlf" info "$t/q.ptlf" >/dev/null 2>&1; then
+    # shellcheck disable=SC2086
+    for k in 0 1; do enc $q9 --part $k/2 -o "$t/q$k.ptlf" || no "quad9 part $k/2"; done
+    "$ptlf" verify "$t/q0.ptlf" >/dev/null && ok || no "a quad9 part file is a valid container"
+    "$ptlf" merge -q "$t/q1.ptlf" "$t/q0.ptlf" -o "$t/qm.ptlf" && cmp -s "$t/qm.ptlf" "$t/q.ptlf" \
+        && ok || no "2 quad9 parts merged differ from the one-run encode"
+    bad "q1.ptlf: not from the same encode.*model=quad9" "$t/p0.ptlf" "$t/q1.ptlf" "$t/p2.ptlf"
+else
+    echo "test_parts: profile 3 parts skipped: this runtime does not open profile 3 files yet"
+fi
 echo "test_parts: $pass passed, $fail failed"
 [ $fail -eq 0 ]
