@@ -34,24 +34,20 @@
  *                (horizon fade, highlights)
  *
  * PSNR of RGB bytes over the foreground (the renderer's distance) at the
- * 20 test lights of bench-mesh-budget. Usage as mesh_budget, plus
- * --dense-level L (2..4, default 3).
+ * 20 test lights of bench-mesh-budget. Usage as mesh_budget (the options
+ * and set-up of budget_common.h), plus --dense-level L (2..4, default 3).
+ * The quadratic fits are the encoder's (model_fit.h: the QUAD9 basis, the
+ * lit samples, its ridge); `bench-mesh-budget` scores the quad9 file the
+ * encoder writes from them.
  */
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include <unistd.h>
+#include <lapacke.h>
 
-#include "acquire.h"
-#include "bench_common.h"
+#include "budget_common.h"
 #include "gl_ptm.h"
 #include "icosphere.h"
-#include "ptlf.h"
-#include "render_mesh.h"
-#include "view_setup.h"
+#include "model_fit.h"
 
-#define NTEST 20
+#define NTEST BUDGET_NTEST
 #define KMAX 16
 #define SECT 16
 
@@ -76,38 +72,16 @@ static const char *mname[M_COUNT] = {
     "q9 lit x poly9 soft",        "q9 lit x poly9 hard", "q9 lit x poly16 soft",
     "q9 lit x poly16 hard",       "q9 noshadow (no cast shadows)"};
 
-typedef struct acc {
-    double se, n;
-} acc;
-
-static double psnr(const acc *a)
-{
-    return a->se == 0 ? 99 : 10 * log10(255.0 * 255.0 * a->n / a->se);
-}
-
-static void test_light(int i, double l[3])
-{
-    double z = 1 - 2 * (i + 0.5) / NTEST, r = sqrt(1 - z * z),
-           a = i * 2.39996323 + 1.9;
-    l[0] = r * cos(a);
-    l[1] = z;
-    l[2] = r * sin(a);
-}
+typedef budget_acc acc;
+#define psnr budget_psnr
 
 /* Real spherical-harmonic polynomials (unnormalised) of bands 0..3 at a
- * unit direction: 9 terms for bands 0-2, 16 for 0-3. */
+ * unit direction: 9 terms for bands 0-2 (the encoder's QUAD9), 16 for
+ * 0-3. */
 static void sh_basis(const double l[3], int k, double *b)
 {
     double x = l[0], y = l[1], z = l[2];
-    b[0] = 1;
-    b[1] = x;
-    b[2] = y;
-    b[3] = z;
-    b[4] = x * y;
-    b[5] = y * z;
-    b[6] = z * x;
-    b[7] = x * x - y * y;
-    b[8] = 3 * z * z - 1;
+    model_quad9(l, b);
     if (k > 9) {
         b[9] = y * (3 * x * x - y * y);
         b[10] = x * y * z;
@@ -142,49 +116,35 @@ static void lsq_add(lsq *q, const double *b, double y)
     q->m += 1;
 }
 
-/* Solve (G + ridge) c = r by Cholesky; 0 or -1. */
+/* Solve (G + ridge) c = r (LAPACKE, Cholesky); 0 or -1. */
 static int lsq_solve(lsq *q, double ridge, double *c)
 {
-    double a[KMAX][KMAX], y[KMAX];
-    int i, j, p, k = q->k;
+    double a[KMAX * KMAX];
+    int i, j, k = q->k;
     double tr = 0;
     for (i = 0; i < k; i++)
         tr += q->g[i][i];
     ridge *= tr > 0 ? tr / k : 1;
-    for (i = 0; i < k; i++)
-        for (j = i; j < k; j++)
-            a[i][j] = q->g[i][j] + (i == j ? ridge + 1e-12 : 0);
     for (i = 0; i < k; i++) {
-        for (j = i; j < k; j++) {
-            double s = a[i][j];
-            for (p = 0; p < i; p++)
-                s -= a[p][i] * a[p][j];
-            if (i == j) {
-                if (s <= 0)
-                    return -1;
-                a[i][i] = sqrt(s);
-            } else
-                a[i][j] = s / a[i][i];
-        }
+        c[i] = q->r[i];
+        for (j = 0; j < k; j++) /* upper triangle, column-major */
+            a[i + j * k] = j >= i ? q->g[i][j] + (i == j ? ridge + 1e-12 : 0) : 0;
     }
-    for (i = 0; i < k; i++) {
-        double s = q->r[i];
-        for (p = 0; p < i; p++)
-            s -= a[p][i] * y[p];
-        y[i] = s / a[i][i];
-    }
-    for (i = k - 1; i >= 0; i--) {
-        double s = y[i];
-        for (p = i + 1; p < k; p++)
-            s -= a[i][p] * c[p];
-        c[i] = s / a[i][i];
-    }
-    return 0;
+    return LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', k, 1, a, k, c, k) == 0 ? 0 : -1;
 }
 
 static double dot3(const double *a, const double *b)
 {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The encoder's fit of one pixel (model_fit.h) with luminances y at the
+ * fit's lights, visibilities vis (NULL: all 1), normal n (NULL: none). */
+static void q9_fit(const model_fit *f, const double *y, const float *vis,
+                   const double *n, double *c)
+{
+    if (model_fit_pixel(f, y, vis, n, c) < 0)
+        memset(c, 0, MODEL_K * sizeof *c);
 }
 
 static double eval(const double *c, int k, const double l[3])
@@ -286,102 +246,62 @@ static void die(const char *what)
     exit(1);
 }
 
+static int dense_level = 3;
+
+static int extra(int argc, char **argv, int *a, void *user)
+{
+    (void)user;
+    if (*a + 1 < argc && !strcmp(argv[*a], "--dense-level")) {
+        dense_level = atoi(argv[++*a]);
+        return 1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    scene_source src;
-    acquire_config cfg;
-    acquire_stats st;
-    acq_rig rig;
-    render_session rs;
-    gl_ptm_options go, gon;
+    budget bg;
+    budget_lf lf;
+    model_config paper;
+    gl_ptm_options gon;
     gl_ptm *gn;
-    mesh m;
-    material mat;
-    ptlf_decoder dec;
-    ptlf_limits lim;
-    ptlf_info info;
+    model_fit fit;
     icosphere dense, bits;
-    char err[2048], path[128];
-    uint8_t *data, *ws, *planes = NULL, *relit;
+    char err[2048];
+    uint8_t *relit;
     float *dist, *chroma, *nrm, *ls, *ln;
-    size_t size = 0, px, need;
+    size_t px;
     acc res[M_COUNT], res_front[M_COUNT], res_back[M_COUNT];
-    uint32_t c, every = 1, nl, nd, ntot, i;
-    int a, dl = 3, mi;
-    double (*lw)[3], (*lc)[3];
+    uint32_t c, nl, nd, ntot, i;
+    int dl, mi;
+    double (*lw)[3], (*lc)[3], *ysamp, *nsamp;
+    float *vsamp;
+    acq_rig rig;
+    acquire_config cfg;
 
-    setenv("MESA_SHADER_CACHE_DISABLE", "true", 1);
-    scene_source_default(&src);
-    acquire_config_default(&cfg);
-    cfg.cameras = 42;
-    cfg.lights = 42;
-    cfg.size = 128;
-    cfg.threads = 2;
-    cfg.zstd_level = 0;
-    for (a = 1; a < argc; a++) {
-        const char *s = argv[a];
-        if (!strcmp(s, "--no-shadows"))
-            cfg.gl.shadows = 0;
-        else if (!strcmp(s, "--no-specular"))
-            cfg.gl.specular = 0;
-        else if (!strcmp(s, "--flip-v"))
-            src.prep.flip_v = 1;
-        else if (a + 1 < argc && !strcmp(s, "--uv")) {
-            int mode = mesh_uv_mode_parse(argv[++a]);
-            if (mode < 0)
-                die("--uv: unknown mode");
-            src.prep.uv = (mesh_uv_mode)mode;
-        } else if (a + 1 < argc && !strcmp(s, "--cameras"))
-            cfg.cameras = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--lights"))
-            cfg.lights = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--size"))
-            cfg.size = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--every"))
-            every = (uint32_t)atoi(argv[++a]);
-        else if (a + 1 < argc && !strcmp(s, "--dense-level"))
-            dl = atoi(argv[++a]);
-        else if (s[0] != '-')
-            src.mesh_path = s;
-        else {
-            fprintf(stderr, "usage: model_budget [MESH] [--uv MODE] [--flip-v] "
-                            "[--no-shadows] [--no-specular] [--cameras N] "
-                            "[--lights N] [--size S] [--every K] [--dense-level L]\n");
-            return 2;
-        }
-    }
-    if (every < 1)
-        every = 1;
+    if (budget_args(&bg, "model_budget", argc, argv, extra, NULL,
+                    " [--dense-level L]") != 0)
+        return 2;
+    dl = dense_level;
     if (dl < 2 || dl > 4 || icosphere_build(dl, &dense) != 0 ||
         icosphere_build(2, &bits) != 0)
         die("--dense-level: 2..4");
-    if (scene_load(&src, &m, &mat, err, sizeof err) != 0)
+    if (budget_setup(&bg) != 0)
+        return 1;
+    model_config_default(&paper);
+    paper.kind = MODEL_PAPER;
+    if (budget_lf_make(&bg, &paper, &lf) != 0 || budget_render_init(&bg) != 0)
+        return 1;
+    rig = bg.rig;
+    cfg = bg.cfg;
+    if (model_fit_init(&fit, (const double(*)[3])rig.light, rig.light_count, err,
+                       sizeof err) != 0)
         die(err);
-    snprintf(path, sizeof path, "/tmp/ptlf-model-budget-%d.ptlf", (int)getpid());
-    if (acquire_run(&m, &mat, &cfg, path, &st, err, sizeof err) != 0)
-        die(err);
-    data = bench_read_file(path, &size);
-    unlink(path);
-    if (!data)
-        die("cannot read back the light field");
-    ptlf_limits_default(&lim);
-    lim.max_width = lim.max_height = cfg.size;
-    lim.max_cameras = cfg.cameras;
-    ws = alloc64(ptlf_workspace_size(&lim));
-    if (!ws ||
-        ptlf_open_memory(&dec, data, size, &lim, ws, ptlf_workspace_size(&lim)) != PTLF_OK ||
-        ptlf_get_info(&dec, &info) != PTLF_OK)
-        die("cannot open the light field");
-    if (acq_rig_init(&rig, &cfg, acq_object_radius(&m), err, sizeof err) != 0)
-        die(err);
-    go = acq_render_options(&cfg);
-    gon = go;
+    gon = bg.go;
     gon.shadows = 0;
-    if (render_session_init(&rs, &m, &mat, &go, cfg.threads, err, sizeof err) != 0)
+    if (!(gn = gl_ptm_create(&bg.m, &bg.mat, &gon, err, sizeof err)))
         die(err);
-    if (!(gn = gl_ptm_create(&m, &mat, &gon, err, sizeof err)))
-        die(err);
-    px = (size_t)cfg.size * cfg.size;
+    px = bg.px;
     nl = rig.light_count;
     nd = dense.vertex_count;
     ntot = nl + NTEST + nd; /* train, test, dense */
@@ -393,36 +313,32 @@ int main(int argc, char **argv)
     ln = malloc(ntot * px * sizeof *ln);
     lw = malloc(ntot * sizeof *lw);
     lc = malloc(ntot * sizeof *lc);
-    if (!relit || !dist || !chroma || !nrm || !ls || !ln || !lw || !lc)
+    ysamp = malloc(nl * sizeof *ysamp);
+    nsamp = malloc(nl * sizeof *nsamp);
+    vsamp = malloc(nl * sizeof *vsamp);
+    if (!relit || !dist || !chroma || !nrm || !ls || !ln || !lw || !lc ||
+        !ysamp || !nsamp || !vsamp)
         die("out of memory");
     memset(res, 0, sizeof res);
     memset(res_front, 0, sizeof res_front);
     memset(res_back, 0, sizeof res_back);
     printf("model budget of %s (%s%s): %u cameras %ux%u (every %u), %u lights, "
            "%u dense directions\n",
-           src.mesh_path ? src.mesh_path : "builtin", cfg.gl.shadows ? "shadows" : "no shadows",
+           bg.src.mesh_path ? bg.src.mesh_path : "builtin",
+           cfg.gl.shadows ? "shadows" : "no shadows",
            cfg.gl.specular ? ", specular" : ", no specular", cfg.cameras, cfg.size,
-           cfg.size, every, nl, nd);
+           cfg.size, bg.every, nl, nd);
     fflush(stdout);
-    for (c = 0; c < info.camera_count; c += every) {
-        ptlf_camera cam;
-        ptlf_planes pl;
+    for (c = 0; c < rig.camera_count; c += bg.every) {
         gl_view v;
         uint32_t l, p;
         int k, tvi[NTEST][3], tdi[NTEST][3];
         double tvw[NTEST][3], tdw[NTEST][3];
-        if (ptlf_get_camera(&dec, c, &cam) != PTLF_OK ||
-            ptlf_camera_buffer_size(&dec, c, &need) != PTLF_OK)
-            die("camera");
-        free(planes);
-        planes = malloc(need);
-        if (!planes || ptlf_decode_camera(&dec, c, &pl, planes, need, 0) != PTLF_OK)
-            die("camera does not decode");
         for (l = 0; l < ntot; l++) {
             if (l < nl)
                 acq_rig_light_world(&rig, c, l, lw[l]);
             else if (l < nl + NTEST)
-                test_light((int)(l - nl), lw[l]);
+                budget_test_light((int)(l - nl), lw[l]);
             else
                 memcpy(lw[l], dense.v[l - nl - NTEST], sizeof lw[l]);
             for (k = 0; k < 3; k++)
@@ -431,17 +347,17 @@ int main(int argc, char **argv)
         for (l = 0; l < NTEST; l++)
             ico_weights(&bits, lw[nl + l], tvi[l], tvw[l]), ico_weights(&dense, lw[nl + l], tdi[l], tdw[l]);
         acq_rig_view(&rig, c, &v);
-        if (gl_ptm_set_view(rs.gl, &v, err, sizeof err) != 0 ||
-            gl_ptm_read_geometry(rs.gl, dist, chroma, NULL, err, sizeof err) != 0 ||
-            gl_ptm_read_normal(rs.gl, nrm, err, sizeof err) != 0 ||
-            gl_ptm_luminance(rs.gl, (const double(*)[3])lw, ntot, ls, err, sizeof err) != 0 ||
+        if (gl_ptm_set_view(bg.rs.gl, &v, err, sizeof err) != 0 ||
+            gl_ptm_read_geometry(bg.rs.gl, dist, chroma, NULL, err, sizeof err) != 0 ||
+            gl_ptm_read_normal(bg.rs.gl, nrm, err, sizeof err) != 0 ||
+            gl_ptm_luminance(bg.rs.gl, (const double(*)[3])lw, ntot, ls, err, sizeof err) != 0 ||
             gl_ptm_set_view(gn, &v, err, sizeof err) != 0 ||
             gl_ptm_luminance(gn, (const double(*)[3])lw, ntot, ln, err, sizeof err) != 0)
             die(err);
         /* the paper model through the runtime */
         for (l = nl; l < nl + NTEST; l++) {
-            if (view_relight_camera(&cam, &pl, info.flags & PTLF_FLAG_HAS_BACK,
-                                    info.tau_q14, lc[l], relit) != 0)
+            const uint8_t *depth;
+            if (budget_lf_relight(&lf, c, lc[l], relit, &depth) != 0)
                 die("relight fails");
             for (p = 0; p < px; p++) {
                 acc *fb = lc[l][2] > 0 ? res_front : res_back;
@@ -460,7 +376,7 @@ int main(int argc, char **argv)
         for (p = 0; p < px; p++) {
             double n[3], cs[KMAX], ch[KMAX], cl[KMAX], cn[KMAX], c9[KMAX], c16[KMAX];
             double thr[SECT], bitv[200];
-            lsq qs, qh, ql, qn, q9, q16;
+            lsq q9, q16;
             double b[KMAX], nn;
             int s;
             if (dist[p] <= 0)
@@ -472,29 +388,16 @@ int main(int argc, char **argv)
             nn = sqrt(dot3(n, n));
             for (k = 0; k < 3; k++)
                 n[k] /= nn > 0 ? nn : 1;
-            lsq_init(&qs, 9);
-            lsq_init(&qh, 9);
-            lsq_init(&ql, 9);
-            lsq_init(&qn, 9);
             for (l = 0; l < nl; l++) {
-                double y = ls[l * px + p], vv = visib(ls[l * px + p], ln[l * px + p]);
-                sh_basis(lc[l], 9, b);
-                lsq_add(&qs, b, y);
-                if (dot3(n, lc[l]) > 0) {
-                    lsq_add(&qh, b, y);
-                    lsq_add(&qn, b, ln[l * px + p]);
-                    if (vv < 0 || vv > 0.5)
-                        lsq_add(&ql, b, vv > 0 ? y / vv : y);
-                }
+                double vv = visib(ls[l * px + p], ln[l * px + p]);
+                ysamp[l] = ls[l * px + p];
+                nsamp[l] = ln[l * px + p];
+                vsamp[l] = vv < 0 ? 1.0f : (float)vv; /* undefined: dark anyway */
             }
-            memset(cs, 0, sizeof cs);
-            memset(ch, 0, sizeof ch);
-            memset(cl, 0, sizeof cl);
-            memset(cn, 0, sizeof cn);
-            lsq_solve(&qs, 1e-4, cs);
-            lsq_solve(&qh, 1e-3, ch);
-            lsq_solve(&ql, 1e-3, cl);
-            lsq_solve(&qn, 1e-3, cn);
+            q9_fit(&fit, ysamp, NULL, NULL, cs);
+            q9_fit(&fit, ysamp, NULL, n, ch);
+            q9_fit(&fit, ysamp, vsamp, n, cl);
+            q9_fit(&fit, nsamp, NULL, n, cn);
             /* visibility from the dense directions above the horizon */
             lsq_init(&q9, 9);
             lsq_init(&q16, 16);
@@ -612,11 +515,13 @@ int main(int argc, char **argv)
         printf("  %-32s %7.2f dB %7.2f dB %7.2f dB\n", mname[mi], psnr(&res[mi]),
                psnr(&res_front[mi]), psnr(&res_back[mi]));
     gl_ptm_destroy(gn);
-    render_session_free(&rs);
-    acq_rig_free(&rig);
     icosphere_free(&dense);
     icosphere_free(&bits);
-    free(planes);
+    model_fit_free(&fit);
+    budget_lf_free(&lf);
+    free(ysamp);
+    free(nsamp);
+    free(vsamp);
     free(relit);
     free(dist);
     free(chroma);
@@ -625,9 +530,6 @@ int main(int argc, char **argv)
     free(ln);
     free(lw);
     free(lc);
-    free(ws);
-    free(data);
-    mesh_free(&m);
-    material_free(&mat);
+    budget_free(&bg);
     return 0;
 }
