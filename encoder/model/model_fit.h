@@ -23,7 +23,9 @@
 
 #include "model_basis.h"
 
+#ifndef MODEL_FIT_RIDGE /* -D for experiments (bench) */
 #define MODEL_FIT_RIDGE 1e-4
+#endif
 #define MODEL_FIT_RIDGE_FEW 0.1
 #define MODEL_FIT_FEW 12
 
