@@ -28,6 +28,11 @@
  * temporary copy of the planes; memory is that of one camera whatever the
  * count.
  *
+ * With model QUAD9 (acquire_config.model, `--model quad9`) the file is
+ * spec 1.1 §15's profile 3 instead: per camera also the normal and
+ * visibility passes, the QUAD9 fit on the lit samples, the horizon and
+ * the bits (acquire_model.h), in the same single pass.
+ *
  * A part (acquire_config.part, `ptlf encode --part K/N`): only cameras
  * first .. end-1 are rendered; the file is a container of the whole rig
  * with a `part` chunk (part_chunk.h, spec §6.6), the other cameras 1x1
