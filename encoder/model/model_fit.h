@@ -8,7 +8,7 @@
  * the shadows are left to HNRM and VISB.
  *
  * Normal equations (9x9, the pixel's subset of the lights) solved by
- * LAPACKE (Cholesky, dppsv) with a ridge relative to their trace: 1e-4
+ * LAPACKE (Cholesky, dppsv) with a ridge relative to their trace: 1e-3
  * with MODEL_FIT_FEW or more lit samples; with fewer (a pixel lit from a
  * narrow cone only) 0.1 on the eight non-constant terms, so the fit
  * tends to a constant plus a gentle slope instead of extrapolating a
@@ -24,7 +24,7 @@
 #include "model_basis.h"
 
 #ifndef MODEL_FIT_RIDGE /* -D for experiments (bench) */
-#define MODEL_FIT_RIDGE 1e-4
+#define MODEL_FIT_RIDGE 1e-3
 #endif
 #define MODEL_FIT_RIDGE_FEW 0.1
 #define MODEL_FIT_FEW 12

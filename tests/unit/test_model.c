@@ -205,7 +205,9 @@ static void test_fit_exact_quadratic(void **state)
     }
     printf("  QUAD9 fit of exact quadratics: worst luminance error over the "
            "lit hemisphere %.4g\n", worst);
-    assert_true(worst < 0.01);
+    /* exact up to the ridge's bias (1e-3 of the mean diagonal: about 1.5%
+     * of a unit luminance at worst on a tilted hemisphere of 54 samples) */
+    assert_true(worst < 0.025);
     /* no lit sample: zeros; a single one: a (near) constant */
     for (l = 0; l < s.vertex_count; l++)
         vis[l] = 0;
