@@ -34,7 +34,7 @@ static void usage(FILE *f)
             "  --visibility V      quad9: bits (default) or none\n"
             "  --vis-dirs N        quad9: 42, 162 (default) or 642 directions\n"
             "  --vis-below B       quad9: bits below the horizon: lit (default),\n"
-            "                      shadow, test or near\n"
+            "                      shadow or test\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 3)\n"
             "  --threads N         1..64 (default: the online CPUs, at most 8)\n"
             "  -q, --quiet         no progress on stderr\n");

@@ -88,7 +88,7 @@ int model_camera_pixel(model_camera *m, size_t q, const double *lum,
         for (d = 0; d < m->vdir->count; d++)
             if (model_vis_bit(m->cfg->horizon ? nrm : NULL, m->vdir->dir[d],
                               vis_dir ? vis_dir[d * stride] : 1.0f,
-                              m->cfg->below, m->vdir->edge_sin))
+                              m->cfg->below))
                 model_visb_set(m->visb, m->w, m->h, d, i, row);
     return lit;
 }

@@ -62,8 +62,7 @@ int model_parse_option(model_config *c, const char *opt, const char *val,
             c->below = MODEL_BELOW_SHADOW;
         else if (!strcmp(val, "test"))
             c->below = MODEL_BELOW_TEST;
-        else if (!strcmp(val, "near"))
-            c->below = MODEL_BELOW_NEAR;
+
         else
             goto bad;
     } else {
@@ -77,6 +76,6 @@ bad:
         : !strcmp(opt, "--horizon")    ? "none or oct8"
         : !strcmp(opt, "--visibility") ? "none or bits"
         : !strcmp(opt, "--vis-dirs")   ? "42, 162 or 642"
-                                       : "lit, shadow, test or near");
+                                       : "lit, shadow or test");
     return -1;
 }

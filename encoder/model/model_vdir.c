@@ -63,14 +63,7 @@ int model_vdir_init(model_vdir *v, uint32_t count, char *err, size_t cap)
     }
     memcpy(v->tri, s.tri, v->tri_count * sizeof *v->tri);
     icosphere_free(&s);
-    for (i = 0; i < v->tri_count; i++)
-        for (k = 0; k < 3; k++) {
-            const double *a = v->dir[v->tri[i][k]], *b = v->dir[v->tri[i][(k + 1) % 3]];
-            double c = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-            double sn = sqrt(fmax(0, 1 - c * c));
-            if (sn > v->edge_sin)
-                v->edge_sin = sn;
-        }
+
     for (i = 0; i < v->tri_count; i++)
         if (det3(v->q14[v->tri[i][0]], v->q14[v->tri[i][1]],
                  v->q14[v->tri[i][2]]) <= 0) { /* V4 */
@@ -95,13 +88,11 @@ void model_visb_set(uint8_t *visb, uint32_t w, uint32_t h, uint32_t d,
 }
 
 int model_vis_bit(const double nrm[3], const double dir[3], float vis,
-                  model_below below, double edge_sin)
+                  model_below below)
 {
     double nd = nrm ? nrm[0] * dir[0] + nrm[1] * dir[1] + nrm[2] * dir[2] : 1;
     if (nd <= 0) {
-        /* NEAR: 0.02 more for the octahedral code's error (< 1 degree) */
-        if (below == MODEL_BELOW_LIT ||
-            (below == MODEL_BELOW_NEAR && nd < -edge_sin - 0.02))
+        if (below == MODEL_BELOW_LIT)
             return 1;
         if (below == MODEL_BELOW_SHADOW)
             return 0;

@@ -23,10 +23,7 @@
 typedef enum model_below {
     MODEL_BELOW_LIT = 0,    /* 1: the interpolation is not darkened */
     MODEL_BELOW_SHADOW = 1, /* 0: fades the last triangle towards the horizon */
-    MODEL_BELOW_TEST = 2,   /* the shadow test's own answer */
-    MODEL_BELOW_NEAR = 3    /* the test's answer within one triangle edge
-                               of the horizon (the only bits a light above
-                               it can reach), 1 further down */
+    MODEL_BELOW_TEST = 2    /* the shadow test's own answer */
 } model_below;
 
 typedef struct model_vdir {
@@ -34,7 +31,6 @@ typedef struct model_vdir {
     int16_t (*q14)[3];   /* as stored */
     double (*dir)[3];    /* the stored directions, normalised */
     uint16_t (*tri)[3];
-    double edge_sin;     /* sine of the longest triangle edge's angle */
 } model_vdir;
 
 /* count 42, 162 or 642. 0, or -1 with a message naming --vis-dirs. */
@@ -52,6 +48,6 @@ void model_visb_set(uint8_t *visb, uint32_t w, uint32_t h, uint32_t d,
  * (NULL: no horizon) and shadow-test visibility vis (0..1) of direction
  * dir: vis > 1/2 above the horizon, `below`'s choice under it. */
 int model_vis_bit(const double nrm[3], const double dir[3], float vis,
-                  model_below below, double edge_sin);
+                  model_below below);
 
 #endif

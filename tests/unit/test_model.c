@@ -274,7 +274,7 @@ static void test_visb_layout_and_policy(void **state)
     assert_int_equal(model_fit_init(&f, (const double(*)[3])light, 1, err, sizeof err), 0);
     for (d = 0; d < vd.count; d++)
         vis[d] = d % 2 ? 0.9f : 0.1f; /* the shadow test: odd lit */
-    for (pol = 0; pol < 4; pol++) {
+    for (pol = 0; pol < 3; pol++) {
         model_config_default(&cfg);
         cfg.kind = MODEL_QUAD9;
         cfg.vis_dirs = 42;
@@ -288,13 +288,11 @@ static void test_visb_layout_and_policy(void **state)
             size_t at = (size_t)d * R * h + 2 * R + 1;
             int bit = mc.visb[at] >> 3 & 1, want;
             int under = vd.dir[d][2] <= 0;
-            int far = vd.dir[d][2] < -vd.edge_sin - 0.02; /* no light above reaches it */
             size_t b;
             below += (uint32_t)under;
             want = under ? (pol == MODEL_BELOW_LIT      ? 1
                             : pol == MODEL_BELOW_SHADOW ? 0
-                            : pol == MODEL_BELOW_NEAR && far ? 1
-                                                             : (int)(d % 2))
+                                                        : (int)(d % 2))
                          : (int)(d % 2);
             assert_int_equal(bit, want);
             /* every other bit of the plane is 0 */
