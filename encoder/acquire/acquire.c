@@ -196,8 +196,11 @@ static int render_camera(gl_ptm *g, const acq_rig *r, uint32_t c,
         acq_rig_light_world(r, c, i, lw[i]);
     if (gl_ptm_set_view(g, &v, err, cap) != 0 ||
         gl_ptm_read_geometry(g, dist, chroma, NULL, err, cap) != 0 ||
-        gl_ptm_luminance(g, (const double(*)[3])lw, r->light_count, lum, err,
-                         cap) != 0)
+        (am ? gl_ptm_luminance_visibility(g, (const double(*)[3])lw,
+                                          r->light_count, lum, am->vis_l[b],
+                                          err, cap)
+            : gl_ptm_luminance(g, (const double(*)[3])lw, r->light_count, lum,
+                               err, cap)) != 0)
         return -1;
     if (am && acq_model_render(g, am, b, r, c, (const double(*)[3])lw, t_vis,
                                err, cap) != 0)

@@ -81,9 +81,8 @@ int acq_model_render(gl_ptm *g, acq_model *am, int b, const acq_rig *r,
     double t;
     if (gl_ptm_read_normal(g, am->nrm[b], err, cap) != 0)
         return -1;
+    (void)lw;
     t = now();
-    if (gl_ptm_visibility(g, lw, r->light_count, am->vis_l[b], err, cap) != 0)
-        return -1;
     for (d = 0; d < nd; d++)
         rig_to_world((const double(*)[3])r->frame[c], am->vdir.dir[d], am->dw[d]);
     for (d = 0; d < nd; d += GL_PTM_BATCH) {

@@ -6,7 +6,8 @@
  * shading normal, the one the renderer cuts the PTM at) and the
  * visibility passes (gl_ptm_visibility: the lighting's own shadow test,
  * one depth-only shadow map per direction) at the acquisition lights
- * (which samples are lit, and by how much) and at the VDIR directions
+ * (which samples are lit, and by how much: with the luminance, on the
+ * same shadow maps) and at the VDIR directions
  * (the bits), both double-buffered like the luminances so the next
  * camera renders while this one is fitted. The VDIR visibilities are
  * kept as bytes (0..255): at 512x512 and 642 directions floats would
@@ -44,9 +45,10 @@ int acq_model_init(acq_model *am, const model_config *cfg, const acq_rig *r,
                    char *err, size_t cap);
 void acq_model_free(acq_model *am);
 
-/* Camera c's normal and visibility passes into buffer b, after its
- * geometry and luminance (lw: its lights, world). *t_vis += GL seconds of
- * the visibility passes. */
+/* Camera c's normal pass and the VDIR directions' visibility passes into
+ * buffer b, after its geometry and gl_ptm_luminance_visibility at its
+ * lights (lw, world) into vis_l[b] (the lights' shadow maps serve both).
+ * *t_vis += GL seconds of the directions' passes. */
 int acq_model_render(gl_ptm *g, acq_model *am, int b, const acq_rig *r,
                      uint32_t c, const double (*lw)[3], double *t_vis,
                      char *err, size_t cap);

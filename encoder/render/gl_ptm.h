@@ -124,6 +124,12 @@ int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
 int gl_ptm_visibility(gl_ptm *r, const double (*dir)[3], uint32_t n,
                       float *vis, char *err, size_t cap);
 
+/* Both at once for the same n lights: each batch's shadow maps serve its
+ * lighting and its visibility pass. */
+int gl_ptm_luminance_visibility(gl_ptm *r, const double (*light)[3],
+                                uint32_t n, float *lum, float *vis, char *err,
+                                size_t cap);
+
 /* Linear RGB (unclamped) under one world light: width*height*3 floats,
  * rows top first, interleaved. */
 int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,

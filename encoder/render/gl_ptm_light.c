@@ -90,9 +90,10 @@ static int ensure_atlas(gl_ptm *r, uint32_t n, char *err, size_t cap)
 }
 
 /* Shadow maps for n <= r->batch lights and the lighting pass; vis: the
- * visibility pass instead (colour 0). */
+ * visibility pass instead (colour 0); reuse: the atlas already holds
+ * these lights' maps (the pass just before had the same lights). */
 static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
-                      int colour, int vis, char *err, size_t cap)
+                      int colour, int vis, int reuse, char *err, size_t cap)
 {
     float smat[GL_PTM_BATCH][16], lv[GL_PTM_BATCH][3];
     double texel = 2 * (r->radius * 1.02) / r->opt.shadow_size;
@@ -114,7 +115,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         }
     }
     p = prog[variant];
-    if (r->opt.shadows) {
+    if (r->opt.shadows && !reuse) {
         if (ensure_atlas(r, n, err, cap) != 0)
             return -1;
         glBindFramebuffer(GL_FRAMEBUFFER, r->shadow_fbo);
@@ -149,7 +150,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
         lv[i][0] = (float)l[0];
         lv[i][1] = (float)l[1];
         lv[i][2] = (float)l[2];
-        if (r->opt.shadows) {
+        if (r->opt.shadows && !reuse) {
             glUniformMatrix4fv(glGetUniformLocation(r->prog_shadow, "u_mvp"), 1,
                                GL_FALSE, ndc);
             glViewport((GLint)(tx * r->opt.shadow_size),
@@ -158,7 +159,7 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
             glDrawElements(GL_TRIANGLES, r->index_count, GL_UNSIGNED_INT, 0);
         }
     }
-    if (r->opt.shadows)
+    if (r->opt.shadows && !reuse)
         glDisable(GL_POLYGON_OFFSET_FILL);
     if (getenv("PTLF_GL_PROFILE")) {
         glFinish();
@@ -216,10 +217,24 @@ static int light_pass(gl_ptm *r, const double (*light)[3], uint32_t n,
     return gl_check("lighting pass", err, cap);
 }
 
-static int passes(gl_ptm *r, const double (*light)[3], uint32_t n,
-                  float *lum, int vis, char *err, size_t cap)
+/* Read the n <= 32 planes of the last pass into out (light-major). */
+static void read_planes(gl_ptm *r, uint32_t n, float *out)
 {
-    uint32_t b, i;
+    size_t px = (size_t)r->w * r->h;
+    uint32_t i, c;
+    for (i = 0; i < (n + 3) / 4; i++) {
+        gl_ptm_read_att(r, r->lfbo, (int)i);
+        for (c = 0; c < 4 && 4 * i + c < n; c++)
+            gl_ptm_deinterleave(r, (int)c, out + (size_t)(4 * i + c) * px);
+    }
+}
+
+/* Luminance (lum) and/or visibility (vis) planes; with both, each batch's
+ * shadow maps serve both passes. */
+static int passes(gl_ptm *r, const double (*light)[3], uint32_t n,
+                  float *lum, float *vis, char *err, size_t cap)
+{
+    uint32_t b;
     size_t px;
     double t0 = now();
     if (!r->have_view) {
@@ -229,13 +244,15 @@ static int passes(gl_ptm *r, const double (*light)[3], uint32_t n,
     px = (size_t)r->w * r->h;
     for (b = 0; b < n; b += r->batch) {
         uint32_t m = n - b < r->batch ? n - b : r->batch;
-        if (light_pass(r, light + b, m, 0, vis, err, cap) != 0)
-            return -1;
-        for (i = 0; i < (m + 3) / 4; i++) {
-            uint32_t c;
-            gl_ptm_read_att(r, r->lfbo, (int)i);
-            for (c = 0; c < 4 && 4 * i + c < m; c++)
-                gl_ptm_deinterleave(r, (int)c, lum + (size_t)(b + 4 * i + c) * px);
+        if (lum) {
+            if (light_pass(r, light + b, m, 0, 0, 0, err, cap) != 0)
+                return -1;
+            read_planes(r, m, lum + (size_t)b * px);
+        }
+        if (vis) {
+            if (light_pass(r, light + b, m, 0, 1, lum != NULL, err, cap) != 0)
+                return -1;
+            read_planes(r, m, vis + (size_t)b * px);
         }
     }
     r->seconds += now() - t0;
@@ -245,13 +262,20 @@ static int passes(gl_ptm *r, const double (*light)[3], uint32_t n,
 int gl_ptm_luminance(gl_ptm *r, const double (*light)[3], uint32_t n,
                      float *lum, char *err, size_t cap)
 {
-    return passes(r, light, n, lum, 0, err, cap);
+    return passes(r, light, n, lum, NULL, err, cap);
+}
+
+int gl_ptm_luminance_visibility(gl_ptm *r, const double (*light)[3],
+                                uint32_t n, float *lum, float *vis, char *err,
+                                size_t cap)
+{
+    return passes(r, light, n, lum, vis, err, cap);
 }
 
 int gl_ptm_visibility(gl_ptm *r, const double (*dir)[3], uint32_t n,
                       float *vis, char *err, size_t cap)
 {
-    return passes(r, dir, n, vis, 1, err, cap);
+    return passes(r, dir, n, NULL, vis, err, cap);
 }
 
 int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,
@@ -263,7 +287,7 @@ int gl_ptm_colour(gl_ptm *r, const double light[3], float *rgb, char *err,
         msg(err, cap, "internal: no view");
         return -1;
     }
-    if (light_pass(r, (const double(*)[3])light, 1, 1, 0, err, cap) != 0)
+    if (light_pass(r, (const double(*)[3])light, 1, 1, 0, 0, err, cap) != 0)
         return -1;
     gl_ptm_read_att(r, r->lfbo, 0);
     for (y = 0; y < r->h; y++)
