@@ -6,10 +6,9 @@
  * mesh_view_quality.sh, the runtime relight of a camera of the file (any
  * profile) and PSNR sums over the foreground.
  *
- * Profile 3 files go through the runtime when it opens them
- * (PTLF_OPENS_PROFILE_MODEL); before that, through a reader of the
- * container written here for the benchmarks (index, zstd, ROW_DELTA) and
- * the runtime's §15.5 kernel on the chunks' bytes.
+ * Every profile goes through the runtime: ptlf_open_memory,
+ * ptlf_decode_camera, ptlf_relight_prepare_camera (spec §9, or §15.5 for
+ * profile 3) and ptlf_relight_rows.
  */
 #ifndef PTLF_BUDGET_COMMON_H
 #define PTLF_BUDGET_COMMON_H
@@ -19,7 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-#include <zstd.h>
 
 #include "acquire.h"
 #include "bench_common.h"
@@ -188,26 +186,10 @@ typedef struct budget_lf {
     acquire_stats st;
     ptlf_decoder dec;
     ptlf_info info;
-    int profile, opened;
     uint32_t camera;        /* decoded in planes, or UINT32_MAX */
     ptlf_camera cam;
     ptlf_planes pl;
-    /* profile 3 without the runtime's open: the chunks by hand */
-    uint32_t nch;
-    const uint8_t *modl, *quan, *vdir;
-    size_t vdir_len;
-    uint8_t *p3[5];         /* CHRM, DPTH, LUMQ, HNRM, VISB of `camera` */
 } budget_lf;
-
-static inline uint32_t budget_le32(const uint8_t *p)
-{
-    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
-           (uint32_t)p[3] << 24;
-}
-static inline uint64_t budget_le64(const uint8_t *p)
-{
-    return budget_le32(p) | (uint64_t)budget_le32(p + 4) << 32;
-}
 
 /* Encode the scene with model `model` into memory and open it. */
 static inline int budget_lf_make(budget *b, const model_config *model,
@@ -231,96 +213,25 @@ static inline int budget_lf_make(budget *b, const model_config *model,
         fprintf(stderr, "%s: cannot read back the light field\n", b->prog);
         return -1;
     }
-    f->profile = (int)budget_le32(f->data + 20);
     ptlf_limits_default(&lim);
     lim.max_width = lim.max_height = cfg.size;
     lim.max_cameras = cfg.cameras;
     f->ws = alloc64(ptlf_workspace_size(&lim));
-    if (f->ws && ptlf_open_memory(&f->dec, f->data, f->size, &lim, f->ws,
-                                  ptlf_workspace_size(&lim)) == PTLF_OK &&
-        ptlf_get_info(&f->dec, &f->info) == PTLF_OK) {
-        f->opened = 1;
-        return 0;
-    }
-    if (f->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+    if (!f->ws ||
+        ptlf_open_memory(&f->dec, f->data, f->size, &lim, f->ws,
+                         ptlf_workspace_size(&lim)) != PTLF_OK ||
+        ptlf_get_info(&f->dec, &f->info) != PTLF_OK) {
         fprintf(stderr, "%s: cannot open the light field\n", b->prog);
         return -1;
     }
-    /* the runtime does not open profile 3 yet: the globals by hand */
-    f->nch = budget_le32(f->data + 32);
-    {
-        uint32_t i;
-        for (i = 0; i < f->nch; i++) {
-            const uint8_t *e = f->data + 64 + 40 * (size_t)i;
-            uint32_t t = budget_le32(e);
-            const uint8_t *at = f->data + budget_le64(e + 16);
-            if (budget_le32(e + 4) != PTLF_GLOBAL)
-                break;
-            if (t == PTLF_FOURCC('M', 'O', 'D', 'L'))
-                f->modl = at;
-            else if (t == PTLF_FOURCC('Q', 'U', 'A', 'N'))
-                f->quan = at;
-            else if (t == PTLF_FOURCC('V', 'D', 'I', 'R')) {
-                f->vdir = at;
-                f->vdir_len = (size_t)budget_le64(e + 32);
-            }
-        }
-    }
-    return f->modl && f->quan ? 0 : -1;
+    return 0;
 }
 
 static inline void budget_lf_free(budget_lf *f)
 {
-    int k;
-    for (k = 0; k < 5; k++)
-        free(f->p3[k]);
     free(f->planes);
     free(f->ws);
     free(f->data);
-}
-
-/* A per-camera chunk of the hand reader, decompressed and unfiltered. */
-static inline uint8_t *budget_chunk(budget_lf *f, uint32_t c, uint32_t type,
-                                    uint32_t width)
-{
-    uint32_t i;
-    for (i = 0; i < f->nch; i++) {
-        const uint8_t *e = f->data + 64 + 40 * (size_t)i;
-        size_t raw = (size_t)budget_le64(e + 32), st = (size_t)budget_le64(e + 24);
-        const uint8_t *at = f->data + budget_le64(e + 16);
-        uint8_t *out;
-        if (budget_le32(e) != type || budget_le32(e + 4) != c)
-            continue;
-        out = malloc(raw ? raw : 1);
-        if (!out)
-            return NULL;
-        if (e[8] == PTLF_CODEC_ZSTD) {
-            if (ZSTD_decompress(out, raw, at, st) != raw) {
-                free(out);
-                return NULL;
-            }
-        } else {
-            memcpy(out, at, raw);
-        }
-        if (e[9] == PTLF_FILTER_ROW_DELTA) {
-            unsigned ss = type == PTLF_CHUNK_DPTH ? 2 : 1;
-            size_t row = (size_t)width * ss, r, k;
-            for (r = 0; r + row <= raw; r += row)
-                for (k = ss; k < row; k++) /* byte-wise with carries below */
-                    if (ss == 1)
-                        out[r + k] = (uint8_t)(out[r + k] + out[r + k - 1]);
-            if (ss == 2)
-                for (r = 0; r + row <= raw; r += row)
-                    for (k = 1; k < width; k++) {
-                        unsigned p = out[r + 2 * k - 2] | out[r + 2 * k - 1] << 8;
-                        unsigned v = (out[r + 2 * k] | out[r + 2 * k + 1] << 8) + p;
-                        out[r + 2 * k] = (uint8_t)v;
-                        out[r + 2 * k + 1] = (uint8_t)(v >> 8);
-                    }
-        }
-        return out;
-    }
-    return NULL;
 }
 
 /* Decode camera c (once). 0, or -1. */
@@ -330,41 +241,14 @@ static inline int budget_lf_camera(budget_lf *f, uint32_t c)
     if (f->camera == c)
         return 0;
     f->camera = UINT32_MAX;
-    if (f->opened) {
-        if (ptlf_get_camera(&f->dec, c, &f->cam) != PTLF_OK ||
-            ptlf_camera_buffer_size(&f->dec, c, &need) != PTLF_OK)
-            return -1;
-        free(f->planes);
-        f->planes = malloc(need);
-        if (!f->planes ||
-            ptlf_decode_camera(&f->dec, c, &f->pl, f->planes, need, 0) != PTLF_OK)
-            return -1;
-    } else {
-        static const uint32_t types[5] = {
-            PTLF_FOURCC('C', 'H', 'R', 'M'), PTLF_FOURCC('D', 'P', 'T', 'H'),
-            PTLF_FOURCC('L', 'U', 'M', 'Q'), PTLF_FOURCC('H', 'N', 'R', 'M'),
-            PTLF_FOURCC('V', 'I', 'S', 'B')};
-        const uint8_t *rec = NULL;
-        uint32_t i, k;
-        for (i = 0; i < f->nch; i++) {
-            const uint8_t *e = f->data + 64 + 40 * (size_t)i;
-            if (budget_le32(e) == PTLF_CHUNK_CAMS)
-                rec = f->data + budget_le64(e + 16) + 144 * (size_t)c;
-        }
-        if (!rec)
-            return -1;
-        memset(&f->cam, 0, sizeof f->cam);
-        f->cam.width = budget_le32(rec);
-        f->cam.height = budget_le32(rec + 4);
-        for (k = 0; k < 5; k++) {
-            free(f->p3[k]);
-            f->p3[k] = budget_chunk(f, c, types[k], f->cam.width);
-        }
-        if (!f->p3[0] || !f->p3[1] || !f->p3[2])
-            return -1;
-        memset(&f->pl, 0, sizeof f->pl);
-        f->pl.depth_le = f->p3[1];
-    }
+    if (ptlf_get_camera(&f->dec, c, &f->cam) != PTLF_OK ||
+        ptlf_camera_buffer_size(&f->dec, c, &need) != PTLF_OK)
+        return -1;
+    free(f->planes);
+    f->planes = malloc(need);
+    if (!f->planes ||
+        ptlf_decode_camera(&f->dec, c, &f->pl, f->planes, need, 0) != PTLF_OK)
+        return -1;
     f->camera = c;
     return 0;
 }
@@ -374,6 +258,7 @@ static inline int budget_lf_camera(budget_lf *f, uint32_t c)
 static inline int budget_lf_relight(budget_lf *f, uint32_t c, const double l[3],
                                     uint8_t *rgb, const uint8_t **depth_le)
 {
+    ptlf_relight_setup s;
     int32_t q[3];
     int k;
     if (budget_lf_camera(f, c) != 0)
@@ -381,43 +266,12 @@ static inline int budget_lf_relight(budget_lf *f, uint32_t c, const double l[3],
     *depth_le = f->pl.depth_le;
     for (k = 0; k < 3; k++)
         q[k] = (int32_t)lround(l[k] * 65536);
-    if (f->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL)
-        return view_relight_camera(&f->cam, &f->pl,
-                                   f->info.flags & PTLF_FLAG_HAS_BACK,
-                                   f->info.tau_q14, l, rgb);
-#if PTLF_OPENS_PROFILE_MODEL
-    {
-        ptlf_relight_setup s;
-        if (ptlf_relight_prepare_camera(&f->dec, c, q, &s) != PTLF_OK)
-            return -1;
-        return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888,
-                                 rgb, 3 * (size_t)f->cam.width) == PTLF_OK
-                   ? 0
-                   : -1;
-    }
-#else
-    {
-        ptlf_model_params mp;
-        ptlf_model_setup s;
-        ptlf_model_planes p;
-        mp.modl = f->modl;
-        mp.quan = f->quan + 8 * (size_t)f->modl[1] * c;
-        mp.vdir = f->modl[3] ? f->vdir : NULL;
-        mp.vdir_length = f->vdir_len;
-        if (ptlf_model_prepare(&mp, q, &s) != PTLF_OK)
-            return -1;
-        p.width = f->cam.width;
-        p.height = f->cam.height;
-        p.lumq = f->p3[2];
-        p.hnrm = f->p3[3];
-        p.visb = f->p3[4];
-        p.chroma = f->p3[0];
-        return ptlf_model_rows(&s, &p, 0, f->cam.height, PTLF_RGB888, rgb,
-                               3 * (size_t)f->cam.width) == PTLF_OK
-                   ? 0
-                   : -1;
-    }
-#endif
+    if (ptlf_relight_prepare_camera(&f->dec, c, q, &s) != PTLF_OK)
+        return -1;
+    return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888, rgb,
+                             3 * (size_t)f->cam.width) == PTLF_OK
+               ? 0
+               : -1;
 }
 
 /* Sum the squared RGB errors of a against b over the foreground (depth). */

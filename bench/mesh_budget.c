@@ -89,12 +89,11 @@ int main(int argc, char **argv)
         if (on[k])
             printf("  %-6s %9llu bytes, %.3f B a camera-pixel (zstd 6), fit "
                    "rms %.2f, quantised %.2f luminance bytes; encode %.1f s "
-                   "(visibility passes %.2f s a camera)%s\n",
+                   "(visibility passes %.2f s a camera)\n",
                    k ? "quad9" : "paper", (unsigned long long)lf[k].st.file_size,
                    (double)lf[k].st.file_size / (double)lf[k].st.pixels,
                    lf[k].st.rms_fit, lf[k].st.rms_quant, lf[k].st.seconds,
-                   lf[k].st.t_visibility / lf[k].st.cameras,
-                   k && lf[k].opened ? "" : (k ? " (read by the bench)" : ""));
+                   lf[k].st.t_visibility / lf[k].st.cameras);
     for (c = 0; c < b.rig.camera_count; c += b.every) {
         gl_view v;
         uint32_t l;

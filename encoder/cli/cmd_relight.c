@@ -41,6 +41,8 @@ static int to_light(const double v[3], int exact, int32_t l[3])
 }
 
 typedef struct relight_job {
+    ptlf_decoder *dec;      /* the open file and the camera relit */
+    uint32_t camera;
     ptlf_camera cam;
     ptlf_planes planes;
     ptlf_mode_params mode;
@@ -68,8 +70,9 @@ static int render(relight_job *j, const double light[3], uint8_t *rgb)
     } else {
         memcpy(lc, l, sizeof lc);
     }
-    st = ptlf_relight_prepare(&j->cam, j->info.flags & PTLF_FLAG_HAS_BACK,
-                              j->info.tau_q14, lc, &s);
+    /* any profile: §9 with the record's quantisation, or profile 3's
+     * §15.5 with its QUAN records and VDIR (spec 1.1) */
+    st = ptlf_relight_prepare_camera(j->dec, j->camera, lc, &s);
     if (st == PTLF_OK)
         st = ptlf_relight_rows_mode(&s, &j->cam, &j->planes, &j->mode, 0,
                                     j->cam.height, PTLF_RGB888, rgb,
@@ -221,6 +224,8 @@ int cmd_relight(int argc, char **argv)
                 path, j.info.camera_count, camera);
         goto done;
     }
+    j.dec = &c.dec;
+    j.camera = (uint32_t)camera;
     if (ptlf_get_camera(&c.dec, (uint32_t)camera, &j.cam) != PTLF_OK ||
         ptlf_camera_buffer_size(&c.dec, (uint32_t)camera, &need) != PTLF_OK)
         goto done;
