@@ -24,6 +24,7 @@ void acq_part_identity(const mesh *m, const material *mat,
 {
     gl_ptm_options go = acq_render_options(c);
     uint64_t h = PART_HASH_INIT, lh = PART_HASH_INIT;
+    char model[160];
     size_t nv = m->vertex_count;
     /* every layer of a converted material (issue 19), one otherwise */
     size_t tp = (size_t)mat->width * mat->height *
@@ -54,22 +55,23 @@ void acq_part_identity(const mesh *m, const material *mat,
                       c->light_list_count * sizeof *c->light_list);
     snprintf(p->encoder, sizeof p->encoder, "ptlf %s; %s",
              PTLF_LIBRARY_VERSION, renderer);
+    /* the model first: a paper part against a quad9 one says so */
+    if (c->model.kind == MODEL_QUAD9)
+        snprintf(model, sizeof model,
+                 "model=quad9 horizon=%d visibility=%d vis_dirs=%u vis_below=%d",
+                 c->model.horizon, c->model.visibility,
+                 c->model.visibility ? c->model.vis_dirs : 0,
+                 (int)c->model.below);
+    else
+        snprintf(model, sizeof model, "model=paper");
     snprintf(p->options, sizeof p->options,
-             "cameras=%u lights=%u light_list=%u:%016" PRIx64 " size=%u "
+             "%s cameras=%u lights=%u light_list=%u:%016" PRIx64 " size=%u "
              "zstd=%d radius=%.17g tau=%.17g seam=%.17g shadows=%d "
              "shadow_size=%u specular=%d exponent=%.17g uv_scale=%.17g "
              "horizon_fade=%.17g tess_tolerance=%.17g",
-             c->cameras, c->light_list ? 0 : c->lights,
+             model, c->cameras, c->light_list ? 0 : c->lights,
              c->light_list ? c->light_list_count : 0, lh, c->size,
              c->zstd_level, c->camera_radius, c->tau, c->seam_margin,
              go.shadows, go.shadow_size, go.specular, go.exponent,
              go.uv_scale, go.horizon_fade, go.tess_tolerance);
-    if (c->model.kind == MODEL_QUAD9) /* profile 3's settings (paper: none) */
-        snprintf(p->options + strlen(p->options),
-                 sizeof p->options - strlen(p->options),
-                 " model=quad9 horizon=%d visibility=%d vis_dirs=%u "
-                 "vis_below=%d",
-                 c->model.horizon, c->model.visibility,
-                 c->model.visibility ? c->model.vis_dirs : 0,
-                 (int)c->model.below);
 }

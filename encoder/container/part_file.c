@@ -159,7 +159,8 @@ int part_file_open(part_file *f, const char *path, char *err, size_t cap)
         return -1;
     }
     ptlf_get_info(&f->dec, &f->info);
-    if (f->info.profile != PTLF_PROFILE_LIGHT_FIELD ||
+    if ((f->info.profile != PTLF_PROFILE_LIGHT_FIELD &&
+         f->info.profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) ||
         ptlf_find_chunk(&f->dec, PTLF_GLOBAL, PTLF_CHUNK_PART, &c) != PTLF_OK) {
         msg(err, cap, "%s: not a part file (a container without a `part` "
                       "chunk: ptlf merge takes the files of `ptlf encode "

@@ -127,7 +127,7 @@ if "$ptlf" info "$t/q.ptlf" >/dev/null 2>&1; then
     "$ptlf" verify "$t/q0.ptlf" >/dev/null && ok || no "a quad9 part file is a valid container"
     "$ptlf" merge -q "$t/q1.ptlf" "$t/q0.ptlf" -o "$t/qm.ptlf" && cmp -s "$t/qm.ptlf" "$t/q.ptlf" \
         && ok || no "2 quad9 parts merged differ from the one-run encode"
-    bad "q1.ptlf: not from the same encode.*model=quad9" "$t/p0.ptlf" "$t/q1.ptlf" "$t/p2.ptlf"
+    bad "q1.ptlf: not from the same encode.*'model=paper' against 'model=quad9" "$t/p0.ptlf" "$t/q1.ptlf" "$t/p2.ptlf"
 else
     echo "test_parts: profile 3 parts skipped: this runtime does not open profile 3 files yet"
 fi
