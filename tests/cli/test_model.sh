@@ -46,8 +46,9 @@ enc="builtin --cameras 12 --lights 12 --size 24 --texture-size 32 -q --model qua
 python3 "$here/model_check.py" "$t/e.ptlf" --expect basis=1 --expect dirs=42 > "$t/out" \
     && ok || no "encode quad9: $(cat "$t/out")"
 
-# the runtime's side: info, verify, relight (when it opens profile 3)
-if "$ptlf" info "$t/e.ptlf" > "$t/info" 2>&1; then
+# the runtime's side: info, verify, relight, views
+if "$ptlf" info "$t/e.ptlf" > "$t/info" 2>&1; then :; else no "ptlf info of a quad9 file: $(head -c 200 "$t/info")"; fi
+{
     grep -q "model: *quad9, 9 coefficients" "$t/info" && grep -q "horizon: *oct8" "$t/info" \
         && grep -q "visibility: *bits, 42 directions" "$t/info" && ok \
         || no "ptlf info does not name the model: $(cat "$t/info")"
@@ -63,8 +64,12 @@ assert d["direction_count"] == 42 and d["coef_count"] == 9' "$t/json" && ok || n
             && python3 "$here/model_check.py" "$t/$f.ptlf" --relight "$t/$f.png" 5 9000 -4000 12000 > "$t/out" \
             && ok || no "relight of $f.ptlf: $(cat "$t/out")"
     done
-else
-    echo "test_model: info/verify/relight skipped: this runtime does not open profile 3 files yet ($(head -c 120 "$t/info"))"
-fi
+    # novel views from decoding slots: s.ptlf's 162 bit planes make a
+    # camera 16 + 162/8 bytes a pixel, more than the limits' 17 (zstd planes
+    # are decoded, not used in place)
+    "$ptlf" view "$t/s.ptlf" --size 64x64 -o "$t/v.png" > "$t/out" 2>&1 \
+        && grep -Eq "[1-9][0-9]* refined" "$t/out" && [ -s "$t/v.png" ] \
+        && ok || no "view of a quad9 file with 162 directions: $(cat "$t/out")"
+}
 echo "test_model: $pass passed, $fail failed"
 [ $fail -eq 0 ]
