@@ -36,14 +36,37 @@ static inline double budget_psnr(const budget_acc *a)
     return a->se == 0 ? 99 : 10 * log10(255.0 * 255.0 * a->n / a->se);
 }
 
-/* The mesh_view_quality.sh light spiral (world directions). */
-static inline void budget_test_light(int i, double l[3])
+/* The test lights (world directions): the mesh_view_quality.sh spiral
+ * over the sphere, or with cap_deg > 0 a spiral over the cap of that
+ * half-angle about cap (--test-cap: e.g. lights from above and behind,
+ * where an object shadows itself most). */
+static inline void budget_test_light(const double cap[3], double cap_deg,
+                                     int i, double l[3])
 {
-    double z = 1 - 2 * (i + 0.5) / BUDGET_NTEST, r = sqrt(1 - z * z),
-           a = i * 2.39996323 + 1.9;
-    l[0] = r * cos(a);
-    l[1] = z;
-    l[2] = r * sin(a);
+    double t = (i + 0.5) / BUDGET_NTEST, a = i * 2.39996323 + 1.9;
+    if (cap_deg <= 0) {
+        double z = 1 - 2 * t, r = sqrt(1 - z * z);
+        l[0] = r * cos(a);
+        l[1] = z;
+        l[2] = r * sin(a);
+    } else {
+        double ct = 1 - t * (1 - cos(cap_deg * M_PI / 180)), st = sqrt(1 - ct * ct);
+        double u[3], v[3], h[3] = {0, 0, 1}, n;
+        int k;
+        if (fabs(cap[2]) > 0.9)
+            h[0] = 1, h[2] = 0;
+        u[0] = h[1] * cap[2] - h[2] * cap[1]; /* u = h x cap, v = cap x u */
+        u[1] = h[2] * cap[0] - h[0] * cap[2];
+        u[2] = h[0] * cap[1] - h[1] * cap[0];
+        n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (k = 0; k < 3; k++)
+            u[k] /= n;
+        v[0] = cap[1] * u[2] - cap[2] * u[1];
+        v[1] = cap[2] * u[0] - cap[0] * u[2];
+        v[2] = cap[0] * u[1] - cap[1] * u[0];
+        for (k = 0; k < 3; k++)
+            l[k] = ct * cap[k] + st * (cos(a) * u[k] + sin(a) * v[k]);
+    }
 }
 
 /* World direction w in camera c's frame. */
@@ -69,6 +92,7 @@ typedef struct budget {
     render_session rs;
     gl_ptm_options go;
     size_t px;
+    double cap[3], cap_deg; /* --test-cap X,Y,Z,DEG; cap_deg 0: the sphere */
 } budget;
 
 /* The shared options (MESH, --uv, --flip-v, --no-shadows, --no-specular,
@@ -117,6 +141,19 @@ static inline int budget_args(budget *b, const char *prog, int argc,
             b->cfg.size = (uint32_t)atoi(argv[++a]);
         else if (a + 1 < argc && !strcmp(s, "--every"))
             b->every = (uint32_t)atoi(argv[++a]);
+        else if (a + 1 < argc && !strcmp(s, "--test-cap")) {
+            double n;
+            if (sscanf(argv[++a], "%lf,%lf,%lf,%lf", &b->cap[0], &b->cap[1],
+                       &b->cap[2], &b->cap_deg) != 4 ||
+                !((n = sqrt(b->cap[0] * b->cap[0] + b->cap[1] * b->cap[1] +
+                            b->cap[2] * b->cap[2])) > 0) ||
+                !(b->cap_deg > 0 && b->cap_deg <= 180)) {
+                fprintf(stderr, "%s: --test-cap %s: want X,Y,Z,DEG (a direction "
+                                "and a half-angle 0 < DEG <= 180)\n", prog, argv[a]);
+                return -1;
+            }
+            b->cap[0] /= n, b->cap[1] /= n, b->cap[2] /= n;
+        }
         else if (a + 1 < argc &&
                  (!strcmp(s, "--horizon") || !strcmp(s, "--visibility") ||
                   !strcmp(s, "--vis-dirs") || !strcmp(s, "--vis-below"))) {
@@ -131,7 +168,7 @@ static inline int budget_args(budget *b, const char *prog, int argc,
         else {
             fprintf(stderr, "usage: %s [MESH] [--uv MODE] [--flip-v] "
                             "[--no-shadows] [--no-specular] [--cameras N] "
-                            "[--lights N] [--size S] [--every K] [--horizon H] "
+                            "[--lights N] [--size S] [--every K] [--test-cap X,Y,Z,DEG] [--horizon H] "
                             "[--visibility V] [--vis-dirs N] [--vis-below B]%s\n",
                     prog, more ? more : "");
             return -1;

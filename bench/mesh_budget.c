@@ -106,7 +106,7 @@ int main(int argc, char **argv)
                 acq_rig_light_world(&b.rig, c, l, lw);
                 memcpy(lc, b.rig.light[l], sizeof lc);
             } else {
-                budget_test_light((int)(l - b.rig.light_count), lw);
+                budget_test_light(b.cap, b.cap_deg, (int)(l - b.rig.light_count), lw);
                 budget_to_camera(&b.rig, c, lw, lc);
             }
             if (render_session_view(&b.rs, &v, lw, rgbf, err, sizeof err) != 0) {

@@ -338,7 +338,7 @@ int main(int argc, char **argv)
             if (l < nl)
                 acq_rig_light_world(&rig, c, l, lw[l]);
             else if (l < nl + NTEST)
-                budget_test_light((int)(l - nl), lw[l]);
+                budget_test_light(bg.cap, bg.cap_deg, (int)(l - nl), lw[l]);
             else
                 memcpy(lw[l], dense.v[l - nl - NTEST], sizeof lw[l]);
             for (k = 0; k < 3; k++)
