@@ -83,22 +83,27 @@ VIEW_SPEED_CAMS ?= 12 42 162
 .PHONY: bench-view-speed
 bench: bench-view-speed
 # (remade when the tool changes: the encoder decides what is rendered)
+# the paper's model (speed-N) and --model quad9 (speed-q9-N: horizon, bits
+# on 162 directions) side by side
+$(B)/bench/speed-q9-%.ptlf: $(B)/ptlf
+	@mkdir -p $(dir $@)
+	$(B)/ptlf synth -q --model quad9 --cameras $* --lights 42 --size 128 --zstd 0 -o $@
 $(B)/bench/speed-%.ptlf: $(B)/ptlf
 	@mkdir -p $(dir $@)
 	$(B)/ptlf synth -q --cameras $* --lights 42 --size 128 --zstd 0 -o $@
 bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic \
-                  $(foreach n,$(VIEW_SPEED_CAMS),$(B)/bench/speed-$(n).ptlf)
+                  $(foreach n,$(VIEW_SPEED_CAMS),$(B)/bench/speed-$(n).ptlf $(B)/bench/speed-q9-$(n).ptlf)
 	@echo "== novel view speed, 512x512 (runtime -O3 -march=native; callgrind: generic x86-64)"
-	@for n in $(VIEW_SPEED_CAMS); do \
-	  f=$(B)/bench/speed-$$n.ptlf; \
+	@for n in $(VIEW_SPEED_CAMS); do for m in "" q9-; do \
+	  f=$(B)/bench/speed-$$m$$n.ptlf; echo "-- $$f"; \
 	  $(B)/bench/view_speed $$f --size 512 || exit 1; \
 	  if command -v valgrind >/dev/null; then \
-	    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=$(B)/bench/callgrind.view-$$n \
-	      $(B)/bench/view_speed_generic $$f --size 512 --views 20 --callgrind >/dev/null 2>$(B)/bench/callgrind.view-$$n.log || exit 1; \
-	    c=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.view-$$n.log); \
+	    valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file=$(B)/bench/callgrind.view-$$m$$n \
+	      $(B)/bench/view_speed_generic $$f --size 512 --views 20 --callgrind >/dev/null 2>$(B)/bench/callgrind.view-$$m$$n.log || exit 1; \
+	    c=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.view-$$m$$n.log); \
 	    echo "  callgrind: $$(( c / 20 / 1000000 )) M instructions per frame, $$(( c / 20 / 262144 )) per pixel"; \
 	  fi; \
-	done
+	done; done
 
 $(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
 	@mkdir -p $(dir $@)
