@@ -195,6 +195,13 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
 int synth_run_model(const synth_config *cfg, const char *path,
                     synth_stats *st, char *err, size_t err_cap);
 
+/* The end of synth_run and synth_run_model: ptlfw_finish, then st's
+ * sizes, fit errors and time since t0. 0, or -1 with a message. */
+struct ptlfw_writer;
+int synth_finish(struct ptlfw_writer *w, const synth_rig *r, uint32_t size,
+                 double sum_f, double sum_q, double t0, synth_stats *st,
+                 char *err, size_t cap);
+
 /* Trace pixel q of camera c: 1 and the hit (d the world ray), or 0. */
 int synth_trace(const synth_rig *r, uint32_t c, size_t q, scene_hit *h,
                 double d[3]);

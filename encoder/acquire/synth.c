@@ -390,6 +390,29 @@ static void *work(void *arg)
 }
 
 
+/* After the last camera (both synth paths): finish the file, then the
+ * sizes and fit errors in st. 0, or -1 with the writer's message (the
+ * writer is gone either way). */
+int synth_finish(ptlfw_writer *w, const synth_rig *r, uint32_t size,
+                 double sum_f, double sum_q, double t0, synth_stats *st,
+                 char *err, size_t cap)
+{
+    st->file_size = ptlfw_bytes_written(w);
+    if (ptlfw_finish(w, err, cap) != 0)
+        return -1;
+    st->cameras = r->camera_count;
+    st->lights = r->light_count;
+    st->size = size;
+    st->pixels = (uint64_t)r->camera_count * size * size;
+    if (st->foreground) {
+        double cnt = (double)st->foreground * r->light_count;
+        st->rms_fit = sqrt(sum_f / cnt) * 255;
+        st->rms_quant = sqrt(sum_q / cnt) * 255;
+    }
+    st->seconds = now() - t0;
+    return 0;
+}
+
 int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
               char *err, size_t cap)
 {
@@ -498,21 +521,10 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
         if (cfg->progress)
             cfg->progress(cfg->user, 2, c + 1, r.camera_count);
     }
-    st->file_size = ptlfw_bytes_written(w);
-    rc = ptlfw_finish(w, err, cap);
+    rc = synth_finish(w, &r, size, sum_f, sum_q, t0, st, err, cap);
     w = NULL;
     if (rc != 0)
         goto out;
-    st->cameras = r.camera_count;
-    st->lights = r.light_count;
-    st->size = size;
-    st->pixels = (uint64_t)r.camera_count * plane;
-    if (st->foreground) {
-        double cnt = (double)st->foreground * r.light_count;
-        st->rms_fit = sqrt(sum_f / cnt) * 255;
-        st->rms_quant = sqrt(sum_q / cnt) * 255;
-    }
-    st->seconds = now() - t0;
     rc = 0;
 out:
     if (w)

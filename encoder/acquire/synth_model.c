@@ -256,21 +256,10 @@ int synth_run_model(const synth_config *cfg, const char *path,
         if (cfg->progress)
             cfg->progress(cfg->user, 2, c + 1, r.camera_count);
     }
-    st->file_size = ptlfw_bytes_written(w);
-    rc = ptlfw_finish(w, err, cap);
+    rc = synth_finish(w, &r, size, sum_f, sum_q, t0, st, err, cap);
     w = NULL;
     if (rc != 0)
         goto out;
-    st->cameras = r.camera_count;
-    st->lights = r.light_count;
-    st->size = size;
-    st->pixels = (uint64_t)r.camera_count * plane;
-    if (st->foreground) {
-        double cnt = (double)st->foreground * r.light_count;
-        st->rms_fit = sqrt(sum_f / cnt) * 255;
-        st->rms_quant = sqrt(sum_q / cnt) * 255;
-    }
-    st->seconds = now() - t0;
 out:
     if (w)
         ptlfw_abort(w);
