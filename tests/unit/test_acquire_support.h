@@ -182,4 +182,36 @@ static inline double ta_sample(const float *plane, double u, double v)
     return r;
 }
 
+/* A shadow of known shape: the base square [-1,1]^2 at z = 0 and an
+ * occluder [-0.3,0.3]^2 at z = 0.5, normals +z, not normalised. 0, or -1
+ * with a message. */
+static inline int ta_occluder_scene(mesh *m, char *err, size_t cap)
+{
+    mesh_prepare_options po;
+    uint32_t k;
+    if (mesh_alloc(m, 8, 4, 1, 1) != 0)
+        return -1;
+    for (k = 0; k < 8; k++) {
+        double sz = k < 4 ? 1 : 0.3;
+        m->pos[k][0] = (float)((k & 1) ? sz : -sz);
+        m->pos[k][1] = (float)((k & 2) ? sz : -sz);
+        m->pos[k][2] = k < 4 ? 0.0f : 0.5f;
+        m->nrm[k][2] = 1;
+        m->uv[k][0] = (k & 1) ? 1.0f : 0.0f;
+        m->uv[k][1] = (k & 2) ? 1.0f : 0.0f;
+    }
+    for (k = 0; k < 2; k++) { /* two triangles a square */
+        uint32_t b = 4 * k;
+        m->tri[2 * k][0] = b;
+        m->tri[2 * k][1] = b + 1;
+        m->tri[2 * k][2] = b + 3;
+        m->tri[2 * k + 1][0] = b;
+        m->tri[2 * k + 1][1] = b + 3;
+        m->tri[2 * k + 1][2] = b + 2;
+    }
+    mesh_prepare_defaults(&po);
+    po.normalise = 0;
+    return mesh_prepare(m, &po, err, cap);
+}
+
 #endif

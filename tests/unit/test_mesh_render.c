@@ -231,38 +231,14 @@ static void test_cast_shadow(void **state)
     mesh m;
     material mat;
     char err[2048];
-    uint32_t i, j, k;
+    uint32_t i, j;
     size_t in_shadow = 0, lit = 0, dark_in = 0, dark_lit = 0;
     double lx = 1, lz = 1, off, worst_lit = 0;
     (void)state;
     ta_env();
     flat_material(&mat, 0.8);
     /* base [-1,1]^2 at z = 0, occluder [-0.3,0.3]^2 at z = 0.5 */
-    assert_int_equal(mesh_alloc(&m, 8, 4, 1, 1), 0);
-    for (k = 0; k < 8; k++) {
-        double sz = k < 4 ? 1 : 0.3;
-        m.pos[k][0] = (float)((k & 1) ? sz : -sz);
-        m.pos[k][1] = (float)((k & 2) ? sz : -sz);
-        m.pos[k][2] = k < 4 ? 0.0f : 0.5f;
-        m.nrm[k][2] = 1;
-        m.uv[k][0] = (k & 1) ? 1.0f : 0.0f;
-        m.uv[k][1] = (k & 2) ? 1.0f : 0.0f;
-    }
-    for (k = 0; k < 2; k++) {
-        uint32_t b = 4 * k;
-        m.tri[2 * k][0] = b;
-        m.tri[2 * k][1] = b + 1;
-        m.tri[2 * k][2] = b + 3;
-        m.tri[2 * k + 1][0] = b;
-        m.tri[2 * k + 1][1] = b + 3;
-        m.tri[2 * k + 1][2] = b + 2;
-    }
-    {
-        mesh_prepare_options po;
-        mesh_prepare_defaults(&po);
-        po.normalise = 0;
-        assert_int_equal(mesh_prepare(&m, &po, err, sizeof err), 0);
-    }
+    assert_int_equal(ta_occluder_scene(&m, err, sizeof err), 0);
     render_mesh_defaults(&p);
     p.width = p.height = W;
     p.light[0] = lx;

@@ -345,38 +345,14 @@ static void test_visibility_pass(void **state)
     material mat;
     char err[2048];
     double eye[3] = {0, 0, 3.5}, target[3] = {0, 0, 0}, up[3] = {0, 1, 0};
-    uint32_t k, q;
+    uint32_t q;
     size_t in = 0, in_dark = 0, out = 0, out_lit = 0, occ = 0, occ_lit = 0,
            below_base = 0, below_base_lit = 0, below_occ = 0, below_occ_dark = 0;
     int d;
     (void)state;
     ta_env();
     flat_material(&mat);
-    assert_int_equal(mesh_alloc(&m, 8, 4, 1, 1), 0);
-    for (k = 0; k < 8; k++) {
-        double sz = k < 4 ? 1 : 0.3;
-        m.pos[k][0] = (float)((k & 1) ? sz : -sz);
-        m.pos[k][1] = (float)((k & 2) ? sz : -sz);
-        m.pos[k][2] = k < 4 ? 0.0f : 0.5f;
-        m.nrm[k][2] = 1;
-        m.uv[k][0] = (k & 1) ? 1.0f : 0.0f;
-        m.uv[k][1] = (k & 2) ? 1.0f : 0.0f;
-    }
-    for (k = 0; k < 2; k++) {
-        uint32_t b = 4 * k;
-        m.tri[2 * k][0] = b;
-        m.tri[2 * k][1] = b + 1;
-        m.tri[2 * k][2] = b + 3;
-        m.tri[2 * k + 1][0] = b;
-        m.tri[2 * k + 1][1] = b + 3;
-        m.tri[2 * k + 1][2] = b + 2;
-    }
-    {
-        mesh_prepare_options po;
-        mesh_prepare_defaults(&po);
-        po.normalise = 0;
-        assert_int_equal(mesh_prepare(&m, &po, err, sizeof err), 0);
-    }
+    assert_int_equal(ta_occluder_scene(&m, err, sizeof err), 0);
     gl_ptm_options_default(&o);
     o.shadow_size = 512;
     assert_int_equal(render_session_init(&s, &m, &mat, &o, 2, err, sizeof err), 0);
