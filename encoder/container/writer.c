@@ -287,11 +287,29 @@ static int put_meta(ptlfw_writer *w, char *err, size_t cap)
     return rc;
 }
 
+/* The index entry of a global chunk of n bytes whose bytes (and CRC) are
+ * written by ptlfw_finish, when every record is final (CAMS, QUAN): its
+ * place now. Returns its offset. */
+static uint64_t reserve_global(ptlfw_writer *w, uint32_t type, size_t n)
+{
+    uint8_t *e = w->entries[w->next_chunk++];
+    uint64_t off = w->next_offset;
+    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
+    put32(e, type);
+    put32(e + 4, PTLF_GLOBAL);
+    put64(e + 16, off);
+    put64(e + 24, n);
+    put64(e + 32, n);
+    w->end = off + n;
+    w->next_offset = align64(w->end);
+    return off;
+}
+
 /* Profile 3's MODL, QUAN (its place only: written at finish) and VDIR. */
 static int put_model(ptlfw_writer *w, char *err, size_t cap)
 {
     const ptlfw_model *m = &w->model;
-    uint8_t modl[16], *buf, *e;
+    uint8_t modl[16], *buf;
     size_t n, i;
     int rc;
     memset(modl, 0, sizeof modl);
@@ -304,16 +322,7 @@ static int put_model(ptlfw_writer *w, char *err, size_t cap)
         return -1;
     n = (size_t)8 * m->coef_count * w->desc.camera_count;
     w->quan_entry = w->next_chunk;
-    w->quan_offset = w->next_offset;
-    e = w->entries[w->next_chunk++];
-    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
-    put32(e, PTLF_CHUNK_QUAN);
-    put32(e + 4, PTLF_GLOBAL);
-    put64(e + 16, w->next_offset);
-    put64(e + 24, n);
-    put64(e + 32, n);
-    w->end = w->next_offset + n;
-    w->next_offset = align64(w->end);
+    w->quan_offset = reserve_global(w, PTLF_CHUNK_QUAN, n);
     if (!m->visibility)
         return 0;
     n = 8 + 8 * (size_t)m->dir_count + 6 * (size_t)m->dir_triangle_count;
@@ -346,19 +355,8 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     size_t n = (size_t)d->camera_count * PTLF_CAMERA_RECORD_SIZE, i;
     uint8_t *buf;
     int rc;
-    /* CAMS is entry 0; its place and size are fixed, its bytes (and CRC)
-     * are written by ptlfw_finish, when every record is final. */
-    {
-        uint8_t *e = w->entries[w->next_chunk++];
-        memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
-        put32(e, PTLF_CHUNK_CAMS);
-        put32(e + 4, PTLF_GLOBAL);
-        put64(e + 16, w->next_offset);
-        put64(e + 24, n);
-        put64(e + 32, n);
-        w->end = w->next_offset + n;
-        w->next_offset = align64(w->end);
-    }
+    /* CAMS is entry 0; its place and size are fixed, its bytes at finish */
+    reserve_global(w, PTLF_CHUNK_CAMS, n);
 
     n = 8 + 8 * (size_t)d->light_count;
     buf = calloc(1, n);
