@@ -77,10 +77,49 @@ static GLuint make_tex2d(GLenum ifmt, uint32_t w, uint32_t h)
     return t;
 }
 
+/* Texture t of one material layer into buf, RGBA floats, rows bottom
+ * first as GL has them (texture row y is material row h-1-y): 0 the
+ * coefficients a0-a3; 1 a4, a5 and rho*ks; 2 the chroma; 3 the §4.2
+ * normal and the per-texel exponent (0 without an exponent map). */
+static void pack_texture(float *buf, int t, uint32_t w, uint32_t h,
+                         const float *coef, const float *chroma,
+                         const float *spec, const float *ex)
+{
+    size_t px = (size_t)w * h;
+    uint32_t x, y;
+    int k;
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++) {
+            size_t src = (size_t)(h - 1 - y) * w + x, dst = 4 * ((size_t)y * w + x);
+            float v[4] = {0, 0, 0, 0};
+            switch (t) {
+            case 0:
+                for (k = 0; k < 4; k++)
+                    v[k] = coef[k * px + src];
+                break;
+            case 1:
+                v[0] = coef[4 * px + src];
+                v[1] = coef[5 * px + src];
+                v[2] = spec[3 * px + src];
+                break;
+            case 2:
+                for (k = 0; k < 3; k++)
+                    v[k] = chroma[k * px + src];
+                break;
+            default:
+                for (k = 0; k < 3; k++)
+                    v[k] = spec[k * px + src];
+                if (ex)
+                    v[3] = ex[src];
+            }
+            memcpy(buf + dst, v, sizeof v);
+        }
+}
+
 static int upload_material(gl_ptm *r, const material *mat, char *err,
                            size_t cap)
 {
-    uint32_t w = mat->width, h = mat->height, x, y, levels = 1, s;
+    uint32_t w = mat->width, h = mat->height, levels = 1, s;
     size_t px = (size_t)w * h;
     float *buf = malloc(4 * px * sizeof *buf);
     float *spec = NULL;
@@ -112,31 +151,7 @@ static int upload_material(gl_ptm *r, const material *mat, char *err,
         levels++;
     glGenTextures(4, r->tex);
     for (t = 0; t < 4; t++) {
-        /* texture row y (GL, bottom first) is material row h-1-y */
-        for (y = 0; y < h; y++)
-            for (x = 0; x < w; x++) {
-                size_t src = (size_t)(h - 1 - y) * w + x, dst = 4 * ((size_t)y * w + x);
-                float v[4] = {0, 0, 0, 0};
-                switch (t) {
-                case 0:
-                    for (k = 0; k < 4; k++)
-                        v[k] = mat->coef[k * px + src];
-                    break;
-                case 1:
-                    v[0] = mat->coef[4 * px + src];
-                    v[1] = mat->coef[5 * px + src];
-                    v[2] = spec[3 * px + src];
-                    break;
-                case 2:
-                    for (k = 0; k < 3; k++)
-                        v[k] = mat->chroma[k * px + src];
-                    break;
-                default:
-                    for (k = 0; k < 3; k++)
-                        v[k] = spec[k * px + src];
-                }
-                memcpy(buf + dst, v, sizeof v);
-            }
+        pack_texture(buf, t, w, h, mat->coef, mat->chroma, spec, NULL);
         glBindTexture(GL_TEXTURE_2D, r->tex[t]);
         /* coefficients and colour in float, so that the renderer is exact
          * (the head-on tests agree to 85-99 dB), half floats (about 60 dB)
@@ -170,11 +185,11 @@ static int upload_material(gl_ptm *r, const material *mat, char *err,
  * per-texel exponent from the conversion (texture 3's w). */
 static int upload_layers(gl_ptm *r, const material *mat, char *err, size_t cap)
 {
-    uint32_t w = mat->width, h = mat->height, x, y, levels = 1, s, L;
-    size_t px = (size_t)w * h;
+    uint32_t w = mat->width, h = mat->height, levels = 1, s, L;
+    size_t px = (size_t)w * h, i;
     float *buf = malloc(4 * px * sizeof *buf);
     double mx = 0;
-    int t, k;
+    int t;
     if (!buf) {
         msg(err, cap, "out of memory (texture upload)");
         return -1;
@@ -193,32 +208,10 @@ static int upload_layers(gl_ptm *r, const material *mat, char *err, size_t cap)
             const float *chroma = mat->chroma + (size_t)L * 3 * px;
             const float *spec = mat->spec + (size_t)L * 4 * px;
             const float *ex = mat->exp_map + (size_t)L * px;
-            for (y = 0; y < h; y++)
-                for (x = 0; x < w; x++) {
-                    size_t src = (size_t)(h - 1 - y) * w + x, dst = 4 * ((size_t)y * w + x);
-                    float v[4] = {0, 0, 0, 0};
-                    switch (t) {
-                    case 0:
-                        for (k = 0; k < 4; k++)
-                            v[k] = coef[k * px + src];
-                        break;
-                    case 1:
-                        v[0] = coef[4 * px + src];
-                        v[1] = coef[5 * px + src];
-                        v[2] = spec[3 * px + src];
-                        mx = fmax(mx, v[2]);
-                        break;
-                    case 2:
-                        for (k = 0; k < 3; k++)
-                            v[k] = chroma[k * px + src];
-                        break;
-                    default:
-                        for (k = 0; k < 3; k++)
-                            v[k] = spec[k * px + src];
-                        v[3] = ex[src];
-                    }
-                    memcpy(buf + dst, v, sizeof v);
-                }
+            pack_texture(buf, t, w, h, coef, chroma, spec, ex);
+            if (t == 1)
+                for (i = 0; i < px; i++)
+                    mx = fmax(mx, spec[3 * px + i]);
             glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, (GLint)L, (GLsizei)w,
                             (GLsizei)h, 1, GL_RGBA, GL_FLOAT, buf);
         }
