@@ -64,13 +64,19 @@ enum {
     M_P16S,
     M_P16H,
     M_NOSH,
+    M_C16T,
+    M_C16B,
+    M_HALF,
+    M_QUART,
     M_COUNT
 };
 static const char *mname[M_COUNT] = {
     "paper (runtime, quantised)", "q9 sphere",           "q9 horizon",
     "q9 lit x true visibility",   "q9 lit x bits162",    "q9 lit x bits (dense set)", "q9 lit x horizon16",
     "q9 lit x poly9 soft",        "q9 lit x poly9 hard", "q9 lit x poly16 soft",
-    "q9 lit x poly16 hard",       "q9 noshadow (no cast shadows)"};
+    "q9 lit x poly16 hard",       "q9 noshadow (no cast shadows)",
+    "c16 lit x true visibility",  "c16 lit x bits (dense set)",
+    "q9 lit x dense bits, 2x2 px", "q9 lit x dense bits, 4x4 px"};
 
 typedef budget_acc acc;
 #define psnr budget_psnr
@@ -240,6 +246,34 @@ static void ico_weights(const icosphere *s, const double l[3], int v[3], double 
     w[1] = w[2] = 0;
 }
 
+/* The bit of direction e (world) shared by the s x s pixel block holding
+ * pixel p: the majority of the block's foreground pixels that have e
+ * above their own horizon (world normals nrm) and a defined visibility;
+ * 1 (lit) when there are none, as a pixel's own bits below its horizon.
+ * What a VISB plane at 1/s of the camera's resolution would hold. */
+static double block_bit(const float *ls, const float *ln, const float *dist,
+                        const float *nrm, size_t px, uint32_t w, uint32_t h,
+                        size_t p, uint32_t j, const double e[3], int s)
+{
+    uint32_t x0 = (uint32_t)(p % w) / (uint32_t)s * (uint32_t)s,
+             y0 = (uint32_t)(p / w) / (uint32_t)s * (uint32_t)s, x, y;
+    int lit = 0, tot = 0;
+    for (y = y0; y < y0 + (uint32_t)s && y < h; y++)
+        for (x = x0; x < x0 + (uint32_t)s && x < w; x++) {
+            size_t q = (size_t)y * w + x;
+            double vv, nd;
+            if (dist[q] <= 0)
+                continue;
+            nd = nrm[q] * e[0] + nrm[px + q] * e[1] + nrm[2 * px + q] * e[2];
+            vv = visib(ls[(size_t)j * px + q], ln[(size_t)j * px + q]);
+            if (vv < 0 || nd <= 0)
+                continue;
+            tot++;
+            lit += vv > 0.5;
+        }
+    return tot == 0 || 2 * lit >= tot ? 1 : 0;
+}
+
 static void die(const char *what)
 {
     fprintf(stderr, "model_budget: %s\n", what);
@@ -374,7 +408,7 @@ int main(int argc, char **argv)
             }
         }
         for (p = 0; p < px; p++) {
-            double n[3], cs[KMAX], ch[KMAX], cl[KMAX], cn[KMAX], c9[KMAX], c16[KMAX];
+            double n[3], cs[KMAX], ch[KMAX], cl[KMAX], cn[KMAX], c9[KMAX], c16[KMAX], c16l[KMAX];
             double thr[SECT], bitv[200];
             lsq q9, q16;
             double b[KMAX], nn;
@@ -398,6 +432,22 @@ int main(int argc, char **argv)
             q9_fit(&fit, ysamp, NULL, n, ch);
             q9_fit(&fit, ysamp, vsamp, n, cl);
             q9_fit(&fit, nsamp, NULL, n, cn);
+            {
+                /* SH bands 0-3 on the lit samples (as model_fit: above the
+                 * horizon, visibility > 1/2, divided by it) */
+                lsq q;
+                double bb[KMAX];
+                lsq_init(&q, 16);
+                for (l = 0; l < nl; l++) {
+                    if (dot3(n, lc[l]) <= 0 || vsamp[l] <= 0.5f)
+                        continue;
+                    sh_basis(lc[l], 16, bb);
+                    lsq_add(&q, bb, ysamp[l] / vsamp[l]);
+                }
+                memset(c16l, 0, sizeof c16l);
+                if (q.m > 0 && lsq_solve(&q, q.m >= 24 ? 1e-3 : 0.1, c16l) != 0)
+                    memset(c16l, 0, sizeof c16l);
+            }
             /* visibility from the dense directions above the horizon */
             lsq_init(&q9, 9);
             lsq_init(&q16, 16);
@@ -480,6 +530,19 @@ int main(int argc, char **argv)
                                    (vv < 0 || dot3(n, lc[j]) <= 0 ? 1 : (vv > 0.5 ? 1 : 0));
                         }
                         pred[M_BITSD] = q * sum;
+                        {
+                            double sh = 0, sq = 0;
+                            for (k = 0; k < 3; k++) {
+                                uint32_t j = nl + NTEST + (uint32_t)tdi[l - nl][k];
+                                const double *e = dense.v[tdi[l - nl][k]];
+                                sh += tdw[l - nl][k] * block_bit(ls, ln, dist, nrm, px, cfg.size, cfg.size, p, j, e, 2);
+                                sq += tdw[l - nl][k] * block_bit(ls, ln, dist, nrm, px, cfg.size, cfg.size, p, j, e, 4);
+                            }
+                            pred[M_HALF] = q * sh;
+                            pred[M_QUART] = q * sq;
+                        }
+                        pred[M_C16B] = (nl_ > 0 ? eval(c16l, 16, lc[l]) : 0) * sum;
+                        pred[M_C16T] = (nl_ > 0 ? eval(c16l, 16, lc[l]) : 0) * vt;
                     }
                     az_el(n, lc[l], &az, &e);
                     t = az / (2 * M_PI / SECT) - 0.5;

@@ -57,7 +57,7 @@ static void usage(FILE *f)
             "                      pixel's normal) or none\n"
             "  --visibility V      quad9: bits (default; cast shadows as one bit\n"
             "                      per direction) or none\n"
-            "  --vis-dirs N        quad9: 42, 162 (default) or 642 directions\n"
+            "  --vis-dirs N        quad9: 42, 162 (default), 642 or 2562 directions\n"
             "  --vis-below B       quad9: bits below the horizon: lit (default),\n"
             "                      shadow or test (the shadow test's own)\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 6)\n"

@@ -32,7 +32,7 @@ static void usage(FILE *f)
             "                      self-shadowing as horizon and visibility)\n"
             "  --horizon H         quad9: oct8 (default) or none\n"
             "  --visibility V      quad9: bits (default) or none\n"
-            "  --vis-dirs N        quad9: 42, 162 (default) or 642 directions\n"
+            "  --vis-dirs N        quad9: 42, 162 (default), 642 or 2562 directions\n"
             "  --vis-below B       quad9: bits below the horizon: lit (default),\n"
             "                      shadow or test\n"
             "  --zstd LEVEL        0 (raw planes) .. 22 (default 3)\n"

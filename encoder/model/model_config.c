@@ -53,6 +53,8 @@ int model_parse_option(model_config *c, const char *opt, const char *val,
             c->vis_dirs = 162;
         else if (!strcmp(val, "642"))
             c->vis_dirs = 642;
+        else if (!strcmp(val, "2562"))
+            c->vis_dirs = 2562;
         else
             goto bad;
     } else if (!strcmp(opt, "--vis-below")) {
@@ -75,7 +77,7 @@ bad:
         !strcmp(opt, "--model")        ? "paper or quad9"
         : !strcmp(opt, "--horizon")    ? "none or oct8"
         : !strcmp(opt, "--visibility") ? "none or bits"
-        : !strcmp(opt, "--vis-dirs")   ? "42, 162 or 642"
+        : !strcmp(opt, "--vis-dirs")   ? "42, 162, 642 or 2562"
                                        : "lit, shadow or test");
     return -1;
 }

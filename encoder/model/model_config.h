@@ -24,7 +24,7 @@ typedef struct model_config {
     model_kind kind;
     int horizon;         /* MODL horizon: 0 none, 1 OCT8 */
     int visibility;      /* MODL visibility: 0 none, 1 BITS */
-    uint32_t vis_dirs;   /* VDIR directions: 42, 162, 642 */
+    uint32_t vis_dirs;   /* VDIR directions: 42, 162, 642, 2562 */
     model_below below;   /* bits below the horizon (model_vdir.h) */
 } model_config;
 
@@ -35,7 +35,7 @@ void model_config_default(model_config *c);
 #define MODEL_BELOW_DEFAULT MODEL_BELOW_LIT
 
 /* The option parsers of `--model paper|quad9`, `--horizon none|oct8`,
- * `--visibility none|bits`, `--vis-dirs 42|162|642`: 0, or -1 with
+ * `--visibility none|bits`, `--vis-dirs 42|162|642|2562`: 0, or -1 with
  * "OPT 'VAL': must be ..." in err. */
 int model_parse_option(model_config *c, const char *opt, const char *val,
                        char *err, size_t cap);

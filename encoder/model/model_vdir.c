@@ -33,8 +33,8 @@ int model_vdir_init(model_vdir *v, uint32_t count, char *err, size_t cap)
     uint32_t i;
     int k;
     memset(v, 0, sizeof *v);
-    if (level < 1 || level > 3) {
-        msg(err, cap, "--vis-dirs %u: must be 42, 162 or 642", count);
+    if (level < 1 || level > 4) {
+        msg(err, cap, "--vis-dirs %u: must be 42, 162, 642 or 2562", count);
         return -1;
     }
     if (icosphere_build(level, &s) != 0) {

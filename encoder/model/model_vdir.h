@@ -33,7 +33,7 @@ typedef struct model_vdir {
     uint16_t (*tri)[3];
 } model_vdir;
 
-/* count 42, 162 or 642. 0, or -1 with a message naming --vis-dirs. */
+/* count 42, 162, 642 or 2562. 0, or -1 with a message naming --vis-dirs. */
 int model_vdir_init(model_vdir *v, uint32_t count, char *err, size_t cap);
 void model_vdir_free(model_vdir *v);
 
