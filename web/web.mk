@@ -10,11 +10,12 @@
 #                   runtime, module sizes, time to first image
 #
 # The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
-# and -DPTLF_MODEL=0 (web/ptlf_web.c relights and renders profiles 1 and 2;
-# a profile 3 file is refused on open with PTLF_E_UNSUPPORTED, R10a),
-# and linked with LTO: the module is one artifact, and calls between the
-# renderer's files (render.c, render_depth.c, render_rows.c) are real calls
-# in WebAssembly (novel views 5.1 -> 7.4 frames/s under node, one run).
+# and the profile 3 model compiled in (PTLF_MODEL's default, runtime/ptlf.h):
+# web/ptlf_web.c opens, relights and renders profiles 1, 2 and 3 (spec 1.1
+# §15, LIGHT_FIELD_MODEL) as the native tool does. And linked with LTO:
+# the module is one artifact, and calls between the renderer's files
+# (render.c, render_depth.c, render_rows.c) are real calls in WebAssembly
+# (novel views 5.1 -> 7.4 frames/s under node, one run).
 #
 # zstd frames are decompressed by zstddec (libzstd in WebAssembly) through
 # ptlf_set_zstd_hook. npm packages come from web/package-lock.json (npm ci).
@@ -22,7 +23,7 @@
 WEB_B := $(B)/web
 WASM_CC ?= $(CLANG)
 WASM_FLAGS := --target=wasm32 -ffreestanding -nostdlib -O3 -flto -mbulk-memory \
-    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -DPTLF_MODEL=0 -Iweb/include -Iruntime \
+    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -Iweb/include -Iruntime \
     -Wl,--no-entry -Wl,--strip-all -Wl,--gc-sections
 WEB_C := web/ptlf_web.c web/include/string.h
 WEB_STATIC := web/index.html web/viewer.js web/ptlf.js
