@@ -3,7 +3,8 @@
  * library functions the runtime needs (memcpy, memset), a bump allocator
  * over the module's memory, the zstd hook that calls JavaScript, and
  * flat-integer entry points for web/ptlf.js. The runtime itself is
- * the files of runtime/, unchanged, compiled with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1.
+ * the files of runtime/, unchanged, compiled with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
+ * and the profile 3 model (PTLF_MODEL=1, spec 1.1 §15) in.
  *
  * One file is open at a time (module state below); a page that wants two
  * instantiates the module twice. This file is not the runtime: it may keep
@@ -316,9 +317,11 @@ static void rgb_to_rgba(const uint8_t *rgb, uint8_t *rgba, size_t pixels)
 #define STRIP_ROWS 16u
 
 /* Relight camera for the camera-frame light (lx, ly, lz) (any scale,
- * |component| <= 2^24) in a mode (ptlf_mode; 0 = spec §9) into rgba
- * (width * height * 4 bytes). The mode parameters are those of
- * ptlf_mode_params; 0 takes the default. */
+ * |component| <= 2^24) in a mode (ptlf_mode; 0 = spec §9, or §15.5 for a
+ * profile 3 camera's LUMQ/HNRM/VISB planes) into rgba (width * height * 4
+ * bytes), as `ptlf relight` does. The mode parameters are those of
+ * ptlf_mode_params; 0 takes the default. The other modes are the
+ * paper's (PTLF_E_UNSUPPORTED for a profile 3 camera). */
 WEB_EXPORT(web_relight)
 int32_t web_relight(uint32_t camera, int32_t lx, int32_t ly, int32_t lz,
                     uint32_t mode, uint32_t gain_q8, uint32_t kd_q14,
@@ -347,8 +350,10 @@ int32_t web_relight(uint32_t camera, int32_t lx, int32_t ly, int32_t lz,
         mp.ks_q14 = ks_q14;
     if (exponent)
         mp.exponent = exponent;
-    s = ptlf_relight_prepare(&W.cam, W.info.flags & PTLF_FLAG_HAS_BACK,
-                             W.info.tau_q14, l, &rs);
+    /* any profile: §9 with the camera record, or §15.5 with the camera's
+     * QUAN records and VDIR (profile 3) */
+    __builtin_memset(&rs, 0, sizeof rs);
+    s = ptlf_relight_prepare_camera(&W.dec, camera, l, &rs);
     if (s != PTLF_OK)
         return (int32_t)s;
     strip = strip_buffer((size_t)w * STRIP_ROWS * 3);
@@ -393,11 +398,14 @@ WEB_EXPORT(web_render_init) int32_t web_render_init(void)
     lim.max_width = mw;
     lim.max_height = mh;
     lim.max_cameras = W.info.camera_count < 3 ? 3 : W.info.camera_count;
-    wsn = ptlf_render_workspace_size(&lim, RENDER_SLOTS, 0);
+    W.dec.lim = lim; /* as the tool does: the renderer reads these limits */
+    /* Sized by the open file, as `ptlf view`: a profile 3 camera with
+     * visibility needs 16 + D/8 bytes a pixel, more than the limits tell;
+     * 0 when the file's cameras do not fit this address space. */
+    wsn = ptlf_render_workspace_size_for(&W.dec, RENDER_SLOTS, 0);
     ws = wsn ? web_alloc((uint32_t)wsn) : 0;
     if (!ws)
         return PTLF_E_WORKSPACE;
-    W.dec.lim = lim; /* as the tool does: the renderer reads these limits */
     s = ptlf_render_init(&W.r, &W.dec, ws, wsn, RENDER_SLOTS, 0);
     W.r_ready = s == PTLF_OK;
     return (int32_t)s;
@@ -492,6 +500,24 @@ WEB_EXPORT(web_plane) int32_t web_plane(uint32_t camera, uint32_t type)
     return (int32_t)s;
 }
 
+/* The per-pixel model (spec 1.1 §15.1, §15.3); out: basis, coef_count,
+ * horizon, visibility, VDIR direction and triangle counts (all 0 for
+ * profiles 1 and 2). */
+WEB_EXPORT(web_model) int32_t web_model(void)
+{
+    ptlf_model_info m;
+    ptlf_status s = W.status != PTLF_OK ? W.status : ptlf_get_model(&W.dec, &m);
+    if (s != PTLF_OK)
+        __builtin_memset(&m, 0, sizeof m);
+    W.out[0] = m.basis;
+    W.out[1] = m.coef_count;
+    W.out[2] = m.horizon;
+    W.out[3] = m.visibility;
+    W.out[4] = m.direction_count;
+    W.out[5] = m.vdir_triangle_count;
+    return (int32_t)s;
+}
+
 /* out: width, height, projection, extent_q16. */
 WEB_EXPORT(web_camera) int32_t web_camera(uint32_t camera)
 {
@@ -536,9 +562,9 @@ int32_t web_relight_crc(uint32_t camera, int32_t lx, int32_t ly, int32_t lz)
     l[0] = lx;
     l[1] = ly;
     l[2] = lz;
+    __builtin_memset(&rs, 0, sizeof rs);
     if (s == PTLF_OK)
-        s = ptlf_relight_prepare(&W.cam, W.info.flags & PTLF_FLAG_HAS_BACK,
-                                 W.info.tau_q14, l, &rs);
+        s = ptlf_relight_prepare_camera(&W.dec, camera, l, &rs);
     n = (size_t)W.cam.width * W.cam.height * 3;
     rgb = s == PTLF_OK ? web_alloc((uint32_t)n) : 0;
     if (s == PTLF_OK && !rgb)
