@@ -21,6 +21,7 @@ export function simdSupported() {
 export const PTLF_OK = 0;
 export const PROFILE_LIGHT_FIELD = 1;
 export const PROFILE_PTM_2D = 2;
+export const PROFILE_LIGHT_FIELD_MODEL = 3; // spec 1.1 §15: the QUAD9 per-pixel model
 export const FLAG_HAS_BACK = 1;
 export const FLAG_HAS_DEPTH = 2;
 export const MODES = { default: 0, 'diffuse-gain': 1, specular: 2, normals: 3 };
@@ -107,6 +108,14 @@ export class Ptlf {
     const s = this.x.web_camera(i);
     const [width, height, projection, extentQ16] = this.out(4);
     return { status: s, width, height, projection, extentQ16 };
+  }
+
+  // The per-pixel model of a profile 3 file (MODL, VDIR's counts; all 0
+  // for profiles 1 and 2).
+  model() {
+    const s = this.x.web_model();
+    const [basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount] = this.out(6);
+    return { status: s, basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount };
   }
 
   // Relight camera (0 for a 2D PTM) for a camera-frame light given as the

@@ -36,15 +36,11 @@ function runVector(p, dir, name, reader) {
   const e = expectations(path.join(VEC, dir, name.replace(/\.ptlf$/, '.expect')));
   const bad = [];
   const sname = (s) => p.statusName(s);
-  let s = reader ? p.openReader(bytes) : p.open(bytes);
-  // Profile 3 (spec 1.1 §15): the module is built without it
-  // (-DPTLF_MODEL=0, web/web.mk), so it must give what a decoder without
-  // the feature gives (R10a).
-  const noP3 = field(e, 'status_without_profile3');
-  if (noP3) {
-    const got = s === 0 ? 'accepted' : sname(s);
-    return got === noP3 ? [] : [`open without profile 3: ${got}, expected ${noP3}`];
-  }
+  const open = () => (reader ? p.openReader(bytes) : p.open(bytes));
+  // Profile 3 (spec 1.1 §15) is compiled in (web/web.mk), so a profile 3
+  // vector must give its own result, as the native runner's; its
+  // status_without_profile3 line is for builds without the feature.
+  let s = open();
   if (dir === 'invalid') {
     let stage = 'open';
     if (s === 0) { stage = 'decode'; s = p.x.web_decode_all(); }
@@ -52,6 +48,14 @@ function runVector(p, dir, name, reader) {
     const want = `${field(e, 'status')} at ${field(e, 'stage')}`;
     const got = s === 0 ? 'accepted' : `${sname(s)} at ${stage}`;
     if (got !== want) bad.push(`${got}, expected ${want}`);
+    if (field(e, 'stage') !== 'open') {
+      // as the native runner: verify, then decode, on a fresh open
+      s = open();
+      if (s === 0) s = p.x.web_verify();
+      if (s === 0) s = p.x.web_decode_all();
+      const wantV = field(e, 'verify_status') || field(e, 'status');
+      if (sname(s) !== wantV) bad.push(`verify of a fresh open: ${sname(s)}, expected ${wantV}`);
+    }
     return bad;
   }
   if (s !== 0) return [`open: ${sname(s)}`];
@@ -64,7 +68,13 @@ function runVector(p, dir, name, reader) {
   const keyPtr = p.alloc(256);
   for (const t of e) {
     if (keys[t[0]] && inf[keys[t[0]]] !== Number(t[1])) bad.push(`${t[0]} ${inf[keys[t[0]]]}`);
-    else if (t[0] === 'version' && (inf.versionMajor !== +t[1] || inf.versionMinor !== +t[2]))
+    else if (t[0] === 'model' || t[0] === 'vdir') {
+      const m = p.model();
+      const got = t[0] === 'model' ? [m.basis, m.coefCount, m.horizon, m.visibility]
+        : [m.directionCount, m.vdirTriangleCount];
+      if (m.status || got.join(' ') !== t.slice(1).map(Number).join(' '))
+        bad.push(`${t[0]} ${sname(m.status)} ${got.join(' ')}`);
+    } else if (t[0] === 'version' && (inf.versionMajor !== +t[1] || inf.versionMinor !== +t[2]))
       bad.push('version');
     else if (t[0] === 'camera') {
       const c = p.camera(+t[1]);
@@ -97,10 +107,12 @@ for (const simd of [false, true]) {
     const p = await loadPtlf({ simd, zstd: decompress, base: pathToFileURL(WEB + '/') });
     assert.equal(p.simd, simd);
     const fails = [];
-    let n = 0, checks = 0;
+    let n = 0, checks = 0, p3 = 0;
     for (const dir of ['valid', 'invalid']) {
       for (const name of fs.readdirSync(path.join(VEC, dir)).filter((f) => f.endsWith('.ptlf')).sort()) {
         n++;
+        if (/^status_without_profile3 /m.test(fs.readFileSync(path.join(VEC, dir, name.replace(/\.ptlf$/, '.expect')), 'utf8')) ||
+            /_p3_/.test(name)) p3++;
         for (const reader of [false, true]) {
           checks++;
           for (const b of runVector(p, dir, name, reader))
@@ -108,7 +120,8 @@ for (const simd of [false, true]) {
         }
       }
     }
-    console.log(`# ${simd ? 'simd' : 'scalar'}: ${n} vectors, ${checks} runs, ${fails.length} mismatches`);
+    console.log(`# ${simd ? 'simd' : 'scalar'}: ${n} vectors (${p3} of profile 3), ${checks} runs, ` +
+      `${fails.length} mismatches`);
     assert.deepEqual(fails, []);
   });
 }
