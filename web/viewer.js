@@ -1,7 +1,8 @@
 // viewer.js - the ptlf page: open a file (picker, drag and drop, ?src=URL),
-// relight a 2D PTM by dragging the light, orbit a light field. All pixels
+// relight a 2D PTM by dragging the light, orbit a light field (profile 1,
+// or profile 3's QUAD9 model), or relight one of its cameras. All pixels
 // come from the runtime in ptlf.wasm; this file handles input and timing.
-import { loadPtlf, lightQ24, PROFILE_PTM_2D } from './ptlf.js';
+import { loadPtlf, lightQ24, PROFILE_PTM_2D, PROFILE_LIGHT_FIELD_MODEL } from './ptlf.js';
 import { ZSTDDecoder } from './zstddec.mjs';
 
 const $ = (id) => document.getElementById(id);
@@ -15,12 +16,26 @@ const DEFAULT_VIEW = { eye: [0, 0.6, 3.1], target: [0, 0, 0], up: [0, 1, 0],
 
 const st = {
   ptlf: null, open: false, profile: 0, info: null,
-  light2d: [0, 0, 1], mode: 0, camera: 0,
+  light2d: [0, 0, 1], mode: 0,
+  camera: -1, // a light field's camera relit by light2d; -1: novel views
+  model: null,
   view: structuredClone(DEFAULT_VIEW),
   moving: false, stillTimer: 0, pending: false,
   frames: [], lastMs: 0, decodeMs: 0, openMs: 0, firstImageMs: 0, t0: 0,
   image: null, lowImage: null,
 };
+
+// A camera image relit by light2d (a 2D PTM, or a light field's camera),
+// not a novel view.
+const cameraImage = () => st.profile === PROFILE_PTM_2D || st.camera >= 0;
+
+function kind() {
+  if (st.profile === PROFILE_PTM_2D) return '2D PTM';
+  if (st.profile !== PROFILE_LIGHT_FIELD_MODEL) return 'light field';
+  const m = st.model;
+  return `light field, QUAD9 model${m.horizon ? ', horizon' : ''}` +
+    `${m.visibility ? `, visibility on ${m.directionCount} directions` : ''}`;
+}
 
 function setStatus(text, error = false) {
   $('status').textContent = text;
@@ -39,7 +54,7 @@ function stats() {
   const lines = [];
   if (i) {
     lines.push(i.profile === PROFILE_PTM_2D ? `2D PTM ${i.width}x${i.height}`
-      : `light field: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
+      : `${kind()}: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
     lines.push(`file ${(i.fileSize / 1048576).toFixed(2)} MiB, open ${st.openMs.toFixed(1)} ms`);
   }
   if (i) lines.push(`${i.profile === PROFILE_PTM_2D ? 'decode planes' : 'renderer set-up'} ${st.decodeMs.toFixed(1)} ms, ` +
@@ -62,10 +77,16 @@ function draw() {
   if (!st.open) return 0;
   const t = performance.now();
   let s;
-  if (st.profile === PROFILE_PTM_2D) {
-    const img = image(st.info.width, st.info.height, false);
-    s = st.ptlf.relight(st.camera, lightQ24(st.light2d), img.data, st.mode);
-    if (s === 0) ctx.putImageData(img, 0, 0);
+  if (cameraImage()) {
+    const k = Math.max(st.camera, 0);
+    const c = st.ptlf.camera(k);
+    s = c.status;
+    if (s === 0) {
+      if (canvas.width !== c.width || canvas.height !== c.height) { canvas.width = c.width; canvas.height = c.height; }
+      const img = image(c.width, c.height, false);
+      s = st.ptlf.relight(k, lightQ24(st.light2d), img.data, st.mode);
+      if (s === 0) ctx.putImageData(img, 0, 0);
+    }
   } else {
     const v = st.view;
     const lowRes = st.moving;
@@ -120,7 +141,12 @@ async function openBytes(bytes, name) {
   if (s !== 0) { st.info = null; showStatusError(`${name}`, s); stats(); return s; }
   st.info = p.info();
   st.profile = st.info.profile;
-  $('mode-box').classList.toggle('hidden', st.profile !== PROFILE_PTM_2D);
+  st.model = p.model();
+  st.camera = -1;
+  $('camera').value = '-1';
+  $('camera').max = String(st.info.cameraCount - 1);
+  $('camera-box').classList.toggle('hidden', st.profile === PROFILE_PTM_2D);
+  showControls();
   const td = performance.now();
   if (st.profile === PROFILE_PTM_2D) {
     canvas.width = st.info.width; canvas.height = st.info.height;
@@ -132,8 +158,22 @@ async function openBytes(bytes, name) {
   st.decodeMs = performance.now() - td;
   if (s !== 0) { showStatusError(`${name}`, s); stats(); return s; }
   st.open = true;
-  setStatus(`${name}: ${st.profile === PROFILE_PTM_2D ? '2D PTM' : 'light field'}, version ${st.info.versionMajor}.${st.info.versionMinor}`);
+  setStatus(`${name}: ${kind()}, version ${st.info.versionMajor}.${st.info.versionMinor}`);
   return draw();
+}
+
+function showControls() {
+  $('mode-box').classList.toggle('hidden', !cameraImage());
+}
+
+// A light field's camera k relit (-1: back to novel views).
+function setCamera(k) {
+  if (!st.open || st.profile === PROFILE_PTM_2D) return;
+  st.camera = Math.max(-1, Math.min(st.info.cameraCount - 1, Math.trunc(Number(k)) || 0));
+  $('camera').value = String(st.camera);
+  if (st.camera < 0) { canvas.width = st.view.width; canvas.height = st.view.height; }
+  showControls();
+  request();
 }
 
 async function openUrl(url) {
@@ -197,30 +237,30 @@ canvas.addEventListener('pointerdown', (ev) => {
   if (!st.open) return;
   canvas.setPointerCapture(ev.pointerId);
   drag = { x: ev.clientX, y: ev.clientY };
-  if (st.profile === PROFILE_PTM_2D) { diskLight(ev); moved(); }
+  if (cameraImage()) { diskLight(ev); moved(); }
 });
 canvas.addEventListener('pointermove', (ev) => {
   if (!drag) return;
-  if (st.profile === PROFILE_PTM_2D) { diskLight(ev); moved(); return; }
+  if (cameraImage()) { diskLight(ev); moved(); return; }
   const dx = (ev.clientX - drag.x) * 0.01, dy = (ev.clientY - drag.y) * 0.01;
   drag = { x: ev.clientX, y: ev.clientY };
   if (ev.shiftKey) moveLight(dx, dy); else orbitEye(dx, dy);
 });
 canvas.addEventListener('pointerup', () => { drag = null; });
 canvas.addEventListener('wheel', (ev) => {
-  if (!st.open || st.profile === PROFILE_PTM_2D) return;
+  if (!st.open || cameraImage()) return;
   ev.preventDefault();
   zoom(ev.deltaY > 0 ? 1.08 : 1 / 1.08);
 }, { passive: false });
 
 window.addEventListener('keydown', (ev) => safe(() => {
-  if (!st.open || ev.target.tagName === 'SELECT') return;
+  if (!st.open || ev.target.tagName === 'SELECT' || ev.target.tagName === 'INPUT') return;
   const k = ev.key, step = 0.08;
   const arrows = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
   if (arrows[k]) {
     ev.preventDefault();
     const [dx, dy] = arrows[k];
-    if (st.profile === PROFILE_PTM_2D) {
+    if (cameraImage()) {
       let [x, y] = st.light2d;
       x += dx; y -= dy;
       const d = Math.hypot(x, y);
@@ -230,14 +270,17 @@ window.addEventListener('keydown', (ev) => safe(() => {
     } else if (ev.shiftKey) moveLight(dx, dy); else orbitEye(dx, dy);
   } else if (k === '+' || k === '=') zoom(1 / 1.08);
   else if (k === '-' || k === '_') zoom(1.08);
-  else if (k === 'm' && st.profile === PROFILE_PTM_2D) {
+  else if (k === 'm' && cameraImage()) {
     st.mode = (st.mode + 1) % 4; $('mode').value = String(st.mode); request();
+  } else if (k === 'c' && st.profile !== PROFILE_PTM_2D) {
+    setCamera(st.camera + 1 < st.info.cameraCount ? st.camera + 1 : -1);
   } else if (k === 'r') {
     st.view = structuredClone(DEFAULT_VIEW); st.light2d = [0, 0, 1]; request();
   }
 }));
 
 $('mode').addEventListener('change', () => { st.mode = Number($('mode').value); request(); });
+$('camera').addEventListener('change', () => safe(() => setCamera($('camera').value)));
 $('file').addEventListener('change', (ev) => {
   const f = ev.target.files[0];
   if (f) openFile(f).catch((e) => setStatus(`error: ${e.message}`, true));
@@ -274,12 +317,17 @@ async function init() {
     simd: st.ptlf.simd,
     ptlf: st.ptlf,
     openUrl: (u) => openUrl(u),
-    // set { eye, light, fov, width, height, light2d, mode } and draw at full resolution
+    // set { eye, light, fov, width, height, light2d, mode, camera } and
+    // draw at full resolution (camera: a light field's camera relit by
+    // light2d, -1 novel views; kept until changed or a file is opened)
     show(o) {
       Object.assign(st.view, Object.fromEntries(Object.entries(o).filter(([k]) => k in DEFAULT_VIEW)));
       if (o.light2d) st.light2d = o.light2d;
-      if (o.mode !== undefined) st.mode = o.mode;
-      if (st.profile !== PROFILE_PTM_2D && st.open) { canvas.width = st.view.width; canvas.height = st.view.height; }
+      if (o.mode !== undefined) { st.mode = o.mode; $('mode').value = String(o.mode); }
+      if (o.camera !== undefined && st.profile !== PROFILE_PTM_2D) {
+        st.camera = o.camera; $('camera').value = String(o.camera); showControls();
+      }
+      if (!cameraImage() && st.open) { canvas.width = st.view.width; canvas.height = st.view.height; }
       st.moving = false;
       return draw();
     },
@@ -287,7 +335,7 @@ async function init() {
     bench(n, moveLight2d) {
       const t = performance.now();
       for (let i = 0; i < n; i++) {
-        if (st.profile === PROFILE_PTM_2D) { const a = i * 0.1; st.light2d = lightAt(a, moveLight2d); }
+        if (cameraImage()) { const a = i * 0.1; st.light2d = lightAt(a, moveLight2d); }
         else st.view.eye = rotateAbout(st.view.eye, [0, 1, 0], 0.01);
         if (draw() !== 0) return -1;
       }

@@ -1,8 +1,10 @@
-// The page in headless chromium: a light field (synth, zstd chunks through
-// the hook), a small 2D PTM made from it, and the coin of ../shared when
-// present render to exactly the bytes of `ptlf view` / `ptlf relight`, with
-// the SIMD and the scalar build; bad files show their status and no
-// uncaught error reaches the console.
+// The page in headless chromium: a light field of the paper's model
+// (profile 1) and one of the QUAD9 model (profile 3, spec 1.1 §15: horizon
+// and visibility bits; synth, zstd chunks through the hook), a small 2D PTM
+// made from the first, and the coin of ../shared when present render to
+// exactly the bytes of `ptlf view` / `ptlf relight` (novel views, and
+// cameras of the light fields relit), with the SIMD and the scalar build;
+// bad files show their status and no uncaught error reaches the console.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -35,6 +37,24 @@ const LIGHTS_2D = [
   { light2d: [0.3, 0.3, 0.7], mode: 'diffuse-gain' },
 ];
 const MODE = { default: 0, 'diffuse-gain': 1, specular: 2, normals: 3 };
+// The light fields: profile 1 (--model paper, named: the encoder's default
+// is to become quad9) and profile 3, with visibility on 162 directions and
+// on 2562 (spec 1.1's maximum D: a renderer slot of 16 + 2562/8 bytes a
+// pixel, which the runtime's limits alone do not tell).
+const LFS = [
+  { file: 'lf.ptlf', name: 'paper', profile: 1, cameras: 42, args: ['--model', 'paper', '--size', '64'] },
+  { file: 'lf-q9.ptlf', name: 'quad9', profile: 3, cameras: 42, args: ['--model', 'quad9', '--size', '64'] },
+  { file: 'lf-q9-2562.ptlf', name: 'quad9 D=2562', profile: 3, cameras: 12,
+    args: ['--model', 'quad9', '--vis-dirs', '2562', '--size', '32'] },
+];
+// Cameras of a light field relit (camera-frame lights, as `ptlf relight`
+// without --world); profile 3 relights in the default mode only.
+const LF_CAMERAS = [
+  { camera: 0, light2d: [0.5, 0.3, 0.8], mode: 'default' },
+  { camera: 17, light2d: [-0.6, 0.1, 0.4], mode: 'default' },
+  { camera: 41, light2d: [0.2, -0.7, -0.3], mode: 'default' },
+  { camera: 5, light2d: [0.3, 0.3, 0.7], mode: 'specular', paperOnly: true },
+];
 
 function png(file) {
   const p = PNG.sync.read(fs.readFileSync(file));
@@ -45,9 +65,11 @@ function png(file) {
 
 before(async () => {
   fs.mkdirSync(DATA, { recursive: true });
-  const lf = path.join(DATA, 'lf.ptlf');
-  if (!fs.existsSync(lf)) ptlf('synth', '--cameras', '42', '--lights', '42', '--size', '64', '-q', '-o', lf);
-  ptlf('export', lf, '--camera', '0', '-o', path.join(DATA, 'cam0.ptm'));
+  for (const l of LFS) {
+    const f = path.join(DATA, l.file);
+    if (!fs.existsSync(f)) ptlf('synth', ...l.args, '--cameras', String(l.cameras), '--lights', '42', '-q', '-o', f);
+  }
+  ptlf('export', path.join(DATA, 'lf.ptlf'), '--camera', '0', '-o', path.join(DATA, 'cam0.ptm'));
   ptlf('import', path.join(DATA, 'cam0.ptm'), '-o', path.join(DATA, 'ptm2d.ptlf'));
   for (const c of coins) ptlf('import', path.join(SHARED, 'data/ptm', c), '-o', path.join(DATA, c.replace(/\.ptm$/, '.ptlf')));
   // bad files
@@ -57,6 +79,8 @@ before(async () => {
   flip[flip.length - 200] ^= 0x10;
   fs.writeFileSync(path.join(DATA, 'bad-bitflip.ptlf'), flip);
   fs.writeFileSync(path.join(DATA, 'bad-notptlf.ptlf'), '<html>not a ptlf file</html>\n');
+  const q9 = fs.readFileSync(path.join(DATA, 'lf-q9.ptlf'));
+  fs.writeFileSync(path.join(DATA, 'bad-q9-truncated.ptlf'), q9.subarray(0, q9.length - 1000));
   srv = await serve(WEB);
   browser = await puppeteer.launch({ executablePath: CHROMIUM, headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
@@ -89,19 +113,48 @@ function same(got, want, what) {
 
 for (const simd of [true, false]) {
   const build = simd ? 'SIMD' : 'scalar';
-  test(`page, ${build} build: light field views equal ptlf view byte for byte`, async () => {
-    const { page, errors } = await openPage(simd);
-    assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/lf.ptlf')), 0);
-    for (const [k, v] of LF_VIEWS.entries()) {
-      const out = path.join(DATA, `view${k}.png`);
-      ptlf('view', path.join(DATA, 'lf.ptlf'), '--eye', v.eye.join(','), '--light', v.light.join(','),
-        '--fov', String(v.fov), '--size', `${v.width}x${v.height}`, '-o', out);
-      assert.equal(await page.evaluate((o) => window.ptlfViewer.show(o), v), 0);
-      same(await page.evaluate(() => window.ptlfViewer.pixels()), png(out), `view ${k}`);
-    }
-    assert.deepEqual(errors, []);
-    await page.close();
-  });
+  for (const l of LFS) {
+    test(`page, ${build} build: ${l.name} light field (profile ${l.profile}): views equal ptlf view, ` +
+      'cameras equal ptlf relight, byte for byte', async () => {
+      const { page, errors } = await openPage(simd);
+      const file = path.join(DATA, l.file);
+      assert.equal(await page.evaluate((u) => window.ptlfViewer.openUrl(u), `test-data/${l.file}`), 0);
+      assert.equal(await page.evaluate(() => window.ptlfViewer.ptlf.info().profile), l.profile);
+      for (const [k, v] of LF_VIEWS.entries()) {
+        const out = path.join(DATA, `view-${l.file}-${k}.png`);
+        ptlf('view', file, '--eye', v.eye.join(','), '--light', v.light.join(','),
+          '--fov', String(v.fov), '--size', `${v.width}x${v.height}`, '-o', out);
+        assert.equal(await page.evaluate((o) => window.ptlfViewer.show(o), { ...v, camera: -1 }), 0);
+        same(await page.evaluate(() => window.ptlfViewer.pixels()), png(out), `${l.name} view ${k}`);
+      }
+      for (const c of LF_CAMERAS) {
+        const cam = c.camera % l.cameras;
+        const out = path.join(DATA, `relight-${l.file}-${cam}-${c.mode}.png`);
+        const args = ['relight', file, '--camera', String(cam), '--light', c.light2d.join(','),
+          '--mode', c.mode, '-o', out];
+        const o = { camera: cam, light2d: c.light2d, mode: MODE[c.mode] };
+        if (c.paperOnly && l.profile === 3) {
+          // QUAD9 has no closed-form maximum: the tool and the page refuse alike
+          fs.rmSync(out, { force: true });
+          assert.throws(() => execFileSync(PTLF, args, { stdio: 'ignore' }), `${l.name}: ptlf relight --mode ${c.mode}`);
+          assert.notEqual(await page.evaluate((x) => window.ptlfViewer.show(x), o), 0);
+          const st = await page.evaluate(() => window.ptlfViewer.status());
+          assert.ok(st.error && st.text.includes('PTLF_E_UNSUPPORTED'), `${l.name} ${c.mode}: "${st.text}"`);
+          continue;
+        }
+        ptlf(...args);
+        assert.equal(await page.evaluate((x) => window.ptlfViewer.show(x), o), 0, `${l.name} camera ${cam}`);
+        same(await page.evaluate(() => window.ptlfViewer.pixels()), png(out), `${l.name} camera ${cam} ${c.mode}`);
+      }
+      // back to novel views after the cameras: the first view again
+      const v0 = LF_VIEWS[0];
+      assert.equal(await page.evaluate((o) => window.ptlfViewer.show(o), { ...v0, camera: -1, mode: 0 }), 0);
+      same(await page.evaluate(() => window.ptlfViewer.pixels()), png(path.join(DATA, `view-${l.file}-0.png`)),
+        `${l.name} view 0 again`);
+      assert.deepEqual(errors, []);
+      await page.close();
+    });
+  }
 
   test(`page, ${build} build: 2D PTMs equal ptlf relight byte for byte, every mode`, async (t) => {
     const { page, errors } = await openPage(simd);
@@ -124,7 +177,7 @@ for (const simd of [true, false]) {
 test('page: bad files show the runtime status, no uncaught error', async () => {
   const { page, errors } = await openPage(true);
   const cases = { 'bad-truncated.ptlf': 'PTLF_E_TRUNCATED', 'bad-bitflip.ptlf': 'PTLF_E_CHUNK_CRC',
-    'bad-notptlf.ptlf': 'PTLF_E_', 'missing.ptlf': 'HTTP 404' };
+    'bad-notptlf.ptlf': 'PTLF_E_', 'missing.ptlf': 'HTTP 404', 'bad-q9-truncated.ptlf': 'PTLF_E_TRUNCATED' };
   for (const [f, want] of Object.entries(cases)) {
     await page.evaluate((u) => window.ptlfViewer.openUrl(u), `test-data/${f}`);
     const s = await page.evaluate(() => window.ptlfViewer.status());
@@ -133,6 +186,7 @@ test('page: bad files show the runtime status, no uncaught error', async () => {
   }
   // a bad file after a good one, and a good one after the bad ones
   assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/ptm2d.ptlf')), 0);
+  assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/lf-q9.ptlf')), 0);
   // the 404 of missing.ptlf is the browser's own resource log line, not an error of the page
   assert.deepEqual(errors.filter((e) => !/Failed to load resource.*404/.test(e)), []);
   await page.close();
