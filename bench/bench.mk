@@ -90,7 +90,7 @@ $(B)/bench/speed-q9-%.ptlf: $(B)/ptlf
 	$(B)/ptlf synth -q --model quad9 --cameras $* --lights 42 --size 128 --zstd 0 -o $@
 $(B)/bench/speed-%.ptlf: $(B)/ptlf
 	@mkdir -p $(dir $@)
-	$(B)/ptlf synth -q --cameras $* --lights 42 --size 128 --zstd 0 -o $@
+	$(B)/ptlf synth -q --model paper --cameras $* --lights 42 --size 128 --zstd 0 -o $@
 bench-view-speed: $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic \
                   $(foreach n,$(VIEW_SPEED_CAMS),$(B)/bench/speed-$(n).ptlf $(B)/bench/speed-q9-$(n).ptlf)
 	@echo "== novel view speed, 512x512 (runtime -O3 -march=native; callgrind: generic x86-64)"

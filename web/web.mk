@@ -7,7 +7,8 @@
 #                   through both .wasm builds, and the page in headless
 #                   chromium against `ptlf view` / `ptlf relight`, byte for byte
 #   make bench-web  frames/s in headless chromium against the native
-#                   runtime, module sizes, time to first image
+#                   runtime (novel views of the paper's model and of
+#                   quad9, in one run), module sizes, time to first image
 #
 # The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
 # and the profile 3 model compiled in (PTLF_MODEL's default, runtime/ptlf.h):
@@ -58,5 +59,6 @@ test-web: web $(B)/ptlf
 	cd web && PTLF=../$(B)/ptlf PTLF_WEB=../$(WEB_B) PTLF_SHARED=$${PTLF_SHARED:-../../shared} \
 	    node --test --test-concurrency=1 test/
 
-bench-web: web $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic $(B)/bench/speed-42.ptlf
+bench-web: web $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic \
+           $(B)/bench/speed-42.ptlf $(B)/bench/speed-q9-42.ptlf
 	cd web && PTLF=../$(B)/ptlf PTLF_WEB=../$(WEB_B) B=../$(B) node bench/bench_web.mjs

@@ -1,7 +1,9 @@
 // bench_web.mjs - `make bench-web`: the runtime in headless chromium
 // against the native runtime on this machine, in one run (the machine is
 // shared and noisy): 2D relight 512x512 and novel views 512x512 of the
-// 42-camera benchmark light field (bench/bench_views.h's views), both
+// 42-camera benchmark light fields (bench/bench_views.h's views) of the
+// paper's model (speed-42, profile 1) and of quad9 (speed-q9-42, profile
+// 3: horizon, visibility bits on 162 directions), both
 // WebAssembly builds; the module sizes, raw and gzipped; the time to the
 // first image of the demo light field (build/demo/scene.ptlf) from a local
 // server. Figures, not tests: nothing here fails on a slow machine.
@@ -38,16 +40,22 @@ function ptm512() {
   return out;
 }
 
-const lf = path.join(B, 'bench/speed-42.ptlf');
-fs.copyFileSync(lf, path.join(DATA, 'speed-42.ptlf'));
+const LFS = [{ name: 'paper', file: 'speed-42.ptlf' }, { name: 'quad9', file: 'speed-q9-42.ptlf' }];
+for (const l of LFS) fs.copyFileSync(path.join(B, 'bench', l.file), path.join(DATA, l.file));
 ptm512();
+const viewFps = (out) => Number(/([\d.]+) fps 1 thread/.exec(out)[1]);
 
 console.log('== native (bench/relight_bench.c, bench/view_speed.c; runtime -O3 -march=native)');
 const nr = run(path.join(B, 'bench/relight_bench_native'));
 const nativeRelight = Number(/(\d+) frames\/s/.exec(nr)[1]);
-const nv = run(path.join(B, 'bench/view_speed'), lf, '--size', '512', '--views', String(VIEWS), '--passes', String(PASSES));
-const nativeView = Number(/([\d.]+) fps 1 thread/.exec(nv)[1]);
-process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n' + nv);
+process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n');
+const nativeView = {};
+for (const l of LFS) {
+  const nv = run(path.join(B, 'bench/view_speed'), path.join(B, 'bench', l.file), '--size', '512',
+    '--views', String(VIEWS), '--passes', String(PASSES));
+  nativeView[l.name] = viewFps(nv);
+  process.stdout.write(`-- ${l.file}\n${nv}`);
+}
 // The library as `make` builds it (-O3, generic x86-64: SSE2), the build a
 // page's WebAssembly is most fairly set against; -march=native above uses
 // this machine's widest vectors (AVX-512 where present), which wasm's
@@ -55,9 +63,14 @@ process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n' 
 console.log('== native, generic x86-64 (runtime -O3, no -march)');
 const gr = run(path.join(B, 'bench/relight_bench_generic'));
 const genericRelight = Number(/(\d+) frames\/s/.exec(gr)[1]);
-const gv = run(path.join(B, 'bench/view_speed_generic'), lf, '--size', '512', '--views', String(VIEWS), '--passes', String(PASSES));
-const genericView = Number(/([\d.]+) fps 1 thread/.exec(gv)[1]);
-process.stdout.write(gr.split('\n').find((l) => l.startsWith('relight')) + '\n' + gv);
+process.stdout.write(gr.split('\n').find((l) => l.startsWith('relight')) + '\n');
+const genericView = {};
+for (const l of LFS) {
+  const gv = run(path.join(B, 'bench/view_speed_generic'), path.join(B, 'bench', l.file), '--size', '512',
+    '--views', String(VIEWS), '--passes', String(PASSES));
+  genericView[l.name] = viewFps(gv);
+  process.stdout.write(`-- ${l.file}\n${gv}`);
+}
 
 const srv = await serve(B); // build/: the page at web/, the demo at demo/
 const browser = await puppeteer.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -67,7 +80,7 @@ for (const simd of [true, false]) {
   const page = await browser.newPage();
   await page.goto(`${srv.url}web/index.html?simd=${simd ? 1 : 0}`);
   await page.waitForFunction(() => window.ptlfViewer !== undefined);
-  const r = await page.evaluate(async (views, passes) => {
+  const r = await page.evaluate(async (views, passes, lfs) => {
     const V = window.ptlfViewer, p = V.ptlf;
     const out = {};
     // 2D relight: the runtime's relight of the 512x512 camera into the
@@ -85,7 +98,6 @@ for (const simd of [true, false]) {
     // the page's own frames (relight + canvas), for reference
     out.relightPage = V.bench(60);
     // novel views: bench_views.h's eyes and lights, 30 degrees, 512x512
-    if (await V.openUrl('bench-data/speed-42.ptlf') !== 0) return { error: V.status().text };
     const rgba = new Uint8ClampedArray(512 * 512 * 4);
     const view = (v) => {
       const az = 0.7 + 2.39996 * v, el = -0.5 + 1.0 * (v % 7) / 6;
@@ -95,18 +107,27 @@ for (const simd of [true, false]) {
         light: [Math.cos(lel) * Math.sin(laz), Math.sin(lel), Math.cos(lel) * Math.cos(laz)],
         tanHalfFov: Math.tan(30 * Math.PI / 360), width: 512, height: 512, background: [0, 0, 0] };
     };
+    let failed = '';
     const pass = () => {
       const t = performance.now();
-      for (let v = 0; v < views; v++) if (p.render(view(v), rgba) !== 0) return -1;
+      for (let v = 0; v < views; v++) {
+        const s = p.render(view(v), rgba);
+        if (s !== 0) { failed = p.statusName(s); return -1; }
+      }
       return (performance.now() - t) / 1000;
     };
-    pass(); // warm-up, as view_speed
-    let tb = Infinity;
-    for (let k = 0; k < passes; k++) tb = Math.min(tb, pass());
-    out.view = views / tb;
-    out.viewPage = V.bench(20);
+    out.view = {};
+    out.viewPage = {};
+    for (const l of lfs) {
+      if (await V.openUrl(`bench-data/${l.file}`) !== 0) return { error: `${l.file}: ${V.status().text}` };
+      if (pass() < 0) return { error: `${l.file}: ${failed}` }; // warm-up, as view_speed
+      let tb = Infinity;
+      for (let k = 0; k < passes; k++) tb = Math.min(tb, pass());
+      out.view[l.name] = views / tb;
+      out.viewPage[l.name] = V.bench(20);
+    }
     return out;
-  }, VIEWS, PASSES);
+  }, VIEWS, PASSES, LFS);
   if (r.error) throw new Error(r.error);
   rows.push({ simd, ...r });
   await page.close();
@@ -116,10 +137,14 @@ console.log('== headless chromium', (await browser.version()));
 for (const r of rows) {
   console.log(`${r.simd ? 'ptlf-simd.wasm' : 'ptlf.wasm     '}: relight 512x512 ${r.relight.toFixed(0)} frames/s ` +
     `(${(r.relight / nativeRelight).toFixed(2)}x native, ${(r.relight / genericRelight).toFixed(2)}x generic; ` +
-    `page with canvas ${r.relightPage.toFixed(0)}), ` +
-    `views 512x512 42 cameras ${r.view.toFixed(1)} frames/s (${(r.view / nativeView).toFixed(2)}x native, ` +
-    `${(r.view / genericView).toFixed(2)}x generic; ` +
-    `page with canvas ${r.viewPage.toFixed(1)})`);
+    `page with canvas ${r.relightPage.toFixed(0)})`);
+  for (const l of LFS) {
+    const v = r.view[l.name];
+    console.log(`${' '.repeat(16)}views 512x512 42 cameras, ${l.name.padEnd(5)} (${l.file}): ${v.toFixed(1)} frames/s ` +
+      `(${(v / nativeView[l.name]).toFixed(2)}x native ${nativeView[l.name].toFixed(1)}, ` +
+      `${(v / genericView[l.name]).toFixed(2)}x generic ${genericView[l.name].toFixed(1)}; ` +
+      `page with canvas ${r.viewPage[l.name].toFixed(1)})`);
+  }
 }
 
 for (const f of ['ptlf.wasm', 'ptlf-simd.wasm']) {
