@@ -116,8 +116,10 @@ int material_load(const char *path, material *m, char *err, size_t cap)
         if (profile != PTLF_PROFILE_PTM_2D) {
             msg(err, cap, "%s: a .ptlf %s, not a 2D PTM texture (profile "
                           "PTM_2D)", path,
-                profile == PTLF_PROFILE_LIGHT_FIELD ? "light field"
-                                                    : "container of unknown profile");
+                profile == PTLF_PROFILE_LIGHT_FIELD ||
+                        profile == PTLF_PROFILE_LIGHT_FIELD_MODEL
+                    ? "light field"
+                    : "container of unknown profile");
             return -1;
         }
         if (ptm2d_read_ptlf(path, 0, &p, sub, sizeof sub) != 0) {
