@@ -213,7 +213,7 @@ int cmd_encode(int argc, char **argv)
         } else if (o->id == O_MODEL) {
             if (model_parse_option(&cfg.model, a, val, err, sizeof err) != 0) {
                 fprintf(stderr, "ptlf encode: %s\n", err);
-                return 1;
+                return 2; /* a bad option value, as every other */
             }
         } else if (o->id == O_LIGHTS_FILE) {
             lights_file = val;

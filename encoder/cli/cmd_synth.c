@@ -123,7 +123,7 @@ int cmd_synth(int argc, char **argv)
         } else if (o->id == O_MODEL) {
             if (model_parse_option(&cfg.model, a, argv[i], err, sizeof err)) {
                 fprintf(stderr, "ptlf synth: %s\n", err);
-                return 1;
+                return 2; /* a bad option value, as every other */
             }
         } else if (o->id == O_CAMERAS) {
             if (parse_int(a, argv[i], 1, INT_MAX, &v))
