@@ -68,7 +68,8 @@ $(B)/bench/view_quality: bench/view_quality.c bench/bench_views.h bench/bench_co
 bench: bench-view
 bench-view: $(B)/bench/view_quality
 	@echo "== novel views (runtime -O3 -march=native)"
-	@$(B)/bench/view_quality --views 20 --size 128 --out 256
+	@$(B)/bench/view_quality --views 20 --size 128 --out 256 --model quad9
+	@$(B)/bench/view_quality --views 20 --size 128 --out 256 --model paper
 
 $(B)/bench/view_speed: bench/view_speed.c bench/bench_views.h bench/bench_common.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
 	$(CC) -std=c11 -O2 -D_GNU_SOURCE $(ENC_INC) -o $@ bench/view_speed.c \

@@ -12,6 +12,7 @@
  * threads rendering the two halves of each frame.
  *
  * usage: view_quality [--views N] [--size S] [--out W] [--cameras LIST]
+ *                     [--model quad9|paper]   (synth's default: quad9)
  */
 #include <math.h>
 #include <pthread.h>
@@ -160,6 +161,7 @@ int main(int argc, char **argv)
 {
     uint32_t views = 20, size = 128, out = 256, cams_list[3] = {12, 42, 162},
              ncams = 3, ci, i;
+    const char *model = NULL;
     char err[512];
     for (i = 1; i + 1 < (uint32_t)argc; i += 2) {
         if (!strcmp(argv[i], "--views"))
@@ -168,14 +170,16 @@ int main(int argc, char **argv)
             size = (uint32_t)atoi(argv[i + 1]);
         else if (!strcmp(argv[i], "--out"))
             out = (uint32_t)atoi(argv[i + 1]);
+        else if (!strcmp(argv[i], "--model"))
+            model = argv[i + 1];
         else if (!strcmp(argv[i], "--cameras")) {
             ncams = (uint32_t)sscanf(argv[i + 1], "%u,%u,%u", &cams_list[0],
                                      &cams_list[1], &cams_list[2]);
         }
     }
-    printf("novel views of the built-in scene: %u views, %ux%u output, "
-           "cameras %ux%u, 42 lights\n",
-           views, out, out, size, size);
+    printf("novel views of the built-in scene (model %s): %u views, %ux%u "
+           "output, cameras %ux%u, 42 lights\n",
+           model ? model : "default", views, out, out, size, size);
     printf("%8s %10s %8s %8s %12s %12s %12s\n", "cameras", "file MB",
            "PSNR dB", "SSIM", "fps 1 thr", "fps 2 thr", "ms/frame");
     for (ci = 0; ci < ncams; ci++) {
@@ -189,6 +193,11 @@ int main(int argc, char **argv)
         double sse = 0, cnt = 0, ss = 0, sn = 0, t1 = 0, t2 = 0;
         uint32_t v;
         synth_config_default(&cfg);
+        if (model && model_parse_option(&cfg.model, "--model", model, err,
+                                        sizeof err) != 0) {
+            fprintf(stderr, "view_quality: %s\n", err);
+            return 2;
+        }
         cfg.cameras = cams_list[ci];
         cfg.lights = 42;
         cfg.size = size;
@@ -196,7 +205,8 @@ int main(int argc, char **argv)
         cfg.threads = 2;
         if (bench_synth_open(&cfg, &dec, &lim, &data, &n, &ws_dec, &st) != 0)
             return 1;
-        wsn = ptlf_render_workspace_size(&lim, 8, 1);
+        /* slots sized by the file (profile 3's VISB: 16 + D/8 B a pixel) */
+        wsn = ptlf_render_workspace_size_for(&dec, 8, 1);
         for (i = 0; i < 2; i++) {
             ws_r[i] = alloc64(wsn);
             if (ptlf_render_init(&rr[i], &dec, ws_r[i], wsn, 8, 1) != PTLF_OK)

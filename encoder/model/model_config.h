@@ -18,7 +18,7 @@ typedef enum model_kind {
 } model_kind;
 
 /* The model an acquisition writes unless told (--model). */
-#define MODEL_DEFAULT MODEL_PAPER
+#define MODEL_DEFAULT MODEL_QUAD9
 
 typedef struct model_config {
     model_kind kind;

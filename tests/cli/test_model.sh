@@ -4,7 +4,8 @@
 # reader of the conformance generator and keep §15's writer rules
 # (model_check.py); `ptlf info`, `verify` and `relight` take them, and
 # relight's pixels equal the spec-only relight of §15.5; bad model options
-# exit 1 naming the option. Usage: test_model.sh path/to/ptlf
+# exit 2 (a usage error, as every bad option value) naming the option;
+# quad9 is the default and --model paper gives profile 1. Usage: test_model.sh path/to/ptlf
 set -u
 ptlf=$(realpath "${1:-build/ptlf}")
 here=$(dirname "$0")
@@ -15,14 +16,14 @@ no() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 t=$(mktemp -d /tmp/ptlf-model.XXXXXX)
 trap 'rm -rf "$t"' EXIT
 
-# bad values: exit 1, the option and the value named, no file
+# bad values: exit 2, the option and the value named, no file
 for a in "--model quad" "--horizon oct" "--visibility yes" "--vis-dirs 100" "--vis-below maybe"; do
     for cmd in encode synth; do
         # shellcheck disable=SC2086
         "$ptlf" $cmd $a -o "$t/bad.ptlf" 2> "$t/err"; rc=$?
         opt=${a% *}
         val=${a#* }
-        [ $rc -eq 1 ] && grep -q -- "$opt '$val': must be" "$t/err" && [ ! -e "$t/bad.ptlf" ] \
+        [ $rc -eq 2 ] && grep -q -- "$opt '$val': must be" "$t/err" && [ ! -e "$t/bad.ptlf" ] \
             && ok || no "$cmd $a: exit $rc, $(cat "$t/err")"
     done
 done
@@ -38,6 +39,19 @@ python3 "$here/model_check.py" "$t/s.ptlf" --expect basis=1 --expect k=9 --expec
 "$ptlf" synth -q --model quad9 --vis-dirs 42 --size 16 -o "$t/s42.ptlf" >/dev/null \
     && python3 "$here/model_check.py" "$t/s42.ptlf" --expect dirs=42 > "$t/out" \
     && ok || no "synth --vis-dirs 42: $(cat "$t/out")"
+
+# the default model is quad9 (profile 3, 162 directions); --model paper is profile 1
+"$ptlf" synth -q --cameras 12 --lights 42 --size 16 -o "$t/sd.ptlf" >/dev/null \
+    && python3 "$here/model_check.py" "$t/sd.ptlf" --expect basis=1 --expect horizon=1 \
+        --expect visibility=1 --expect dirs=162 > "$t/out" && ok || no "synth default is not quad9: $(cat "$t/out")"
+"$ptlf" synth -q --model paper --cameras 12 --lights 42 --size 16 -o "$t/sp.ptlf" >/dev/null \
+    && "$ptlf" info --json "$t/sp.ptlf" > "$t/json" && python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["profile"] == "LIGHT_FIELD" and d["model"] == "paper", d' "$t/json" && ok || no "synth --model paper is not profile 1"
+"$ptlf" synth -q --vis-dirs 2562 --cameras 12 --lights 42 --size 8 -o "$t/s2562.ptlf" >/dev/null \
+    && python3 "$here/model_check.py" "$t/s2562.ptlf" --expect dirs=2562 > "$t/out" \
+    && ok || no "synth --vis-dirs 2562: $(cat "$t/out")"
 
 # encode: a small rig (12 cameras, 12 lights, 24x24, 42 directions)
 enc="builtin --cameras 12 --lights 12 --size 24 --texture-size 32 -q --model quad9 --vis-dirs 42"

@@ -12,7 +12,8 @@ ok() { pass=$((pass + 1)); }
 no() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 t=$(mktemp -d /tmp/ptlf-parts.XXXXXX)
 trap 'rm -rf "$t"' EXIT
-args="builtin --cameras 12 --lights 12 --size 32 --texture-size 32 -q"
+# the paper model here (profile 1); the quad9 default has its own section below
+args="builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --model paper -q"
 # shellcheck disable=SC2086
 enc() { "$ptlf" encode $args "$@"; }
 
@@ -37,12 +38,12 @@ enc --cameras-range 8:12 -o "$t/r2.ptlf" || no "range 8:12"
 
 # resume: a part that exists and verifies is kept; a corrupt one is redone
 m0=$(stat -c %Y.%i "$t/p1.ptlf")
-"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --part 1/3 -o "$t/p1.ptlf" 2> "$t/err" \
+"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --model paper --part 1/3 -o "$t/p1.ptlf" 2> "$t/err" \
     && grep -q "kept" "$t/err" && [ "$(stat -c %Y.%i "$t/p1.ptlf")" = "$m0" ] \
     && ok || no "a finished part was not kept: $(cat "$t/err")"
 cp "$t/p1.ptlf" "$t/c1.ptlf"
 printf 'Z' | dd of="$t/c1.ptlf" bs=1 seek=20000 conv=notrunc 2>/dev/null
-"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --part 1/3 -o "$t/c1.ptlf" 2> "$t/err" \
+"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --model paper --part 1/3 -o "$t/c1.ptlf" 2> "$t/err" \
     && grep -q "encoded again" "$t/err" && cmp -s "$t/c1.ptlf" "$t/p1.ptlf" \
     && ok || no "a corrupt part was not redone: $(cat "$t/err")"
 enc --part 1/3 --force -o "$t/p1.ptlf" && cmp -s "$t/c1.ptlf" "$t/p1.ptlf" && ok || no "--force"
@@ -64,7 +65,7 @@ enc --zstd 3 --part 2/3 -o "$t/z2.ptlf"
 bad "z2.ptlf: not from the same encode.*options: 'zstd=6' against 'zstd=3'" "$t/p0.ptlf" "$t/p1.ptlf" "$t/z2.ptlf"
 enc --size 48 --part 2/3 -o "$t/s2.ptlf"
 bad "s2.ptlf: not from the same encode" "$t/p0.ptlf" "$t/p1.ptlf" "$t/s2.ptlf"
-"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 -q --texture-size 48 --part 2/3 -o "$t/x2.ptlf"
+"$ptlf" encode builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --model paper -q --texture-size 48 --part 2/3 -o "$t/x2.ptlf"
 bad "x2.ptlf: not from the same encode.*texture" "$t/p0.ptlf" "$t/p1.ptlf" "$t/x2.ptlf"
 # another encoder version: the part chunk's version string changed, CRCs fixed
 python3 - "$t/p2.ptlf" "$t/v2.ptlf" <<'PY'
@@ -109,7 +110,7 @@ done
 
 # the GNU parallel recipe, local jobs
 if command -v parallel >/dev/null; then
-    sh tools/cluster/encode_parallel.sh 4 2 "$t/par.ptlf" builtin --cameras 12 --lights 12 --size 32 --texture-size 32 2>/dev/null \
+    sh tools/cluster/encode_parallel.sh 4 2 "$t/par.ptlf" builtin --cameras 12 --lights 12 --size 32 --texture-size 32 --model paper 2>/dev/null \
         && cmp -s "$t/par.ptlf" "$t/one.ptlf" && [ ! -d "$t/par.ptlf.parts" ] \
         && ok || no "tools/cluster/encode_parallel.sh: merged file differs or parts left"
 else

@@ -54,6 +54,7 @@ static void test_quad_reproduces_ptm(void **state)
     assert_int_equal(mesh_builtin_quad(&m, 8, err, sizeof err), 0);
     assert_int_equal(mesh_prepare(&m, NULL, err, sizeof err), 0);
     acquire_config_default(&cfg);
+    cfg.model.kind = MODEL_PAPER; /* the front fit's coefficients (profile 1) */
     cfg.cameras = 12;
     cfg.size = SIZE;
     cfg.threads = 2;

@@ -3,7 +3,11 @@
  * the runtime (ptlf_relight_prepare/rows) under one of the acquisition
  * lights, against the 3D PTM renderer's direct render of the same camera
  * and light: the difference is the PTM fit (a biquadratic cannot follow
- * attached and cast shadows, paper §3.2) plus 8-bit quantisation.
+ * attached and cast shadows, paper §3.2) plus 8-bit quantisation. Both
+ * models: the default QUAD9 (profile 3: horizon and visibility bits follow
+ * the shadows) and the paper's (profile 1), the same rig, each file's
+ * layout checked for its profile and its relit cameras against the render;
+ * QUAD9 must be the closer of the two.
  *
  * Built-in torus and brick texture (64x64 texels), 12 cameras, 42 lights,
  * 128x128 images.
@@ -32,12 +36,15 @@ typedef struct fixture {
     char path[256];
 } fixture;
 
-static fixture fx;
+static fixture fxs[2]; /* 0: the default (QUAD9), 1: --model paper */
+#define fx fxs[which]
+static int which;
+static double mean_psnr[2];
 
-static int setup(void **state)
+static int setup_one(int w)
 {
     char err[2048];
-    (void)state;
+    which = w;
     ta_env();
     if (mesh_builtin_scene(&fx.m, err, sizeof err) ||
         material_procedural(64, &fx.mat, err, sizeof err)) {
@@ -45,34 +52,44 @@ static int setup(void **state)
         return -1;
     }
     acquire_config_default(&fx.cfg);
+    if (w == 1)
+        fx.cfg.model.kind = MODEL_PAPER;
     fx.cfg.cameras = 12;
     fx.cfg.lights = 42;
     fx.cfg.size = SIZE;
     fx.cfg.threads = 2;
-    ts_temp_path(fx.path, sizeof fx.path, "acq-relight");
+    ts_temp_path(fx.path, sizeof fx.path, w ? "acq-relight-paper" : "acq-relight");
     if (acquire_run(&fx.m, &fx.mat, &fx.cfg, fx.path, &fx.st, err, sizeof err)) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    printf("  acquired 12x42 at %d: %llu bytes, fit rms %.2f, quantised %.2f "
-           "(luminance bytes), %.1f s\n", SIZE,
+    printf("  acquired 12x42 at %d (%s): %llu bytes, fit rms %.2f, quantised %.2f "
+           "(luminance bytes), %.1f s\n", SIZE, model_kind_name(fx.cfg.model.kind),
            (unsigned long long)fx.st.file_size, fx.st.rms_fit, fx.st.rms_quant,
            fx.st.seconds);
     return 0;
 }
 
+static int setup(void **state)
+{
+    (void)state;
+    return setup_one(0) || setup_one(1) ? -1 : 0;
+}
+
 static int teardown(void **state)
 {
     (void)state;
-    unlink(fx.path);
-    mesh_free(&fx.m);
-    material_free(&fx.mat);
+    for (which = 0; which < 2; which++) {
+        unlink(fx.path);
+        mesh_free(&fx.m);
+        material_free(&fx.mat);
+    }
     return 0;
 }
 
 /* Relit container vs direct render for cameras 0 and 7 and lights of the
  * front, the seam band and the back. */
-static void test_relit_matches_direct_render(void **state)
+static void relit_matches_direct_render(void)
 {
     static uint8_t relit[SIZE * SIZE * 3], direct[SIZE * SIZE * 3],
         mask[SIZE * SIZE];
@@ -85,7 +102,7 @@ static void test_relit_matches_direct_render(void **state)
     char err[2048];
     double worst = 99, sum_mse = 0, cls_mse[3] = {0, 0, 0};
     int ncmp = 0, ci, cls_n[3] = {0, 0, 0};
-    (void)state;
+    printf("  %s:\n", model_kind_name(fx.cfg.model.kind));
     assert_int_equal(ta_open(&f, fx.path), 0);
     assert_int_equal(acq_rig_init(&rig, &fx.cfg, 1.0001 + 1e-6, err, sizeof err), 0);
     go.shadow_size = 256; /* what acquire_run uses at this size */
@@ -141,29 +158,42 @@ static void test_relit_matches_direct_render(void **state)
            10 * log10(255.0 * 255.0 / (cls_mse[0] / cls_n[0])),
            10 * log10(255.0 * 255.0 / (cls_mse[1] / cls_n[1])),
            10 * log10(255.0 * 255.0 / (cls_mse[2] / cls_n[2])));
+    mean_psnr[which] = 10 * log10(255.0 * 255.0 / (sum_mse / ncmp));
     render_session_free(&rs);
     acq_rig_free(&rig);
     ta_close(&f);
 }
 
+static void test_relit_matches_direct_render(void **state)
+{
+    (void)state;
+    for (which = 0; which < 2; which++)
+        relit_matches_direct_render();
+    /* the model beyond the paper's must be the better one at its own
+     * acquisition lights (measured: see the printout) */
+    assert_true(mean_psnr[0] > mean_psnr[1] + 3);
+}
+
 /* The container says what was rendered: records, topology, lights. */
-static void test_container_layout(void **state)
+static void container_layout(void)
 {
     ta_file f;
     acq_rig rig;
     char err[1024], key[256];
     uint8_t val[4096];
     uint32_t i, kl, vl;
-    int found = 0;
-    (void)state;
+    int found = 0, paper = fx.cfg.model.kind == MODEL_PAPER;
     assert_int_equal(ta_open(&f, fx.path), 0);
     assert_int_equal(ptlf_verify(&f.td.d), PTLF_OK);
-    assert_int_equal(f.info.profile, PTLF_PROFILE_LIGHT_FIELD);
-    assert_int_equal(f.info.flags, PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH);
+    assert_int_equal(f.info.profile, paper ? PTLF_PROFILE_LIGHT_FIELD
+                                           : PTLF_PROFILE_LIGHT_FIELD_MODEL);
+    assert_int_equal(f.info.flags, paper ? PTLF_FLAG_HAS_BACK | PTLF_FLAG_HAS_DEPTH
+                                         : PTLF_FLAG_HAS_DEPTH);
     assert_int_equal(f.info.camera_count, 12);
     assert_int_equal(f.info.light_count, 42);
     assert_int_equal(f.info.triangle_count, 20);
-    assert_int_equal(f.info.tau_q14, (uint16_t)lround(ACQ_TAU * 16384));
+    /* profile 3 is front-only: tau 0 (spec 1.1 §15) */
+    assert_int_equal(f.info.tau_q14, paper ? (uint16_t)lround(ACQ_TAU * 16384) : 0);
     assert_int_equal(acq_rig_init(&rig, &fx.cfg, 1.0001 + 1e-6, err, sizeof err), 0);
     for (i = 0; i < 12; i++) {
         ptlf_camera c;
@@ -186,6 +216,13 @@ static void test_container_layout(void **state)
     assert_true(found);
     acq_rig_free(&rig);
     ta_close(&f);
+}
+
+static void test_container_layout(void **state)
+{
+    (void)state;
+    for (which = 0; which < 2; which++)
+        container_layout();
 }
 
 int main(void)

@@ -50,6 +50,7 @@ static void test_seam_continuity(void **state)
     assert_int_equal(mesh_builtin_scene(&m, err, sizeof err), 0);
     assert_int_equal(material_procedural(64, &mat, err, sizeof err), 0);
     acquire_config_default(&cfg);
+    cfg.model.kind = MODEL_PAPER; /* the seam is the paper's front/back blend */
     cfg.cameras = 12;
     cfg.lights = 42;
     cfg.size = SIZE;

@@ -50,6 +50,7 @@ typedef struct ta_file {
     ptlf_camera cam;
     ptlf_planes pl;
     uint8_t *buf;
+    uint32_t camera; /* the decoded camera's number */
 } ta_file;
 
 static inline int ta_open(ta_file *f, const char *path)
@@ -74,6 +75,7 @@ static inline int ta_camera(ta_file *f, uint32_t c)
     f->buf = malloc(need);
     if (!f->buf)
         return -1;
+    f->camera = c;
     return ptlf_decode_camera(&f->td.d, c, &f->pl, f->buf, need, 0) == PTLF_OK
                ? 0
                : -1;
@@ -87,12 +89,22 @@ static inline void ta_close(ta_file *f)
     memset(f, 0, sizeof *f);
 }
 
-/* Relight the decoded camera under a camera-frame light (any scale). */
+/* Relight the decoded camera under a camera-frame light (any scale):
+ * §9 for profile 1, §15.5 for profile 3 (ptlf_relight_prepare_camera
+ * reads the camera's record and, for profile 3, its QUAN records). */
 static inline int ta_relight(ta_file *f, const double l[3], uint8_t *rgb)
 {
-    return view_relight_camera(&f->cam, &f->pl,
-                               f->info.flags & PTLF_FLAG_HAS_BACK,
-                               f->info.tau_q14, l, rgb);
+    ptlf_relight_setup s;
+    int32_t q[3];
+    int k;
+    for (k = 0; k < 3; k++)
+        q[k] = (int32_t)lround(l[k] * 65536);
+    if (ptlf_relight_prepare_camera(&f->td.d, f->camera, q, &s) != PTLF_OK)
+        return -1;
+    return ptlf_relight_rows(&s, &f->pl, 0, f->cam.height, PTLF_RGB888, rgb,
+                             3 * (size_t)f->cam.width) == PTLF_OK
+               ? 0
+               : -1;
 }
 
 /* Depth code of pixel q (little-endian plane). */

@@ -289,6 +289,7 @@ static int e2e_setup(void **st)
     synth_stats s;
     (void)st;
     synth_config_default(&e2e_cfg);
+    e2e_cfg.model.kind = MODEL_PAPER; /* this file's subject: the PTM fit */
     e2e_cfg.size = 48;
     e2e_cfg.threads = 2;
     ts_temp_path(path, sizeof path, "synth");

@@ -28,6 +28,9 @@ static int setup(void **state)
     char path[128], err[256];
     (void)state;
     synth_config_default(&cfg);
+    /* ref_render.h follows the paper's model (§9); profile 3 taps are
+     * test_render_model's, against a profile 1 twin */
+    cfg.model.kind = MODEL_PAPER;
     cfg.cameras = 12;
     cfg.lights = 42;
     cfg.size = 48;
