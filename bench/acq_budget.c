@@ -16,6 +16,9 @@
  *   d  the runtime's relight of the container (ptlf_relight_*),
  * each as PSNR (dB) and mean signed error (grey levels, model - truth).
  *
+ * The paper's model (--model paper); QUAD9's budget at the cameras of a
+ * mesh is mesh_budget's and model_budget's.
+ *
  * usage: acq_budget [--cameras N] [--size S] [--tests N]
  */
 #include <math.h>
@@ -73,6 +76,7 @@ int main(int argc, char **argv)
     acc A[2][NCOMP], Z[2][3];
     int set, k;
     synth_config_default(&cfg);
+    cfg.model.kind = MODEL_PAPER; /* stages a-c are the paper's PTM fit */
     cfg.cameras = 42;
     cfg.size = 128;
     cfg.threads = 2;

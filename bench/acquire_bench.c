@@ -113,6 +113,9 @@ static int run(uint32_t cams, uint32_t lights, uint32_t size, int threads,
         }
         r.material_s = now() - t0;
         acquire_config_default(&cfg);
+        /* the paper's model, as the README's table (the paper's Table 1);
+         * QUAD9's extra visibility passes are mesh_budget's "encode" */
+        cfg.model.kind = MODEL_PAPER;
         cfg.cameras = cams;
         cfg.lights = lights;
         cfg.size = size;
