@@ -10,10 +10,11 @@
 # alone costs: the ground truth rendered that much smaller and magnified.
 # usage: mesh_view_quality.sh MESH "ENCODE OPTIONS" [CAMERA COUNTS]
 # (environment: VIEWS 20, SIZE 128 camera pixels, OUT 256 view pixels,
-# LIGHTS 42 acquisition lights; SHEETS DIR: truth | result | error sheets
+# LIGHTS 42 acquisition lights, MODELS "quad9" the --model of each encode,
+# e.g. "quad9 paper" for both against the same ground truth; SHEETS DIR: truth | result | error sheets
 # of the first 4 views, render-mesh ones as sheet-gt-I.png (truth at the
 # view size | the same truth at 1/MAG, magnified | error) and light field
-# ones as sheet-lf-CAMERAS-I.png)
+# ones as sheet-lf-CAMERAS-MODEL-I.png)
 set -eu
 B=${B:-build}
 MESH=$1
@@ -23,6 +24,7 @@ VIEWS=${VIEWS:-20}
 SIZE=${SIZE:-128}
 OUT=${OUT:-256}
 LIGHTS=${LIGHTS:-42}
+MODELS=${MODELS:-quad9}
 # the views magnify the cameras about OUT/SIZE times (both frame the object
 # alike: cameras fill 92% with the bounding sphere, views at 4.2 with 30
 # degrees about 91%)
@@ -57,14 +59,15 @@ while [ $i -lt "$VIEWS" ]; do
     fi
     i=$((i + 1))
 done
-printf '%8s %10s %9s %8s %10s\n' cameras "file MB" "PSNR dB" SSIM "ms/view"
+printf '%8s %6s %10s %9s %8s %10s\n' cameras model "file MB" "PSNR dB" SSIM "ms/view"
 for n in $COUNTS; do
-    "$B/ptlf" encode "$MESH" $OPTS --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
+  for model in $MODELS; do
+    "$B/ptlf" encode "$MESH" $OPTS --model "$model" --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
     i=0
     while read -r eye light; do
         "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
         if [ -n "${SHEETS:-}" ] && [ $i -lt 4 ]; then
-            PTLF_SHEET="$SHEETS/sheet-lf-$n-$i.png" "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
+            PTLF_SHEET="$SHEETS/sheet-lf-$n-$model-$i.png" "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
         else
             "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
         fi
@@ -72,9 +75,10 @@ for n in $COUNTS; do
         i=$((i + 1))
     done <"$T/views"
     set -- $(awk "$POOL" "$T/scores") $(awk '{ s += $1 } END { print s / NR }' "$T/ms")
-    awk -v n="$n" -v mb="$(wc -c <"$T/lf.ptlf")" -v p="$1" -v ss="$2" -v ms="$3" \
-        'BEGIN { printf "%8d %10.2f %9.2f %8.4f %10.1f\n", n, mb / 1e6, p, ss, ms }'
+    awk -v n="$n" -v m="$model" -v mb="$(wc -c <"$T/lf.ptlf")" -v p="$1" -v ss="$2" -v ms="$3" \
+        'BEGIN { printf "%8d %6s %10.2f %9.2f %8.4f %10.1f\n", n, m, mb / 1e6, p, ss, ms }'
     rm -f "$T/scores" "$T/ms"
+  done
 done
 if [ "$MAG" -gt 1 ]; then
     set -- $(awk "$POOL" "$T/mag")
