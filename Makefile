@@ -73,7 +73,7 @@ include tests/tests.mk
 -include cross/cross.mk
 -include web/web.mk
 
-demo: deps all $(B)/bench/view_quality web
+demo: deps all $(B)/bench/img_compare web
 	@sh tools/demo.sh
 
 install: $(B)/libptlf.a $(B)/libptlf.so $(B)/ptlf
