@@ -27,7 +27,7 @@ ZSTD=${DEMO_ZSTD:-3}
 SHADOW_SIZE=${DEMO_SHADOW_SIZE-128}
 SHADOW=${SHADOW_SIZE:+--shadow-size $SHADOW_SIZE}
 NTRUTH=${DEMO_TRUTH_VIEWS:-4}
-LF=$OUT/builtin.ptlf
+LF=$OUT/scene.ptlf  # the name web/bench/*.mjs and the README expect
 mkdir -p "$OUT"
 now() { date +%s.%N; }
 secs() { echo "$1 $2" | awk '{printf "%.1f", $2 - $1}'; }
@@ -107,6 +107,6 @@ echo "demo total:    $(secs "$t0" "$(now)") s (load: $(uptime | sed 's/.*load av
 if [ -f "$B/web/index.html" ]; then
     echo "== in the browser (make web; the same runtime compiled to WebAssembly)"
     echo "serve:         (cd $B && python3 -m http.server 8000)"
-    echo "open:          http://localhost:8000/web/index.html?src=../${OUT#$B/}/builtin.ptlf"
+    echo "open:          http://localhost:8000/web/index.html?src=../${OUT#$B/}/scene.ptlf"
     echo "               drag to orbit, shift-drag for the light, wheel to zoom"
 fi
