@@ -19,7 +19,7 @@ LIBS="-lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lOSMesa -lstdc++
 LF=$B/bench/speed-$N.ptlf
 if [ ! -s "$LF" ]; then
     mkdir -p "$B/bench"
-    "$B/ptlf" synth -q --cameras "$N" --lights 42 --size 128 --zstd 0 -o "$LF"
+    "$B/ptlf" synth -q --model paper --cameras "$N" --lights 42 --size 128 --zstd 0 -o "$LF"
 fi
 mkdir -p "$T/old/src" "$T/new"
 git archive "$REV" runtime | tar -x -C "$T/old/src"

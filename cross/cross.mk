@@ -121,10 +121,12 @@ $(CROSS_B)/host/runtime_check: cross/runtime_check.c tests/memory_source.h $(RT_
 	$(CC) $(CROSS_HOST_FLAGS) -O2 -DPTLF_NO_ZSTD -o $@ cross/runtime_check.c $(RT_SRC)
 
 # A small light field without zstd for the runtime checks and the example
-# (made at build time, never committed).
+# (made at build time, never committed). The paper's model: the example is
+# the paper-only device viewer of the README's budgets (its limits, RAM and
+# link); the targets run profile 3 through the conformance vectors.
 $(CROSS_B)/lf12x32.ptlf: $(B)/ptlf
 	@mkdir -p $(dir $@)
-	$(B)/ptlf synth --cameras 12 --lights 12 --size 32 --zstd 0 -q -o $@
+	$(B)/ptlf synth --model paper --cameras 12 --lights 12 --size 32 --zstd 0 -q -o $@
 
 # Runtime checks: every output of the runtime (records, planes through
 # both open paths, relight in both formats and all modes, novel views) as

@@ -2,7 +2,7 @@
  * model_vdir.h - the visibility directions of spec 1.1 §15.3 (VDIR) and
  * the VISB bit planes of §15.4.
  *
- * The directions are an icosphere's vertices (42, 162 or 642) taken in
+ * The directions are an icosphere's vertices (42, 162, 642 or 2562) taken in
  * the camera frame, like the acquisition lights, stored q14; the
  * triangles are the icosphere's (counter-clockwise from outside, checked
  * on the stored integers as rule V4 does). A camera's direction d is the
