@@ -9,6 +9,7 @@
  * streams, which compilers vectorise.
  */
 #include "ptlf_internal.h"
+#include "simd.h"
 
 
 /* rdiv(a * 2^14, b) of spec §9.1: round half away from zero, b > 0. */
@@ -302,6 +303,17 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     w = p->width;
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
+#if PTLF_SIMD_SSE2
+    ptlf_simd_w sv;
+    uint32_t wv = 0; /* pixels per row the SIMD kernel does */
+#if PTLF_MODEL
+    if (!s->model)
+#endif
+    {
+        ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
+        wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
+    }
+#endif
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
         size_t base = (size_t)(row0 + r) * w;
@@ -322,8 +334,14 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         }
 #else
         size_t plane = (size_t)w * p->height;
-        uint32_t i0;
-        for (i0 = 0; i0 < w; i0 += BLOCK) {
+        uint32_t i0 = 0;
+#if PTLF_SIMD_SSE2
+        if (wv) {
+            ptlf_simd_row(&sv, p->chroma, plane, base, wv, fmt == PTLF_RGB565, o);
+            i0 = wv;
+        }
+#endif
+        for (; i0 < w; i0 += BLOCK) {
             uint32_t y[BLOCK];
             uint8_t rgb[3][BLOCK];
             uint32_t n = w - i0 < BLOCK ? w - i0 : BLOCK;

@@ -1,0 +1,197 @@
+/*
+ * simd.h - the one place the runtime uses SIMD: SSE2 kernels for the §9
+ * relight's row loop (relight.c), on x86 targets that have SSE2 (every
+ * x86-64 one: the distribution baseline). Builds for size
+ * (__OPTIMIZE_SIZE__), targets without SSE2 and builds with
+ * -DPTLF_NO_SIMD use the scalar block loop of relight.c, the reference;
+ * the kernels compute the same integers (bit for bit, tests/unit's
+ * test_relight_simd.c).
+ *
+ * The arithmetic, 16 pixels at a time, for SSE2's 16-bit multiplies:
+ *  - each weight w = wh 2^16 + wl modulo 2^32, wl and wh in int16; pairs of
+ *    planes' bytes, interleaved as int16, times (wl, wl') and (wh, wh')
+ *    with pmaddwd give exact 32-bit sums (|wl p| < 2^23); acc = k + 512 +
+ *    sum lo + (sum hi << 16), which is L + 512 modulo 2^32, and exact as
+ *    int32 (|L| < 2^31 - 512, C5);
+ *  - Y = acc >> 10 (arithmetic; negative Y give negative products below,
+ *    saturated to 0 as max(0, .) would) = yh 2^14 + yl with yh = acc >> 24
+ *    in [-128, 127] and yl in [0, 2^14);
+ *  - rshr(Y c, 14) = yh c + ((yl c + 8192) >> 14), in 16 bits: yh c by
+ *    pmullw, the second term from (4 yl) c by pmulhuw (floor) plus bit 15
+ *    of its low half (the rounding bit); |result| <= 32640; packuswb
+ *    clamps to [0, 255].
+ */
+#ifndef PTLF_SIMD_H
+#define PTLF_SIMD_H
+
+#if defined(__SSE2__) && !defined(__OPTIMIZE_SIZE__) && !defined(PTLF_NO_SIMD)
+#define PTLF_SIMD_SSE2 1
+#include <emmintrin.h>
+#else
+#define PTLF_SIMD_SSE2 0
+#endif
+
+#if PTLF_SIMD_SSE2
+/* Pixels per step of the kernels. */
+#define PTLF_SIMD_N 16
+
+/* Up to 12 planes (front and back) in pairs, their weights split. */
+typedef struct {
+    const uint8_t *plane[12];
+    __m128i wlo[6], whi[6]; /* (wl_2i, wl_2i+1) and (wh ..) per int32 lane */
+    int pairs;
+    __m128i k512; /* k + 512 */
+} ptlf_simd_w;
+
+static __m128i ptlf_simd_pair(int32_t a, int32_t b, int hi)
+{
+    /* wl: the low 16 bits, sign-extended (modulo 2^32); wh: (w - wl) >> 16 */
+    uint32_t ua = (uint32_t)a, ub = (uint32_t)b;
+    uint32_t sa = ((ua & 0xffffu) ^ 0x8000u) - 0x8000u,
+             sb = ((ub & 0xffffu) ^ 0x8000u) - 0x8000u;
+    uint32_t la = hi ? (ua - sa) >> 16 : sa, lb = hi ? (ub - sb) >> 16 : sb;
+    return _mm_set1_epi32((int32_t)((la & 0xffffu) | (lb & 0xffffu) << 16));
+}
+
+/* The setup's planes and weights for rows of p (front, back or both). */
+static void ptlf_simd_prepare(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t plane,
+                              ptlf_simd_w *v)
+{
+    int32_t w[12];
+    int n = 0, k, i;
+    if (s->use_front)
+        for (k = 0; k < 6; k++) {
+            v->plane[n] = p->lum_front + (size_t)k * plane;
+            w[n++] = s->wf[k];
+        }
+    if (s->use_back)
+        for (k = 0; k < 6; k++) {
+            v->plane[n] = p->lum_back + (size_t)k * plane;
+            w[n++] = s->wb[k];
+        }
+    v->pairs = n / 2;
+    for (i = 0; i < v->pairs; i++) {
+        v->wlo[i] = ptlf_simd_pair(w[2 * i], w[2 * i + 1], 0);
+        v->whi[i] = ptlf_simd_pair(w[2 * i], w[2 * i + 1], 1);
+    }
+    v->k512 = _mm_set1_epi32((int32_t)((uint32_t)s->k + 512u));
+}
+
+/* rshr(Y c, 14) clamped to [0, 255] for 16 pixels: Y as (yl4, yh) words
+ * of pixels 0-7 and 8-15, c the 16 chroma bytes at ch. */
+static __m128i ptlf_simd_shade(const __m128i yl4[2], const __m128i yh[2],
+                               const uint8_t *ch)
+{
+    const __m128i z = _mm_setzero_si128();
+    __m128i c = _mm_loadu_si128((const __m128i *)(const void *)ch), v[2];
+    int h;
+    for (h = 0; h < 2; h++) {
+        __m128i cw = h ? _mm_unpackhi_epi8(c, z) : _mm_unpacklo_epi8(c, z);
+        __m128i t = _mm_add_epi16(_mm_mullo_epi16(yh[h], cw),
+                                  _mm_mulhi_epu16(yl4[h], cw));
+        v[h] = _mm_add_epi16(t, _mm_srli_epi16(_mm_mullo_epi16(yl4[h], cw), 15));
+    }
+    return _mm_packus_epi16(v[0], v[1]);
+}
+
+/* 4 pixels (R, G, B, 0) as int32 lanes to their 12 bytes, in the low 12
+ * bytes of the result. */
+static __m128i ptlf_simd_pack3(__m128i x)
+{
+    const __m128i m0 = _mm_set_epi32(0, 0x00ffffff, 0, 0x00ffffff),
+                  m1 = _mm_set_epi32(0x0000ffff, (int32_t)0xff000000u,
+                                     0x0000ffff, (int32_t)0xff000000u);
+    __m128i c = _mm_or_si128(_mm_and_si128(x, m0),
+                             _mm_and_si128(_mm_srli_epi64(x, 8), m1));
+    return _mm_or_si128(_mm_move_epi64(c),
+                        _mm_slli_si128(_mm_srli_si128(c, 8), 6));
+}
+
+/* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
+ * (RGB888 or RGB565). */
+static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
+                          size_t plane, size_t q, uint32_t n, int rgb565,
+                          uint8_t *o)
+{
+    const __m128i z = _mm_setzero_si128(), m4 = _mm_set1_epi16((int16_t)0xfffc);
+    uint32_t j;
+    int i, h, c;
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        __m128i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        for (h = 0; h < 4; h++) {
+            lo[h] = v->k512;
+            hi[h] = z;
+        }
+        for (i = 0; i < v->pairs; i++) {
+            __m128i a = _mm_loadu_si128(
+                        (const __m128i *)(const void *)(v->plane[2 * i] + at)),
+                    b = _mm_loadu_si128(
+                        (const __m128i *)(const void *)(v->plane[2 * i + 1] + at));
+            __m128i ab[2], x[4];
+            ab[0] = _mm_unpacklo_epi8(a, b);
+            ab[1] = _mm_unpackhi_epi8(a, b);
+            x[0] = _mm_unpacklo_epi8(ab[0], z);
+            x[1] = _mm_unpackhi_epi8(ab[0], z);
+            x[2] = _mm_unpacklo_epi8(ab[1], z);
+            x[3] = _mm_unpackhi_epi8(ab[1], z);
+            for (h = 0; h < 4; h++) {
+                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->wlo[i]));
+                hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->whi[i]));
+            }
+        }
+        for (h = 0; h < 4; h++) /* acc = L + 512 */
+            lo[h] = _mm_add_epi32(lo[h], _mm_slli_epi32(hi[h], 16));
+        for (h = 0; h < 2; h++) {
+            yh[h] = _mm_packs_epi32(_mm_srai_epi32(lo[2 * h], 24),
+                                    _mm_srai_epi32(lo[2 * h + 1], 24));
+            yl4[h] = _mm_and_si128(
+                _mm_packs_epi32(
+                    _mm_srai_epi32(_mm_slli_epi32(lo[2 * h], 8), 16),
+                    _mm_srai_epi32(_mm_slli_epi32(lo[2 * h + 1], 8), 16)),
+                m4);
+        }
+        for (c = 0; c < 3; c++)
+            rgb[c] = ptlf_simd_shade(yl4, yh, chroma + (size_t)c * plane + at);
+        if (rgb565) {
+            uint8_t *d = o + 2 * (size_t)j;
+            for (h = 0; h < 2; h++) {
+                __m128i r = h ? _mm_unpackhi_epi8(z, rgb[0])
+                              : _mm_unpacklo_epi8(z, rgb[0]),
+                        g = h ? _mm_unpackhi_epi8(rgb[1], z)
+                              : _mm_unpacklo_epi8(rgb[1], z),
+                        b = h ? _mm_unpackhi_epi8(rgb[2], z)
+                              : _mm_unpacklo_epi8(rgb[2], z);
+                __m128i px = _mm_or_si128(
+                    _mm_and_si128(r, _mm_set1_epi16((int16_t)0xf800)),
+                    _mm_or_si128(
+                        _mm_and_si128(_mm_slli_epi16(g, 3),
+                                      _mm_set1_epi16(0x07e0)),
+                        _mm_srli_epi16(b, 3)));
+                _mm_storeu_si128((__m128i *)(void *)(d + 16 * h), px);
+            }
+        } else {
+            uint8_t *d = o + 3 * (size_t)j;
+            __m128i rg[2], b0[2], x;
+            rg[0] = _mm_unpacklo_epi8(rgb[0], rgb[1]);
+            rg[1] = _mm_unpackhi_epi8(rgb[0], rgb[1]);
+            b0[0] = _mm_unpacklo_epi8(rgb[2], z);
+            b0[1] = _mm_unpackhi_epi8(rgb[2], z);
+            for (h = 0; h < 4; h++) {
+                x = ptlf_simd_pack3(h & 1 ? _mm_unpackhi_epi16(rg[h / 2], b0[h / 2])
+                                          : _mm_unpacklo_epi16(rg[h / 2], b0[h / 2]));
+                if (h < 3) /* 16 bytes; the next store overwrites the 4 extra */
+                    _mm_storeu_si128((__m128i *)(void *)(d + 12 * h), x);
+                else {
+                    uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
+                    _mm_storel_epi64((__m128i *)(void *)(d + 36), x);
+                    memcpy(d + 44, &t, 4);
+                }
+            }
+        }
+    }
+}
+#endif
+
+#endif
