@@ -306,6 +306,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
 #if PTLF_SIMD_SSE2
     ptlf_simd_w sv;
     uint32_t wv = 0; /* pixels per row the SIMD kernel does */
+    sv.nhl = sv.nlo = 0;
 #if PTLF_MODEL
     if (!s->model)
 #endif

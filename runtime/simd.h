@@ -35,11 +35,18 @@
 /* Pixels per step of the kernels. */
 #define PTLF_SIMD_N 16
 
-/* Up to 12 planes (front and back) in pairs, their weights split. */
+/* Two planes and their weights split: (wl_a, wl_b) and (wh_a, wh_b) in
+ * each int32 lane. */
 typedef struct {
-    const uint8_t *plane[12];
-    __m128i wlo[6], whi[6]; /* (wl_2i, wl_2i+1) and (wh ..) per int32 lane */
-    int pairs;
+    const uint8_t *a, *b;
+    __m128i wlo, whi;
+} ptlf_simd_pl2;
+
+/* Up to 12 planes (front and back) in pairs: hl[] those with a wh other
+ * than 0, lo[] the others (wh = 0: their high halves are skipped). */
+typedef struct {
+    ptlf_simd_pl2 hl[6], lo[6];
+    int nhl, nlo;
     __m128i k512; /* k + 512 */
 } ptlf_simd_w;
 
@@ -53,27 +60,46 @@ static __m128i ptlf_simd_pair(int32_t a, int32_t b, int hi)
     return _mm_set1_epi32((int32_t)((la & 0xffffu) | (lb & 0xffffu) << 16));
 }
 
-/* The setup's planes and weights for rows of p (front, back or both). */
+/* wh of w is 0: |w| < 2^15. */
+static int ptlf_simd_small(int32_t w)
+{
+    return w >= -32768 && w < 32768;
+}
+
+/* The setup's planes and weights for rows of p (front, back or both), those
+ * whose wh is not 0 first (the sum does not depend on the order, and pairs
+ * of planes with wh = 0 skip the high halves). */
 static void ptlf_simd_prepare(const ptlf_relight_setup *s,
                               const ptlf_planes *p, size_t plane,
                               ptlf_simd_w *v)
 {
-    int32_t w[12];
-    int n = 0, k, i;
+    const uint8_t *pl[12], *po[12];
+    int32_t w[12], wo[12];
+    int n = 0, k, i, o = 0, m;
     if (s->use_front)
         for (k = 0; k < 6; k++) {
-            v->plane[n] = p->lum_front + (size_t)k * plane;
+            pl[n] = p->lum_front + (size_t)k * plane;
             w[n++] = s->wf[k];
         }
     if (s->use_back)
         for (k = 0; k < 6; k++) {
-            v->plane[n] = p->lum_back + (size_t)k * plane;
+            pl[n] = p->lum_back + (size_t)k * plane;
             w[n++] = s->wb[k];
         }
-    v->pairs = n / 2;
-    for (i = 0; i < v->pairs; i++) {
-        v->wlo[i] = ptlf_simd_pair(w[2 * i], w[2 * i + 1], 0);
-        v->whi[i] = ptlf_simd_pair(w[2 * i], w[2 * i + 1], 1);
+    for (m = 0; m < 2; m++) /* the large ones, then the small */
+        for (k = 0; k < n; k++)
+            if (ptlf_simd_small(w[k]) == m) {
+                po[o] = pl[k];
+                wo[o++] = w[k];
+            }
+    v->nhl = v->nlo = 0;
+    for (i = 0; i < n; i += 2) {
+        int big = !ptlf_simd_small(wo[i]) || !ptlf_simd_small(wo[i + 1]);
+        ptlf_simd_pl2 *d = big ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
+        d->a = po[i];
+        d->b = po[i + 1];
+        d->wlo = ptlf_simd_pair(wo[i], wo[i + 1], 0);
+        d->whi = ptlf_simd_pair(wo[i], wo[i + 1], 1);
     }
     v->k512 = _mm_set1_epi32((int32_t)((uint32_t)s->k + 512u));
 }
@@ -95,17 +121,29 @@ static __m128i ptlf_simd_shade(const __m128i yl4[2], const __m128i yh[2],
     return _mm_packus_epi16(v[0], v[1]);
 }
 
-/* 4 pixels (R, G, B, 0) as int32 lanes to their 12 bytes, in the low 12
- * bytes of the result. */
+/* 4 pixels (R, G, B, 0) as int32 lanes to two 6-byte halves: pixels 0-1
+ * in bytes 0-5, pixels 2-3 in bytes 8-13. */
 static __m128i ptlf_simd_pack3(__m128i x)
 {
     const __m128i m0 = _mm_set_epi32(0, 0x00ffffff, 0, 0x00ffffff),
                   m1 = _mm_set_epi32(0x0000ffff, (int32_t)0xff000000u,
                                      0x0000ffff, (int32_t)0xff000000u);
-    __m128i c = _mm_or_si128(_mm_and_si128(x, m0),
-                             _mm_and_si128(_mm_srli_epi64(x, 8), m1));
-    return _mm_or_si128(_mm_move_epi64(c),
-                        _mm_slli_si128(_mm_srli_si128(c, 8), 6));
+    return _mm_or_si128(_mm_and_si128(x, m0),
+                        _mm_and_si128(_mm_srli_epi64(x, 8), m1));
+}
+
+/* 16 bytes of two planes as (a, b) int16 pairs: pixels 0-3, 4-7, 8-11,
+ * 12-15. */
+static void ptlf_simd_load2(const uint8_t *pa, const uint8_t *pb, __m128i x[4])
+{
+    const __m128i z = _mm_setzero_si128();
+    __m128i a = _mm_loadu_si128((const __m128i *)(const void *)pa),
+            b = _mm_loadu_si128((const __m128i *)(const void *)pb);
+    __m128i l = _mm_unpacklo_epi8(a, b), h = _mm_unpackhi_epi8(a, b);
+    x[0] = _mm_unpacklo_epi8(l, z);
+    x[1] = _mm_unpackhi_epi8(l, z);
+    x[2] = _mm_unpacklo_epi8(h, z);
+    x[3] = _mm_unpackhi_epi8(h, z);
 }
 
 /* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
@@ -124,22 +162,19 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
             lo[h] = v->k512;
             hi[h] = z;
         }
-        for (i = 0; i < v->pairs; i++) {
-            __m128i a = _mm_loadu_si128(
-                        (const __m128i *)(const void *)(v->plane[2 * i] + at)),
-                    b = _mm_loadu_si128(
-                        (const __m128i *)(const void *)(v->plane[2 * i + 1] + at));
-            __m128i ab[2], x[4];
-            ab[0] = _mm_unpacklo_epi8(a, b);
-            ab[1] = _mm_unpackhi_epi8(a, b);
-            x[0] = _mm_unpacklo_epi8(ab[0], z);
-            x[1] = _mm_unpackhi_epi8(ab[0], z);
-            x[2] = _mm_unpacklo_epi8(ab[1], z);
-            x[3] = _mm_unpackhi_epi8(ab[1], z);
+        for (i = 0; i < v->nhl; i++) {
+            __m128i x[4];
+            ptlf_simd_load2(v->hl[i].a + at, v->hl[i].b + at, x);
             for (h = 0; h < 4; h++) {
-                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->wlo[i]));
-                hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->whi[i]));
+                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->hl[i].wlo));
+                hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->hl[i].whi));
             }
+        }
+        for (i = 0; i < v->nlo; i++) {
+            __m128i x[4];
+            ptlf_simd_load2(v->lo[i].a + at, v->lo[i].b + at, x);
+            for (h = 0; h < 4; h++)
+                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->lo[i].wlo));
         }
         for (h = 0; h < 4; h++) /* acc = L + 512 */
             lo[h] = _mm_add_epi32(lo[h], _mm_slli_epi32(hi[h], 16));
@@ -181,12 +216,17 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
             for (h = 0; h < 4; h++) {
                 x = ptlf_simd_pack3(h & 1 ? _mm_unpackhi_epi16(rg[h / 2], b0[h / 2])
                                           : _mm_unpacklo_epi16(rg[h / 2], b0[h / 2]));
-                if (h < 3) /* 16 bytes; the next store overwrites the 4 extra */
-                    _mm_storeu_si128((__m128i *)(void *)(d + 12 * h), x);
+                /* 8-byte stores 6 bytes apart, each next one overwriting
+                 * the 2 extra; the group's last 6 bytes as 4 + 2 bytes */
+                _mm_storel_epi64((__m128i *)(void *)(d + 12 * h), x);
+                if (h < 3 || j + PTLF_SIMD_N < n)
+                    _mm_storeh_pi((__m64 *)(void *)(d + 12 * h + 6),
+                                  _mm_castsi128_ps(x));
                 else {
                     uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
-                    _mm_storel_epi64((__m128i *)(void *)(d + 36), x);
-                    memcpy(d + 44, &t, 4);
+                    uint16_t u = (uint16_t)_mm_extract_epi16(x, 6);
+                    memcpy(d + 42, &t, 4);
+                    memcpy(d + 46, &u, 2);
                 }
             }
         }
