@@ -228,6 +228,31 @@ test-examples: $(CROSS_B)/examples/embedded_view_host $(CROSS_B)/examples/embedd
 	else echo "FAIL: example frames differ between host and Cortex-M4"; exit 1; fi
 .PHONY: test-examples
 
+# The SIMD kernels of runtime/simd.h against the scalar relight where a
+# target has them: NEON on aarch64 and on arm32 with -mfpu=neon, built -O2
+# (the cross builds above are -Os: the scalar loop), run under qemu-user;
+# the host's run checks its SSE2 kernel (tests/unit/test_relight_simd.c
+# does the same under cmocka).
+SIMD_CHECK_DEPS := cross/relight_simd_check.c tests/unit/relight_simd_cases.h $(RT_SRC) $(RT_HDR)
+SIMD_CHECK_FLAGS := -std=c11 -Wall -Wextra -Werror -O2 -static -Iruntime -Itests/unit -DPTLF_NO_ZSTD
+$(CROSS_B)/simd/aarch64: $(SIMD_CHECK_DEPS)
+	@mkdir -p $(dir $@)
+	$(XCC_aarch64) $(SIMD_CHECK_FLAGS) -o $@ cross/relight_simd_check.c $(RT_SRC)
+$(CROSS_B)/simd/arm32-neon: $(SIMD_CHECK_DEPS)
+	@mkdir -p $(dir $@)
+	$(XCC_arm32) $(SIMD_CHECK_FLAGS) -mfpu=neon -o $@ cross/relight_simd_check.c $(RT_SRC)
+$(CROSS_B)/simd/host: $(SIMD_CHECK_DEPS)
+	@mkdir -p $(dir $@)
+	$(CC) $(SIMD_CHECK_FLAGS) -o $@ cross/relight_simd_check.c $(RT_SRC)
+
+test-simd-cross: $(CROSS_B)/simd/aarch64 $(CROSS_B)/simd/arm32-neon $(CROSS_B)/simd/host
+	@set -e; $(CROSS_B)/simd/host | tee $(CROSS_B)/simd/host.out; grep -q 'kernel: SSE2' $(CROSS_B)/simd/host.out || uname -m | grep -qv x86_64
+	@set -e; qemu-arm $(CROSS_B)/simd/arm32-neon | tee $(CROSS_B)/simd/arm32.out; grep -q 'kernel: NEON' $(CROSS_B)/simd/arm32.out
+	@if command -v qemu-aarch64 >/dev/null 2>&1; then \
+	  qemu-aarch64 $(CROSS_B)/simd/aarch64 | tee $(CROSS_B)/simd/aarch64.out && grep -q 'kernel: NEON' $(CROSS_B)/simd/aarch64.out; \
+	else echo "test-simd-cross: aarch64 SKIPPED (no qemu-aarch64)"; fi
+.PHONY: test-simd-cross
+
 cross-check-tools:
 	@for t in $(CROSS_TOOLS); do command -v $$t >/dev/null 2>&1 || { echo "missing $$t"; exit 1; }; done
 
@@ -243,6 +268,6 @@ test-cross-run: cross-build test-conformance-nozstd
 	sh tools/stack_report.sh --check $(CROSS_B)/cortex-m4
 	@$(MAKE) --no-print-directory ram-report > $(CROSS_B)/ram_report.out; cat $(CROSS_B)/ram_report.out
 	@grep -q '^check: RAM' $(CROSS_B)/ram_report.out && ! grep -q '^FAIL' $(CROSS_B)/ram_report.out
-	@$(MAKE) --no-print-directory test-qemu-ppc test-qemu-arm32 test-examples
+	@$(MAKE) --no-print-directory test-qemu-ppc test-qemu-arm32 test-examples test-simd-cross
 	@echo "test-cross: passed"
 .PHONY: test-cross-run

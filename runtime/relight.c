@@ -303,7 +303,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     w = p->width;
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
-#if PTLF_SIMD_SSE2
+#if PTLF_SIMD
     ptlf_simd_w sv;
     uint32_t wv = 0; /* pixels per row the SIMD kernel does */
     sv.nhl = sv.nlo = 0;
@@ -336,7 +336,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
 #else
         size_t plane = (size_t)w * p->height;
         uint32_t i0 = 0;
-#if PTLF_SIMD_SSE2
+#if PTLF_SIMD
         if (wv) {
             ptlf_simd_row(&sv, p->chroma, plane, base, wv, fmt == PTLF_RGB565, o);
             i0 = wv;

@@ -24,12 +24,23 @@
 #ifndef PTLF_SIMD_H
 #define PTLF_SIMD_H
 
-#if defined(__SSE2__) && !defined(__OPTIMIZE_SIZE__) && !defined(PTLF_NO_SIMD)
+#if defined(__OPTIMIZE_SIZE__) || defined(PTLF_NO_SIMD)
+#define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 0
+#elif defined(__SSE2__)
 #define PTLF_SIMD_SSE2 1
+#define PTLF_SIMD_NEON 0
 #include <emmintrin.h>
+#elif defined(__ARM_NEON)
+#define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 1
+#include <arm_neon.h>
 #else
 #define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 0
 #endif
+/* One of the kernels below: ptlf_simd_prepare, ptlf_simd_row. */
+#define PTLF_SIMD (PTLF_SIMD_SSE2 || PTLF_SIMD_NEON)
 
 #if PTLF_SIMD_SSE2
 /* Pixels per step of the kernels. */
@@ -220,8 +231,8 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                  * the 2 extra; the group's last 6 bytes as 4 + 2 bytes */
                 _mm_storel_epi64((__m128i *)(void *)(d + 12 * h), x);
                 if (h < 3 || j + PTLF_SIMD_N < n)
-                    _mm_storeh_pi((__m64 *)(void *)(d + 12 * h + 6),
-                                  _mm_castsi128_ps(x));
+                    _mm_storel_epi64((__m128i *)(void *)(d + 12 * h + 6),
+                                     _mm_unpackhi_epi64(x, x));
                 else {
                     uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
                     uint16_t u = (uint16_t)_mm_extract_epi16(x, 6);
@@ -230,6 +241,123 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                 }
             }
         }
+    }
+}
+#endif
+
+#if PTLF_SIMD_NEON
+/* NEON: the same split weights, one plane at a time (vmlal_s16 for the
+ * low halves, the high halves' low 16 bits by vmla_s16, shifted in by
+ * vshll); then Y = max(0, acc >> 10) and rshr(Y c, 14) in 32 bits
+ * (vrshr: + 2^13, >> 14), narrowed with saturation (min 255); RGB888 by
+ * vst3. */
+#define PTLF_SIMD_N 16
+
+typedef struct {
+    const uint8_t *a;
+    int16_t wl, wh;
+} ptlf_simd_pl1;
+
+typedef struct {
+    ptlf_simd_pl1 hl[12], lo[12]; /* wh other than 0; wh = 0 */
+    int nhl, nlo;
+    int32_t k512; /* k + 512 */
+} ptlf_simd_w;
+
+static void ptlf_simd_prepare(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t plane,
+                              ptlf_simd_w *v)
+{
+    int k, h;
+    v->nhl = v->nlo = 0;
+    for (h = 0; h < 2; h++) {
+        const uint8_t *base = h ? p->lum_back : p->lum_front;
+        const int32_t *w = h ? s->wb : s->wf;
+        if (!(h ? s->use_back : s->use_front))
+            continue;
+        for (k = 0; k < 6; k++) {
+            uint32_t u = (uint32_t)w[k];
+            uint32_t sl = ((u & 0xffffu) ^ 0x8000u) - 0x8000u, sh = (u - sl) >> 16;
+            ptlf_simd_pl1 *d = sh & 0xffffu ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
+            d->a = base + (size_t)k * plane;
+            /* the low 16 bits of each as int16 */
+            d->wl = (int16_t)((int32_t)(sl & 0xffffu) - (int32_t)((sl & 0x8000u) << 1));
+            d->wh = (int16_t)((int32_t)(sh & 0xffffu) - (int32_t)((sh & 0x8000u) << 1));
+        }
+    }
+    v->k512 = (int32_t)((uint32_t)s->k + 512u);
+}
+
+/* rshr(Y c, 14), min 255, for 16 pixels. */
+static uint8x16_t ptlf_simd_shade(const uint32x4_t y[4], const uint8_t *ch)
+{
+    uint8x16_t c = vld1q_u8(ch);
+    uint16x8_t c0 = vmovl_u8(vget_low_u8(c)), c1 = vmovl_u8(vget_high_u8(c));
+    uint32x4_t t0 = vrshrq_n_u32(vmulq_u32(y[0], vmovl_u16(vget_low_u16(c0))), 14),
+               t1 = vrshrq_n_u32(vmulq_u32(y[1], vmovl_u16(vget_high_u16(c0))), 14),
+               t2 = vrshrq_n_u32(vmulq_u32(y[2], vmovl_u16(vget_low_u16(c1))), 14),
+               t3 = vrshrq_n_u32(vmulq_u32(y[3], vmovl_u16(vget_high_u16(c1))), 14);
+    return vcombine_u8(vqmovn_u16(vcombine_u16(vqmovn_u32(t0), vqmovn_u32(t1))),
+                       vqmovn_u16(vcombine_u16(vqmovn_u32(t2), vqmovn_u32(t3))));
+}
+
+static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
+                          size_t plane, size_t q, uint32_t n, int rgb565,
+                          uint8_t *o)
+{
+    uint32_t j;
+    int i, h;
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        int32x4_t acc[4];
+        int16x8_t hi0 = vdupq_n_s16(0), hi1 = vdupq_n_s16(0);
+        uint32x4_t y[4];
+        uint8x16x3_t rgb;
+        size_t at = q + j;
+        for (h = 0; h < 4; h++)
+            acc[h] = vdupq_n_s32(v->k512);
+        for (i = 0; i < v->nhl; i++) {
+            uint8x16_t b = vld1q_u8(v->hl[i].a + at);
+            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->hl[i].wl);
+            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->hl[i].wl);
+            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->hl[i].wl);
+            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->hl[i].wl);
+            hi0 = vmlaq_n_s16(hi0, x0, v->hl[i].wh);
+            hi1 = vmlaq_n_s16(hi1, x1, v->hl[i].wh);
+        }
+        for (i = 0; i < v->nlo; i++) {
+            uint8x16_t b = vld1q_u8(v->lo[i].a + at);
+            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->lo[i].wl);
+            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->lo[i].wl);
+            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->lo[i].wl);
+            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->lo[i].wl);
+        }
+        acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
+        acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
+        acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
+        acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+        for (h = 0; h < 4; h++) /* acc = L + 512: Y = max(0, acc >> 10) */
+            y[h] = vreinterpretq_u32_s32(
+                vmaxq_s32(vshrq_n_s32(acc[h], 10), vdupq_n_s32(0)));
+        rgb.val[0] = ptlf_simd_shade(y, chroma + at);
+        rgb.val[1] = ptlf_simd_shade(y, chroma + plane + at);
+        rgb.val[2] = ptlf_simd_shade(y, chroma + 2 * plane + at);
+        if (rgb565) {
+            uint16_t *d = (uint16_t *)(void *)(o + 2 * (size_t)j);
+            for (h = 0; h < 2; h++) {
+                uint8x8_t r = h ? vget_high_u8(rgb.val[0]) : vget_low_u8(rgb.val[0]),
+                          g = h ? vget_high_u8(rgb.val[1]) : vget_low_u8(rgb.val[1]),
+                          b = h ? vget_high_u8(rgb.val[2]) : vget_low_u8(rgb.val[2]);
+                uint16x8_t px = vshll_n_u8(r, 8);
+                px = vsriq_n_u16(px, vshll_n_u8(g, 8), 5);
+                px = vsriq_n_u16(px, vshll_n_u8(b, 8), 11);
+                vst1q_u16(d + 8 * h, px);
+            }
+        } else
+            vst3q_u8(o + 3 * (size_t)j, rgb);
     }
 }
 #endif

@@ -1,0 +1,39 @@
+/*
+ * relight_simd_check.c - the cases of tests/unit/relight_simd_cases.h
+ * without cmocka, for targets run under qemu-user (the NEON kernel of
+ * runtime/simd.h in an aarch64 -O2 build: `make test-simd-cross`).
+ * Prints the first mismatch and exits 1, or prints a summary.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ptlf_internal.h"
+
+/* as runtime/simd.h picks it */
+#if defined(__OPTIMIZE_SIZE__) || defined(PTLF_NO_SIMD)
+#define KERNEL "none"
+#elif defined(__SSE2__)
+#define KERNEL "SSE2"
+#elif defined(__ARM_NEON)
+#define KERNEL "NEON"
+#else
+#define KERNEL "none"
+#endif
+
+#define SIMD_FAIL(args)                                                        \
+    do {                                                                       \
+        printf args;                                                           \
+        printf("\n");                                                          \
+        exit(1);                                                               \
+    } while (0)
+#include "relight_simd_cases.h"
+
+int main(void)
+{
+    simd_random_weights();
+    simd_random_lights();
+    printf("relight rows = scalar pixels: 2100 setups, both formats (kernel: %s)\n",
+           KERNEL);
+    return 0;
+}

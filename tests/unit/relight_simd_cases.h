@@ -1,0 +1,147 @@
+/*
+ * relight_simd_cases.h - ptlf_relight_rows (its SIMD kernel where the
+ * build has one, runtime/simd.h, and the scalar block loop for the rest of
+ * each row) against the scalar pixel-by-pixel relight of ptlf_internal.h
+ * (what builds for size run), bit for bit: random planes, random setups
+ * (front, back, both; weights across the whole range C5 allows, the 16-bit
+ * halves' edges among them; lights through ptlf_relight_prepare), both
+ * pixel formats, widths 1..80 (kernel steps and scalar tails), strips of
+ * any row0 and height, strides with padding left untouched.
+ *
+ * Included by tests/unit/test_relight_simd.c (cmocka) and by
+ * cross/relight_simd_check.c (plain C, run under qemu for the NEON
+ * kernel); the includer defines SIMD_FAIL((fmt, ...)) and includes
+ * <stdio.h>, <stdlib.h>, <string.h> and ptlf_internal.h first.
+ */
+static uint32_t rng = 2463534242u;
+
+static uint32_t next(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 17;
+    rng ^= rng << 5;
+    return rng;
+}
+
+/* A weight with |w| <= lim, often at the edges of its 16-bit halves. */
+static int32_t weight(int32_t lim)
+{
+    static const int32_t edge[] = {0, 1, -1, 32767, 32768, -32768, -32769,
+                                   65535, 65536, -65536, 98304, -98305};
+    int32_t w;
+    if (next() % 4 == 0)
+        w = edge[next() % (sizeof edge / sizeof edge[0])];
+    else
+        w = (int32_t)(next() % (2u * (uint32_t)lim + 1)) - lim;
+    return w > lim ? lim : w < -lim ? -lim : w;
+}
+
+/* One setup on one random image, every strip shape and both formats. */
+static void check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
+                  uint8_t *planes, uint8_t dark)
+{
+    size_t plane = (size_t)w * h, i, q;
+    ptlf_planes p;
+    uint8_t *out = malloc(plane * 3 + 64 * h + 64);
+    uint32_t fmt, row0, rows, r, j;
+    for (i = 0; i < 15 * plane; i++)
+        planes[i] = (uint8_t)next();
+    if (dark) /* chroma near 255 and 0: clamps on both sides */
+        for (i = 12 * plane; i < 15 * plane; i++)
+            planes[i] = (uint8_t)(next() & 1 ? 255 - (next() & 3) : next() & 3);
+    memset(&p, 0, sizeof p);
+    p.width = w;
+    p.height = h;
+    p.lum_front = planes;
+    p.lum_back = planes + 6 * plane;
+    p.chroma = planes + 12 * plane;
+    for (fmt = 0; fmt < 2; fmt++) {
+        size_t bpp = fmt ? 2 : 3, stride = w * bpp + next() % 9;
+        ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
+        row0 = next() % h;
+        rows = 1 + next() % (h - row0);
+        memset(out, 0xA5, stride * rows);
+        if (ptlf_relight_rows(s, &p, row0, rows, f, out, stride) != PTLF_OK)
+            SIMD_FAIL(("w %u: ptlf_relight_rows failed", w));
+        for (r = 0; r < rows; r++) {
+            const uint8_t *o = out + r * stride;
+            for (j = 0; j < w; j++) {
+                uint32_t c[3];
+                q = (size_t)(row0 + r) * w + j;
+                ptlf_relight_pixel(s, &p, q, c);
+                if (fmt == 0) {
+                    if (o[3 * j] != c[0] || o[3 * j + 1] != c[1] ||
+                        o[3 * j + 2] != c[2])
+                        SIMD_FAIL(("w %u row %u col %u: %u %u %u, scalar %u %u %u",
+                                   w, row0 + r, j, o[3 * j], o[3 * j + 1],
+                                   o[3 * j + 2], c[0], c[1], c[2]));
+                } else {
+                    uint16_t v, e = (uint16_t)((c[0] >> 3) << 11 |
+                                               (c[1] >> 2) << 5 | (c[2] >> 3));
+                    memcpy(&v, o + 2 * j, 2);
+                    if (v != e)
+                        SIMD_FAIL(("565 w %u row %u col %u: %04x, scalar %04x", w,
+                                   row0 + r, j, v, e));
+                }
+            }
+            for (j = (uint32_t)(w * bpp); j < stride; j++)
+                if (o[j] != 0xA5)
+                    SIMD_FAIL(("w %u row %u: padding byte %u written", w,
+                               row0 + r, j));
+        }
+    }
+    free(out);
+}
+
+/* Weights set directly: the sums stay below 2^31 - 512 in magnitude (C5)
+ * with 12 planes of bytes up to 255. */
+static void simd_random_weights(void)
+{
+    uint8_t *planes = malloc(15 * 80 * 6);
+    int t, k;
+    for (t = 0; t < 1500; t++) {
+        ptlf_relight_setup s;
+        uint32_t w = 1 + next() % 80, h = 1 + next() % 6;
+        int32_t lim = t % 3 == 0 ? 700000 : t % 3 == 1 ? 40000 : 3000;
+        int64_t sum = 0;
+        memset(&s, 0, sizeof s);
+        s.use_front = (uint8_t)(t % 4 != 3);
+        s.use_back = (uint8_t)(t % 4 >= 2);
+        for (k = 0; k < 6; k++) {
+            s.wf[k] = s.use_front ? weight(lim) : 0;
+            s.wb[k] = s.use_back ? weight(lim) : 0;
+            sum += 255 * ((int64_t)llabs(s.wf[k]) + llabs(s.wb[k]));
+        }
+        s.k = (int32_t)((int64_t)(next() % (2u * (uint32_t)(2147483000 - sum) + 1)) -
+                        (2147483000 - sum));
+        check(&s, w, h, planes, (uint8_t)(t & 1));
+    }
+    free(planes);
+}
+
+/* Setups of ptlf_relight_prepare: random lights on a random camera, front
+ * only, back only and the blend band. */
+static void simd_random_lights(void)
+{
+    uint8_t *planes = malloc(15 * 80 * 6);
+    int t, k, h;
+    for (t = 0; t < 600; t++) {
+        ptlf_camera cam;
+        ptlf_relight_setup s;
+        int32_t l[3];
+        memset(&cam, 0, sizeof cam);
+        for (h = 0; h < 2; h++)
+            for (k = 0; k < 6; k++) {
+                cam.scale_q24[h][k] = (int32_t)(next() % 200000);
+                cam.bias[h][k] = (int16_t)(next() % 256);
+            }
+        for (k = 0; k < 3; k++)
+            l[k] = (int32_t)(next() % 2000001) - 1000000;
+        if (ptlf_relight_prepare(&cam, 1, (uint16_t)(t % 2 ? 3000 : 0), l, &s) !=
+            PTLF_OK)
+            continue;
+        check(&s, 1 + next() % 80, 1 + next() % 6, planes, 0);
+    }
+    free(planes);
+}
+
