@@ -17,9 +17,9 @@
  *    saturated to 0 as max(0, .) would) = yh 2^14 + yl with yh = acc >> 24
  *    in [-128, 127] and yl in [0, 2^14);
  *  - rshr(Y c, 14) = yh c + ((yl c + 8192) >> 14), in 16 bits: yh c by
- *    pmullw, the second term from (4 yl) c by pmulhuw (floor) plus bit 15
- *    of its low half (the rounding bit); |result| <= 32640; packuswb
- *    clamps to [0, 255].
+ *    pmullw, the second term as (floor(yl c / 2^13) + 1) >> 1, the floor
+ *    by pmulhuw of 4 yl and 2 c, the rest by pavgw with 0; |result| <=
+ *    32640; packuswb clamps to [0, 255].
  */
 #ifndef PTLF_SIMD_H
 #define PTLF_SIMD_H
@@ -125,9 +125,9 @@ static __m128i ptlf_simd_shade(const __m128i yl4[2], const __m128i yh[2],
     int h;
     for (h = 0; h < 2; h++) {
         __m128i cw = h ? _mm_unpackhi_epi8(c, z) : _mm_unpacklo_epi8(c, z);
-        __m128i t = _mm_add_epi16(_mm_mullo_epi16(yh[h], cw),
-                                  _mm_mulhi_epu16(yl4[h], cw));
-        v[h] = _mm_add_epi16(t, _mm_srli_epi16(_mm_mullo_epi16(yl4[h], cw), 15));
+        /* floor(yl c / 2^13) = (4 yl) (2 c) >> 16; + 1, >> 1 by pavgw */
+        __m128i f = _mm_mulhi_epu16(yl4[h], _mm_add_epi16(cw, cw));
+        v[h] = _mm_add_epi16(_mm_mullo_epi16(yh[h], cw), _mm_avg_epu16(f, z));
     }
     return _mm_packus_epi16(v[0], v[1]);
 }
