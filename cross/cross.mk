@@ -231,8 +231,9 @@ test-examples: $(CROSS_B)/examples/embedded_view_host $(CROSS_B)/examples/embedd
 # The SIMD kernels of runtime/simd.h against the scalar relight where a
 # target has them: NEON on aarch64 and on arm32 with -mfpu=neon, built -O2
 # (the cross builds above are -Os: the scalar loop), run under qemu-user;
-# the host's run checks its SSE2 kernel (tests/unit/test_relight_simd.c
-# does the same under cmocka).
+# the host's runs check its AVX2 kernel (where the CPU has AVX2) and, built
+# -DPTLF_NO_AVX2, the SSE2 one alone (tests/unit/test_relight_simd.c does
+# the first under cmocka).
 SIMD_CHECK_DEPS := cross/relight_simd_check.c tests/unit/relight_simd_cases.h $(RT_SRC) $(RT_HDR)
 SIMD_CHECK_FLAGS := -std=c11 -Wall -Wextra -Werror -O2 -static -Iruntime -Itests/unit -DPTLF_NO_ZSTD
 $(CROSS_B)/simd/aarch64: $(SIMD_CHECK_DEPS)
@@ -244,9 +245,13 @@ $(CROSS_B)/simd/arm32-neon: $(SIMD_CHECK_DEPS)
 $(CROSS_B)/simd/host: $(SIMD_CHECK_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(SIMD_CHECK_FLAGS) -o $@ cross/relight_simd_check.c $(RT_SRC)
+$(CROSS_B)/simd/host-sse2: $(SIMD_CHECK_DEPS)
+	@mkdir -p $(dir $@)
+	$(CC) $(SIMD_CHECK_FLAGS) -DPTLF_NO_AVX2 -o $@ cross/relight_simd_check.c $(RT_SRC)
 
-test-simd-cross: $(CROSS_B)/simd/aarch64 $(CROSS_B)/simd/arm32-neon $(CROSS_B)/simd/host
+test-simd-cross: $(CROSS_B)/simd/aarch64 $(CROSS_B)/simd/arm32-neon $(CROSS_B)/simd/host $(CROSS_B)/simd/host-sse2
 	@set -e; $(CROSS_B)/simd/host | tee $(CROSS_B)/simd/host.out; grep -q 'kernel: SSE2' $(CROSS_B)/simd/host.out || uname -m | grep -qv x86_64
+	@$(CROSS_B)/simd/host-sse2
 	@set -e; qemu-arm $(CROSS_B)/simd/arm32-neon | tee $(CROSS_B)/simd/arm32.out; grep -q 'kernel: NEON' $(CROSS_B)/simd/arm32.out
 	@if command -v qemu-aarch64 >/dev/null 2>&1; then \
 	  qemu-aarch64 $(CROSS_B)/simd/aarch64 | tee $(CROSS_B)/simd/aarch64.out && grep -q 'kernel: NEON' $(CROSS_B)/simd/aarch64.out; \

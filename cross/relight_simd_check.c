@@ -13,6 +13,9 @@
 /* as runtime/simd.h picks it */
 #if defined(__OPTIMIZE_SIZE__) || defined(PTLF_NO_SIMD)
 #define KERNEL "none"
+#elif defined(__SSE2__) && defined(__x86_64__) &&                             \
+    (defined(__GNUC__) || defined(__clang__)) && !defined(PTLF_NO_AVX2)
+#define KERNEL "SSE2, AVX2 where the CPU has it"
 #elif defined(__SSE2__)
 #define KERNEL "SSE2"
 #elif defined(__ARM_NEON)

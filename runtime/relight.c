@@ -305,7 +305,10 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         return PTLF_E_BUFFER;
 #if PTLF_SIMD
     ptlf_simd_w sv;
-    uint32_t wv = 0; /* pixels per row the SIMD kernel does */
+    uint32_t wv = 0; /* pixels per row the SIMD kernels do */
+#if PTLF_SIMD_AVX2
+    uint32_t wa = 0; /* of them, the AVX2 one's */
+#endif
     sv.nhl = sv.nlo = 0;
 #if PTLF_MODEL
     if (!s->model)
@@ -313,6 +316,10 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     {
         ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
         wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
+#if PTLF_SIMD_AVX2
+        if (ptlf_simd_has_avx2())
+            wa = w / 32 * 32;
+#endif
     }
 #endif
     for (r = 0; r < rows; r++) {
@@ -338,7 +345,16 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         uint32_t i0 = 0;
 #if PTLF_SIMD
         if (wv) {
-            ptlf_simd_row(&sv, p->chroma, plane, base, wv, fmt == PTLF_RGB565, o);
+#if PTLF_SIMD_AVX2
+            if (wa) {
+                ptlf_simd_row_avx2(&sv, p->chroma, plane, base, wa,
+                                   fmt == PTLF_RGB565, o);
+                i0 = wa;
+            }
+            if (wv > wa)
+#endif
+            ptlf_simd_row(&sv, p->chroma, plane, base + i0, wv - i0,
+                          fmt == PTLF_RGB565, o + (fmt == PTLF_RGB565 ? 2u : 3u) * i0);
             i0 = wv;
         }
 #endif

@@ -1,7 +1,9 @@
 /*
- * simd.h - the one place the runtime uses SIMD: SSE2 kernels for the §9
- * relight's row loop (relight.c), on x86 targets that have SSE2 (every
- * x86-64 one: the distribution baseline). Builds for size
+ * simd.h - the one place the runtime uses SIMD: kernels for the §9
+ * relight's row loop (relight.c): SSE2 on x86 targets that have it (every
+ * x86-64 one: the distribution baseline), with an AVX2 twin chosen at run
+ * time by cpuid on x86-64 with gcc or clang (-DPTLF_NO_AVX2: SSE2 only);
+ * NEON on ARM targets that have it (aarch64; arm32 -mfpu=neon). Builds for size
  * (__OPTIMIZE_SIZE__), targets without SSE2 and builds with
  * -DPTLF_NO_SIMD use the scalar block loop of relight.c, the reference;
  * the kernels compute the same integers (bit for bit, tests/unit's
@@ -31,6 +33,14 @@
 #define PTLF_SIMD_SSE2 1
 #define PTLF_SIMD_NEON 0
 #include <emmintrin.h>
+/* and on x86-64 with gcc or clang, AVX2 at run time (cpuid; a function
+ * built for AVX2 by the target attribute: the build itself stays SSE2) */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&      \
+    !defined(PTLF_NO_AVX2)
+#define PTLF_SIMD_AVX2 1
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
 #elif defined(__ARM_NEON)
 #define PTLF_SIMD_SSE2 0
 #define PTLF_SIMD_NEON 1
@@ -38,6 +48,9 @@
 #else
 #define PTLF_SIMD_SSE2 0
 #define PTLF_SIMD_NEON 0
+#endif
+#ifndef PTLF_SIMD_AVX2
+#define PTLF_SIMD_AVX2 0
 #endif
 /* One of the kernels below: ptlf_simd_prepare, ptlf_simd_row. */
 #define PTLF_SIMD (PTLF_SIMD_SSE2 || PTLF_SIMD_NEON)
@@ -157,6 +170,56 @@ static void ptlf_simd_load2(const uint8_t *pa, const uint8_t *pb, __m128i x[4])
     x[3] = _mm_unpackhi_epi8(h, z);
 }
 
+/* 16 pixels' R, G, B bytes to d as RGB888 or RGB565; last: write no byte
+ * past the 16 pixels (else RGB888 writes 2 more, which the next group
+ * overwrites). */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_store16(const __m128i rgb[3], uint8_t *d, int rgb565,
+                              int last)
+{
+    const __m128i z = _mm_setzero_si128();
+    int h;
+    if (rgb565) {
+        for (h = 0; h < 2; h++) {
+            __m128i r = h ? _mm_unpackhi_epi8(z, rgb[0])
+                          : _mm_unpacklo_epi8(z, rgb[0]),
+                    g = h ? _mm_unpackhi_epi8(rgb[1], z)
+                          : _mm_unpacklo_epi8(rgb[1], z),
+                    b = h ? _mm_unpackhi_epi8(rgb[2], z)
+                          : _mm_unpacklo_epi8(rgb[2], z);
+            __m128i px = _mm_or_si128(
+                _mm_and_si128(r, _mm_set1_epi16((int16_t)0xf800)),
+                _mm_or_si128(
+                    _mm_and_si128(_mm_slli_epi16(g, 3),
+                                  _mm_set1_epi16(0x07e0)),
+                    _mm_srli_epi16(b, 3)));
+            _mm_storeu_si128((__m128i *)(void *)(d + 16 * h), px);
+        }
+    } else {
+        __m128i rg[2], b0[2], x;
+        rg[0] = _mm_unpacklo_epi8(rgb[0], rgb[1]);
+        rg[1] = _mm_unpackhi_epi8(rgb[0], rgb[1]);
+        b0[0] = _mm_unpacklo_epi8(rgb[2], z);
+        b0[1] = _mm_unpackhi_epi8(rgb[2], z);
+        for (h = 0; h < 4; h++) {
+            x = ptlf_simd_pack3(h & 1 ? _mm_unpackhi_epi16(rg[h / 2], b0[h / 2])
+                                      : _mm_unpacklo_epi16(rg[h / 2], b0[h / 2]));
+            /* 8-byte stores 6 bytes apart, each next one overwriting
+             * the 2 extra; the group's last 6 bytes as 4 + 2 bytes */
+            _mm_storel_epi64((__m128i *)(void *)(d + 12 * h), x);
+            if (h < 3 || !last)
+                _mm_storel_epi64((__m128i *)(void *)(d + 12 * h + 6),
+                                 _mm_unpackhi_epi64(x, x));
+            else {
+                uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
+                uint16_t u = (uint16_t)_mm_extract_epi16(x, 6);
+                memcpy(d + 42, &t, 4);
+                memcpy(d + 46, &u, 2);
+            }
+        }
+    }
+}
+
 /* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
  * (RGB888 or RGB565). */
 static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
@@ -200,46 +263,98 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
         }
         for (c = 0; c < 3; c++)
             rgb[c] = ptlf_simd_shade(yl4, yh, chroma + (size_t)c * plane + at);
-        if (rgb565) {
-            uint8_t *d = o + 2 * (size_t)j;
+        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                          j + PTLF_SIMD_N >= n);
+    }
+}
+#endif
+
+#if PTLF_SIMD_AVX2
+/* The CPU and the OS (XSAVE of the YMM state) have AVX2. */
+static int ptlf_simd_has_avx2(void)
+{
+#ifdef __AVX2__
+    return 1;
+#else
+    unsigned a, b, c, d, lo, hi;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_OSXSAVE) || !(c & bit_AVX))
+        return 0;
+    __asm__("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    if ((lo & 6u) != 6u || __get_cpuid_max(0, NULL) < 7)
+        return 0;
+    __cpuid_count(7, 0, a, b, c, d);
+    return (b & bit_AVX2) != 0;
+#endif
+}
+
+/* ptlf_simd_row for n a multiple of 32, 32 pixels a step in the two
+ * 128-bit lanes (the unpacks and packs are per lane: they compose to the
+ * pixels' order again), stored 16 at a time. */
+__attribute__((target("avx2"))) static void
+ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
+                   size_t q, uint32_t n, int rgb565, uint8_t *o)
+{
+    const __m256i z = _mm256_setzero_si256(),
+                  m4 = _mm256_set1_epi16((int16_t)0xfffc),
+                  k = _mm256_broadcastsi128_si256(v->k512);
+    uint32_t j;
+    int i, h, c;
+    for (j = 0; j < n; j += 32) {
+        __m256i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        for (h = 0; h < 4; h++) {
+            lo[h] = k;
+            hi[h] = z;
+        }
+        for (i = 0; i < v->nhl + v->nlo; i++) {
+            const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
+            __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
+                    b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
+            __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+            __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
+            x[0] = _mm256_unpacklo_epi8(l, z);
+            x[1] = _mm256_unpackhi_epi8(l, z);
+            x[2] = _mm256_unpacklo_epi8(u, z);
+            x[3] = _mm256_unpackhi_epi8(u, z);
+            for (h = 0; h < 4; h++)
+                lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
+            if (i < v->nhl) {
+                __m256i wh = _mm256_broadcastsi128_si256(e->whi);
+                for (h = 0; h < 4; h++)
+                    hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+            }
+        }
+        for (h = 0; h < 4; h++)
+            lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
+        for (h = 0; h < 2; h++) {
+            yh[h] = _mm256_packs_epi32(_mm256_srai_epi32(lo[2 * h], 24),
+                                       _mm256_srai_epi32(lo[2 * h + 1], 24));
+            yl4[h] = _mm256_and_si256(
+                _mm256_packs_epi32(
+                    _mm256_srai_epi32(_mm256_slli_epi32(lo[2 * h], 8), 16),
+                    _mm256_srai_epi32(_mm256_slli_epi32(lo[2 * h + 1], 8), 16)),
+                m4);
+        }
+        for (c = 0; c < 3; c++) {
+            __m256i ch = _mm256_loadu_si256(
+                (const __m256i *)(const void *)(chroma + (size_t)c * plane + at));
+            __m256i t[2];
             for (h = 0; h < 2; h++) {
-                __m128i r = h ? _mm_unpackhi_epi8(z, rgb[0])
-                              : _mm_unpacklo_epi8(z, rgb[0]),
-                        g = h ? _mm_unpackhi_epi8(rgb[1], z)
-                              : _mm_unpacklo_epi8(rgb[1], z),
-                        b = h ? _mm_unpackhi_epi8(rgb[2], z)
-                              : _mm_unpacklo_epi8(rgb[2], z);
-                __m128i px = _mm_or_si128(
-                    _mm_and_si128(r, _mm_set1_epi16((int16_t)0xf800)),
-                    _mm_or_si128(
-                        _mm_and_si128(_mm_slli_epi16(g, 3),
-                                      _mm_set1_epi16(0x07e0)),
-                        _mm_srli_epi16(b, 3)));
-                _mm_storeu_si128((__m128i *)(void *)(d + 16 * h), px);
+                __m256i cw = h ? _mm256_unpackhi_epi8(ch, z) : _mm256_unpacklo_epi8(ch, z);
+                __m256i f = _mm256_mulhi_epu16(yl4[h], _mm256_add_epi16(cw, cw));
+                t[h] = _mm256_add_epi16(_mm256_mullo_epi16(yh[h], cw),
+                                        _mm256_avg_epu16(f, z));
             }
-        } else {
-            uint8_t *d = o + 3 * (size_t)j;
-            __m128i rg[2], b0[2], x;
-            rg[0] = _mm_unpacklo_epi8(rgb[0], rgb[1]);
-            rg[1] = _mm_unpackhi_epi8(rgb[0], rgb[1]);
-            b0[0] = _mm_unpacklo_epi8(rgb[2], z);
-            b0[1] = _mm_unpackhi_epi8(rgb[2], z);
-            for (h = 0; h < 4; h++) {
-                x = ptlf_simd_pack3(h & 1 ? _mm_unpackhi_epi16(rg[h / 2], b0[h / 2])
-                                          : _mm_unpacklo_epi16(rg[h / 2], b0[h / 2]));
-                /* 8-byte stores 6 bytes apart, each next one overwriting
-                 * the 2 extra; the group's last 6 bytes as 4 + 2 bytes */
-                _mm_storel_epi64((__m128i *)(void *)(d + 12 * h), x);
-                if (h < 3 || j + PTLF_SIMD_N < n)
-                    _mm_storel_epi64((__m128i *)(void *)(d + 12 * h + 6),
-                                     _mm_unpackhi_epi64(x, x));
-                else {
-                    uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
-                    uint16_t u = (uint16_t)_mm_extract_epi16(x, 6);
-                    memcpy(d + 42, &t, 4);
-                    memcpy(d + 46, &u, 2);
-                }
-            }
+            rgb[c] = _mm256_packus_epi16(t[0], t[1]);
+        }
+        for (h = 0; h < 2; h++) {
+            __m128i r3[3];
+            for (c = 0; c < 3; c++)
+                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
+                          : _mm256_castsi256_si128(rgb[c]);
+            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
+                              rgb565, h == 1 && j + 32 >= n);
         }
     }
 }
