@@ -9,6 +9,7 @@
  * streams, which compilers vectorise.
  */
 #include "ptlf_internal.h"
+#include "simd.h"
 
 
 /* rdiv(a * 2^14, b) of spec §9.1: round half away from zero, b > 0. */
@@ -302,6 +303,25 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     w = p->width;
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
+#if PTLF_SIMD
+    ptlf_simd_w sv;
+    uint32_t wv = 0; /* pixels per row the SIMD kernels do */
+#if PTLF_SIMD_AVX2
+    uint32_t wa = 0; /* of them, the AVX2 one's */
+#endif
+    sv.nhl = sv.nlo = 0;
+#if PTLF_MODEL
+    if (!s->model)
+#endif
+    {
+        ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
+        wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
+#if PTLF_SIMD_AVX2
+        if (ptlf_simd_has_avx2())
+            wa = w / 32 * 32;
+#endif
+    }
+#endif
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
         size_t base = (size_t)(row0 + r) * w;
@@ -322,8 +342,23 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         }
 #else
         size_t plane = (size_t)w * p->height;
-        uint32_t i0;
-        for (i0 = 0; i0 < w; i0 += BLOCK) {
+        uint32_t i0 = 0;
+#if PTLF_SIMD
+        if (wv) {
+#if PTLF_SIMD_AVX2
+            if (wa) {
+                ptlf_simd_row_avx2(&sv, p->chroma, plane, base, wa,
+                                   fmt == PTLF_RGB565, o);
+                i0 = wa;
+            }
+            if (wv > wa)
+#endif
+            ptlf_simd_row(&sv, p->chroma, plane, base + i0, wv - i0,
+                          fmt == PTLF_RGB565, o + (fmt == PTLF_RGB565 ? 2u : 3u) * i0);
+            i0 = wv;
+        }
+#endif
+        for (; i0 < w; i0 += BLOCK) {
             uint32_t y[BLOCK];
             uint8_t rgb[3][BLOCK];
             uint32_t n = w - i0 < BLOCK ? w - i0 : BLOCK;

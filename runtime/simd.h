@@ -1,0 +1,480 @@
+/*
+ * simd.h - the one place the runtime uses SIMD: kernels for the §9
+ * relight's row loop (relight.c): SSE2 on x86 targets that have it (every
+ * x86-64 one: the distribution baseline), with an AVX2 twin chosen at run
+ * time by cpuid on x86-64 with gcc or clang (-DPTLF_NO_AVX2: SSE2 only);
+ * NEON on ARM targets that have it (aarch64; arm32 -mfpu=neon). Builds for size
+ * (__OPTIMIZE_SIZE__), targets without SSE2 and builds with
+ * -DPTLF_NO_SIMD use the scalar block loop of relight.c, the reference;
+ * the kernels compute the same integers (bit for bit, tests/unit's
+ * test_relight_simd.c).
+ *
+ * The arithmetic, 16 pixels at a time, for SSE2's 16-bit multiplies:
+ *  - each weight w = wh 2^16 + wl modulo 2^32, wl and wh in int16; pairs of
+ *    planes' bytes, interleaved as int16, times (wl, wl') and (wh, wh')
+ *    with pmaddwd give exact 32-bit sums (|wl p| < 2^23); acc = k + 512 +
+ *    sum lo + (sum hi << 16), which is L + 512 modulo 2^32, and exact as
+ *    int32 (|L| < 2^31 - 512, C5);
+ *  - Y = acc >> 10 (arithmetic; negative Y give negative products below,
+ *    saturated to 0 as max(0, .) would) = yh 2^14 + yl with yh = acc >> 24
+ *    in [-128, 127] and yl in [0, 2^14);
+ *  - rshr(Y c, 14) = yh c + ((yl c + 8192) >> 14), in 16 bits: yh c by
+ *    pmullw, the second term as (floor(yl c / 2^13) + 1) >> 1, the floor
+ *    by pmulhuw of 4 yl and 2 c, the rest by pavgw with 0; |result| <=
+ *    32640; packuswb clamps to [0, 255].
+ */
+#ifndef PTLF_SIMD_H
+#define PTLF_SIMD_H
+
+#if defined(__OPTIMIZE_SIZE__) || defined(PTLF_NO_SIMD)
+#define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 0
+#elif defined(__SSE2__)
+#define PTLF_SIMD_SSE2 1
+#define PTLF_SIMD_NEON 0
+#include <emmintrin.h>
+/* and on x86-64 with gcc or clang, AVX2 at run time (cpuid; a function
+ * built for AVX2 by the target attribute: the build itself stays SSE2) */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) &&      \
+    !defined(PTLF_NO_AVX2)
+#define PTLF_SIMD_AVX2 1
+#include <cpuid.h>
+#include <immintrin.h>
+#endif
+#elif defined(__ARM_NEON)
+#define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 1
+#include <arm_neon.h>
+#else
+#define PTLF_SIMD_SSE2 0
+#define PTLF_SIMD_NEON 0
+#endif
+#ifndef PTLF_SIMD_AVX2
+#define PTLF_SIMD_AVX2 0
+#endif
+/* One of the kernels below: ptlf_simd_prepare, ptlf_simd_row. */
+#define PTLF_SIMD (PTLF_SIMD_SSE2 || PTLF_SIMD_NEON)
+
+#if PTLF_SIMD_SSE2
+/* Pixels per step of the kernels. */
+#define PTLF_SIMD_N 16
+
+/* Two planes and their weights split: (wl_a, wl_b) and (wh_a, wh_b) in
+ * each int32 lane. */
+typedef struct {
+    const uint8_t *a, *b;
+    __m128i wlo, whi;
+} ptlf_simd_pl2;
+
+/* Up to 12 planes (front and back) in pairs: hl[] those with a wh other
+ * than 0, lo[] the others (wh = 0: their high halves are skipped). */
+typedef struct {
+    ptlf_simd_pl2 hl[6], lo[6];
+    int nhl, nlo;
+    __m128i k512; /* k + 512 */
+} ptlf_simd_w;
+
+static __m128i ptlf_simd_pair(int32_t a, int32_t b, int hi)
+{
+    /* wl: the low 16 bits, sign-extended (modulo 2^32); wh: (w - wl) >> 16 */
+    uint32_t ua = (uint32_t)a, ub = (uint32_t)b;
+    uint32_t sa = ((ua & 0xffffu) ^ 0x8000u) - 0x8000u,
+             sb = ((ub & 0xffffu) ^ 0x8000u) - 0x8000u;
+    uint32_t la = hi ? (ua - sa) >> 16 : sa, lb = hi ? (ub - sb) >> 16 : sb;
+    return _mm_set1_epi32((int32_t)((la & 0xffffu) | (lb & 0xffffu) << 16));
+}
+
+/* wh of w is 0: |w| < 2^15. */
+static int ptlf_simd_small(int32_t w)
+{
+    return w >= -32768 && w < 32768;
+}
+
+/* The setup's planes and weights for rows of p (front, back or both), those
+ * whose wh is not 0 first (the sum does not depend on the order, and pairs
+ * of planes with wh = 0 skip the high halves). */
+static void ptlf_simd_prepare(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t plane,
+                              ptlf_simd_w *v)
+{
+    const uint8_t *pl[12], *po[12];
+    int32_t w[12], wo[12];
+    int n = 0, k, i, o = 0, m;
+    if (s->use_front)
+        for (k = 0; k < 6; k++) {
+            pl[n] = p->lum_front + (size_t)k * plane;
+            w[n++] = s->wf[k];
+        }
+    if (s->use_back)
+        for (k = 0; k < 6; k++) {
+            pl[n] = p->lum_back + (size_t)k * plane;
+            w[n++] = s->wb[k];
+        }
+    for (m = 0; m < 2; m++) /* the large ones, then the small */
+        for (k = 0; k < n; k++)
+            if (ptlf_simd_small(w[k]) == m) {
+                po[o] = pl[k];
+                wo[o++] = w[k];
+            }
+    v->nhl = v->nlo = 0;
+    for (i = 0; i < n; i += 2) {
+        int big = !ptlf_simd_small(wo[i]) || !ptlf_simd_small(wo[i + 1]);
+        ptlf_simd_pl2 *d = big ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
+        d->a = po[i];
+        d->b = po[i + 1];
+        d->wlo = ptlf_simd_pair(wo[i], wo[i + 1], 0);
+        d->whi = ptlf_simd_pair(wo[i], wo[i + 1], 1);
+    }
+    v->k512 = _mm_set1_epi32((int32_t)((uint32_t)s->k + 512u));
+}
+
+/* rshr(Y c, 14) clamped to [0, 255] for 16 pixels: Y as (yl4, yh) words
+ * of pixels 0-7 and 8-15, c the 16 chroma bytes at ch. */
+static __m128i ptlf_simd_shade(const __m128i yl4[2], const __m128i yh[2],
+                               const uint8_t *ch)
+{
+    const __m128i z = _mm_setzero_si128();
+    __m128i c = _mm_loadu_si128((const __m128i *)(const void *)ch), v[2];
+    int h;
+    for (h = 0; h < 2; h++) {
+        __m128i cw = h ? _mm_unpackhi_epi8(c, z) : _mm_unpacklo_epi8(c, z);
+        /* floor(yl c / 2^13) = (4 yl) (2 c) >> 16; + 1, >> 1 by pavgw */
+        __m128i f = _mm_mulhi_epu16(yl4[h], _mm_add_epi16(cw, cw));
+        v[h] = _mm_add_epi16(_mm_mullo_epi16(yh[h], cw), _mm_avg_epu16(f, z));
+    }
+    return _mm_packus_epi16(v[0], v[1]);
+}
+
+/* 4 pixels (R, G, B, 0) as int32 lanes to two 6-byte halves: pixels 0-1
+ * in bytes 0-5, pixels 2-3 in bytes 8-13. */
+static __m128i ptlf_simd_pack3(__m128i x)
+{
+    const __m128i m0 = _mm_set_epi32(0, 0x00ffffff, 0, 0x00ffffff),
+                  m1 = _mm_set_epi32(0x0000ffff, (int32_t)0xff000000u,
+                                     0x0000ffff, (int32_t)0xff000000u);
+    return _mm_or_si128(_mm_and_si128(x, m0),
+                        _mm_and_si128(_mm_srli_epi64(x, 8), m1));
+}
+
+/* 16 bytes of two planes as (a, b) int16 pairs: pixels 0-3, 4-7, 8-11,
+ * 12-15. */
+static void ptlf_simd_load2(const uint8_t *pa, const uint8_t *pb, __m128i x[4])
+{
+    const __m128i z = _mm_setzero_si128();
+    __m128i a = _mm_loadu_si128((const __m128i *)(const void *)pa),
+            b = _mm_loadu_si128((const __m128i *)(const void *)pb);
+    __m128i l = _mm_unpacklo_epi8(a, b), h = _mm_unpackhi_epi8(a, b);
+    x[0] = _mm_unpacklo_epi8(l, z);
+    x[1] = _mm_unpackhi_epi8(l, z);
+    x[2] = _mm_unpacklo_epi8(h, z);
+    x[3] = _mm_unpackhi_epi8(h, z);
+}
+
+/* 16 pixels' R, G, B bytes to d as RGB888 or RGB565; last: write no byte
+ * past the 16 pixels (else RGB888 writes 2 more, which the next group
+ * overwrites). */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_store16(const __m128i rgb[3], uint8_t *d, int rgb565,
+                              int last)
+{
+    const __m128i z = _mm_setzero_si128();
+    int h;
+    if (rgb565) {
+        for (h = 0; h < 2; h++) {
+            __m128i r = h ? _mm_unpackhi_epi8(z, rgb[0])
+                          : _mm_unpacklo_epi8(z, rgb[0]),
+                    g = h ? _mm_unpackhi_epi8(rgb[1], z)
+                          : _mm_unpacklo_epi8(rgb[1], z),
+                    b = h ? _mm_unpackhi_epi8(rgb[2], z)
+                          : _mm_unpacklo_epi8(rgb[2], z);
+            __m128i px = _mm_or_si128(
+                _mm_and_si128(r, _mm_set1_epi16((int16_t)0xf800)),
+                _mm_or_si128(
+                    _mm_and_si128(_mm_slli_epi16(g, 3),
+                                  _mm_set1_epi16(0x07e0)),
+                    _mm_srli_epi16(b, 3)));
+            _mm_storeu_si128((__m128i *)(void *)(d + 16 * h), px);
+        }
+    } else {
+        __m128i rg[2], b0[2], x;
+        rg[0] = _mm_unpacklo_epi8(rgb[0], rgb[1]);
+        rg[1] = _mm_unpackhi_epi8(rgb[0], rgb[1]);
+        b0[0] = _mm_unpacklo_epi8(rgb[2], z);
+        b0[1] = _mm_unpackhi_epi8(rgb[2], z);
+        for (h = 0; h < 4; h++) {
+            x = ptlf_simd_pack3(h & 1 ? _mm_unpackhi_epi16(rg[h / 2], b0[h / 2])
+                                      : _mm_unpacklo_epi16(rg[h / 2], b0[h / 2]));
+            /* 8-byte stores 6 bytes apart, each next one overwriting
+             * the 2 extra; the group's last 6 bytes as 4 + 2 bytes */
+            _mm_storel_epi64((__m128i *)(void *)(d + 12 * h), x);
+            if (h < 3 || !last)
+                _mm_storel_epi64((__m128i *)(void *)(d + 12 * h + 6),
+                                 _mm_unpackhi_epi64(x, x));
+            else {
+                uint32_t t = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(x, 8));
+                uint16_t u = (uint16_t)_mm_extract_epi16(x, 6);
+                memcpy(d + 42, &t, 4);
+                memcpy(d + 46, &u, 2);
+            }
+        }
+    }
+}
+
+/* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
+ * (RGB888 or RGB565). */
+static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
+                          size_t plane, size_t q, uint32_t n, int rgb565,
+                          uint8_t *o)
+{
+    const __m128i z = _mm_setzero_si128(), m4 = _mm_set1_epi16((int16_t)0xfffc);
+    uint32_t j;
+    int i, h, c;
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        __m128i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        for (h = 0; h < 4; h++) {
+            lo[h] = v->k512;
+            hi[h] = z;
+        }
+        for (i = 0; i < v->nhl; i++) {
+            __m128i x[4];
+            ptlf_simd_load2(v->hl[i].a + at, v->hl[i].b + at, x);
+            for (h = 0; h < 4; h++) {
+                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->hl[i].wlo));
+                hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->hl[i].whi));
+            }
+        }
+        for (i = 0; i < v->nlo; i++) {
+            __m128i x[4];
+            ptlf_simd_load2(v->lo[i].a + at, v->lo[i].b + at, x);
+            for (h = 0; h < 4; h++)
+                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->lo[i].wlo));
+        }
+        for (h = 0; h < 4; h++) /* acc = L + 512 */
+            lo[h] = _mm_add_epi32(lo[h], _mm_slli_epi32(hi[h], 16));
+        for (h = 0; h < 2; h++) {
+            yh[h] = _mm_packs_epi32(_mm_srai_epi32(lo[2 * h], 24),
+                                    _mm_srai_epi32(lo[2 * h + 1], 24));
+            yl4[h] = _mm_and_si128(
+                _mm_packs_epi32(
+                    _mm_srai_epi32(_mm_slli_epi32(lo[2 * h], 8), 16),
+                    _mm_srai_epi32(_mm_slli_epi32(lo[2 * h + 1], 8), 16)),
+                m4);
+        }
+        for (c = 0; c < 3; c++)
+            rgb[c] = ptlf_simd_shade(yl4, yh, chroma + (size_t)c * plane + at);
+        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                          j + PTLF_SIMD_N >= n);
+    }
+}
+#endif
+
+#if PTLF_SIMD_AVX2
+/* The CPU and the OS (XSAVE of the YMM state) have AVX2. */
+static int ptlf_simd_has_avx2(void)
+{
+#ifdef __AVX2__
+    return 1;
+#else
+    unsigned a, b, c, d, lo, hi;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & bit_OSXSAVE) || !(c & bit_AVX))
+        return 0;
+    __asm__("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    if ((lo & 6u) != 6u || __get_cpuid_max(0, NULL) < 7)
+        return 0;
+    __cpuid_count(7, 0, a, b, c, d);
+    return (b & bit_AVX2) != 0;
+#endif
+}
+
+/* ptlf_simd_row for n a multiple of 32, 32 pixels a step in the two
+ * 128-bit lanes (the unpacks and packs are per lane: they compose to the
+ * pixels' order again), stored 16 at a time. */
+__attribute__((target("avx2"))) static void
+ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
+                   size_t q, uint32_t n, int rgb565, uint8_t *o)
+{
+    const __m256i z = _mm256_setzero_si256(),
+                  m4 = _mm256_set1_epi16((int16_t)0xfffc),
+                  k = _mm256_broadcastsi128_si256(v->k512);
+    uint32_t j;
+    int i, h, c;
+    for (j = 0; j < n; j += 32) {
+        __m256i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        for (h = 0; h < 4; h++) {
+            lo[h] = k;
+            hi[h] = z;
+        }
+        for (i = 0; i < v->nhl + v->nlo; i++) {
+            const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
+            __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
+                    b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
+            __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+            __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
+            x[0] = _mm256_unpacklo_epi8(l, z);
+            x[1] = _mm256_unpackhi_epi8(l, z);
+            x[2] = _mm256_unpacklo_epi8(u, z);
+            x[3] = _mm256_unpackhi_epi8(u, z);
+            for (h = 0; h < 4; h++)
+                lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
+            if (i < v->nhl) {
+                __m256i wh = _mm256_broadcastsi128_si256(e->whi);
+                for (h = 0; h < 4; h++)
+                    hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+            }
+        }
+        for (h = 0; h < 4; h++)
+            lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
+        for (h = 0; h < 2; h++) {
+            yh[h] = _mm256_packs_epi32(_mm256_srai_epi32(lo[2 * h], 24),
+                                       _mm256_srai_epi32(lo[2 * h + 1], 24));
+            yl4[h] = _mm256_and_si256(
+                _mm256_packs_epi32(
+                    _mm256_srai_epi32(_mm256_slli_epi32(lo[2 * h], 8), 16),
+                    _mm256_srai_epi32(_mm256_slli_epi32(lo[2 * h + 1], 8), 16)),
+                m4);
+        }
+        for (c = 0; c < 3; c++) {
+            __m256i ch = _mm256_loadu_si256(
+                (const __m256i *)(const void *)(chroma + (size_t)c * plane + at));
+            __m256i t[2];
+            for (h = 0; h < 2; h++) {
+                __m256i cw = h ? _mm256_unpackhi_epi8(ch, z) : _mm256_unpacklo_epi8(ch, z);
+                __m256i f = _mm256_mulhi_epu16(yl4[h], _mm256_add_epi16(cw, cw));
+                t[h] = _mm256_add_epi16(_mm256_mullo_epi16(yh[h], cw),
+                                        _mm256_avg_epu16(f, z));
+            }
+            rgb[c] = _mm256_packus_epi16(t[0], t[1]);
+        }
+        for (h = 0; h < 2; h++) {
+            __m128i r3[3];
+            for (c = 0; c < 3; c++)
+                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
+                          : _mm256_castsi256_si128(rgb[c]);
+            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
+                              rgb565, h == 1 && j + 32 >= n);
+        }
+    }
+}
+#endif
+
+#if PTLF_SIMD_NEON
+/* NEON: the same split weights, one plane at a time (vmlal_s16 for the
+ * low halves, the high halves' low 16 bits by vmla_s16, shifted in by
+ * vshll); then Y = max(0, acc >> 10) and rshr(Y c, 14) in 32 bits
+ * (vrshr: + 2^13, >> 14), narrowed with saturation (min 255); RGB888 by
+ * vst3. */
+#define PTLF_SIMD_N 16
+
+typedef struct {
+    const uint8_t *a;
+    int16_t wl, wh;
+} ptlf_simd_pl1;
+
+typedef struct {
+    ptlf_simd_pl1 hl[12], lo[12]; /* wh other than 0; wh = 0 */
+    int nhl, nlo;
+    int32_t k512; /* k + 512 */
+} ptlf_simd_w;
+
+static void ptlf_simd_prepare(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, size_t plane,
+                              ptlf_simd_w *v)
+{
+    int k, h;
+    v->nhl = v->nlo = 0;
+    for (h = 0; h < 2; h++) {
+        const uint8_t *base = h ? p->lum_back : p->lum_front;
+        const int32_t *w = h ? s->wb : s->wf;
+        if (!(h ? s->use_back : s->use_front))
+            continue;
+        for (k = 0; k < 6; k++) {
+            uint32_t u = (uint32_t)w[k];
+            uint32_t sl = ((u & 0xffffu) ^ 0x8000u) - 0x8000u, sh = (u - sl) >> 16;
+            ptlf_simd_pl1 *d = sh & 0xffffu ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
+            d->a = base + (size_t)k * plane;
+            /* the low 16 bits of each as int16 */
+            d->wl = (int16_t)((int32_t)(sl & 0xffffu) - (int32_t)((sl & 0x8000u) << 1));
+            d->wh = (int16_t)((int32_t)(sh & 0xffffu) - (int32_t)((sh & 0x8000u) << 1));
+        }
+    }
+    v->k512 = (int32_t)((uint32_t)s->k + 512u);
+}
+
+/* rshr(Y c, 14), min 255, for 16 pixels. */
+static uint8x16_t ptlf_simd_shade(const uint32x4_t y[4], const uint8_t *ch)
+{
+    uint8x16_t c = vld1q_u8(ch);
+    uint16x8_t c0 = vmovl_u8(vget_low_u8(c)), c1 = vmovl_u8(vget_high_u8(c));
+    uint32x4_t t0 = vrshrq_n_u32(vmulq_u32(y[0], vmovl_u16(vget_low_u16(c0))), 14),
+               t1 = vrshrq_n_u32(vmulq_u32(y[1], vmovl_u16(vget_high_u16(c0))), 14),
+               t2 = vrshrq_n_u32(vmulq_u32(y[2], vmovl_u16(vget_low_u16(c1))), 14),
+               t3 = vrshrq_n_u32(vmulq_u32(y[3], vmovl_u16(vget_high_u16(c1))), 14);
+    return vcombine_u8(vqmovn_u16(vcombine_u16(vqmovn_u32(t0), vqmovn_u32(t1))),
+                       vqmovn_u16(vcombine_u16(vqmovn_u32(t2), vqmovn_u32(t3))));
+}
+
+static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
+                          size_t plane, size_t q, uint32_t n, int rgb565,
+                          uint8_t *o)
+{
+    uint32_t j;
+    int i, h;
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        int32x4_t acc[4];
+        int16x8_t hi0 = vdupq_n_s16(0), hi1 = vdupq_n_s16(0);
+        uint32x4_t y[4];
+        uint8x16x3_t rgb;
+        size_t at = q + j;
+        for (h = 0; h < 4; h++)
+            acc[h] = vdupq_n_s32(v->k512);
+        for (i = 0; i < v->nhl; i++) {
+            uint8x16_t b = vld1q_u8(v->hl[i].a + at);
+            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->hl[i].wl);
+            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->hl[i].wl);
+            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->hl[i].wl);
+            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->hl[i].wl);
+            hi0 = vmlaq_n_s16(hi0, x0, v->hl[i].wh);
+            hi1 = vmlaq_n_s16(hi1, x1, v->hl[i].wh);
+        }
+        for (i = 0; i < v->nlo; i++) {
+            uint8x16_t b = vld1q_u8(v->lo[i].a + at);
+            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->lo[i].wl);
+            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->lo[i].wl);
+            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->lo[i].wl);
+            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->lo[i].wl);
+        }
+        acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
+        acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
+        acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
+        acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+        for (h = 0; h < 4; h++) /* acc = L + 512: Y = max(0, acc >> 10) */
+            y[h] = vreinterpretq_u32_s32(
+                vmaxq_s32(vshrq_n_s32(acc[h], 10), vdupq_n_s32(0)));
+        rgb.val[0] = ptlf_simd_shade(y, chroma + at);
+        rgb.val[1] = ptlf_simd_shade(y, chroma + plane + at);
+        rgb.val[2] = ptlf_simd_shade(y, chroma + 2 * plane + at);
+        if (rgb565) {
+            uint16_t *d = (uint16_t *)(void *)(o + 2 * (size_t)j);
+            for (h = 0; h < 2; h++) {
+                uint8x8_t r = h ? vget_high_u8(rgb.val[0]) : vget_low_u8(rgb.val[0]),
+                          g = h ? vget_high_u8(rgb.val[1]) : vget_low_u8(rgb.val[1]),
+                          b = h ? vget_high_u8(rgb.val[2]) : vget_low_u8(rgb.val[2]);
+                uint16x8_t px = vshll_n_u8(r, 8);
+                px = vsriq_n_u16(px, vshll_n_u8(g, 8), 5);
+                px = vsriq_n_u16(px, vshll_n_u8(b, 8), 11);
+                vst1q_u16(d + 8 * h, px);
+            }
+        } else
+            vst3q_u8(o + 3 * (size_t)j, rgb);
+    }
+}
+#endif
+
+#endif
