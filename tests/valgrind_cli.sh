@@ -20,9 +20,14 @@ run() {
         fail=$((fail + 1)); echo "FAIL (exit $rc, want $want): ptlf $*" >&2; head -n 20 "$T/err" >&2; fi
 }
 V=tests/conformance/valid
-"$PTLF" synth --cameras 12 --lights 12 --size 16 -q -o "$T/lf.ptlf" >/dev/null
+# the paper's model (the RTI modes are defined on it) and the default quad9
+"$PTLF" synth --model paper --cameras 12 --lights 12 --size 16 -q -o "$T/lf.ptlf" >/dev/null
 run 0 synth --cameras 12 --lights 12 --size 8 -q -o "$T/lf2.ptlf"
 run 0 info "$T/lf.ptlf"
+run 0 info "$T/lf2.ptlf"
+run 0 relight "$T/lf2.ptlf" --camera 3 --light 0.3,0.4,0.8 -o "$T/r2.png"
+run 1 relight "$T/lf2.ptlf" --light 0,0,1 --mode specular -o "$T/s2.png"
+run 0 view "$T/lf2.ptlf" --size 24x16 --light-orbit 2 -o "$T/v2.png"
 run 0 info --json "$V/v05_lf_octa_raw.ptlf"
 # every valid vector, profile 3 ones (spec 1.1 §15) included
 run 0 verify "$V"/*.ptlf

@@ -115,7 +115,7 @@ static const cli_opt relight_opts[] = {
 
 int cmd_relight(int argc, char **argv)
 {
-    const char *path = NULL, *out = NULL;
+    const char *path = NULL, *out = NULL, *mode_name = "default";
     double light[3] = {0, 0, 1};
     int have_light = 0, rc = 1, i;
     unsigned long camera = 0, sweep = 0;
@@ -175,6 +175,7 @@ int cmd_relight(int argc, char **argv)
                 return 2;
             }
         } else if (id == O_MODE) {
+            mode_name = v;
             if (!strcmp(v, "default"))
                 j.mode.mode = PTLF_MODE_DEFAULT;
             else if (!strcmp(v, "diffuse-gain"))
@@ -219,6 +220,15 @@ int cmd_relight(int argc, char **argv)
         return 1;
     }
     ptlf_get_info(&c.dec, &j.info);
+    if (j.mode.mode != PTLF_MODE_DEFAULT &&
+        j.info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+        /* the RTI viewer modes are defined on the paper's biquadratics */
+        fprintf(stderr, "ptlf relight: %s: --mode %s is defined for the "
+                        "paper's PTMs (profiles 1 and 2); this file is "
+                        "profile 3 (QUAD9): use --mode default\n",
+                path, mode_name);
+        goto done;
+    }
     if (camera >= j.info.camera_count) {
         fprintf(stderr, "ptlf relight: %s has %u cameras; no camera %lu\n",
                 path, j.info.camera_count, camera);

@@ -53,6 +53,11 @@ assert d["profile"] == "LIGHT_FIELD" and d["model"] == "paper", d' "$t/json" && 
     && python3 "$here/model_check.py" "$t/s2562.ptlf" --expect dirs=2562 > "$t/out" \
     && ok || no "synth --vis-dirs 2562: $(cat "$t/out")"
 
+# the RTI viewer modes are the paper's: a profile 3 file says so, exit 1, no file
+"$ptlf" relight "$t/sd.ptlf" --light 0,0,1 --mode specular -o "$t/spec.png" 2> "$t/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "sd.ptlf: --mode specular is defined for the paper's PTMs" "$t/err" \
+    && [ ! -e "$t/spec.png" ] && ok || no "relight --mode specular of quad9: exit $rc, $(cat "$t/err")"
+
 # encode: a small rig (12 cameras, 12 lights, 24x24, 42 directions)
 enc="builtin --cameras 12 --lights 12 --size 24 --texture-size 32 -q --model quad9 --vis-dirs 42"
 # shellcheck disable=SC2086
