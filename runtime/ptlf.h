@@ -358,6 +358,11 @@ typedef struct ptlf_relight_setup {
     uint8_t model;      /* 0: §9 (wf, wb); 1: §15.5 (w below) */
     uint8_t horizon, visibility;
     uint8_t vis_all;    /* no VDIR triangle holds the light: V = 16384 */
+    /* builds with SIMD kernels (runtime/simd.h): the row kernel that
+     * ptlf_relight_prepare chose once, 2 the run-time AVX2 one, 1 the
+     * build's own; 0 (a setup filled in by hand) asks the CPU on every
+     * ptlf_relight_rows call (cpuid: microseconds in a virtual machine) */
+    uint8_t simd;
     int32_t w[PTLF_MODEL_K_MAX]; /* W_j */
     uint16_t omega[3];  /* the visibility triangle's weights */
     uint16_t dir[3];    /* and its directions e0..e2 */

@@ -100,6 +100,11 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
 #if PTLF_MODEL
     s->model = 0;
 #endif
+#if PTLF_SIMD_AVX2
+    s->simd = (uint8_t)(ptlf_simd_has_avx2() ? 2 : 1); /* once per light, not per strip */
+#elif PTLF_SIMD
+    s->simd = 1;
+#endif
     /* |lx|, |ly| <= 2^14: the products fit in 32 bits */
     m[0] = ptlf_asr32(lx * lx + 8192, 14);
     m[1] = ptlf_asr32(ly * ly + 8192, 14);
@@ -317,7 +322,7 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
         wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
 #if PTLF_SIMD_AVX2
-        if (ptlf_simd_has_avx2())
+        if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
             wa = w / 32 * 32;
 #endif
     }
