@@ -285,20 +285,14 @@ static ts_decoder e2e_dec;
 
 static int e2e_setup(void **st)
 {
-    char err[512], path[128];
+    char err[512];
     synth_stats s;
     (void)st;
     synth_config_default(&e2e_cfg);
     e2e_cfg.model.kind = MODEL_PAPER; /* this file's subject: the PTM fit */
     e2e_cfg.size = 48;
     e2e_cfg.threads = 2;
-    ts_temp_path(path, sizeof path, "synth");
-    if (synth_run(&e2e_cfg, path, &s, err, sizeof err) != 0) {
-        fprintf(stderr, "synth_run: %s\n", err);
-        return -1;
-    }
-    e2e_data = ts_read_file(path, &e2e_size);
-    unlink(path);
+    e2e_data = ts_synth(&e2e_cfg, "synth", &s, &e2e_size);
     if (!e2e_data || e2e_size != s.file_size)
         return -1;
     if (ts_open(&e2e_dec, e2e_data, e2e_size) != PTLF_OK)

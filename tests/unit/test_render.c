@@ -25,7 +25,6 @@ static int setup(void **state)
 {
     synth_config cfg;
     synth_stats st;
-    char path[128], err[256];
     (void)state;
     synth_config_default(&cfg);
     /* ref_render.h follows the paper's model (§9); profile 3 taps are
@@ -36,14 +35,8 @@ static int setup(void **state)
     cfg.size = 48;
     cfg.zstd_level = 1;
     cfg.threads = 2;
-    ts_temp_path(path, sizeof path, "render");
-    if (synth_run(&cfg, path, &st, err, sizeof err) != 0) {
-        fprintf(stderr, "synth: %s\n", err);
-        return -1;
-    }
-    fx.data = ts_read_file(path, &fx.size);
-    unlink(path);
-    return ts_open(&fx.td, fx.data, fx.size) == PTLF_OK ? 0 : -1;
+    fx.data = ts_synth(&cfg, "render", &st, &fx.size);
+    return fx.data && ts_open(&fx.td, fx.data, fx.size) == PTLF_OK ? 0 : -1;
 }
 
 static int teardown(void **state)

@@ -31,7 +31,6 @@ static int setup(void **state)
 {
     synth_config cfg;
     synth_stats st;
-    char path[128], err[256];
     (void)state;
     synth_config_default(&cfg);
     cfg.cameras = 12;
@@ -39,13 +38,7 @@ static int setup(void **state)
     cfg.size = 32;
     cfg.zstd_level = 0;
     cfg.threads = 2;
-    ts_temp_path(path, sizeof path, "render-model");
-    if (synth_run(&cfg, path, &st, err, sizeof err) != 0) {
-        fprintf(stderr, "synth: %s\n", err);
-        return -1;
-    }
-    src = ts_read_file(path, &src_size);
-    unlink(path);
+    src = ts_synth(&cfg, "render-model", &st, &src_size);
     return src ? 0 : -1;
 }
 

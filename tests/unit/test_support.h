@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "ptlf.h"
+#include "scene_builtin.h"
 #include "writer.h"
 
 static uint32_t ts_rng_state = 1;
@@ -50,6 +51,24 @@ static inline uint8_t *ts_read_file(const char *path, size_t *size)
 static inline void ts_temp_path(char *buf, size_t cap, const char *tag)
 {
     snprintf(buf, cap, "/tmp/ptlf-test-%d-%s.ptlf", (int)getpid(), tag);
+}
+
+/* `ptlf synth` of cfg into memory (a temporary file named by tag, read and
+ * removed): the file's bytes, the caller's to free, and their count *size;
+ * NULL with synth's message on stderr. *st gets synth's figures. */
+static inline uint8_t *ts_synth(const synth_config *cfg, const char *tag,
+                                synth_stats *st, size_t *size)
+{
+    char path[128], err[512];
+    uint8_t *data;
+    ts_temp_path(path, sizeof path, tag);
+    if (synth_run(cfg, path, st, err, sizeof err) != 0) {
+        fprintf(stderr, "synth: %s\n", err);
+        return NULL;
+    }
+    data = ts_read_file(path, size);
+    unlink(path);
+    return data;
 }
 
 /* A camera on a sphere of radius 2 looking at the origin, from a unit
