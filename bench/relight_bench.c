@@ -44,11 +44,7 @@ static int cmp(const void *a, const void *b)
 static int model_camera(const uint8_t *chroma, const int32_t light[3],
                         ptlf_decoder *d, ptlf_planes *p, ptlf_relight_setup *s)
 {
-    static const int32_t ax[6][3] = {{16384, 0, 0}, {0, 16384, 0}, {0, 0, 16384},
-                                     {-16384, 0, 0}, {0, -16384, 0}, {0, 0, -16384}};
-    static const int oct[8][3] = {{0, 1, 2}, {1, 3, 2}, {3, 4, 2}, {4, 0, 2},
-                                  {1, 0, 5}, {3, 1, 5}, {4, 3, 5}, {0, 4, 5}};
-    static uint8_t modl[16] = {1, 9, 1, 1}, quan[72], vdir[8 + 48 + 48];
+    static uint8_t modl[16] = {1, 9, 1, 1}, quan[72], vdir[P3_OCTA_VDIR_LEN];
     size_t px = (size_t)W * H, i, size;
     uint8_t *lumq = malloc(9 * px), *hnrm = malloc(2 * px),
             *visb = malloc(6 * (size_t)((W + 7) / 8) * H), *f;
@@ -68,14 +64,7 @@ static int model_camera(const uint8_t *chroma, const int32_t light[3],
         p3_put32(quan + 8 * j, j ? 40000u : 80000u);
         p3_put16(quan + 8 * j + 4, j ? 128u : 0u);
     }
-    p3_put32(vdir, 6);
-    p3_put32(vdir + 4, 8);
-    for (j = 0; j < 6; j++)
-        for (k = 0; k < 3; k++)
-            p3_put16(vdir + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
-    for (j = 0; j < 8; j++)
-        for (k = 0; k < 3; k++)
-            p3_put16(vdir + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
+    p3_vdir_octahedron(vdir);
     memset(&pp, 0, sizeof pp);
     pp.w = W;
     pp.h = H;

@@ -49,6 +49,28 @@ static inline void p3_put64(uint8_t *p, uint64_t v)
     p3_put32(p + 4, (uint32_t)(v >> 32));
 }
 
+/* The VDIR chunk of the octahedron (spec 1.1 §15.6's example): the 6
+ * axis directions +x, +y, +z, -x, -y, -z (q14) numbered 0-5 and its 8
+ * triangles, counter-clockwise from outside. */
+#define P3_OCTA_VDIR_LEN (8 + 6 * 8 + 8 * 6)
+static inline void p3_vdir_octahedron(uint8_t v[P3_OCTA_VDIR_LEN])
+{
+    static const int32_t ax[6][3] = {{16384, 0, 0}, {0, 16384, 0}, {0, 0, 16384},
+                                     {-16384, 0, 0}, {0, -16384, 0}, {0, 0, -16384}};
+    static const int oct[8][3] = {{0, 1, 2}, {1, 3, 2}, {3, 4, 2}, {4, 0, 2},
+                                  {1, 0, 5}, {3, 1, 5}, {4, 3, 5}, {0, 4, 5}};
+    int j, k;
+    memset(v, 0, P3_OCTA_VDIR_LEN);
+    p3_put32(v, 6);
+    p3_put32(v + 4, 8);
+    for (j = 0; j < 6; j++)
+        for (k = 0; k < 3; k++)
+            p3_put16(v + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
+    for (j = 0; j < 8; j++)
+        for (k = 0; k < 3; k++)
+            p3_put16(v + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
+}
+
 /* A camera at 2 on axis `axis` looking at the origin: its frame the
  * identity's rows cyclically permuted so that z is that axis (exact, C3). */
 static inline void p3_camera(uint8_t *r, uint32_t w, uint32_t h, int axis)

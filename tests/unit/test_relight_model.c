@@ -34,17 +34,6 @@ typedef struct vset {
     int nd, nt;
 } vset;
 
-static void put16(uint8_t *p, uint32_t v)
-{
-    p[0] = (uint8_t)v;
-    p[1] = (uint8_t)(v >> 8);
-}
-static void put32(uint8_t *p, uint32_t v)
-{
-    put16(p, v & 0xffff);
-    put16(p + 2, v >> 16);
-}
-
 static int vadd(vset *v, const double x[3])
 {
     double n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
@@ -85,14 +74,14 @@ static void vset_build(vset *v)
         for (i = 0; i < 4; i++)
             memcpy(v->tri[v->nt++], sub[i], sizeof sub[i]);
     }
-    put32(v->bytes, (uint32_t)v->nd);
-    put32(v->bytes + 4, (uint32_t)v->nt);
+    p3_put32(v->bytes, (uint32_t)v->nd);
+    p3_put32(v->bytes + 4, (uint32_t)v->nt);
     for (i = 0; i < v->nd; i++)
         for (k = 0; k < 3; k++)
-            put16(v->bytes + 8 + 8 * i + 2 * k, (uint32_t)(v->d[i][k] & 0xffff));
+            p3_put16(v->bytes + 8 + 8 * i + 2 * k, (uint32_t)(v->d[i][k] & 0xffff));
     for (t = 0; t < v->nt; t++)
         for (k = 0; k < 3; k++)
-            put16(v->bytes + 8 + 8 * v->nd + 6 * t + 2 * k, (uint32_t)v->tri[t][k]);
+            p3_put16(v->bytes + 8 + 8 * v->nd + 6 * t + 2 * k, (uint32_t)v->tri[t][k]);
     v->len = 8 + 8 * (size_t)v->nd + 6 * (size_t)v->nt;
 }
 
@@ -120,8 +109,8 @@ static void scene_random(scene *s, int horizon, int vis)
         /* scales so that the sum stays mostly in 0..1.5: small ones too */
         s->scale[j] = 1 + ts_rand() % (j == 0 ? lim : lim / 6);
         s->bias[j] = b;
-        put32(s->quan + 8 * j, s->scale[j]);
-        put16(s->quan + 8 * j + 4, (uint32_t)(b & 0xffff));
+        p3_put32(s->quan + 8 * j, s->scale[j]);
+        p3_put16(s->quan + 8 * j + 4, (uint32_t)(b & 0xffff));
     }
     for (q = 0; q < sizeof s->lumq; q++)
         s->lumq[q] = (uint8_t)ts_rand();
@@ -304,7 +293,7 @@ static void test_against_reference(void **st)
 
 /* The worked example's file: one pixel, the octahedron VDIR. */
 typedef struct example {
-    uint8_t modl[16], quan[72], vdir[8 + 48 + 48];
+    uint8_t modl[16], quan[72], vdir[P3_OCTA_VDIR_LEN];
     uint8_t lumq[9], hnrm[2], visb[6], chroma[3];
     size_t vdir_len;
     int hnrm_always;
@@ -350,10 +339,6 @@ static void test_worked_example(void **st)
     static const uint32_t sc[9] = {40000, 30000, 30000, 40000, 20000, 20000, 20000, 20000, 30000};
     static const int32_t bi[9] = {10, 128, 128, 100, 128, 128, 128, 128, 128};
     static const uint8_t codes[9] = {200, 150, 140, 180, 130, 120, 135, 126, 160};
-    static const int32_t ax[6][3] = {{16384, 0, 0}, {0, 16384, 0}, {0, 0, 16384},
-                                     {-16384, 0, 0}, {0, -16384, 0}, {0, 0, -16384}};
-    static const int oct[8][3] = {{0, 1, 2}, {1, 3, 2}, {3, 4, 2}, {4, 0, 2},
-                                  {1, 0, 5}, {3, 1, 5}, {4, 3, 5}, {0, 4, 5}};
     static const uint8_t visb[6] = {1, 0, 1, 1, 1, 1}, chroma[3] = {200, 180, 160};
     example x;
     int32_t L[3] = {20000, 10000, 50000};
@@ -361,7 +346,7 @@ static void test_worked_example(void **st)
     ptlf_model_info mi;
     opened o;
     uint8_t out[3];
-    int j, k;
+    int j;
     (void)st;
     memset(&x, 0, sizeof x);
     x.modl[0] = 1;
@@ -369,22 +354,15 @@ static void test_worked_example(void **st)
     x.modl[2] = 1;
     x.modl[3] = 1;
     for (j = 0; j < 9; j++) {
-        put32(x.quan + 8 * j, sc[j]);
-        put16(x.quan + 8 * j + 4, (uint32_t)(bi[j] & 0xffff));
+        p3_put32(x.quan + 8 * j, sc[j]);
+        p3_put16(x.quan + 8 * j + 4, (uint32_t)(bi[j] & 0xffff));
         x.lumq[j] = codes[j];
     }
     x.hnrm[0] = 200;
     x.hnrm[1] = 150;
     memcpy(x.visb, visb, 6);
     memcpy(x.chroma, chroma, 3);
-    put32(x.vdir, 6);
-    put32(x.vdir + 4, 8);
-    for (j = 0; j < 6; j++)
-        for (k = 0; k < 3; k++)
-            put16(x.vdir + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
-    for (j = 0; j < 8; j++)
-        for (k = 0; k < 3; k++)
-            put16(x.vdir + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
+    p3_vdir_octahedron(x.vdir);
     x.vdir_len = sizeof x.vdir;
     assert_int_equal(open_example(&x, &o), PTLF_OK);
     assert_int_equal(ptlf_get_model(&o.d, &mi), PTLF_OK);
@@ -438,26 +416,26 @@ static void test_worked_example(void **st)
     x.modl[9] = 1;
     assert_int_equal(example_status(&x), PTLF_E_RESERVED);
     x.modl[9] = 0;
-    put32(x.quan + 8 * 2, (1u << 27) / 383 + 1); /* 255 + |128| = 383 */
+    p3_put32(x.quan + 8 * 2, (1u << 27) / 383 + 1); /* 255 + |128| = 383 */
     assert_int_equal(example_status(&x), PTLF_E_CAMERA); /* Q1 */
-    put32(x.quan + 8 * 2, 0);
+    p3_put32(x.quan + 8 * 2, 0);
     assert_int_equal(example_status(&x), PTLF_E_CAMERA); /* Q1 */
-    put32(x.quan + 8 * 2, 30000);
-    put16(x.quan + 8 * 2 + 6, 1);
+    p3_put32(x.quan + 8 * 2, 30000);
+    p3_put16(x.quan + 8 * 2 + 6, 1);
     assert_int_equal(example_status(&x), PTLF_E_RESERVED); /* QUAN reserved */
-    put16(x.quan + 8 * 2 + 6, 0);
-    put16(x.vdir + 56 + 2, 2); /* triangle 0 = (0, 2, 2) */
+    p3_put16(x.quan + 8 * 2 + 6, 0);
+    p3_put16(x.vdir + 56 + 2, 2); /* triangle 0 = (0, 2, 2) */
     assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V3 */
-    put16(x.vdir + 56 + 2, 9);
+    p3_put16(x.vdir + 56 + 2, 9);
     assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V3 */
-    put16(x.vdir + 56, 1);
-    put16(x.vdir + 56 + 2, 0); /* (1, 0, 2): clockwise */
+    p3_put16(x.vdir + 56, 1);
+    p3_put16(x.vdir + 56 + 2, 0); /* (1, 0, 2): clockwise */
     assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V4 */
-    put16(x.vdir + 56, 0);
-    put16(x.vdir + 56 + 2, 1);
-    put16(x.vdir + 8, 16000); /* not unit */
+    p3_put16(x.vdir + 56, 0);
+    p3_put16(x.vdir + 56 + 2, 1);
+    p3_put16(x.vdir + 8, 16000); /* not unit */
     assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V2 */
-    put16(x.vdir + 8, 16384);
+    p3_put16(x.vdir + 8, 16384);
     x.vdir_len = sizeof x.vdir - 1;
     assert_int_equal(example_status(&x), PTLF_E_LIGHTS); /* V1 */
     x.vdir_len = sizeof x.vdir;
@@ -522,13 +500,13 @@ static void test_open_profile3(void **st)
     lim.use_zstd = 0;
     assert_int_equal(PTLF_OPENS_PROFILE_MODEL, 1);
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_OK);
-    put32(buf + 20, PTLF_PROFILE_LIGHT_FIELD_MODEL);
-    put32(buf + 24, PTLF_FLAG_HAS_DEPTH);
-    put32(buf + 60, ptlf_crc32c(0, buf, 60));
+    p3_put32(buf + 20, PTLF_PROFILE_LIGHT_FIELD_MODEL);
+    p3_put32(buf + 24, PTLF_FLAG_HAS_DEPTH);
+    p3_put32(buf + 60, ptlf_crc32c(0, buf, 60));
     /* v08's LUMF is forbidden in profile 3 (R12, phase B) */
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_CHUNK_UNKNOWN);
-    put32(buf + 24, PTLF_FLAG_HAS_DEPTH | PTLF_FLAG_HAS_BACK); /* R6 first */
-    put32(buf + 60, ptlf_crc32c(0, buf, 60));
+    p3_put32(buf + 24, PTLF_FLAG_HAS_DEPTH | PTLF_FLAG_HAS_BACK); /* R6 first */
+    p3_put32(buf + 60, ptlf_crc32c(0, buf, 60));
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_HEADER);
     buf[60] ^= 1;
     assert_int_equal(ptlf_open_memory(&d, buf, n, &lim, ws, sizeof ws), PTLF_E_HEADER_CRC);

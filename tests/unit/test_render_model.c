@@ -65,12 +65,8 @@ static const uint8_t *chunk_of(ptlf_decoder *d, uint32_t cam, uint32_t type,
 static uint8_t *make_twin(int model, int bits, size_t *size)
 {
     static uint8_t cams[12 * 144], lght[16], topo[4 + 6 * 24], modl[16];
-    static uint8_t quan[12 * 72], vdir[8 + 48 + 48];
+    static uint8_t quan[12 * 72], vdir[P3_OCTA_VDIR_LEN];
     static uint8_t lum[12][9 * 32 * 32], visb[12][6 * 4 * 32];
-    static const int32_t ax[6][3] = {{16384, 0, 0}, {0, 16384, 0}, {0, 0, 16384},
-                                     {-16384, 0, 0}, {0, -16384, 0}, {0, 0, -16384}};
-    static const int oct[8][3] = {{0, 1, 2}, {1, 3, 2}, {3, 4, 2}, {4, 0, 2},
-                                  {1, 0, 5}, {3, 1, 5}, {4, 3, 5}, {0, 4, 5}};
     ptlf_decoder d;
     void *ws;
     ptlf_limits lim;
@@ -114,15 +110,7 @@ static uint8_t *make_twin(int model, int bits, size_t *size)
     modl[0] = 1;
     modl[1] = 9;
     modl[3] = bits >= 0;
-    memset(vdir, 0, sizeof vdir);
-    p3_put32(vdir, 6);
-    p3_put32(vdir + 4, 8);
-    for (j = 0; j < 6; j++)
-        for (k = 0; k < 3; k++)
-            p3_put16(vdir + 8 + 8 * j + 2 * k, (uint32_t)(ax[j][k] & 0xffff));
-    for (j = 0; j < 8; j++)
-        for (k = 0; k < 3; k++)
-            p3_put16(vdir + 56 + 6 * j + 2 * k, (uint32_t)oct[j][k]);
+    p3_vdir_octahedron(vdir);
 #define ADD(t, cam, ptr, l)                                                    \
     do {                                                                       \
         ch[n].type = (t);                                                      \
