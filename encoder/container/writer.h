@@ -21,16 +21,6 @@
 #include <stdint.h>
 #include "ptlf.h"
 
-/* Spec 1.1's chunk types (§15), until the runtime's header names them. */
-#ifndef PTLF_CHUNK_MODL
-#define PTLF_CHUNK_MODL PTLF_FOURCC('M', 'O', 'D', 'L')
-#define PTLF_CHUNK_QUAN PTLF_FOURCC('Q', 'U', 'A', 'N')
-#define PTLF_CHUNK_VDIR PTLF_FOURCC('V', 'D', 'I', 'R')
-#define PTLF_CHUNK_LUMQ PTLF_FOURCC('L', 'U', 'M', 'Q')
-#define PTLF_CHUNK_HNRM PTLF_FOURCC('H', 'N', 'R', 'M')
-#define PTLF_CHUNK_VISB PTLF_FOURCC('V', 'I', 'S', 'B')
-#endif
-
 typedef enum ptlfw_filter_mode {
     PTLFW_FILTER_AUTO = 0, /* per plane, keep whichever stores smaller */
     PTLFW_FILTER_OFF = 1,
