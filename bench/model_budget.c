@@ -541,8 +541,9 @@ int main(int argc, char **argv)
                             pred[M_HALF] = q * sh;
                             pred[M_QUART] = q * sq;
                         }
-                        pred[M_C16B] = (nl_ > 0 ? eval(c16l, 16, lc[l]) : 0) * sum;
-                        pred[M_C16T] = (nl_ > 0 ? eval(c16l, 16, lc[l]) : 0) * vt;
+                        double q16 = nl_ > 0 ? eval(c16l, 16, lc[l]) : 0;
+                        pred[M_C16B] = q16 * sum;
+                        pred[M_C16T] = q16 * vt;
                     }
                     az_el(n, lc[l], &az, &e);
                     t = az / (2 * M_PI / SECT) - 0.5;
