@@ -99,6 +99,17 @@ cross: deps
 stack-report: $(CROSS_RT_cortex-m4) $(CROSS_B)/cortex-m4/link_full.elf
 	@sh tools/stack_report.sh $(CROSS_B)/cortex-m4
 
+# The same for this machine's own build (gcc, RT_CFLAGS, zstd glue in): x86-64
+# frames are larger (SIMD spills, 32-byte alignment); part of
+# test-runtime-promises, so a frame that grows is caught on every machine.
+$(CROSS_B)/host/rt/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $(dir $@)
+	gcc $(RT_CFLAGS) -fstack-usage -fcallgraph-info=su -c $< -o $@
+CROSS_RT_host := $(RT_SRC:runtime/%.c=$(CROSS_B)/host/rt/%.o)
+.PHONY: stack-report-host
+stack-report-host: $(CROSS_RT_host)
+	@sh tools/stack_report.sh --host --check $(CROSS_B)/host
+
 # ---- test programs for the Linux cross targets (static, no zstd) ----
 
 # 64-bit file offsets: a 32-bit guest's readdir fails (EOVERFLOW) on the

@@ -60,6 +60,7 @@ test-slurm: $(B)/ptlf
 
 test-runtime-promises:
 	sh tests/runtime_promises.sh
+	@$(MAKE) --no-print-directory stack-report-host
 
 # Every truncation and every bit flip of every valid vector, under
 # ASan+UBSan; the conformance runner and the same sweep under MSan (clang;

@@ -19,16 +19,25 @@
 # memory-mapped viewer calls (open_memory, get_info, render_init,
 # render_set_view, render_rows), and over those of a relighter (open_memory,
 # get_camera, decode_camera, relight_prepare, relight_rows).
+#
+# --host [--check] DIR does the same for the objects of this machine's own
+# build (x86-64 -O3, zstd glue in: `make stack-report-host`), where the
+# frames are larger (64-bit pointers, SIMD spills, 32-byte alignment):
+# target 3 KB per entry point. The C library (memcpy, memset) and libzstd
+# are not this code's: they are counted as 0 and listed.
 set -eu
 mode=table
+host=0
+case "${1:-}" in --host) host=1; shift ;; esac
 case "${1:-}" in --check) mode=check; shift ;; --viewer) mode=viewer; shift ;; esac
 D=${1:-build/cross/cortex-m4}
 LIMIT=1024
+[ "$host" = 1 ] && LIMIT=3072
 
-exec python3 - "$D" "$mode" "$LIMIT" <<'EOF'
+exec python3 - "$D" "$mode" "$LIMIT" "$host" <<'EOF'
 import glob, os, re, subprocess, sys
 
-D, mode, limit = sys.argv[1], sys.argv[2], int(sys.argv[3])
+D, mode, limit, host = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1"
 frame, edges, dynamic, su_frame = {}, {}, set(), {}
 
 # .su: "file:line:col:name<TAB>bytes<TAB>static|dynamic|dynamic,bounded"
@@ -62,10 +71,11 @@ def short(t):
 
 # Helpers outside the runtime: from the disassembly of the bare-metal link.
 elf = os.path.join(D, "link_full.elf")
-dis = subprocess.run(["arm-none-eabi-objdump", "-d", elf], check=True,
-                     capture_output=True, text=True).stdout
+dis = "" if host else subprocess.run(["arm-none-eabi-objdump", "-d", elf], check=True,
+                                     capture_output=True, text=True).stdout
 func = None
 ext_frame, ext_edges = {}, {}
+outside = set()
 for line in dis.splitlines():
     m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
     if m:
@@ -132,7 +142,10 @@ def worst(t, stack=()):
     if short(t) in dynamic:
         problems.append("dynamic stack in " + short(t))
     if t not in frame and t not in ext_frame and t != "__indirect_call":
-        problems.append("no stack data for " + t)
+        if host and ":" not in t and not t.startswith("ptlf_"):
+            outside.add(t)
+        else:
+            problems.append("no stack data for " + t)
     r = (node_frame(t) + best[0], [t] + best[1], cb)
     memo[t] = r
     return r
@@ -149,7 +162,8 @@ if mode == "viewer":
     print(max(res[e][0] for e in viewer), max(res[e][0] for e in relighter))
     sys.exit(0)
 
-print("worst-case stack per entry point, Cortex-M4 -Os (frames from -fstack-usage, calls from -fcallgraph-info)")
+print("worst-case stack per entry point, %s (frames from -fstack-usage, calls from -fcallgraph-info)"
+      % ("this machine's build, -O3" if host else "Cortex-M4 -Os"))
 print("%-26s %6s  %s" % ("entry point", "bytes", "deepest path (own frame first)"))
 over = []
 for e in entries:
@@ -163,7 +177,10 @@ for e in entries:
 worst_e = max(res, key=lambda e: res[e][0])
 print("largest: %s %d bytes (target %d each): %s" % (worst_e, res[worst_e][0], limit,
       "met" if not over else "MISSED: " + ", ".join(over)))
-print("memcpy/memset: the byte loops of cross/link_main.c; a C library's may take more")
+if host:
+    print("outside the runtime, counted as 0: " + (" ".join(sorted(outside)) or "none"))
+else:
+    print("memcpy/memset: the byte loops of cross/link_main.c; a C library's may take more")
 if unlinked:
     print("named in the call graph but not in the link (never called): " + " ".join(unlinked))
 print("recursion: %s" % ("none" if not any(p.startswith("recursion") for p in problems) else "FOUND"))
