@@ -17,9 +17,13 @@ Inputs
   nterms float32 LE biases, then per pixel R terms, G terms, B terms.  A
   coefficient is ``c/255*scale[k] + bias[k]`` (RTIParser.java: "(stream.read()
   / 255.0f) * scale[k] + bias[k]"; legacy_rti.cpp: "in .rti system HSH its
-  c*scale + bias").  Rows are stored bottom row first (legacy_rti.cpp:
-  ``Y = height-1-y``; "the image is flipped in the coefficients"), so the
-  image this module returns has the file's LAST row on top.
+  c*scale + bias").  Rows are stored TOP row first: RTIViewer
+  (RTIParser.java) puts file row y in texture row y and its shader
+  (defaultFragmentShaderHSH.glsl convertCoords) fetches row 0 at the top of
+  the window.  (relight's legacy_rti.cpp flips them, Y = height-1-y, into its
+  own bottom-up internal layout: "the image is flipped in the
+  coefficients".)  Checked on vase.rti: read top row first, the vase stands
+  upright and the estimated normals point up (+y) on its upper half.
 * relight web format: a folder with info.json + plane_k.jpg (+ materials.bin
   for mrgb/mycc), as written by relight-cli and read by openlime
   (cnr-isti-vclab/openlime src/ShaderRTI.js) and relight
@@ -236,7 +240,7 @@ def load_rti(path):
     if len(data) - pos < n:
         raise ValueError("truncated .rti: %d bytes of %d" % (len(data) - pos, n))
     px = np.frombuffer(data, dtype=np.uint8, count=n, offset=pos)
-    px = px.reshape(height, width, 3, nterms)[::-1]   # bottom row stored first
+    px = px.reshape(height, width, 3, nterms)   # top row stored first
     raw = np.ascontiguousarray(px.transpose(3, 2, 0, 1)).reshape(nterms * 3, height, width)
     m = Model()
     m.kind, m.type, m.colorspace = "rti", "hsh", "rgb"
