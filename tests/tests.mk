@@ -21,7 +21,7 @@ $(B)/tests/conformance_runner: tests/conformance_runner.c tests/memory_source.h 
 .PHONY: test test-build test-unit test-conformance test-vectors test-cli test-runtime-promises
 test: deps
 	@$(MAKE) --no-print-directory test-build
-	@$(MAKE) --no-print-directory test-vectors test-unit test-conformance test-cli test-runtime-promises
+	@$(MAKE) --no-print-directory test-vectors test-unit test-conformance test-cli test-runtime-promises test-rti-ref
 	@$(MAKE) --no-print-directory test-corruption test-msan test-crash-safety test-install
 	@$(MAKE) --no-print-directory fuzz-replay
 	@$(MAKE) --no-print-directory test-cross
@@ -29,6 +29,14 @@ test: deps
 	@echo "make test: all test groups passed"
 
 test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner
+
+# The independent float64 reference relight of the classic RTI formats
+# (tests/reference/rti_ref.py, issue 16) checks itself: its bases against
+# hand values and quadrature, synthetic .rti/relight models, and the shared
+# vase.rti and relight sets (skipped when ../shared/data is absent).
+.PHONY: test-rti-ref
+test-rti-ref:
+	/usr/bin/python3 tests/reference/test_rti_ref.py
 
 # The checked-in vectors are exactly what the spec-only generator makes.
 test-vectors:

@@ -4,7 +4,7 @@
 # otherwise it names the packages and fails. `deps.sh slurm`: the one-node
 # Slurm cluster of `make test-slurm` (slurmctld, slurmd, munge) instead.
 set -eu
-PKGS="gcc make libzstd-dev zstd libcmocka-dev liblapacke-dev libpng-dev libjpeg-dev libgif-dev clang libclang-rt-14-dev python3 valgrind pkg-config libdraco-dev libeigen3-dev libcjson-dev libosmesa6-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf libc6-dev-armhf-cross gcc-powerpc-linux-gnu libc6-dev-powerpc-cross qemu-user lld chromium nodejs npm parallel"
+PKGS="gcc make libzstd-dev zstd libcmocka-dev liblapacke-dev libpng-dev libjpeg-dev libgif-dev clang libclang-rt-14-dev python3 python3-numpy python3-pil valgrind pkg-config libdraco-dev libeigen3-dev libcjson-dev libosmesa6-dev gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf libc6-dev-armhf-cross gcc-powerpc-linux-gnu libc6-dev-powerpc-cross qemu-user lld chromium nodejs npm parallel"
 [ "${1:-}" = slurm ] && PKGS="slurmctld slurmd slurm-client munge parallel"
 missing=""
 for p in $PKGS; do
