@@ -22,8 +22,11 @@ Inputs
   (defaultFragmentShaderHSH.glsl convertCoords) fetches row 0 at the top of
   the window.  (relight's legacy_rti.cpp flips them, Y = height-1-y, into its
   own bottom-up internal layout: "the image is flipped in the
-  coefficients".)  Checked on vase.rti: read top row first, the vase stands
-  upright and the estimated normals point up (+y) on its upper half.
+  coefficients".)  CHI's sample HSH reader, as carried by an Android port of
+  RTIViewer (package org.thadeus.rtiviewer, RTI.java loadHSH), stores file
+  row j at OpenGL row height-1-j "for opengl pixel rendering", i.e. also
+  top row first on screen.  Checked on vase.rti: read top row first, the
+  vase stands upright and the estimated normals' y follows -row.
 * relight web format: a folder with info.json + plane_k.jpg (+ materials.bin
   for mrgb/mycc), as written by relight-cli and read by openlime
   (cnr-isti-vclab/openlime src/ShaderRTI.js) and relight
@@ -54,9 +57,9 @@ Output scale
 The model's value in 0..1 units (what the GPU viewers write to an 8-bit
 framebuffer as round(clamp(v)*255)), multiplied by 255: the .npy holds
 float64 H x W x 3 in 0..255 units, unclamped and unrounded, top row first.
-The PNG is clip(round(v), 0, 255).  (relight's CPU Rti::render truncates
-with (int) instead; openlime's srgb2linear/linear2srgb display transfer is
-not applied.)
+The PNG is clip(round(v), 0, 255).  (relight's CPU Rti::render and the CHI
+sample renderImageHSH truncate with an integer cast instead; openlime's
+srgb2linear/linear2srgb display transfer is not applied.)
 
 Bases (weights w_k of light l = (x, y, z))
 ------------------------------------------
@@ -85,6 +88,12 @@ hsh   phi = atan2(y, x) (+2pi if < 0), theta = min(acos(z), PI/2 - m),
           (openlime src/ShaderRTI.js, HSH.lightWeights).
         viewer 'relight': PI = M_PI, m = 0.01 (relight src/rti.cpp,
           Rti::lightWeightsHsh).
+        viewer 'chi': PI = pi, no clamp (the CHI sample reader above,
+          RTISurfaceView.java: "theta = acos(lz)").
+      The order-4 terms 9 and 15 use s^3 (JedMills' pow(.., 1.5f); the
+      orthonormal HSH).  The CHI sample code and joncooper/RTIViewer
+      SURTI.m write pow(.., (3/2)), an integer 1 in C, i.e. s^2: not
+      reproduced.
 sh    viewer 'openlime' (ShaderRTI.js SH.lightWeights, PI = 3.1415,
       A = sqrt(3/PI)/2, B = sqrt(15/PI)/2):
         0.5/sqrt(PI), A x, A z, A y, B xy, B xz, 0.5 sqrt(5/PI)(3z^2-1),
@@ -159,7 +168,7 @@ import sys
 
 import numpy as np
 
-VIEWERS = ("rtiviewer", "openlime", "relight")
+VIEWERS = ("rtiviewer", "openlime", "relight", "chi")
 
 # ShaderRTI.js: the three lights of the normal estimate and its matrix T
 # (a GLSL mat3 is column-major; here as rows).
@@ -354,6 +363,7 @@ HSH_CONV = {  # viewer: (PI, theta margin below pi/2)
     "rtiviewer": (3.1415926535, 0.04),
     "openlime": (3.1415, 0.15),
     "relight": (math.pi, 0.01),
+    "chi": (math.pi, 0.0),
 }
 
 

@@ -502,4 +502,7 @@ class TestRelightSets(unittest.TestCase):
 
 
 if __name__ == "__main__":
+    for path in [VASE] + [os.path.join(RELIGHT, s, "info.json") for s in SETS]:
+        if not os.path.exists(path):
+            print("test_rti_ref: %s absent, its checks are skipped" % path, file=sys.stderr)
     unittest.main(verbosity=1)
