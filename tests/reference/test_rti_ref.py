@@ -257,6 +257,45 @@ class TestMYCC(unittest.TestCase):
         np.testing.assert_allclose(R.ycc_to_rgb(np.array([0.3, 0.0, 0.0])), [0.3] * 3)
 
 
+    def test_mycc_by_hand(self):
+        """yccplanes (2, 1, 1): openlime reads jpegs below yccplanes[0] = 2 as
+        Y/C1/C2 triples, relight those below yccplanes[1] = 1 (the rest Y)."""
+        nplanes = 4
+        bb = np.arange((nplanes + 1) * 3, dtype=np.uint8) * 10 + 5   # one light
+        raw = np.array([30, 60, 90, 120], dtype=np.uint8).reshape(4, 1, 1)
+        m = synth_relight({"type": "rbf", "colorspace": "mycc", "yccplanes": [2, 1, 1], "sigma": 0.2,
+                           "lights": [0.0, 0.0, 1.0],
+                           "materials": [{"scale": [2.0] * 4, "bias": [0.25] * 4,
+                                          "range": [10.0, 20.0, 30.0, 40.0]}]}, raw, bb)
+        b = bb.reshape(5, 3).astype(float)
+        W = np.vstack([b[:1] / 255, (b[1:] - 127) / np.array([10.0, 20, 30, 40])[:, None]])
+        P = [(v / 255 - 0.25) * 2 for v in (30, 60, 90, 120)]
+        y_ol = W[0] + np.array([W[1, 0] * P[0], W[2, 1] * P[1], W[3, 2] * P[2]])
+        y_ol[0] += W[4, 0] * P[3]          # plane 3 = jpeg 1 channel 0: j < 2, own channel 0
+        y_rl = W[0] + np.array([W[1, 0] * P[0], W[2, 1] * P[1], W[3, 2] * P[2]])
+        y_rl[0] += W[4, 0] * P[3]          # plane 3 is a Y plane: channel 0 too
+        for viewer, y in (("openlime", y_ol), ("relight", y_rl)):
+            np.testing.assert_allclose(R.evaluate(m, (0, 0, 1), viewer=viewer)[0, 0],
+                                       255 * R.ycc_to_rgb(y), rtol=1e-12)
+        # where they differ: yccplanes (1, 1, 1) + 3 more Y planes in jpeg 1
+        raw = np.array([30, 60, 90, 120, 150, 180], dtype=np.uint8).reshape(6, 1, 1)
+        bb = (np.arange(7 * 3) * 7 % 250).astype(np.uint8)
+        m = synth_relight({"type": "rbf", "colorspace": "mycc", "yccplanes": [4, 1, 1], "sigma": 0.2,
+                           "lights": [0.0, 0.0, 1.0],
+                           "materials": [{"scale": [2.0] * 6, "bias": [0.25] * 6,
+                                          "range": [10.0] * 6}]}, raw, bb)
+        b = bb.reshape(7, 3).astype(float)
+        W = np.vstack([b[:1] / 255, (b[1:] - 127) / 10.0])
+        P = [(v / 255 - 0.25) * 2 for v in (30, 60, 90, 120, 150, 180)]
+        y_ol = W[0] + np.array([W[1 + k, k] * P[k] + W[4 + k, k] * P[3 + k] for k in range(3)])
+        y_rl = W[0] + np.array([W[1 + k, k] * P[k] for k in range(3)])
+        y_rl[0] += sum(W[4 + k, 0] * P[3 + k] for k in range(3))
+        np.testing.assert_allclose(R.evaluate(m, (0, 0, 1), viewer="openlime")[0, 0],
+                                   255 * R.ycc_to_rgb(y_ol), rtol=1e-12)
+        np.testing.assert_allclose(R.evaluate(m, (0, 0, 1), viewer="relight")[0, 0],
+                                   255 * R.ycc_to_rgb(y_rl), rtol=1e-12)
+
+
 class TestRTIFile(unittest.TestCase):
     def write_rti(self, path, w, h, nterms, scale, bias, px):
         with open(path, "wb") as f:
@@ -410,6 +449,27 @@ class TestVase(unittest.TestCase):
         print("  vase.rti: analytic vs three-light normals, mean dot %.3f" % dot.mean())
         self.assertGreater(dot.mean(), 0.9)
 
+    def test_pixels_by_hand(self):
+        """A second reading of the file, byte offsets by hand, at a few pixels."""
+        with open(VASE, "rb") as f:
+            data = f.read()
+        hdr = b"#HSH1.2\r\n3\r\n320 470 3\r\n9 2 1\r\n"
+        self.assertTrue(data.startswith(hdr))
+        o = len(hdr)
+        scale = struct.unpack_from("<9f", data, o)
+        bias = struct.unpack_from("<9f", data, o + 36)
+        o += 72
+        l = R.unit_light((-0.4, 0.3, 0.8))
+        img = R.evaluate(self.m, l, viewer="rtiviewer")
+        pi = 3.1415926535
+        th, ph = math.acos(l[2]), math.atan2(l[1], l[0]) % (2 * pi)
+        w = R.hsh_basis(th, ph, 9, pi)
+        for (y, x) in ((0, 0), (235, 160), (469, 319), (100, 37), (400, 250)):
+            for c in range(3):
+                base = o + ((y * 320 + x) * 3 + c) * 9
+                v = sum(w[k] * (data[base + k] / 255.0 * scale[k] + bias[k]) for k in range(9))
+                self.assertAlmostEqual(img[y, x, c], 255 * v, places=9)
+
     def test_viewers_agree_high(self):
         l = R.unit_light((0.3, 0.2, 0.9))
         a = R.evaluate(self.m, l, viewer="rtiviewer")
@@ -460,6 +520,34 @@ class TestRelightSets(unittest.TestCase):
                 self.assertTrue(50 < v.mean() < 200, (k, v.mean()))
         for k, p in worst.items():
             self.assertGreater(p, self.MIN_PSNR, k)
+
+    def test_pixels_by_hand(self):
+        """A second reading of the sets (info.json, PIL getpixel) at a few pixels."""
+        from PIL import Image
+        l = R.unit_light((0.25, -0.35, 0.9))
+        x, y = l[0], l[1]
+        ptmw = [1, x, y, x * x, x * y, y * y]
+        for name in ("ptm", "hsh", "lptm"):
+            folder = os.path.join(RELIGHT, name)
+            with open(os.path.join(folder, "info.json")) as f:
+                info = json.load(f)
+            sc, bi = info["materials"][0]["scale"], info["materials"][0]["bias"]
+            n = info["nplanes"]
+            ims = [Image.open(os.path.join(folder, "plane_%d.jpg" % j)).convert("RGB")
+                   for j in range((n + 2) // 3)]
+            img = R.evaluate(self.m[name], l)
+            for (py, px) in ((0, 0), (511, 511), (200, 300), (77, 450)):
+                pl = [ims[p // 3].getpixel((px, py))[p % 3] for p in range(n)]
+                q = [(pl[p] / 255.0 - bi[p]) * sc[p] for p in range(n)]
+                if name == "ptm":
+                    exp = [sum(ptmw[j] * q[3 * j + c] for j in range(6)) for c in range(3)]
+                elif name == "hsh":
+                    w = R.hsh_weights(l, 9, "openlime")
+                    exp = [sum(w[j] * q[3 * j + c] for j in range(9)) for c in range(3)]
+                else:
+                    L = sum(ptmw[k] * q[3 + k] for k in range(6))
+                    exp = [L * q[c] for c in range(3)]
+                np.testing.assert_allclose(img[py, px], 255 * np.array(exp), rtol=1e-9, atol=1e-9)
 
     def test_lrgb_conventions(self):
         """openlime dequantises the lptm base colour ((c/255-bias)*scale,
