@@ -660,6 +660,14 @@ def main(argv=None):
     i = sub.add_parser("info", help="print what was loaded")
     i.add_argument("src")
     a = ap.parse_args(argv)
+    try:
+        return _run(ap, a)
+    except (ValueError, OSError) as e:
+        print("rti_ref: %s" % e, file=sys.stderr)
+        return 1
+
+
+def _run(ap, a):
     m = load(a.src)
     if a.cmd == "info":
         print("%s %s %s %dx%d planes=%d terms=%d" % (m.kind, m.type, m.colorspace, m.width,
