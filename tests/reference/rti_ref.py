@@ -44,10 +44,12 @@ Light frame
 -----------
 A light is a unit vector (x, y, z) in the image frame: +x towards the image's
 right edge, +y towards the image's TOP edge (as displayed), +z out of the
-image towards the viewer.  For .rti this is RTIViewer's light-sphere frame on
-a bottom-up stored image; for the relight sets the test suite checks it on
-the data (normals estimated from the model point up at the object's top
-edge).  The viewers take only (x, y) and recompute z = sqrt(1-x^2-y^2)
+image towards the viewer.  For .rti this is RTIViewer's light-sphere frame
+(the CHI sample viewer: "ly = -(y-midy)/radius"); the test suite checks it
+on vase.rti (normals' x follows the column, y follows -row).  For the
+relight sets it is relight's (src/sphere.cpp Sphere::computeDirections:
+"light[1] *= -1.0f; // lights coordinate have y up (image y is down)").
+The viewers take only (x, y) and recompute z = sqrt(1-x^2-y^2)
 (ShaderRTI.js setLight, the RTIViewer shader's lightZ, relight
 Rti::lightWeights*); the CLI normalises the given (x, y, z), which is the same
 for z >= 0.
@@ -129,12 +131,13 @@ lrgb  L = sum_k w_k P_{3+k}; out_c = L * B_c with
         viewer 'relight': B_c = byte_c/255, the raw plane-0 byte
           (rti.cpp Rti::render case LRGB: "l*planes[0][i]" / 255).
 mrgb  out_c = W[0][c] + sum_p W[p+1][c] P_p (ShaderRTI.js MRGB.render).
-mycc  ycc = W[0] + ...; for jpeg j below the threshold, ycc_c += W[3j+1+c][c]
-      P_{3j+c}; for later jpegs ycc_0 += sum_c W[3j+1+c][0] P_{3j+c};
-      then g = Y + Cr/2... exactly ShaderRTI.js toRgb:
+mycc  ycc = W[0]; for jpeg j below a threshold, ycc_c += W[3j+1+c][c]
+      P_{3j+c} (a Y, C1, C2 triple); for later jpegs, Y planes:
+      ycc_0 += sum_c W[3j+1+c][0] P_{3j+c}; then ShaderRTI.js toRgb:
       G = y0 + y2/2, B = y0 - y2/2 - y1/2, R = B + y1.
       Threshold: openlime yccplanes[0] (MYCC.render(njpegs, yccplanes[0])),
-      relight yccplanes[1] (rti.cpp Rti::render case MYCC).
+      relight yccplanes[1] (rti.cpp Rti::render case MYCC).  They differ
+      when yccplanes[0] > yccplanes[1] (relight's test/ycc1044 is 10,4,4).
 
 Modes
 -----
