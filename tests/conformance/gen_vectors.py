@@ -88,11 +88,14 @@ class XorShift32:
 
 IDENT = bytes([0xAB, 0x50, 0x54, 0x4C, 0x46, 0x20, 0x31, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A])
 GLOBAL = 0xFFFFFFFF
-KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META", b"MODL", b"QUAN", b"VDIR"]
+KNOWN_G = [b"CAMS", b"LGHT", b"TOPO", b"META", b"MODL", b"QUAN", b"VDIR", b"QLIN", b"BTAB"]
 KNOWN_C = [b"LUMF", b"LUMB", b"CHRM", b"DPTH", b"LUMQ", b"HNRM", b"VISB"]
 NEW_TYPES = (b"MODL", b"QUAN", b"VDIR", b"LUMQ", b"HNRM", b"VISB")   # version 1.1, profile 3 only
+NEW12_TYPES = (b"QLIN", b"BTAB")                                     # version 1.2, profile 4 only
+# spec 1.2 section 4: forbidden in IMAGE_MODEL (BTAB and CHRM: when MODL does not name them)
+P4_FORBIDDEN = (b"TOPO", b"QUAN", b"VDIR", b"LUMF", b"LUMB", b"DPTH", b"HNRM", b"VISB")
 HAS_BACK, HAS_DEPTH = 1, 2
-LIGHT_FIELD, PTM_2D, LIGHT_FIELD_MODEL = 1, 2, 3
+LIGHT_FIELD, PTM_2D, LIGHT_FIELD_MODEL, IMAGE_MODEL = 1, 2, 3, 4
 PLANAR, PARABOLIC = 0, 1
 Q30 = 1 << 30
 
@@ -563,6 +566,19 @@ def pack_vdir(m):
     return out + v.get("extra", b"")
 
 
+def pack_qlin(m):
+    return b"".join(struct.pack("<ii", *r) for r in m["qlin"])
+
+
+def pack_btab(m):
+    t = m["btab"]
+    out = struct.pack("<IIII", t.get("N", t["N0"]), t["grid"], t["K"], t.get("res", 0))
+    for d in t.get("samples", []):
+        out += struct.pack("<3hH", *d)
+    out += b"".join(struct.pack("<i", v) for v in t["values"])
+    return out + t.get("extra", b"")
+
+
 def store(raw, codec, filt, width=None, ss=1, zlevel=19):
     data = raw
     if filt == 1:
@@ -591,10 +607,11 @@ def encode(m):
         es.append(E(b"TOPO", GLOBAL, m.get("topo_raw") or pack_topo(m), *gcf.get(b"TOPO", (0, 0))))
     if m.get("meta") is not None:
         es.append(E(b"META", GLOBAL, m.get("meta_raw") or pack_meta(m), *gcf.get(b"META", (0, 0))))
-    for t in (b"MODL", b"QUAN", b"VDIR"):
+    for t in (b"MODL", b"QUAN", b"VDIR", b"QLIN", b"BTAB"):
         raw = m.get(t.decode().lower() + "_raw")
         if raw is None and m.get(t.decode().lower()) is not None:
-            raw = {b"MODL": pack_modl, b"QUAN": pack_quan, b"VDIR": pack_vdir}[t](m)
+            raw = {b"MODL": pack_modl, b"QUAN": pack_quan, b"VDIR": pack_vdir,
+                   b"QLIN": pack_qlin, b"BTAB": pack_btab}[t](m)
         if raw is not None:
             es.append(E(t, GLOBAL, raw, *gcf.get(t, (0, 0))))
     for t, raw, codec, filt in sorted(m.get("ganc", []), key=lambda a: fourcc(a[0])):
@@ -684,6 +701,8 @@ STATUS = {
     # version 1.1 (profile 3); R32's status depends on the clause (given with the Reject)
     "R10a": "PTLF_E_UNSUPPORTED", "R31": "PTLF_E_MODEL", "R32": "PTLF_E_CAMERA",
     "R33": "PTLF_E_LIGHTS",
+    # version 1.2 (profile 4); R36 and R37 depend on the clause (given with the Reject)
+    "R35": "PTLF_E_MODEL", "R36": "PTLF_E_MODEL", "R37": "PTLF_E_MODEL",
 }
 
 
@@ -718,7 +737,7 @@ def c5_ok(scales, biases):
     return all(s >= 1 and s * (255 + abs(b)) <= (1 << 27) for s, b in zip(scales, biases))
 
 
-def open_file(data, p3=True):
+def open_file(data, p3=True, p4=True):
     """spec section 10 phases A-C (open): returns the opened file's context,
     or raises Reject. p3=False is a 1.1 decoder built without profile 3: it
     refuses a profile 3 file by R10a after phase A."""
@@ -735,7 +754,7 @@ def open_file(data, p3=True):
         raise Reject("R4", "header crc")
     if hres != 0 or flags & ~3:
         raise Reject("R5", "header reserved")
-    if hsize != 64 or idxoff != 64 or profile not in (1, 2, 3) or not 1 <= ncam <= 16384 \
+    if hsize != 64 or idxoff != 64 or profile not in (1, 2, 3, 4) or not 1 <= ncam <= 16384 \
             or not 3 <= nch <= 131072:
         raise Reject("R6", "header field")
     if profile == LIGHT_FIELD and not (ncam >= 3 and flags & HAS_DEPTH):
@@ -744,6 +763,8 @@ def open_file(data, p3=True):
         raise Reject("R6", "LIGHT_FIELD_MODEL combination")
     if profile == PTM_2D and not (ncam == 1 and flags == 0):
         raise Reject("R6", "PTM_2D combination")
+    if profile == IMAGE_MODEL and not (ncam == 1 and flags == 0):
+        raise Reject("R6", "IMAGE_MODEL combination")
     if len(data) < fsize:
         raise Reject("R7", "truncated")
     if len(data) > fsize:
@@ -754,6 +775,8 @@ def open_file(data, p3=True):
         raise Reject("R10", "index crc")
     if profile == LIGHT_FIELD_MODEL and not p3:
         raise Reject("R10a", "profile 3 not implemented")
+    if profile == IMAGE_MODEL and not p4:
+        raise Reject("R10a", "profile 4 not implemented")
     ents = index_entries(data)
     # Phase B
     prev_key = None
@@ -777,8 +800,12 @@ def open_file(data, p3=True):
             raise Reject("R12", "wrong group")
         if profile == PTM_2D and tb in (b"TOPO", b"LUMB", b"DPTH"):
             raise Reject("R12", "forbidden by profile")
-        if profile != LIGHT_FIELD_MODEL and tb in NEW_TYPES:
+        if profile in (LIGHT_FIELD, PTM_2D) and tb in NEW_TYPES:
             raise Reject("R12", "1.1 type forbidden outside profile 3")
+        if profile != IMAGE_MODEL and tb in NEW12_TYPES:
+            raise Reject("R12", "1.2 type forbidden in profiles 1-3")
+        if profile == IMAGE_MODEL and tb in P4_FORBIDDEN:
+            raise Reject("R12", "%s forbidden in profile 4" % tb.decode())
         if profile == LIGHT_FIELD_MODEL and tb in (b"LUMF", b"LUMB"):
             raise Reject("R12", "LUMF/LUMB forbidden in profile 3")
         if tb == b"LUMB" and not flags & HAS_BACK:
@@ -825,6 +852,9 @@ def open_file(data, p3=True):
             req += [(c, b"LUMF"), (c, b"CHRM"), (c, b"DPTH")]
             if flags & HAS_BACK:
                 req.append((c, b"LUMB"))
+    elif profile == IMAGE_MODEL:
+        # BTAB and CHRM are required or forbidden by MODL's contents: after R35
+        req += [(GLOBAL, b"MODL"), (GLOBAL, b"QLIN"), (0, b"LUMQ")]
     else:
         req += [(0, b"LUMF"), (0, b"CHRM")]
     for r in req:
@@ -848,22 +878,23 @@ def open_file(data, p3=True):
     for c in cams:
         if not (1 <= c["width"] <= 8192 and 1 <= c["height"] <= 8192):
             raise Reject("R21", "C1 size")
-        if c["projection"] != (PLANAR if profile == PTM_2D else PARABOLIC):
+        planar = profile in (PTM_2D, IMAGE_MODEL)
+        if c["projection"] != (PLANAR if planar else PARABOLIC):
             raise Reject("R21", "C1 projection")
-        if profile != PTM_2D and not 1 <= c["extent"] <= 65536:
+        if not planar and not 1 <= c["extent"] <= 65536:
             raise Reject("R21", "C2 extent")
-        if profile == PTM_2D and c["extent"] != 65536:
+        if planar and c["extent"] != 65536:
             raise Reject("R21", "C2 extent planar")
         if not frame_c3(c):
             raise Reject("R21", "C3 frame")
         # C4 names LIGHT_FIELD; profile 3 read as a light field (Q32)
-        if profile != PTM_2D and not 0 <= c["near"] < c["far"]:
+        if not planar and not 0 <= c["near"] < c["far"]:
             raise Reject("R21", "C4 depth range")
-        if profile == PTM_2D and (c["near"] or c["far"] or c["pos"] != [0, 0, 0] or
+        if planar and (c["near"] or c["far"] or c["pos"] != [0, 0, 0] or
                                   c["ax"] != [Q30, 0, 0] or c["ay"] != [0, Q30, 0] or
                                   c["az"] != [0, 0, Q30]):
             raise Reject("R21", "C4 planar")
-        if profile != LIGHT_FIELD_MODEL and not c5_ok(c["fs"], c["fb"]):
+        if profile in (LIGHT_FIELD, PTM_2D) and not c5_ok(c["fs"], c["fb"]):
             raise Reject("R21", "C5 front")
         if flags & HAS_BACK and not c5_ok(c["bs"], c["bb"]):
             raise Reject("R21", "C5 back")
@@ -875,6 +906,8 @@ def open_file(data, p3=True):
             raise Reject("R22", "C6")
         if profile == LIGHT_FIELD_MODEL and (any(c["fs"]) or any(c["fb"])):
             raise Reject("R22", "C6 front set in profile 3")
+        if profile == IMAGE_MODEL and (any(c["fs"]) or any(c["fb"])):
+            raise Reject("R22", "C6 front set in profile 4")
     le = g[b"LGHT"]
     lb = chunk(le)
     if len(lb) < 8:
@@ -890,7 +923,7 @@ def open_file(data, p3=True):
     if lres:
         raise Reject("R23", "LGHT reserved", "PTLF_E_RESERVED")
     # section 15: in profile 3 "LGHT's tau_q14 is 0" (reading Q33: an L1 fault)
-    if tau >= 16384 or (profile in (PTM_2D, LIGHT_FIELD_MODEL) and tau != 0):
+    if tau >= 16384 or (profile in (PTM_2D, LIGHT_FIELD_MODEL, IMAGE_MODEL) and tau != 0):
         raise Reject("R23", "L1 tau")
     lights = []
     for i in range(nl):
@@ -947,6 +980,11 @@ def open_file(data, p3=True):
             meta.append((k, v))
         if p != len(mb):
             raise Reject("R25", "M1 fill")
+    model4 = None
+    if profile == IMAGE_MODEL:
+        # spec 1.2 phase C: R35 after R25 and before R26, then the presence of
+        # BTAB and CHRM as MODL names them
+        model4 = open_p4_modl(ents, g, chunk)
     sizes = {b"LUMF": 6, b"LUMB": 6, b"CHRM": 3, b"DPTH": 2, b"HNRM": 2}
     for e in ents:
         tb = e["type"].to_bytes(4, "little")
@@ -956,16 +994,22 @@ def open_file(data, p3=True):
         if tb in sizes:
             if e["raw_length"] != sizes[tb] * c["width"] * c["height"]:
                 raise Reject("R26", "plane length")
+        elif tb == b"LUMQ" and profile == IMAGE_MODEL:
+            if e["raw_length"] != model4["P"] * c["width"] * c["height"]:
+                raise Reject("R26", "LUMQ length (P planes)")
         elif tb in (b"LUMQ", b"VISB"):
             pass    # need k (MODL) and D (VDIR): after R33 (reading Q34)
         elif e["filter"] == 1 and e["raw_length"] % c["width"]:
             raise Reject("R26", "ROW_DELTA ancillary raw_length not a multiple of width")
-    model = quan = vdir = None
+    model = quan = vdir = qlin = btab = None
     if profile == LIGHT_FIELD_MODEL:
         model, quan, vdir = open_profile3(ents, g, chunk, cams, ncam)
+    if profile == IMAGE_MODEL:
+        model = model4
+        qlin, btab = open_p4_tables(g, chunk, model4)
     return dict(data=data, profile=profile, vmaj=vmaj, vmin=vmin, flags=flags, ncam=ncam,
                 nch=nch, fsize=fsize, tau=tau, lights=lights, tris=tris, meta=meta, cams=cams,
-                ents=ents, model=model, quan=quan, vdir=vdir)
+                ents=ents, model=model, quan=quan, vdir=vdir, qlin=qlin, btab=btab)
 
 
 def det3(a, b, c):
@@ -1062,6 +1106,107 @@ def open_profile3(ents, g, chunk, cams, ncam):
     return dict(basis=basis, k=k, horizon=hor, visibility=vis), quan, vdir
 
 
+# ---------------------------------------------------------------------------
+# profile 4 (IMAGE_MODEL, spec 1.2 section 16): R35, presence, R36, R37
+# ---------------------------------------------------------------------------
+
+QUAD9, PTM6, HSH, SH, RBF, BILINEAR = 1, 2, 3, 4, 16, 17
+BASIS_NAME = {QUAD9: "QUAD9", PTM6: "PTM6", HSH: "HSH", SH: "SH", RBF: "RBF", BILINEAR: "BILINEAR"}
+BASIS_K = {QUAD9: (9,), PTM6: (6,), HSH: (4, 9, 16), SH: (4, 9), RBF: tuple(range(1, 49)),
+           BILINEAR: tuple(range(1, 49))}
+LUM, RGB, MRGB = 0, 1, 2
+BASIS_LAYOUTS = {QUAD9: (LUM, RGB), PTM6: (LUM, RGB), HSH: (LUM, RGB), SH: (LUM, RGB),
+                 RBF: (MRGB,), BILINEAR: (MRGB,)}
+SAMPLED = (RBF, BILINEAR)
+
+
+def open_p4_modl(ents, g, chunk):
+    """R35 (MODL in profile 4: P5-P9, reserved bytes 7-15 after them), then
+    the presence of BTAB (iff sampled basis) and CHRM (iff layout LUM):
+    a forbidden one PTLF_E_CHUNK_UNKNOWN (R12), a missing one
+    PTLF_E_CHUNK_MISSING (R17), as profile 3's VDIR/HNRM/VISB"""
+    mb = chunk(g[b"MODL"])
+    if len(mb) != 16:
+        raise Reject("R35", "MODL raw_length")
+    basis, k, hor, vis, layout = mb[0], mb[1], mb[2], mb[3], mb[4]
+    min_lz = struct.unpack_from("<H", mb, 5)[0]
+    if basis not in BASIS_K:
+        raise Reject("R35", "P5 basis")
+    if k not in BASIS_K[basis]:
+        raise Reject("R35", "P6 coef_count")
+    if hor != 0 or vis != 0:
+        raise Reject("R35", "P7 horizon/visibility")
+    if layout not in BASIS_LAYOUTS[basis]:
+        raise Reject("R35", "P8 layout")
+    if (basis == HSH and min_lz > 16384) or (basis != HSH and min_lz != 0):
+        raise Reject("R35", "P9 min_lz_q14")
+    if any(mb[7:16]):
+        raise Reject("R35", "MODL reserved", "PTLF_E_RESERVED")
+    P = 3 * k if layout == RGB else k
+    assert P <= 48
+    named = {b"BTAB": basis in SAMPLED, b"CHRM": layout == LUM}
+    for e in ents:
+        tb = e["type"].to_bytes(4, "little")
+        if tb in named and not named[tb]:
+            raise Reject("R12", "%s forbidden: MODL does not name it" % tb.decode())
+    have = set((e["camera"], e["type"].to_bytes(4, "little")) for e in ents)
+    req = ([(GLOBAL, b"BTAB")] if named[b"BTAB"] else []) + ([(0, b"CHRM")] if named[b"CHRM"] else [])
+    for r in req:
+        if r not in have:
+            raise Reject("R17", "missing %s (named by MODL)" % (r,))
+    return dict(basis=basis, k=k, horizon=hor, visibility=vis, layout=layout, min_lz=min_lz, P=P)
+
+
+def open_p4_tables(g, chunk, md):
+    """R36 (QLIN: Q2 length, Q3 records in order), R37 (BTAB: raw_length <
+    16, B1 before the length, B2, the reserved field, B3 per sample then its
+    reserved field, B4)"""
+    P, k = md["P"], md["k"]
+    qb = chunk(g[b"QLIN"])
+    nrec = P + 3 if md["layout"] == LUM else P
+    if len(qb) != 8 * nrec:
+        raise Reject("R36", "Q2 QLIN raw_length", "PTLF_E_CHUNK_LENGTH")
+    qlin = []
+    for r in range(nrec):
+        s, o = struct.unpack_from("<ii", qb, 8 * r)
+        if abs(s) > 1 << 27 or abs(o) > 1 << 28:
+            raise Reject("R36", "Q3 record %d" % r, "PTLF_E_MODEL")
+        qlin.append((s, o))
+    btab = None
+    if md["basis"] in SAMPLED:
+        bb = chunk(g[b"BTAB"])
+        if len(bb) < 16:
+            # reading Q43: a length fault, as B2
+            raise Reject("R37", "BTAB raw_length < 16", "PTLF_E_CHUNK_LENGTH")
+        N, G, K, res = struct.unpack_from("<IIII", bb, 0)
+        rbf = md["basis"] == RBF
+        if rbf and not (1 <= N <= 4096 and G == 0 and 1 <= K <= 1 << 26):
+            raise Reject("R37", "B1 RBF N/grid/K", "PTLF_E_MODEL")
+        if not rbf and not (2 <= G <= 64 and N == G * G and K == 0):
+            raise Reject("R37", "B1 BILINEAR grid/N/K", "PTLF_E_MODEL")
+        if len(bb) != 16 + (8 * N if rbf else 0) + 12 * (k + 1) * N:
+            raise Reject("R37", "B2 BTAB raw_length", "PTLF_E_CHUNK_LENGTH")
+        if res:
+            raise Reject("R37", "BTAB reserved", "PTLF_E_RESERVED")
+        samples = []
+        off = 16
+        if rbf:
+            for n in range(N):
+                x, y, z, sres = struct.unpack_from("<3hH", bb, off + 8 * n)
+                if abs(x * x + y * y + z * z - (1 << 28)) > 1 << 18:
+                    raise Reject("R37", "B3 sample %d not unit" % n, "PTLF_E_MODEL")
+                if sres:
+                    raise Reject("R37", "BTAB reserved sample %d" % n, "PTLF_E_RESERVED")
+                samples.append((x, y, z))
+            off += 8 * N
+        vals = list(struct.unpack_from("<%di" % (3 * (k + 1) * N), bb, off))
+        for i, v in enumerate(vals):
+            if abs(v) > 1 << 24:
+                raise Reject("R37", "B4 value %d" % i, "PTLF_E_MODEL")
+        btab = dict(N=N, G=G, K=K, samples=samples, t=vals)
+    return qlin, btab
+
+
 def _chunk(ctx, e):
     return ctx["data"][e["offset"]:e["offset"] + e["stored_length"]]
 
@@ -1132,11 +1277,11 @@ def verify_all(ctx):
         chunk_r29(ctx, e)
 
 
-def check_file(data, p3=True):
+def check_file(data, p3=True, p4=True):
     """open, decode every per-camera chunk, verify: returns a dict describing
     the decoded file, or raises Reject (the first of the three stages to
     fail)"""
-    ctx = open_file(data, p3)
+    ctx = open_file(data, p3, p4)
     ctx["planes"] = decode_all(ctx)
     verify_all(ctx)
     return ctx
@@ -1155,6 +1300,8 @@ def verify_status(data):
 # ---------------------------------------------------------------------------
 
 def rshr(x, n):
+    if n == 0:
+        return x    # spec 1.2 section 16.8 uses rshr(x, e) with e = 0 (reading Q42)
     return (x + (1 << (n - 1))) >> n  # Python >> floors, also for negatives
 
 
@@ -1410,6 +1557,453 @@ def relight_p3_float(cam, planes, model, quan_cam, vdir, L):
         for cc in chroma:
             out.append(min(255, max(0, int(math.floor(Y * V * H * cc + 0.5)))))
     return out
+
+
+# ---------------------------------------------------------------------------
+# relight of a profile 4 image (spec 1.2 sections 16.5-16.8), integer and float64
+# ---------------------------------------------------------------------------
+
+SH_K = [18487, 32021, 32021, 32021, 71601, 71601, 41339, 71601, 35801]
+HSH_K = [26145, 90569, 45285, 90569, 202519, 202519, 58462, 202519, 202519, 437491, 535815,
+         338879, 69173, 338879, 535815, 437491]
+# the factors of the "function" columns of section 16.5 (K_j = round(factor * 2^16))
+SH_F = [1 / (2 * math.sqrt(math.pi))] + [math.sqrt(3) / (2 * math.sqrt(math.pi))] * 3 + \
+    [math.sqrt(15) / (2 * math.sqrt(math.pi))] * 2 + [math.sqrt(5) / (2 * math.sqrt(math.pi))] + \
+    [math.sqrt(15) / (2 * math.sqrt(math.pi)), math.sqrt(15) / (4 * math.sqrt(math.pi))]
+HSH_F = [1 / math.sqrt(2 * math.pi), math.sqrt(6 / math.pi), math.sqrt(3 / (2 * math.pi)),
+         math.sqrt(6 / math.pi)] + [math.sqrt(30 / math.pi)] * 2 + [math.sqrt(5 / (2 * math.pi))] + \
+    [math.sqrt(30 / math.pi)] * 2 + [2 * math.sqrt(35 / math.pi), math.sqrt(210 / math.pi),
+                                     2 * math.sqrt(21 / math.pi), math.sqrt(7 / (2 * math.pi)),
+                                     2 * math.sqrt(21 / math.pi), math.sqrt(210 / math.pi),
+                                     2 * math.sqrt(35 / math.pi)]
+RBF_T = [1073741824, 947573834, 836230973, 737971244, 651257337, 574732583,
+         507199724, 447602185, 395007542, 348592932, 307632183, 271484449,
+         239584185, 211432301, 186588351, 164663642, 145315154, 128240173,
+         113171556, 99873547, 88138096, 77781597, 68642018, 60576369,
+         53458458, 47176923, 41633489, 36741425, 32424194, 28614250,
+         25251987, 22284801, 19666268, 17355420, 15316105, 13516415,
+         11928194, 10526594, 9289687, 8198120, 7234816, 6384702, 5634480,
+         4972411, 4388137, 3872518, 3417485, 3015920, 2661540, 2348801,
+         2072809, 1829248, 1614306, 1424620, 1257222, 1109495, 979126,
+         864075, 762544, 672943, 593870, 524088, 462506, 408160]
+B21 = 1 << 21
+P4_STATS = dict(beta_max=0, w_max=0, k_max=0, e_max=0, e_min=99, ux_max=0, f_lt_14=0, rbf_dropped=0,
+                rbf_zero=0, rbf_exact=0, bil_node=0, bil_edge=0, bil_far=0, hsh_minlz=0,
+                lum_y_clamp=0, lum_c_clamp=0, out_clamp_lo=0, out_clamp_hi=0)
+
+
+def i32ok(v):
+    return -(1 << 31) <= v < 1 << 31
+
+
+def hsh_ints(l, min_lz):
+    """the intermediate quantities of section 16.5's HSH"""
+    lx, ly, lz = l
+    c = max(lz, min_lz)
+    assert 0 <= c <= 16384
+    q = 16384 * c - c * c
+    assert 0 <= q <= 1 << 26
+    s = math.isqrt(q)
+    p = -rshr(q, 14)
+    d = 2 * c - 16384
+    r2 = lx * lx + ly * ly
+    if r2 == 0:
+        ux, uy = 16384, 0
+    else:
+        R = math.isqrt(r2 << 28)
+        assert R >= 1 << 14
+        ux, uy = rdiv(lx << 28, R), rdiv(ly << 28, R)
+    assert abs(ux) <= 16385 and abs(uy) <= 16385
+    P4_STATS["ux_max"] = max(P4_STATS["ux_max"], abs(ux), abs(uy))
+    for v in (ux * ux - uy * uy, ux * uy, 5 * c * c - 81920 * c, 6 * c * c - 98304 * c, c * c):
+        assert i32ok(v)
+    c2 = rshr(ux * ux - uy * uy, 14)
+    s2 = rshr(ux * uy, 13)
+    assert i32ok(c2 * ux - s2 * uy) and i32ok(s2 * ux + c2 * uy)
+    c3 = rshr(c2 * ux - s2 * uy, 14)
+    s3 = rshr(s2 * ux + c2 * uy, 14)
+    t = rshr(rshr(s * s, 14) * s, 14)
+    g = rshr(5 * c * c - 81920 * c, 14) + 16384
+    cc = rshr(c * c, 14)
+    ccc = rshr(cc * c, 14)
+    return dict(c=c, q=q, s=s, p=p, d=d, ux=ux, uy=uy, c2=c2, s2=s2, c3=c3, s3=s3, t=t, g=g, cc=cc, ccc=ccc)
+
+
+def hsh_P(h, k):
+    c, s, p, d, ux, uy = h["c"], h["s"], h["p"], h["d"], h["ux"], h["uy"]
+    c2, s2, c3, s3, t, g, cc, ccc = h["c2"], h["s2"], h["c3"], h["s3"], h["t"], h["g"], h["cc"], h["ccc"]
+    P1 = rshr(ux * s, 14)
+    P3 = rshr(uy * s, 14)
+    Pj = [16384, P1, d, P3, rshr(c2 * p, 14), rshr(rshr(ux * d, 14) * s, 14),
+          rshr(6 * c * c - 98304 * c, 14) + 16384, rshr(rshr(uy * d, 14) * s, 14), rshr(s2 * p, 14),
+          rshr(c3 * t, 14), rshr(rshr(c2 * d, 14) * p, 14), rshr(P1 * g, 14),
+          20 * ccc - 30 * cc + 12 * c - 16384, rshr(P3 * g, 14), rshr(rshr(s2 * d, 14) * p, 14),
+          rshr(s3 * t, 14)]
+    return Pj[:k]
+
+
+def sh_P(l, k):
+    x, y, z = l
+    Pj = [16384, x, z, y, rshr(x * y, 14), rshr(x * z, 14), rshr(3 * z * z - (1 << 28), 14),
+          rshr(y * z, 14), rshr(y * y - x * x, 14)]
+    return Pj[:k]
+
+
+def rbf_E(u):
+    """section 16.6: exp(-u/2^16) in q30 for 0 <= u < 2^19"""
+    assert 0 <= u < 1 << 19
+    h = u >> 13
+    f = u - 8192 * h
+    A = (1 << 30) - f * (1 << 14) + rshr(f * f, 3) - f ** 3 // 1572864 + f ** 4 // 412316860416
+    return rshr(RBF_T[h] * A, 30)
+
+
+def rbf_weights(btab, l):
+    """the normalised weights omega_n (q30) of section 16.6"""
+    K = btab["K"]
+    xs = []
+    for X in btab["samples"]:
+        d2 = sum((a - b) ** 2 for a, b in zip(l, X))
+        assert d2 < 1 << 33 and d2 * K < 1 << 59
+        xs.append(rshr(d2 * K, 28))
+    x0 = min(xs)
+    w = [rbf_E(x - x0) if x - x0 < 1 << 19 else 0 for x in xs]
+    S = sum(w)
+    keep = [1000 * wn > S for wn in w]
+    Sp = sum(wn for wn, kp in zip(w, keep) if kp)
+    om = [wn * (1 << 30) // Sp if kp else 0 for wn, kp in zip(w, keep)]
+    P4_STATS["rbf_zero"] += sum(1 for x in xs if x - x0 >= 1 << 19)
+    P4_STATS["rbf_dropped"] += sum(1 for wn, kp in zip(w, keep) if wn and not kp)
+    P4_STATS["rbf_exact"] += x0 == 0
+    return om, keep
+
+
+def rbf_betas(btab, k, l):
+    om, _ = rbf_weights(btab, l)
+    N, t = btab["N"], btab["t"]
+    out = []
+    for p in range(k + 1):
+        row = []
+        for ch in range(3):
+            acc = sum(om[n] * t[(p * N + n) * 3 + ch] for n in range(N) if om[n])
+            assert abs(acc) <= (1 << 30) * (1 << 24)
+            row.append(rshr(acc, 34))
+        out.append(row)
+    return out
+
+
+def bil_coords(G, l):
+    lx, ly, lz = l
+    a = abs(lx) + abs(ly) + abs(lz)
+    assert a >= 16384, l
+    X = (lx + ly + a) * (G - 1) * (1 << 16) // (2 * a)
+    Y = (ly - lx + a) * (G - 1) * (1 << 16) // (2 * a)
+    assert 0 <= X <= (G - 1) << 16 and 0 <= Y <= (G - 1) << 16
+    sx, sy = min(G - 2, X >> 16), min(G - 2, Y >> 16)
+    fx, fy = X - (sx << 16), Y - (sy << 16)
+    assert 0 <= fx <= 1 << 16 and 0 <= fy <= 1 << 16
+    return sx, sy, fx, fy
+
+
+def bil_betas(btab, k, l):
+    G, N, t = btab["G"], btab["N"], btab["t"]
+    sx, sy, fx, fy = bil_coords(G, l)
+    E16 = 1 << 16
+    w00 = rshr((E16 - fx) * (E16 - fy), 16)
+    w10 = rshr(fx * (E16 - fy), 16)
+    w01 = rshr((E16 - fx) * fy, 16)
+    w11 = rshr(fx * fy, 16)
+    nodes = [(w00, sx + G * sy), (w10, sx + 1 + G * sy), (w01, sx + G * (sy + 1)), (w11, sx + 1 + G * (sy + 1))]
+    if fx in (0, E16) and fy in (0, E16):
+        P4_STATS["bil_node"] += 1
+    elif fx in (0, E16) or fy in (0, E16):
+        P4_STATS["bil_edge"] += 1
+    if fx == E16 or fy == E16:
+        P4_STATS["bil_far"] += 1
+    return [[rshr(sum(w * t[(p * N + n) * 3 + ch] for w, n in nodes), 20) for ch in range(3)]
+            for p in range(k + 1)]
+
+
+def p4_betas(md, btab, l):
+    """analytic: [beta_j] (q16); sampled: [[beta(p, ch)] for p = 0..k]"""
+    b, k = md["basis"], md["k"]
+    if b == QUAD9:
+        out = [4 * m for m in p3_monomials(l)]
+    elif b == PTM6:
+        lx, ly, _ = l
+        out = [4 * m for m in (rshr(lx * lx, 14), rshr(ly * ly, 14), rshr(lx * ly, 14), lx, ly, 16384)]
+    elif b == SH:
+        out = [rshr(K * P, 14) for K, P in zip(SH_K, sh_P(l, k))]
+    elif b == HSH:
+        h = hsh_ints(l, md["min_lz"])
+        if l[2] < md["min_lz"]:
+            P4_STATS["hsh_minlz"] += 1
+        out = [rshr(K * P, 14) for K, P in zip(HSH_K, hsh_P(h, k))]
+    elif b == RBF:
+        out = rbf_betas(btab, k, l)
+    else:
+        out = bil_betas(btab, k, l)
+    flat = out if b not in SAMPLED else [v for row in out for v in row]
+    assert all(abs(v) < B21 for v in flat), (b, flat)
+    P4_STATS["beta_max"] = max([P4_STATS["beta_max"]] + [abs(v) for v in flat])
+    return out
+
+
+def p4_setup(md, qlin, btab, L):
+    """section 16.8's per-light part: the betas, w, k, the shift e, W, K"""
+    l, _ = norm_light(L)
+    beta = p4_betas(md, btab, l)
+    k, P, lay = md["k"], md["P"], md["layout"]
+    if lay == LUM:
+        chans = [(list(range(P)), {p: beta[p] for p in range(P)}, 0)]
+    elif lay == RGB:
+        chans = [(list(range(ch * k, ch * k + k)), {ch * k + j: beta[j] for j in range(k)}, 0)
+                 for ch in range(3)]
+    else:
+        chans = [(list(range(P)), {p: beta[p + 1][ch] for p in range(P)}, beta[0][ch]) for ch in range(3)]
+    ws, ks = [], []
+    for planes, bch, mu in chans:
+        w = {p: 255 * bch[p] * qlin[p][0] for p in planes}
+        kk = 255 * (mu * (1 << 24) + sum(bch[p] * qlin[p][1] for p in planes))
+        assert all(abs(v) < 1 << 56 for v in w.values()) and abs(kk) < 1 << 63
+        P4_STATS["w_max"] = max([P4_STATS["w_max"]] + [abs(v) for v in w.values()])
+        P4_STATS["k_max"] = max(P4_STATS["k_max"], abs(kk))
+        ws.append(w)
+        ks.append(kk)
+
+    def passes(e):
+        return all(abs(rshr(kk, e)) + 255 * sum(abs(rshr(v, e)) for v in w.values()) <= (1 << 31) - 1
+                   for w, kk in zip(ws, ks))
+    e = next((e for e in range(40) if passes(e)), None)
+    assert e is not None, "no shift e <= 39 passes"
+    P4_STATS["e_max"] = max(P4_STATS["e_max"], e)
+    P4_STATS["e_min"] = min(P4_STATS["e_min"], e)
+    F = 40 - e
+    if F < 14:
+        P4_STATS["f_lt_14"] += 1
+    W = [{p: rshr(v, e) for p, v in w.items()} for w in ws]
+    Kc = [rshr(kk, e) for kk in ks]
+    return dict(l=l, beta=beta, chans=chans, w=ws, k=ks, e=e, F=F, W=W, K=Kc)
+
+
+def p4_pixel(md, qlin, st, codes, chroma=None):
+    """codes: the P LUMQ codes of the pixel; chroma: its 3 CHRM codes (LUM)"""
+    F = st["F"]
+    As = []
+    for (planes, _, _), W, K in zip(st["chans"], st["W"], st["K"]):
+        A = K
+        assert i32ok(A)
+        for p in planes:
+            A += W[p] * codes[p]
+            assert i32ok(A)     # every partial sum is a 32-bit value
+        As.append(A)
+    if md["layout"] != LUM:
+        out = []
+        for A in As:
+            v = rshr(A, F)
+            P4_STATS["out_clamp_lo"] += v < 0
+            P4_STATS["out_clamp_hi"] += v > 255
+            out.append(min(max(v, 0), 255))
+        return tuple(out), As
+    A = As[0]
+    Y = rshr(A, F - 14) if F > 14 else (A if F == 14 else A * (1 << (14 - F)))
+    if Y > 1 << 25:
+        P4_STATS["lum_y_clamp"] += 1
+    Y = min(max(Y, 0), 1 << 25)
+    out = []
+    P = md["P"]
+    for ch in range(3):
+        s, o = qlin[P + ch]
+        Cr = s * chroma[ch] + o
+        if Cr > 1 << 27:
+            P4_STATS["lum_c_clamp"] += 1
+        C = min(max(Cr, 0), 1 << 27)
+        assert Y * C <= 1 << 52
+        v = rshr(Y * C, 38)
+        P4_STATS["out_clamp_hi"] += v > 255
+        out.append(min(255, v))
+    return tuple(out), As
+
+
+def p4_image_inputs(md, planes, w, h):
+    n = w * h
+    lumq = planes[b"LUMQ"]
+    ch = planes.get(b"CHRM")
+    for px in range(n):
+        yield px, [lumq[p * n + px] for p in range(md["P"])], \
+            ([ch[c * n + px] for c in range(3)] if md["layout"] == LUM else None)
+
+
+def relight_p4_int(cam, planes, md, qlin, btab, L):
+    st = p4_setup(md, qlin, btab, L)
+    w, h = cam["width"], cam["height"]
+    out = bytearray(3 * w * h)
+    for px, codes, chroma in p4_image_inputs(md, planes, w, h):
+        rgb, _ = p4_pixel(md, qlin, st, codes, chroma)
+        out[3 * px:3 * px + 3] = bytes(rgb)
+    return bytes(out), st
+
+
+def p4_float_basis(md, btab, L, l_int):
+    """the real functions of section 16.5-16.7 at the light over its true
+    length (sampled bases: float RBF weights over the samples the integer side
+    keeps, float bilinear weights)"""
+    ln = math.sqrt(sum(float(v) * float(v) for v in L))
+    x, y, z = (v / ln for v in L)
+    b, k = md["basis"], md["k"]
+    if b == QUAD9:
+        return [1.0, x, y, z, x * y, y * z, z * x, x * x - y * y, (3 * z * z - 1) / 2]
+    if b == PTM6:
+        return [x * x, y * y, x * y, x, y, 1.0]
+    if b == SH:
+        f = [1.0, x, z, y, x * y, x * z, 3 * z * z - 1, y * z, y * y - x * x]
+        return [F * v for F, v in zip(SH_F, f)][:k]
+    if b == HSH:
+        c = max(z, md["min_lz"] / 16384.0)
+        c = min(c, 1.0)
+        ph = math.atan2(y, x) if (x or y) else 0.0
+        sq = math.sqrt(max(0.0, c - c * c))
+        d = 2 * c - 1
+        p = c * c - c
+        g = 5 * c * c - 5 * c + 1
+        cp, sp = math.cos(ph), math.sin(ph)
+        f = [1.0, cp * sq, d, sp * sq, math.cos(2 * ph) * p, cp * d * sq, 6 * c * c - 6 * c + 1, sp * d * sq,
+             math.sin(2 * ph) * p, math.cos(3 * ph) * sq ** 3, math.cos(2 * ph) * d * p, cp * sq * g,
+             20 * c ** 3 - 30 * c * c + 12 * c - 1, sp * sq * g, math.sin(2 * ph) * d * p, math.sin(3 * ph) * sq ** 3]
+        return [F * v for F, v in zip(HSH_F, f)][:k]
+    N, t = btab["N"], btab["t"]
+    if b == RBF:
+        _, keep = rbf_weights(btab, l_int)
+        sig2 = 65536.0 / btab["K"]
+        d2 = [((x - X / 16384) ** 2 + (y - Y / 16384) ** 2 + (z - Z / 16384) ** 2) for X, Y, Z in btab["samples"]]
+        m0 = min(d2)
+        wts = [math.exp(-(v - m0) / sig2) if kp else 0.0 for v, kp in zip(d2, keep)]
+        S = sum(wts)
+        wts = [v / S for v in wts]
+    else:
+        G = btab["G"]
+        a = abs(x) + abs(y) + abs(z)
+        X = (x + y + a) / (2 * a) * (G - 1)
+        Y = (y - x + a) / (2 * a) * (G - 1)
+        sx, sy = min(G - 2, int(X)), min(G - 2, int(Y))
+        fx, fy = X - sx, Y - sy
+        wts = [0.0] * N
+        for wv, n in (((1 - fx) * (1 - fy), sx + G * sy), (fx * (1 - fy), sx + 1 + G * sy),
+                      ((1 - fx) * fy, sx + G * (sy + 1)), (fx * fy, sx + 1 + G * (sy + 1))):
+            wts[n] += wv
+    return [[sum(wts[n] * t[(p * N + n) * 3 + ch] for n in range(N)) / 2.0 ** 20 for ch in range(3)]
+            for p in range(k + 1)]
+
+
+def relight_p4_float(cam, planes, md, qlin, btab, L):
+    l_int, _ = norm_light(L)
+    f = p4_float_basis(md, btab, L, l_int)
+    k, P, lay = md["k"], md["P"], md["layout"]
+    w, h = cam["width"], cam["height"]
+    out = []
+    for px, codes, chroma in p4_image_inputs(md, planes, w, h):
+        a = [(s * c + o) / 2.0 ** 24 for (s, o), c in zip(qlin, codes)]
+        if lay == LUM:
+            Y = min(max(sum(fj * aj for fj, aj in zip(f, a)), 0.0), 2.0 ** 11 / 255)
+            for ch in range(3):
+                s, o = qlin[P + ch]
+                C = min(max((s * chroma[ch] + o) / 2.0 ** 24, 0.0), 8.0)
+                out.append(min(255, max(0, int(math.floor(255 * Y * C + 0.5)))))
+        else:
+            for ch in range(3):
+                if lay == RGB:
+                    v = sum(f[j] * a[ch * k + j] for j in range(k))
+                else:
+                    v = f[0][ch] + sum(f[p + 1][ch] * a[p] for p in range(P))
+                out.append(min(255, max(0, int(math.floor(255 * v + 0.5)))))
+    return out
+
+
+def p4_worked_example():
+    """spec 1.2 section 16.10, number for number"""
+    md = dict(basis=HSH, k=9, layout=RGB, min_lz=655, P=27)
+    assert norm_light((0, 0, 1))[0] == (0, 0, 16384)
+    h = hsh_ints((0, 0, 16384), 655)
+    assert (h["c"], h["q"], h["s"], h["p"], h["d"], h["ux"], h["uy"], h["g"]) == \
+        (16384, 0, 0, 0, 16384, 16384, 0, 16384), h
+    assert hsh_P(h, 9) == [16384, 0, 16384, 0, 0, 0, 16384, 0, 0]
+    qlin = [(65793, 0)] * 27
+    assert round((1 << 24) / 255) == 65793
+    st = p4_setup(md, qlin, None, (0, 0, 1))
+    assert st["beta"] == [26145, 0, 45285, 0, 0, 0, 58462, 0, 0], st["beta"]
+    wR = [st["w"][0][p] for p in (0, 2, 6)]
+    assert wR == [438640286175, 759756181275, 980829543330], wR
+    assert st["K"] == [0, 0, 0]
+    assert st["e"] == 18 and st["F"] == 22, st["e"]
+    WR = [st["W"][0][p] for p in (0, 2, 6)]
+    assert WR == [1673280, 2898240, 3741568], WR
+    assert 255 * sum(WR) == 2119837440
+    assert 255 * sum(rshr(v, 17) for v in wR) == 4239674880
+    codes = [0] * 27
+    codes[0], codes[2], codes[6] = 255, 128, 64
+    for j in (1, 3, 4, 5, 7, 8):    # "the other six do not matter for this light"
+        codes[j] = 200 + j
+    rgb, As = p4_pixel(md, qlin, st, codes)
+    assert As[0] == 1037121472 and rgb[0] == 247, (As, rgb)
+    exact = Fraction(255 * (26145 * 255 + 45285 * 128 + 58462 * 64) * 65793, 1 << 40)
+    assert abs(float(exact) - 247.27) < 0.005, float(exact)
+    return codes
+
+
+def p4_bound_checks():
+    """numerical checks of the bounds section 16 claims; returns a report"""
+    rep = {}
+    # K_j = round(factor * 2^16)
+    rep["sh_K"] = [(j, K, round(F * 65536)) for j, (K, F) in enumerate(zip(SH_K, SH_F)) if K != round(F * 65536)]
+    rep["hsh_K"] = [(j, K, round(F * 65536)) for j, (K, F) in enumerate(zip(HSH_K, HSH_F)) if K != round(F * 65536)]
+    # T[h] = round(2^30 exp(-h/8))
+    rep["T"] = [h for h in range(64) if RBF_T[h] != round(Q30 * math.exp(-h / 8))]
+    # E(u) against exp(-u/2^16) over every u in [0, 2^19)
+    worst, wu = 0.0, 0
+    for u in range(1 << 19):
+        d = abs(rbf_E(u) / Q30 - math.exp(-u / 65536.0))
+        if d > worst:
+            worst, wu = d, u
+    rep["E_err"] = (worst, wu)
+    # analytic betas over a dense set of normalised lights, every min_lz
+    lights = set()
+    for i in range(-64, 65):
+        for j in range(-64, 65):
+            for zs in (1, -1):
+                x, y = i * 256, j * 256
+                r = x * x + y * y
+                if r <= 1 << 28:
+                    lights.add((x, y, zs * math.isqrt((1 << 28) - r)))
+    for v in range(0, 200):         # near the axes (rounding of the normalisation)
+        for L in ((1 << 24, v, 0), (1 << 24, v, v), (v, 1 << 24, -v), (v, -v, 1 << 24), (-v, v, -(1 << 24))):
+            lights.add(norm_light(L)[0])
+    bmax = {}
+    for l in lights:
+        for b, k in ((QUAD9, 9), (PTM6, 6), (SH, 9)):
+            bmax[b] = max(bmax.get(b, 0), max(abs(v) for v in p4_betas(dict(basis=b, k=k, min_lz=0), None, l)))
+        for mz in (0, 655, 8192, 16384):
+            bb = p4_betas(dict(basis=HSH, k=16, min_lz=mz), None, l)
+            bmax[HSH] = max(bmax.get(HSH, 0), max(abs(v) for v in bb))
+    rep["beta_max"] = {BASIS_NAME[b]: v for b, v in bmax.items()}
+    rep["ux_max"] = P4_STATS["ux_max"]
+    # the worst case of section 16.8 at the bounds: |beta| < 2^21, Q3, B4, P = 48
+    bw = B21 - 1
+    wmax = 255 * bw * (1 << 27)
+    kmax = 255 * (((1 << 20) + 32) * (1 << 24) + 48 * bw * (1 << 28))
+    rep["w_bound"] = wmax < 1 << 56
+    rep["k_bound"] = kmax < 1 << 63
+    rep["e39_worst"] = abs(rshr(kmax, 39)) + 255 * 48 * rshr(wmax, 39)
+    rep["e39_ok"] = rep["e39_worst"] <= (1 << 31) - 1
+    # sampled betas at the bounds: |sum of weights * t| with t = 2^24
+    rep["bil_wsum_max"] = max(sum(rshr(a * b, 16) for a, b in (((1 << 16) - fx, (1 << 16) - fy), (fx, (1 << 16) - fy),
+                                                               ((1 << 16) - fx, fy), (fx, fy)))
+                              for fx in range(0, 1 << 16, 97) for fy in range(0, 1 << 16, 89))
+    rep["bil_beta_max"] = rshr(rep["bil_wsum_max"] * (1 << 24), 20)
+    # LUM: Y <= 2^25 and C <= 2^27: the product reaches 2^52 (the text says < 2^52)
+    rep["lum_YC_max"] = (1 << 25) * (1 << 27)
+    # BILINEAR: a >= 16384 for every normalised light
+    rep["bil_a_min"] = min(abs(x) + abs(y) + abs(z) for x, y, z in lights)
+    return rep
 
 
 # spec section 15.6, the worked example, number for number
@@ -2255,6 +2849,308 @@ def v_p3_visibility_only():
                "unused VISB bits set to 1" % len(tris))
 
 
+# ---------------------------------------------------------------------------
+# profile 4 (IMAGE_MODEL, spec 1.2 section 16) valid vectors
+# ---------------------------------------------------------------------------
+
+U255 = 65793                 # round(2^24 / 255): a code c stands for c/255
+Q3_S, Q3_O = 1 << 27, 1 << 28
+
+
+def hemi_dirs(n, seed, lo_z=0.15):
+    """n unit directions (q14) on the upper hemisphere (z >= lo_z), a spiral"""
+    out = []
+    ga = math.pi * (3 - math.sqrt(5))
+    for i in range(n):
+        z = 1 - (1 - lo_z) * (i + 0.5) / n
+        r = math.sqrt(1 - z * z)
+        a = ga * i + seed
+        out.append(q14([r * math.cos(a), r * math.sin(a), z]))
+    for d in out:
+        assert abs(sum(v * v for v in d) - (1 << 28)) <= 1 << 18
+    return out
+
+
+def p4_model(basis, k, layout, w, h, seed, min_lz=0, qlin_bounds=False, chrm_bounds=False,
+             N=None, G=None, K=None, cf=(0, 0), cams_cf=None, meta=None, ganc=(), t_bounds=False):
+    rng = XorShift32(seed)
+    P = 3 * k if layout == RGB else k
+    n = w * h
+    cam = dict(width=w, height=h, projection=PLANAR, extent=65536, pos=[0, 0, 0],
+               ax=[Q30, 0, 0], ay=[0, Q30, 0], az=[0, 0, Q30], near=0, far=0,
+               fs=[0] * 6, bs=[0] * 6, fb=[0] * 6, bb=[0] * 6)
+    dc = 5 if basis == PTM6 else 0
+    qlin = []
+    for p in range(P):
+        j = p % k
+        if basis in SAMPLED:
+            s, o = rng.range(2 * U255 - 20000, 2 * U255), -rng.range(15000000, 1 << 24)
+        elif j == dc:
+            s, o = rng.range(int(1.6 * U255), int(2.4 * U255)), rng.range(-2000000, 2000000)
+        else:
+            s, o = rng.range(U255, 2 * U255), -rng.range(int(0.8 * (1 << 24)), 1 << 24) // (2 if basis == HSH else 1)
+        qlin.append([s, o])
+    if qlin_bounds:
+        # Q3 at its bounds, |s| = 2^27 and |o| = 2^28 (valid), on planes that
+        # feed every channel
+        for p, (s, o) in zip(range(0, P, max(1, P // 6)), [(Q3_S, -Q3_O), (-Q3_S, Q3_O), (Q3_S, Q3_O),
+                                                           (-Q3_S, -Q3_O), (Q3_S // 2, 0), (1, -1)]):
+            qlin[p] = [s, o]
+    if layout == LUM:
+        for ch in range(3):
+            qlin.append([rng.range(U255, int(1.5 * U255)), rng.range(-100000, 100000)])
+        if chrm_bounds:
+            qlin[P] = [Q3_S, Q3_O]          # C clamped at 2^27
+            qlin[P + 1] = [-Q3_S, Q3_O]      # C from 2^28 down to below 0
+            qlin[P + 2] = [Q3_S // 255, 0]
+    lumq = bytearray(P * n)
+    for i in range(P * n):
+        lumq[i] = rng.byte()
+    cam["planes"] = {b"LUMQ": bytes(lumq)}
+    if layout == LUM:
+        cam["planes"][b"CHRM"] = bytes(rng.range(40, 255) for _ in range(3 * n))
+    if cams_cf:
+        cam["cf"] = cams_cf
+    m = dict(profile=IMAGE_MODEL, vmin=2, flags=0, tau=0, tris=None, meta=meta, cams=[cam], cf=cf,
+             lights=[(0, 0, 16384, 1), (11585, 0, 11585, 1), (0, -11585, 11585, 1), (-9459, 9459, 9459, 1)],
+             modl=[basis, k, 0, 0, layout, min_lz & 0xFF, min_lz >> 8] + [0] * 9, qlin=qlin,
+             ganc=list(ganc))
+    if basis in SAMPLED:
+        if basis == RBF:
+            samples = [list(d) + [0] for d in hemi_dirs(N, seed % 7)]
+            Nn, grid = N, 0
+        else:
+            samples, Nn, grid, K = [], G * G, G, 0
+        vals = []
+        for p in range(k + 1):
+            for nn in range(Nn):
+                for ch in range(3):
+                    if p == 0:
+                        vals.append(rng.range(1 << 18, 3 << 18))            # the mean, 0.25 .. 0.75
+                    else:
+                        vals.append(rng.range(-(1 << 18), 1 << 18))
+        if t_bounds:
+            vals[0], vals[4], vals[-1], vals[-5] = 1 << 24, -(1 << 24), 1 << 24, -(1 << 24)
+        m["btab"] = dict(N0=Nn, grid=grid, K=K, samples=samples, values=vals)
+    return m
+
+
+def lz_lights(targets):
+    return [find_lz(t) for t in targets]
+
+
+def bil_lights(G):
+    """lights (small integer vectors) whose bilinear coordinates fall on grid
+    nodes, on cell edges, and on the far edge (fx or fy = 2^16)"""
+    node, edge, far = [], [], []
+    for x in range(-4, 5):
+        for y in range(-4, 5):
+            for z in (1, 2, 3, -1, 0):
+                if not (x or y or z):
+                    continue
+                L = (x, y, z)
+                sx, sy, fx, fy = bil_coords(G, norm_light(L)[0])
+                if fx in (0, 1 << 16) and fy in (0, 1 << 16):
+                    node.append(L)
+                elif fx in (0, 1 << 16) or fy in (0, 1 << 16):
+                    edge.append(L)
+                if fx == 1 << 16 or fy == 1 << 16:
+                    far.append(L)
+    return node[:5] + edge[:5] + [f for f in far[:3] if f not in node[:5] + edge[:5]]
+
+
+def rbf_lights(m):
+    """lights exactly on RBF samples, near them, between two, and far from all"""
+    s = [tuple(d[:3]) for d in m["btab"]["samples"]]
+    on = [d for d in s if norm_light(d)[0] == d][:3]
+    near = [(d[0] + 300, d[1] - 200, d[2]) for d in s[:2]]
+    mid = [tuple(a + b for a, b in zip(s[0], s[1]))] if len(s) > 1 else []
+    far = [(0, 0, -1), (0, -1, -3), (1, 0, 0)]
+    return on + near + mid + far
+
+
+def v_p4_ptm6_lum():
+    m = p4_model(PTM6, 6, LUM, 7, 5, 0x6001)
+    return m, "IMAGE_MODEL (profile 4, version 1.2) PTM6 LUM 7x5, RAW LUMQ and CHRM"
+
+
+def v_p4_ptm6_rgb():
+    m = p4_model(PTM6, 6, RGB, 5, 3, 0x6002, cf=(1, 0))
+    return m, "profile 4 PTM6 RGB (P = 18) 5x3, ZSTD LUMQ"
+
+
+def v_p4_quad9_lum():
+    m = p4_model(QUAD9, 9, LUM, 9, 7, 0x6003, cams_cf={b"LUMQ": (0, 1), b"CHRM": (1, 1)})
+    return m, "profile 4 QUAD9 LUM 9x7, RAW/ROW_DELTA LUMQ, ZSTD/ROW_DELTA CHRM"
+
+
+def v_p4_quad9_rgb_bounds():
+    m = p4_model(QUAD9, 9, RGB, 3, 5, 0x6004, qlin_bounds=True)
+    m["bounds"] = True
+    return m, ("profile 4 QUAD9 RGB 3x5 with QLIN records at the Q3 bounds (s = +-2^27, o = +-2^28: valid), "
+               "every light's shift e large")
+
+
+def v_p4_hsh4_lum():
+    m = p4_model(HSH, 4, LUM, 5, 5, 0x6005, cf=(1, 0))
+    m["extra_lights"] = [(65536, 0, 4), (0, 65536, -4), (-3, -4, 0)]   # lz = 1, -1, 0
+    return m, "profile 4 HSH k=4 LUM 5x5, min_lz_q14 0, ZSTD planes"
+
+
+def v_p4_hsh9_rgb_example():
+    m = p4_model(HSH, 9, RGB, 7, 3, 0x6006, min_lz=655, cf=(1, 1))
+    # the pixel of section 16.10 at pixel 4: every QLIN record 65793/0, R codes
+    # 255, 128, 64 for terms 0, 2, 6
+    m["qlin"] = [[U255, 0]] * 27
+    codes = p4_worked_example()
+    lumq = bytearray(m["cams"][0]["planes"][b"LUMQ"])
+    for p in range(27):
+        lumq[p * 21 + 4] = codes[p % 9]     # G and B as R
+    m["cams"][0]["planes"][b"LUMQ"] = bytes(lumq)
+    m["example_pixel"] = 4
+    m["extra_lights"] = lz_lights([654, 655, 656])
+    return m, ("profile 4 HSH k=9 RGB 7x3, min_lz_q14 655, every QLIN record 65793/0; pixel 4 is the worked "
+               "example of section 16.10 (light (0,0,1): e = 18, R = 247); ZSTD/ROW_DELTA LUMQ")
+
+
+def v_p4_hsh16_rgb():
+    m = p4_model(HSH, 16, RGB, 5, 3, 0x6007, min_lz=4000)
+    m["extra_lights"] = lz_lights([3999, 4000, 4001])
+    return m, "profile 4 HSH k=16 RGB (P = 48, the largest) 5x3, min_lz_q14 4000, RAW"
+
+
+def v_p4_hsh16_lum_minlz_max():
+    m = p4_model(HSH, 16, LUM, 3, 3, 0x6008, min_lz=16384)
+    return m, "profile 4 HSH k=16 LUM 3x3, min_lz_q14 16384 (P9's bound, valid: every light evaluates at the pole)"
+
+
+def v_p4_sh4_lum_bounds():
+    m = p4_model(SH, 4, LUM, 3, 3, 0x6009, qlin_bounds=True, chrm_bounds=True)
+    m["bounds"] = True
+    return m, ("profile 4 SH k=4 LUM 3x3, QLIN at the Q3 bounds on LUMQ and CHRM records (F < 14, Y clamped at "
+               "2^25, C clamped at 0 and 2^27)")
+
+
+def v_p4_sh9_rgb():
+    m = p4_model(SH, 9, RGB, 7, 5, 0x600A, cf=(1, 0))
+    return m, "profile 4 SH k=9 RGB 7x5, ZSTD LUMQ"
+
+
+def v_p4_rbf():
+    m = p4_model(RBF, 3, MRGB, 7, 5, 0x600B, N=24, K=180000, t_bounds=True,
+                 cams_cf={b"LUMQ": (1, 1)})
+    m["extra_lights"] = rbf_lights(m)
+    return m, ("profile 4 RBF MRGB k=3, N = 24 samples (a spiral over the upper hemisphere), K = 180000, "
+               "BTAB values at the B4 bound +-2^24; lights on samples, near them, between two and far from "
+               "all (samples dropped by the 0.001 threshold and by x - x0 >= 2^19); 7x5 ZSTD/ROW_DELTA")
+
+
+def v_p4_rbf_single():
+    m = p4_model(RBF, 1, MRGB, 3, 1, 0x600C, N=1, K=1 << 26)
+    m["extra_lights"] = rbf_lights(m)
+    return m, "profile 4 RBF MRGB k=1, N = 1 and K = 2^26 (the B1 bounds, valid), 3x1"
+
+
+def v_p4_bilinear():
+    m = p4_model(BILINEAR, 4, MRGB, 5, 7, 0x600D, G=5)
+    m["extra_lights"] = bil_lights(5)
+    return m, "profile 4 BILINEAR MRGB k=4, G = 5; lights on grid nodes, cell edges and the far edge; 5x7 RAW"
+
+
+def v_p4_bilinear_g2():
+    m = p4_model(BILINEAR, 48, MRGB, 3, 1, 0x600E, G=2, cf=(1, 0))
+    m["extra_lights"] = bil_lights(2)
+    return m, "profile 4 BILINEAR MRGB k=48 (P = 48) with G = 2 (the B1 bound, valid), 3x1 ZSTD"
+
+
+SRCF_RTI = (b"#HSH1.2\n#generated by tests/conformance/gen_vectors.py\n3\n"
+            b"1 1 3\n9 2 1\n1.0 1.0 1.0 1.0 1.0 1.0 1.0 1.0 1.0\n0 0 0 0 0 0 0 0 0\n")
+
+
+def v_p4_srcf_meta():
+    m = p4_model(HSH, 9, RGB, 1, 1, 0x600F, min_lz=655,
+                 meta=[(b"producer", b"tests/conformance/gen_vectors.py"), (b"source", b"example.rti")],
+                 ganc=[(b"srcf", struct.pack("<II", 1, 0) + SRCF_RTI, 0, 0)])
+    return m, ("profile 4 HSH k=9 RGB 1x1 with META (producer, source) and the ancillary srcf chunk of "
+               "section 16.9 (format 1, a CHI .rti text header; decoders skip it)")
+
+
+P4_VALID = [
+    ("v19_p4_ptm6_lum", v_p4_ptm6_lum),
+    ("v20_p4_ptm6_rgb_zstd", v_p4_ptm6_rgb),
+    ("v21_p4_quad9_lum_rowdelta", v_p4_quad9_lum),
+    ("v22_p4_quad9_rgb_qlin_bounds", v_p4_quad9_rgb_bounds),
+    ("v23_p4_hsh4_lum", v_p4_hsh4_lum),
+    ("v24_p4_hsh9_rgb_example", v_p4_hsh9_rgb_example),
+    ("v25_p4_hsh16_rgb", v_p4_hsh16_rgb),
+    ("v26_p4_hsh16_lum_minlz_16384", v_p4_hsh16_lum_minlz_max),
+    ("v27_p4_sh4_lum_bounds", v_p4_sh4_lum_bounds),
+    ("v28_p4_sh9_rgb", v_p4_sh9_rgb),
+    ("v29_p4_rbf", v_p4_rbf),
+    ("v30_p4_rbf_single_sample", v_p4_rbf_single),
+    ("v31_p4_bilinear", v_p4_bilinear),
+    ("v32_p4_bilinear_g2_k48", v_p4_bilinear_g2),
+    ("v33_p4_srcf_meta", v_p4_srcf_meta),
+]
+
+
+def expect_p4_lines(name, m, info):
+    """the profile 4 lines after meta: model, image_model, btab"""
+    md, bt = info["model"], info["btab"]
+    return ["model %d %d %d %d" % (md["basis"], md["k"], md["horizon"], md["visibility"]),
+            "image_model %d %d %d" % (md["layout"], md["min_lz"], md["P"]),
+            "btab %d %d %d" % ((bt["N"], bt["G"], bt["K"]) if bt else (0, 0, 0))]
+
+
+P4_MAXDIFF = {}
+
+
+def expect_p4_relights(name, m, info):
+    md, qlin, btab = info["model"], info["qlin"], info["btab"]
+    c = info["cams"][0]
+    planes = {t: info["planes"][(0, t)] for t in KNOWN_C if (0, t) in info["planes"]}
+    lights = relight_lights(0, 0)
+    lights += [l for l in m.get("extra_lights", []) if l not in lights]
+    for key in P4_STATS:
+        if key not in ("beta_max", "w_max", "k_max", "e_max", "e_min", "ux_max"):
+            P4_STATS[key] = 0
+    L, outs, crcs, es = [], {}, set(), []
+    tol = m.get("tol", 2)
+    for l in lights:
+        out, st = relight_p4_int(c, planes, md, qlin, btab, l)
+        es.append(st["e"])
+        ref = relight_p4_float(c, planes, md, qlin, btab, l)
+        d = max(abs(a - b) for a, b in zip(out, ref))
+        P4_MAXDIFF[name] = max(P4_MAXDIFF.get(name, 0), d)
+        assert d <= tol, (name, l, d, list(out), ref)
+        L.append("relight 0 %d %d %d crc %s" % (l[0], l[1], l[2], hx(crc32c(out))))
+        crcs.add(crc32c(out))
+        outs[l] = out
+        if l == (0, 0, 65536) and "example_pixel" in m:
+            assert out[3 * m["example_pixel"]] == 247, out[3 * m["example_pixel"]]
+    for small, big in SCALE_PAIRS:
+        assert outs[small] == outs[big], (name, small)
+    if md["min_lz"] < 16384 and not (btab and btab["N"] == 1):   # else every light relights alike
+        assert len(crcs) >= 3, (name, "relights hardly differ")
+    assert any(any(o) for o in outs.values()), name
+    b = md["basis"]
+    S = P4_STATS
+    if b == RBF:
+        assert S["rbf_exact"] > 0, (name, S)
+        if btab["N"] > 1:
+            assert S["rbf_dropped"] > 0 and S["rbf_zero"] > 0, (name, S)
+    if b == BILINEAR:
+        assert S["bil_node"] > 0 and S["bil_edge"] > 0 and S["bil_far"] > 0, (name, S)
+    if b == HSH and 0 < md["min_lz"] < 16384:
+        assert S["hsh_minlz"] > 0
+    if m.get("bounds"):     # the bounds vectors: they reach what they are for
+        assert S["out_clamp_lo"] + S["out_clamp_hi"] + S["lum_y_clamp"] > 0, (name, S)
+        if md["layout"] == LUM:
+            assert S["f_lt_14"] > 0 and S["lum_y_clamp"] > 0 and S["lum_c_clamp"] > 0, (name, S)
+    m["e_range"] = (min(es), max(es))
+    return L
+
+
 VALID = [
     ("v01_ptm2d_minimal", v_ptm2d_minimal),
     ("v02_ptm2d_raw_lights", v_ptm2d_raw_lights),
@@ -2274,7 +3170,7 @@ VALID = [
     ("v16_p3_horizon", v_p3_horizon),
     ("v17_p3_visibility", v_p3_visibility),
     ("v18_p3_visibility_only", v_p3_visibility_only),
-]
+] + P4_VALID
 
 
 def build(m, **kw):
@@ -2310,6 +3206,9 @@ def expect_valid(name, m, data):
          "meta_count %d" % len(info["meta"])]
     for k, v in info["meta"]:
         L.append("meta %s %d %s" % (k.decode("ascii"), len(v), hx(crc32c(v))))
+    if info["profile"] == IMAGE_MODEL:
+        L.insert(2, "status_without_profile4 PTLF_E_UNSUPPORTED")
+        L += expect_p4_lines(name, m, info)
     if info["profile"] == LIGHT_FIELD_MODEL:
         md, vd = info["model"], info["vdir"]
         L.insert(2, "status_without_profile3 PTLF_E_UNSUPPORTED")
@@ -2326,6 +3225,8 @@ def expect_valid(name, m, data):
                                                            hx(crc32c(raw))))
     if info["profile"] == LIGHT_FIELD_MODEL:
         return "\n".join(L + expect_p3_relights(name, m, info)) + "\n"
+    if info["profile"] == IMAGE_MODEL:
+        return "\n".join(L + expect_p4_relights(name, m, info)) + "\n"
     lights = relight_lights(info["tau"], info["flags"])
     subset = relight_subset(info["tau"], info["flags"])
     # every light for camera 0 and the model's extra cameras (extreme scales);
@@ -2462,13 +3363,32 @@ def _P3Z():
                     cf=(1, 0))
 
 
+def _P4(basis, k, layout, w, h, seed, **kw):
+    m = p4_model(basis, k, layout, w, h, seed, **kw)
+    m["lights"] = m["lights"][:3]
+    return m
+
+
+_P4_BASES = {
+    "P4L": lambda: _P4(PTM6, 6, LUM, 3, 2, 0x3101),                   # PTM6 LUM: CHRM, QLIN of P + 3
+    "P4R": lambda: _P4(HSH, 9, RGB, 3, 1, 0x3102, min_lz=655),        # HSH k = 9 RGB, P = 27
+    "P4RBF": lambda: _P4(RBF, 2, MRGB, 2, 2, 0x3103, N=6, K=200000),  # RBF MRGB k = 2, N = 6
+    "P4BIL": lambda: _P4(BILINEAR, 2, MRGB, 2, 2, 0x3104, G=3),       # BILINEAR MRGB k = 2, G = 3
+    "P4Q9": lambda: _P4(QUAD9, 9, RGB, 1, 2, 0x3105),                 # QUAD9 RGB
+    "P4S": lambda: _P4(SH, 4, LUM, 2, 1, 0x3106),                     # SH k = 4 LUM
+    "P4M": lambda: _P4(PTM6, 6, LUM, 2, 1, 0x3107, meta=[(b"source", b"x.ptm")],
+                       ganc=[(b"srcf", struct.pack("<II", 1, 0) + SRCF_RTI, 0, 0)]),
+    "P4Z": lambda: _P4(PTM6, 6, LUM, 4, 3, 0x3108, cf=(1, 0)),        # every plane ZSTD
+}
+
 _BASES = {}
 
 
 def base(name):
     if name not in _BASES:
         _BASES[name] = {"P2": _P2, "P2Z": _P2Z, "P2M": _P2M, "LF": _LF, "LFN": _LFN, "P25": _P25,
-                        "P131": _P131, "P3N": _P3N, "P3HV": _P3HV, "P3Z": _P3Z}[name]()
+                        "P131": _P131, "P3N": _P3N, "P3HV": _P3HV, "P3Z": _P3Z,
+                        **_P4_BASES}[name]()
     return copy.deepcopy(_BASES[name])
 
 
@@ -2723,7 +3643,7 @@ P3_WHY = {
     'r06_p3_has_back': 'LIGHT_FIELD_MODEL combination',
     'r06_p3_no_depth': 'LIGHT_FIELD_MODEL combination',
     'r06_p3_two_cameras': 'LIGHT_FIELD_MODEL combination',
-    'r06_profile_4': 'header field',
+    'r06_profile_4': 'IMAGE_MODEL combination',
     'r10_p3_index_crc': 'index crc',
     'r11_p3_index_reserved': 'index reserved',
     'r12_modl_in_lf': '1.1 type forbidden outside profile 3',
@@ -3305,7 +4225,8 @@ def invalid_vectors():
         lambda: B("P3N", hdr=set_hdr(flags=0)))
     add("r06_p3_two_cameras", "R6", "profile 3 with camera_count 2 (section 4: 3 ..= 16384)",
         lambda: B("P3N", hdr=set_hdr(camera_count=2)))
-    add("r06_profile_4", "R6", "a profile 3 file whose profile reads 4 (not in {1,2,3})",
+    add("r06_profile_4", "R6", "a profile 3 file whose profile reads 4 (spec 1.2: IMAGE_MODEL needs camera_count 1 "
+        "and flags 0; was 'not in {1,2,3}' under 1.1)",
         lambda: B("P3N", hdr=set_hdr(profile=4)))
     add("r10_p3_index_crc", "R10", "profile 3: index_crc with one bit flipped (without profile 3 also "
         "PTLF_E_INDEX_CRC: R10 before R10a)",
@@ -3502,6 +4423,366 @@ def invalid_vectors():
         lambda: B("P3Z", mut=set_frame(b"HNRM", Z["trailing"])))
     add("r29_p3_visb_decodes_short", "R29", "camera 1's ZSTD VISB frame with content size raw_length whose "
         "blocks give raw_length-1 bytes", lambda: B("P3Z", mut=set_frame(b"VISB", short_frame, ci=1)))
+
+    # ------------------------------------------------------------------
+    # version 1.2, profile 4 (IMAGE_MODEL, spec section 16)
+    # ------------------------------------------------------------------
+    QLIN_RAW = b"".join(struct.pack("<ii", U255, 0) for _ in range(9))
+    BTAB_RAW = struct.pack("<IIII", 4, 2, 0, 0) + b"".join(struct.pack("<i", 1 << 19) for _ in range(3 * 2 * 4))   # BILINEAR G = 2, k = 1
+
+    def a4(name, rule, desc, mk, why, status=None, verify=None):
+        add(name, rule, desc, mk, status=status, why=why, verify=verify)
+
+    def modl_lz(v):
+        def fn(m):
+            m["modl"][5], m["modl"][6] = v & 0xFF, v >> 8
+        return fn
+
+    def qlin(r, s=None, o=None):
+        def fn(m):
+            if s is not None:
+                m["qlin"][r][0] = s
+            if o is not None:
+                m["qlin"][r][1] = o
+        return fn
+
+    def btab(**f):
+        def fn(m):
+            m["btab"].update(f)
+        return fn
+
+    def btab_sample(i, j, v):
+        def fn(m):
+            m["btab"]["samples"][i][j] = v
+        return fn
+
+    def btab_value(i, v):
+        def fn(m):
+            m["btab"]["values"][i] = v
+        return fn
+
+    def p4_plane(t, raw):
+        return lambda es: es.append(anc(t, 0, raw))
+
+    def insert_global(t, raw, after):
+        return add_entry_after(after, GLOBAL, anc(t, GLOBAL, raw))
+
+    # R4, R6, R10 (phase A: a decoder without profile 4 gives the same status)
+    a4("r04_p4_header_crc", "R4", "profile 4: header_crc with one bit flipped (without profile 4 also "
+       "PTLF_E_HEADER_CRC: R10a only after phase A)",
+       lambda: B("P4L", post=lambda d: patch(60, bytes([d[60] ^ 0x02]))(d)), "header crc")
+    a4("r06_p4_two_cameras", "R6", "profile 4 with camera_count 2 (section 4: 1)",
+       lambda: B("P4L", hdr=set_hdr(camera_count=2)), "IMAGE_MODEL combination")
+    a4("r06_p4_has_depth", "R6", "profile 4 with flags HAS_DEPTH (section 4: 0)",
+       lambda: B("P4R", hdr=set_hdr(flags=2)), "IMAGE_MODEL combination")
+    a4("r06_p4_has_back", "R6", "profile 4 with flags HAS_BACK (section 4: 0)",
+       lambda: B("P4RBF", hdr=set_hdr(flags=1)), "IMAGE_MODEL combination")
+    a4("r06_p4_flags_3", "R6", "profile 4 with flags HAS_BACK|HAS_DEPTH",
+       lambda: B("P4BIL", hdr=set_hdr(flags=3)), "IMAGE_MODEL combination")
+    a4("r06_profile_5", "R6", "a profile 4 file whose profile reads 5 (not in {1,2,3,4})",
+       lambda: B("P4L", hdr=set_hdr(profile=5)), "header field")
+    a4("r10_p4_index_crc", "R10", "profile 4: index_crc with one bit flipped (without profile 4 also "
+       "PTLF_E_INDEX_CRC: R10 before R10a)",
+       lambda: B("P4R", post=seq(lambda d: patch(56, bytes([d[56] ^ 1]))(d), fix_header_crc)), "index crc")
+    a4("r11_p4_index_reserved", "R11", "profile 4: reserved u16 of the QLIN index entry = 1 (without "
+       "profile 4: PTLF_E_UNSUPPORTED, R10a before phase B)",
+       lambda: B("P4L", ents=ent_set(b"QLIN", reserved=1)), "index reserved")
+    # R12: the chunks section 4 forbids in profile 4
+    a4("r12_p4_topo", "R12", "profile 4 with a (legal) TOPO",
+       lambda: B("P4L", ents=insert_global(b"TOPO", struct.pack("<I3H", 1, 0, 0, 0), b"LGHT")),
+       "TOPO forbidden in profile 4")
+    a4("r12_p4_quan", "R12", "profile 4 with a QUAN of 9 legal records",
+       lambda: B("P4R", ents=insert_global(b"QUAN", QUAN_RAW, b"MODL")), "QUAN forbidden in profile 4")
+    a4("r12_p4_vdir", "R12", "profile 4 with a VDIR (the octahedron)",
+       lambda: B("P4R", ents=insert_global(b"VDIR", VDIR_RAW, b"MODL")), "VDIR forbidden in profile 4")
+    a4("r12_p4_lumf", "R12", "profile 4 (LUM) with a LUMF for camera 0",
+       lambda: B("P4L", ents=add_entry_after(b"QLIN", GLOBAL, anc(b"LUMF", 0, bytes(36)))),
+       "LUMF forbidden in profile 4")
+    a4("r12_p4_lumb", "R12", "profile 4 with a LUMB for camera 0",
+       lambda: B("P4R", ents=add_entry_after(b"QLIN", GLOBAL, anc(b"LUMB", 0, bytes(18)))),
+       "LUMB forbidden in profile 4")
+    a4("r12_p4_dpth", "R12", "profile 4 with a DPTH for camera 0 (between CHRM and LUMQ)",
+       lambda: B("P4L", ents=add_entry_after(b"CHRM", 0, anc(b"DPTH", 0, b"\xff" * 12))),
+       "DPTH forbidden in profile 4")
+    a4("r12_p4_hnrm", "R12", "profile 4 with an HNRM for camera 0 after LUMQ",
+       lambda: B("P4R", ents=p4_plane(b"HNRM", bytes([128]) * 6)), "HNRM forbidden in profile 4")
+    a4("r12_p4_visb", "R12", "profile 4 with a VISB for camera 0 after LUMQ",
+       lambda: B("P4RBF", ents=p4_plane(b"VISB", bytes(8))), "VISB forbidden in profile 4")
+    # R12: the 1.2 types in profiles 1-3
+    a4("r12_qlin_in_ptm2d", "R12", "QLIN (9 legal records) in a PTM_2D file",
+       lambda: B("P2", ents=insert_global(b"QLIN", QLIN_RAW, b"LGHT")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_qlin_in_lf", "R12", "QLIN in a LIGHT_FIELD file",
+       lambda: B("LFN", ents=insert_global(b"QLIN", QLIN_RAW, b"TOPO")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_qlin_in_p3", "R12", "QLIN in a LIGHT_FIELD_MODEL file, after QUAN",
+       lambda: B("P3N", ents=insert_global(b"QLIN", QLIN_RAW, b"QUAN")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_btab_in_ptm2d", "R12", "BTAB (a legal BILINEAR table) in a PTM_2D file",
+       lambda: B("P2", ents=insert_global(b"BTAB", BTAB_RAW, b"LGHT")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_btab_in_lf", "R12", "BTAB in a LIGHT_FIELD file",
+       lambda: B("LFN", ents=insert_global(b"BTAB", BTAB_RAW, b"TOPO")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_btab_in_p3", "R12", "BTAB in a LIGHT_FIELD_MODEL file, after VDIR",
+       lambda: B("P3HV", ents=insert_global(b"BTAB", BTAB_RAW, b"VDIR")), "1.2 type forbidden in profiles 1-3")
+    a4("r12_p4_qlin_in_camera_group", "R12", "profile 4: QLIN with camera 0 (a global type in a camera group)",
+       lambda: B("P4L", ents=ent_set(b"QLIN", camera=0)), "wrong group")
+    a4("r12_p4_btab_in_camera_group", "R12", "profile 4: BTAB with camera 0",
+       lambda: B("P4RBF", ents=ent_set(b"BTAB", camera=0)), "wrong group")
+    a4("r12_p4_lumq_global", "R12", "profile 4: LUMQ with camera 0xFFFFFFFF",
+       lambda: B("P4R", ents=ent_set(b"LUMQ", camera=GLOBAL)), "wrong group")
+    # the presence rule (after R35): CHRM iff LUM, BTAB iff sampled
+    a4("r12_p4_chrm_with_rgb", "R12", "profile 4 HSH layout RGB with a (legal) CHRM for camera 0 (section 4: "
+       "forbidden when not required)",
+       lambda: B("P4R", ents=add_entry_after(b"QLIN", GLOBAL, anc(b"CHRM", 0, bytes(9)))),
+       "CHRM forbidden: MODL does not name it")
+    a4("r12_p4_chrm_with_mrgb", "R12", "profile 4 RBF layout MRGB with a CHRM for camera 0",
+       lambda: B("P4RBF", ents=add_entry_after(b"BTAB", GLOBAL, anc(b"CHRM", 0, bytes(12)))),
+       "CHRM forbidden: MODL does not name it")
+    a4("r12_p4_btab_with_hsh", "R12", "profile 4 HSH (analytic) with a (legal) BTAB",
+       lambda: B("P4R", ents=insert_global(b"BTAB", BTAB_RAW, b"QLIN")), "BTAB forbidden: MODL does not name it")
+    a4("r12_p4_btab_with_ptm6", "R12", "profile 4 PTM6 with a BTAB",
+       lambda: B("P4L", ents=insert_global(b"BTAB", BTAB_RAW, b"QLIN")), "BTAB forbidden: MODL does not name it")
+    a4("r12_p4_layout_lum_to_rgb", "R12", "MODL layout changed LUM -> RGB in a file with CHRM (now forbidden; "
+       "the presence check runs before R26 and R36)", lambda: B("P4L", mut=modl(4, RGB)),
+       "CHRM forbidden: MODL does not name it")
+    # R13
+    a4("r13_p4_qlin_before_modl", "R13", "QLIN and MODL swapped (global order ... MODL, QUAN, VDIR, QLIN, BTAB)",
+       lambda: B("P4L", ents=swap_entries(b"MODL", GLOBAL, b"QLIN", GLOBAL)), "order")
+    a4("r13_p4_btab_before_qlin", "R13", "BTAB and QLIN swapped",
+       lambda: B("P4RBF", ents=swap_entries(b"QLIN", GLOBAL, b"BTAB", GLOBAL)), "order")
+    a4("r13_p4_meta_after_modl", "R13", "META moved after MODL",
+       lambda: B("P4M", ents=move_entry(b"META", GLOBAL, b"MODL", GLOBAL)), "order")
+    a4("r13_p4_lumq_before_chrm", "R13", "camera 0's LUMQ and CHRM swapped (camera order ... CHRM, DPTH, LUMQ)",
+       lambda: B("P4L", ents=swap_entries(b"CHRM", 0, b"LUMQ", 0)), "order")
+    a4("r13_p4_srcf_before_btab", "R13", "the ancillary srcf between QLIN and BTAB (ancillary chunks after the "
+       "critical ones of the group)",
+       lambda: B("P4BIL", ents=add_entry_after(b"QLIN", GLOBAL, anc(b"srcf", GLOBAL, struct.pack("<II", 2, 0) + b"{}"))),
+       "order")
+    a4("r13_p4_duplicate_qlin", "R13", "QLIN twice",
+       lambda: B("P4R", ents=lambda es: es.insert(find(es, b"QLIN") + 1, dict(es[find(es, b"QLIN")]))), "order")
+    # R14
+    a4("r14_p4_qlin_zstd", "R14", "QLIN stored as a (well-formed) zstd frame (X2)",
+       lambda: B("P4L", mut=lambda m: m.setdefault("gcf", {}).update({b"QLIN": (1, 0)})),
+       "global chunk not RAW/NONE")
+    a4("r14_p4_btab_row_delta", "R14", "BTAB with filter ROW_DELTA (X2)",
+       lambda: B("P4BIL", ents=ent_set(b"BTAB", filter=1)), "global chunk not RAW/NONE")
+    a4("r14_p4_srcf_zstd", "R14", "the global ancillary srcf stored as a zstd frame (X2)",
+       lambda: B("P4M", ents=lambda es: es.__setitem__(find(es, b"srcf"), anc_zstd(b"srcf", GLOBAL, es[find(es, b"srcf")]["raw"]))),
+       "global chunk not RAW/NONE")
+    # R17
+    a4("r17_p4_missing_modl", "R17", "profile 4 without MODL", lambda: B("P4R", ents=ent_del(b"MODL")),
+       "missing (4294967295, b'MODL')")
+    a4("r17_p4_missing_qlin", "R17", "profile 4 without QLIN", lambda: B("P4L", ents=ent_del(b"QLIN")),
+       "missing (4294967295, b'QLIN')")
+    a4("r17_p4_missing_lumq", "R17", "profile 4 without camera 0's LUMQ", lambda: B("P4L", ents=ent_del(b"LUMQ", 0)),
+       "missing (0, b'LUMQ')")
+    a4("r17_p4_missing_lumq_rgb", "R17", "profile 4 RGB whose camera 0 has no plane at all",
+       lambda: B("P4R", ents=ent_del(b"LUMQ", 0)), "missing (0, b'LUMQ')")
+    a4("r17_p4_missing_btab_rbf", "R17", "profile 4 RBF without BTAB", lambda: B("P4RBF", ents=ent_del(b"BTAB")),
+       "missing (4294967295, b'BTAB') (named by MODL)")
+    a4("r17_p4_missing_btab_bilinear", "R17", "profile 4 BILINEAR without BTAB",
+       lambda: B("P4BIL", ents=ent_del(b"BTAB")), "missing (4294967295, b'BTAB') (named by MODL)")
+    a4("r17_p4_missing_chrm", "R17", "profile 4 LUM without camera 0's CHRM",
+       lambda: B("P4L", ents=ent_del(b"CHRM", 0)), "missing (0, b'CHRM') (named by MODL)")
+    a4("r17_p4_layout_rgb_to_lum", "R17", "MODL layout changed RGB -> LUM in a file without CHRM (now required)",
+       lambda: B("P4R", mut=modl(4, LUM)), "missing (0, b'CHRM') (named by MODL)")
+    a4("r17_p4_missing_lght", "R17", "profile 4 without LGHT", lambda: B("P4L", ents=ent_del(b"LGHT")),
+       "missing (4294967295, b'LGHT')")
+    # R19
+    a4("r19_qlin_data", "R19", "one QLIN byte changed, its crc left",
+       lambda: B("P4L", post=flip_chunk_byte(b"QLIN", GLOBAL, 9)), "global crc")
+    a4("r19_btab_data", "R19", "one BTAB byte changed, its crc left",
+       lambda: B("P4RBF", post=flip_chunk_byte(b"BTAB", GLOBAL, 40)), "global crc")
+    a4("r19_srcf_data", "R19", "one byte of the global ancillary srcf changed, its crc left",
+       lambda: B("P4M", post=flip_chunk_byte(b"srcf", GLOBAL, 12)), "global crc")
+    # R21, R22, R23 in profile 4 (camera 0 of profile 2)
+    a4("r21_p4_parabolic", "R21", "profile 4, camera 0 projection PARABOLIC",
+       lambda: B("P4L", mut=cam_set(0, projection=1)), "C1 projection")
+    a4("r21_p4_extent", "R21", "profile 4, camera 0 extent_q16 65535 (PLANAR: exactly 65536)",
+       lambda: B("P4R", mut=cam_set(0, extent=65535)), "C2 extent planar")
+    a4("r21_p4_frame_rotated", "R21", "profile 4, camera 0 frame a (legal, orthonormal) rotation: x and y "
+       "swapped, z negated (C4: exactly the identity)",
+       lambda: B("P4L", mut=cam_set(0, ax=[0, Q30, 0], ay=[Q30, 0, 0], az=[0, 0, -Q30])), "C4 planar")
+    a4("r21_p4_position", "R21", "profile 4, camera 0 position (0,0,1)",
+       lambda: B("P4RBF", mut=cam_set(0, pos=[0, 0, 1])), "C4 planar")
+    a4("r21_p4_depth_far", "R21", "profile 4, camera 0 depth_far_q16 65536 (C4: both 0)",
+       lambda: B("P4BIL", mut=cam_set(0, far=65536)), "C4 planar")
+    a4("r22_p4_front_scale", "R22", "profile 4, camera 0 front_scale_q24[3] = 1 (C6: reserved in profile 4)",
+       lambda: B("P4L", mut=lambda m: m["cams"][0]["fs"].__setitem__(3, 1)), "C6 front set in profile 4")
+    a4("r22_p4_front_bias", "R22", "profile 4, camera 0 front_bias[0] = 1 (C6)",
+       lambda: B("P4R", mut=lambda m: m["cams"][0]["fb"].__setitem__(0, 1)), "C6 front set in profile 4")
+    a4("r22_p4_back_bias", "R22", "profile 4, camera 0 back_bias[5] = -1 (C6: HAS_BACK clear)",
+       lambda: B("P4RBF", mut=lambda m: m["cams"][0]["bb"].__setitem__(5, -1)), "C6")
+    a4("r22_p4_camera_reserved", "R22", "profile 4, camera 0 reserved byte 9 = 1",
+       lambda: B("P4BIL", mut=cam_set(0, reserved=b"\x01\0\0")), "camera reserved")
+    a4("r23_p4_tau_1", "R23", "profile 4 with tau_q14 1 (L1: 0 for IMAGE_MODEL)",
+       lambda: B("P4L", mut=lambda m: m.update(tau=1)), "L1 tau")
+    a4("r23_p4_use_3", "R23", "profile 4, a light with use 3 (L3: bit 1 without HAS_BACK)",
+       lambda: B("P4R", mut=lambda m: m["lights"].__setitem__(1, m["lights"][1][:3] + (3,))), "L3 use")
+    a4("r23_p4_light_not_unit", "R23", "profile 4, light 2 = (0,-11585,11599): |v|^2-2^28 = 313570 > 2^18 (L2)",
+       lambda: B("P4RBF", mut=lambda m: m["lights"].__setitem__(2, (0, -11585, 11599, 1))), "L2 unit")
+    # R26: LUMQ against P, CHRM
+    a4("r26_p4_lumq_k_planes_rgb", "R26", "profile 4 RGB (k = 9, P = 27): camera 0 LUMQ of k*w*h bytes",
+       lambda: B("P4R", mut=plane_len(b"LUMQ", 0, -54)), "LUMQ length (P planes)")
+    a4("r26_p4_lumq_one_more", "R26", "profile 4 LUM: camera 0 LUMQ of P*w*h + 1 bytes",
+       lambda: B("P4L", mut=plane_len(b"LUMQ", 0, 1)), "LUMQ length (P planes)")
+    a4("r26_p4_lumq_mean_plane", "R26", "profile 4 MRGB (k = 2): camera 0 LUMQ of (k+1)*w*h bytes (the mean "
+       "term counted as a plane)", lambda: B("P4RBF", mut=plane_len(b"LUMQ", 0, 4)), "LUMQ length (P planes)")
+    a4("r26_p4_lumq_3k_bilinear", "R26", "profile 4 BILINEAR MRGB (k = 2, P = k): camera 0 LUMQ of 3*k*w*h bytes",
+       lambda: B("P4BIL", mut=plane_len(b"LUMQ", 0, 16)), "LUMQ length (P planes)")
+    a4("r26_p4_chrm_length", "R26", "profile 4 LUM: camera 0 CHRM of 3*w*h - 1 bytes",
+       lambda: B("P4L", mut=plane_len(b"CHRM", 0, -1)), "plane length")
+    a4("r26_p4_coef_count_16", "R26", "MODL coef_count 9 -> 16 in an HSH RGB file (valid MODL, P = 48: the "
+       "LUMQ no longer fits; R26 before R36)", lambda: B("P4R", mut=modl(1, 16)), "LUMQ length (P planes)")
+    # R35
+    MODL4 = bytes([HSH, 9, 0, 0, RGB, 655 & 0xFF, 655 >> 8]) + bytes(9)
+    a4("r35_modl_length_15", "R35", "profile 4 MODL of 15 bytes",
+       lambda: B("P4R", mut=lambda m: m.update(modl_raw=MODL4[:15])), "MODL raw_length")
+    a4("r35_modl_length_17", "R35", "profile 4 MODL of 17 bytes",
+       lambda: B("P4R", mut=lambda m: m.update(modl_raw=MODL4 + b"\0")), "MODL raw_length")
+    for bv in (0, 5, 15, 18, 255):
+        a4("r35_basis_%d" % bv, "R35", "profile 4 MODL basis %d (P5: in {1,2,3,4,16,17})" % bv,
+           (lambda bv: lambda: B("P4L", mut=modl(0, bv)))(bv), "P5 basis")
+    for base_, k_, what in (("P4Q9", 6, "QUAD9 with coef_count 6"), ("P4L", 9, "PTM6 with coef_count 9"),
+                            ("P4R", 5, "HSH with coef_count 5"), ("P4R", 25, "HSH with coef_count 25"),
+                            ("P4R", 0, "HSH with coef_count 0"), ("P4S", 16, "SH with coef_count 16"),
+                            ("P4S", 1, "SH with coef_count 1"), ("P4RBF", 0, "RBF with coef_count 0"),
+                            ("P4RBF", 49, "RBF with coef_count 49"), ("P4BIL", 0, "BILINEAR with coef_count 0"),
+                            ("P4BIL", 49, "BILINEAR with coef_count 49")):
+        nm = "r35_%s_coef_count_%d" % (what.split()[0].lower(), k_)
+        a4(nm, "R35", "profile 4 MODL %s (P6)" % what, (lambda b_, k_: lambda: B(b_, mut=modl(1, k_)))(base_, k_),
+           "P6 coef_count")
+    a4("r35_horizon_1", "R35", "profile 4 MODL horizon 1 (P7)", lambda: B("P4L", mut=modl(2, 1)),
+       "P7 horizon/visibility")
+    a4("r35_visibility_1", "R35", "profile 4 MODL visibility 1 (P7)", lambda: B("P4R", mut=modl(3, 1)),
+       "P7 horizon/visibility")
+    for base_, lay, what in (("P4RBF", RGB, "RBF with layout RGB"), ("P4RBF", LUM, "RBF with layout LUM"),
+                             ("P4BIL", LUM, "BILINEAR with layout LUM"), ("P4R", MRGB, "HSH with layout MRGB"),
+                             ("P4L", MRGB, "PTM6 with layout MRGB"), ("P4S", 3, "SH with layout 3"),
+                             ("P4Q9", 255, "QUAD9 with layout 255")):
+        nm = "r35_%s_layout_%d" % (what.split()[0].lower(), lay)
+        a4(nm, "R35", "profile 4 MODL %s (P8)" % what, (lambda b_, l_: lambda: B(b_, mut=modl(4, l_)))(base_, lay),
+           "P8 layout")
+    a4("r35_hsh_min_lz_16385", "R35", "profile 4 HSH min_lz_q14 16385 (P9: 0 ..= 16384; 16384 is valid, v26)",
+       lambda: B("P4R", mut=modl_lz(16385)), "P9 min_lz_q14")
+    a4("r35_hsh_min_lz_65535", "R35", "profile 4 HSH min_lz_q14 65535 (P9)",
+       lambda: B("P4R", mut=modl_lz(65535)), "P9 min_lz_q14")
+    a4("r35_ptm6_min_lz_1", "R35", "profile 4 PTM6 min_lz_q14 1 (P9: 0 for every basis but HSH)",
+       lambda: B("P4L", mut=modl_lz(1)), "P9 min_lz_q14")
+    a4("r35_sh_min_lz_655", "R35", "profile 4 SH min_lz_q14 655 (P9)",
+       lambda: B("P4S", mut=modl_lz(655)), "P9 min_lz_q14")
+    a4("r35_rbf_min_lz_256", "R35", "profile 4 RBF min_lz_q14 256 (byte 6 = 1; P9)",
+       lambda: B("P4RBF", mut=modl_lz(256)), "P9 min_lz_q14")
+    for i in range(7, 16):
+        a4("r35_reserved_byte_%d" % i, "R35", "profile 4 MODL reserved byte %d = %s" % (i, "0x80" if i == 15 else "1"),
+           (lambda i: lambda: B(("P4L", "P4R", "P4RBF", "P4BIL")[i % 4], mut=modl(i, 0x80 if i == 15 else 1)))(i),
+           "MODL reserved", status="PTLF_E_RESERVED")
+    a4("r35_order_p5_before_reserved", "R35", "TWO FAULTS (ordering, section 16.1: reserved bytes checked after "
+       "the others): MODL basis 5 and reserved byte 8 = 1", lambda: B("P4L", mut=seq(modl(0, 5), modl(8, 1))),
+       "P5 basis")
+    # profile 3: MODL bytes 4-6 are reserved there (section 16.1)
+    a4("r31_p3_layout_byte_4_2", "R31", "profile 3 MODL byte 4 (layout in profile 4) = 2 (reserved in profile 3)",
+       lambda: B("P3HV", mut=modl(4, 2)), "MODL reserved", status="PTLF_E_RESERVED")
+    a4("r31_p3_min_lz_byte_5", "R31", "profile 3 MODL byte 5 (min_lz_q14 low byte in profile 4) = 0x8f",
+       lambda: B("P3N", mut=modl(5, 0x8f)), "MODL reserved", status="PTLF_E_RESERVED")
+    a4("r31_p3_min_lz_byte_6", "R31", "profile 3 MODL byte 6 (min_lz_q14 high byte in profile 4) = 2",
+       lambda: B("P3HV", mut=modl(6, 2)), "MODL reserved", status="PTLF_E_RESERVED")
+    a4("r31_p3_basis_hsh", "R31", "profile 3 MODL basis 3 (HSH: a profile 4 basis, still P1 in profile 3)",
+       lambda: B("P3N", mut=modl(0, 3)), "P1 basis")
+    # R36: Q2, Q3
+    a4("r36_qlin_lum_no_chrm_records", "R36", "profile 4 LUM QLIN of 8*P bytes (the three CHRM records "
+       "missing; Q2: 8*(P+3))", lambda: B("P4L", mut=lambda m: m.update(qlin=m["qlin"][:-3])),
+       "Q2 QLIN raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r36_qlin_rgb_chrm_records", "R36", "profile 4 RGB QLIN of 8*(P+3) bytes (three legal records too many; "
+       "Q2: 8*P)", lambda: B("P4R", mut=lambda m: m["qlin"].extend([[U255, 0]] * 3)),
+       "Q2 QLIN raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r36_qlin_mrgb_short", "R36", "profile 4 MRGB QLIN one record short",
+       lambda: B("P4RBF", mut=lambda m: m["qlin"].pop()), "Q2 QLIN raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r36_qlin_one_byte_more", "R36", "profile 4 QLIN of 8*P + 1 bytes",
+       lambda: B("P4BIL", mut=lambda m: m.update(qlin_raw=b"".join(struct.pack("<ii", *r) for r in m["qlin"]) + b"\0")),
+       "Q2 QLIN raw_length", status="PTLF_E_CHUNK_LENGTH")
+    for nm, base_, r, s_, o_, what in (
+            ("r36_scale_over", "P4L", 2, Q3_S + 1, None, "record 2 scale 2^27 + 1"),
+            ("r36_scale_under", "P4R", 26, -Q3_S - 1, None, "record 26 (the last) scale -2^27 - 1"),
+            ("r36_offset_over", "P4RBF", 0, None, Q3_O + 1, "record 0 offset 2^28 + 1"),
+            ("r36_offset_under", "P4L", 8, None, -Q3_O - 1, "record 8 (the last, a CHRM record) offset -2^28 - 1"),
+            ("r36_scale_int_min", "P4BIL", 1, -(1 << 31), None, "record 1 scale -2^31 (|s| overflows in 32 bits)"),
+            ("r36_chrm_scale_over", "P4L", 6, Q3_S + 1, 0, "record 6 (CHRM R) scale 2^27 + 1")):
+        a4(nm, "R36", "profile 4 QLIN %s (Q3: |s| <= 2^27, |o| <= 2^28; the bounds themselves are valid, v22, v27)" % what,
+           (lambda b_, r, s_, o_: lambda: B(b_, mut=qlin(r, s_, o_)))(base_, r, s_, o_), "Q3 record %d" % r,
+           status="PTLF_E_MODEL")
+    a4("r36_order_records_in_order", "R36", "TWO FAULTS (ordering, section 16.2: records in order): QLIN "
+       "record 1 offset 2^28 + 1 and record 3 scale 2^27 + 1",
+       lambda: B("P4L", mut=seq(qlin(3, Q3_S + 1), qlin(1, None, Q3_O + 1))), "Q3 record 1", status="PTLF_E_MODEL")
+    a4("r36_order_q2_before_q3", "R36", "TWO FAULTS (ordering, section 16.2: Q2 before Q3): QLIN one record "
+       "short and record 0 scale 2^27 + 1", lambda: B("P4R", mut=seq(qlin(0, Q3_S + 1), lambda m: m["qlin"].pop())),
+       "Q2 QLIN raw_length", status="PTLF_E_CHUNK_LENGTH")
+    # R37
+    a4("r37_btab_short", "R37", "READING-DEPENDENT (Q43): BTAB of 12 bytes (raw_length < 16, read as a length "
+       "fault: PTLF_E_CHUNK_LENGTH)", lambda: B("P4RBF", mut=lambda m: m.update(btab_raw=struct.pack("<III", 6, 0, 200000))),
+       "BTAB raw_length < 16", status="PTLF_E_CHUNK_LENGTH")
+    for nm, base_, f, what in (
+            ("r37_rbf_n_0", "P4RBF", dict(N=0), "RBF sample_count 0 (B1: 1 <= N, before the length)"),
+            ("r37_rbf_n_4097", "P4RBF", dict(N=4097), "RBF sample_count 4097 (B1: N <= 4096, before the length)"),
+            ("r37_rbf_grid_1", "P4RBF", dict(grid=1), "RBF grid 1 (B1: 0)"),
+            ("r37_rbf_k_0", "P4RBF", dict(K=0), "RBF rbf_k_q16 0 (B1: 1 <= K)"),
+            ("r37_rbf_k_over", "P4RBF", dict(K=(1 << 26) + 1), "RBF rbf_k_q16 2^26 + 1 (B1; 2^26 is valid, v30)"),
+            ("r37_bilinear_g_1", "P4BIL", dict(grid=1, N=1), "BILINEAR grid 1, sample_count 1 (B1: 2 <= G)"),
+            ("r37_bilinear_g_65", "P4BIL", dict(grid=65, N=65 * 65), "BILINEAR grid 65, sample_count 4225 (B1: G <= 64)"),
+            ("r37_bilinear_n_not_g2", "P4BIL", dict(N=10), "BILINEAR grid 3 with sample_count 10 (B1: N = G^2)"),
+            ("r37_bilinear_k_1", "P4BIL", dict(K=1), "BILINEAR rbf_k_q16 1 (B1: 0)")):
+        a4(nm, "R37", "profile 4 BTAB %s" % what, (lambda b_, f: lambda: B(b_, mut=btab(**f)))(base_, f),
+           "B1", status="PTLF_E_MODEL")
+    a4("r37_length_one_more", "R37", "profile 4 RBF BTAB with one byte after its values (B2)",
+       lambda: B("P4RBF", mut=btab(extra=b"\0")), "B2 BTAB raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r37_length_value_short", "R37", "profile 4 BILINEAR BTAB one value (4 bytes) short (B2)",
+       lambda: B("P4BIL", mut=lambda m: m["btab"]["values"].pop()), "B2 BTAB raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r37_rbf_without_samples", "R37", "profile 4 RBF BTAB without its 8*N sample bytes (B2)",
+       lambda: B("P4RBF", mut=btab(samples=[])), "B2 BTAB raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r37_bilinear_with_samples", "R37", "profile 4 BILINEAR BTAB with 8*N sample bytes (legal directions) "
+       "before its values (B2: RBF only)",
+       lambda: B("P4BIL", mut=btab(samples=[[0, 0, 16384, 0]] * 9)), "B2 BTAB raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r37_length_k_mismatch", "R37", "profile 4 RBF BTAB with values for k+2 terms (12*(k+2)*N bytes, B2)",
+       lambda: B("P4RBF", mut=lambda m: m["btab"]["values"].extend([0] * 3 * m["btab"]["N0"])),
+       "B2 BTAB raw_length", status="PTLF_E_CHUNK_LENGTH")
+    a4("r37_reserved", "R37", "profile 4 BTAB reserved u32 (offset 12) = 1",
+       lambda: B("P4RBF", mut=btab(res=1)), "BTAB reserved", status="PTLF_E_RESERVED")
+    a4("r37_reserved_bilinear", "R37", "profile 4 BILINEAR BTAB reserved u32 = 0x80000000",
+       lambda: B("P4BIL", mut=btab(res=0x80000000)), "BTAB reserved", status="PTLF_E_RESERVED")
+    a4("r37_sample_not_unit", "R37", "profile 4 RBF sample 3 = (0,0,16392): |v|^2-2^28 = 262208 > 2^18 (B3)",
+       lambda: B("P4RBF", mut=lambda m: m["btab"]["samples"].__setitem__(3, [0, 0, 16392, 0])),
+       "B3 sample 3 not unit", status="PTLF_E_MODEL")
+    a4("r37_sample_zero", "R37", "profile 4 RBF sample 0 = (0,0,0) (B3)",
+       lambda: B("P4RBF", mut=lambda m: m["btab"]["samples"].__setitem__(0, [0, 0, 0, 0])),
+       "B3 sample 0 not unit", status="PTLF_E_MODEL")
+    a4("r37_sample_reserved", "R37", "profile 4 RBF sample 5 (the last) reserved u16 = 1",
+       lambda: B("P4RBF", mut=btab_sample(5, 3, 1)), "BTAB reserved sample 5", status="PTLF_E_RESERVED")
+    a4("r37_value_over", "R37", "profile 4 RBF BTAB value 7 = 2^24 + 1 (B4; 2^24 is valid, v29)",
+       lambda: B("P4RBF", mut=btab_value(7, (1 << 24) + 1)), "B4 value 7", status="PTLF_E_MODEL")
+    a4("r37_value_under", "R37", "profile 4 BILINEAR BTAB value 0 (the mean, R, node 0) = -2^24 - 1 (B4)",
+       lambda: B("P4BIL", mut=btab_value(0, -(1 << 24) - 1)), "B4 value 0", status="PTLF_E_MODEL")
+    a4("r37_value_last", "R37", "profile 4 BILINEAR BTAB last value = 2^31 - 1 (B4)",
+       lambda: B("P4BIL", mut=btab_value(-1, (1 << 31) - 1)), "B4 value 80", status="PTLF_E_MODEL")
+    a4("r37_order_b3_before_reserved", "R37", "TWO FAULTS (ordering, section 16.3: B3 then the sample's "
+       "reserved field): RBF sample 2 = (16392,0,0) with reserved 1",
+       lambda: B("P4RBF", mut=lambda m: m["btab"]["samples"].__setitem__(2, [16392, 0, 0, 1])),
+       "B3 sample 2 not unit", status="PTLF_E_MODEL")
+    a4("r37_order_b1_before_b2", "R37", "TWO FAULTS (ordering, section 16.3: B1 before the length): RBF "
+       "sample_count 0 and one extra byte", lambda: B("P4RBF", mut=btab(N=0, extra=b"\0")), "B1",
+       status="PTLF_E_MODEL")
+    # phase D on the profile 4 planes
+    a4("r27_p4_lumq_data", "R27", "one byte of camera 0's RAW LUMQ changed, its crc left",
+       lambda: B("P4R", post=flip_chunk_byte(b"LUMQ", 0, 5)), "chunk crc")
+    a4("r27_p4_chrm_crc", "R27", "camera 0's CHRM index crc wrong (index_crc recomputed)",
+       lambda: B("P4L", ents=lambda es: es[find(es, b"CHRM", 0)].update(crc=crc32c(es[find(es, b"CHRM", 0)]["stored"]) ^ 8)),
+       "chunk crc")
+    a4("r28_p4_lumq_frame", "R28", "camera 0's ZSTD LUMQ frame followed by 3 garbage bytes",
+       lambda: B("P4Z", mut=set_frame(b"LUMQ", Z["trailing"])), "frame does not end at stored_length")
+    a4("r29_p4_chrm_decodes_short", "R29", "camera 0's ZSTD CHRM frame with content size raw_length whose blocks "
+       "give raw_length-1 bytes", lambda: B("P4Z", mut=set_frame(b"CHRM", short_frame)),
+       "blocks decode to a length other than raw_length")
+    a4("r29_p4_lumq_reserved_block", "R29", "camera 0's ZSTD LUMQ frame made of one reserved block (type 3)",
+       lambda: B("P4Z", mut=set_frame(b"LUMQ", Z["reserved_block"])), None)
+    a4("r30_p4_padding", "R30", "profile 4: the padding byte after QLIN = 0x01",
+       lambda: (lambda d: patch(next(e["offset"] + e["stored_length"] for e in index_entries(d)
+                                     if e["type"] == fourcc(b"QLIN")), b"\x01")(d))(B("P4L")), "padding")
     return V
 
 # ---------------------------------------------------------------------------
@@ -3516,6 +4797,12 @@ def generate(outdir):
         m, desc = fn()
         data = build(m)
         exp = expect_valid(name, m, data)
+        for prof, kw in ((LIGHT_FIELD_MODEL, dict(p3=False)), (IMAGE_MODEL, dict(p4=False))):
+            try:
+                check_file(data, **kw)
+                assert m["profile"] != prof, name
+            except Reject as r:
+                assert m["profile"] == prof and r.rule == "R10a", (name, r.rule)
         with open(os.path.join(outdir, "valid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "valid", name + ".expect"), "w") as f:
@@ -3551,6 +4838,16 @@ def generate(outdir):
                 nf = r.status
             want = status if rule in ["R%d" % i for i in range(1, 11)] else "PTLF_E_UNSUPPORTED"
             assert nf == want, (name, nf, want)
+        # the same for a 1.2 decoder without profile 4
+        nf4 = None
+        if len(data) >= 24 and struct.unpack_from("<I", data, 20)[0] == IMAGE_MODEL:
+            try:
+                check_file(data, p4=False)
+                raise AssertionError(name)
+            except Reject as r:
+                nf4 = r.status
+            want = status if rule in ["R%d" % i for i in range(1, 11)] else "PTLF_E_UNSUPPORTED"
+            assert nf4 == want, (name, nf4, want)
         with open(os.path.join(outdir, "invalid", name + ".ptlf"), "wb") as f:
             f.write(data)
         with open(os.path.join(outdir, "invalid", name + ".expect"), "w") as f:
@@ -3560,11 +4857,15 @@ def generate(outdir):
                 f.write("verify_status %s\n" % v["verify"])
             if nf and nf != status:     # as verify_status: only when it differs
                 f.write("status_without_profile3 %s\n" % nf)
+            if nf4 and nf4 != status:
+                f.write("status_without_profile4 %s\n" % nf4)
         ex = "%s %s (%s)" % (rule, status, stage)
         if v["verify"]:
             ex += "; verify %s" % v["verify"]
         if nf and nf != status:
             ex += "; without profile 3 %s" % nf
+        if nf4 and nf4 != status:
+            ex += "; without profile 4 %s" % nf4
         table.append(("invalid/" + name, ex, desc, len(data)))
     return table
 
