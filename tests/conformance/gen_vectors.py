@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Independent conformance-vector generator for the .ptlf container.
 
-Written from spec/ptlf-format.md alone (document revision 1.0.1, and 1.1.0
-for profile 3 LIGHT_FIELD_MODEL, spec section 15; no C code of the project
-was read).
+Written from spec/ptlf-format.md alone (document revision 1.0.1, 1.1.0
+for profile 3 LIGHT_FIELD_MODEL, spec section 15, and 1.2.0 for profile 4
+IMAGE_MODEL, section 16; no C code of the project was read).
 Python 3 standard library only; zstd frames are produced by the `zstd`
 command line tool (v1.5.4 was used to make the checked-in vectors).
 
@@ -11,6 +11,7 @@ Usage:
     python3 tests/conformance/gen_vectors.py           # (re)write valid/ and invalid/
     python3 tests/conformance/gen_vectors.py --check   # regenerate into a temp dir, compare
     python3 tests/conformance/gen_vectors.py --table   # print the README vector table
+    python3 tests/conformance/gen_vectors.py --bounds  # print the section 16 bound checks
 
 Besides writing the vectors the generator runs its own reference checker
 (phases A-E of spec section 10, written from the spec) over every vector and
@@ -1989,7 +1990,7 @@ def p4_bound_checks():
     # the worst case of section 16.8 at the bounds: |beta| < 2^21, Q3, B4, P = 48
     bw = B21 - 1
     wmax = 255 * bw * (1 << 27)
-    kmax = 255 * (((1 << 20) + 32) * (1 << 24) + 48 * bw * (1 << 28))
+    kmax = 255 * (bw * (1 << 24) + 48 * bw * (1 << 28))
     rep["w_bound"] = wmax < 1 << 56
     rep["k_bound"] = kmax < 1 << 63
     rep["e39_worst"] = abs(rshr(kmax, 39)) + 255 * 48 * rshr(wmax, 39)
@@ -2003,6 +2004,10 @@ def p4_bound_checks():
     rep["lum_YC_max"] = (1 << 25) * (1 << 27)
     # BILINEAR: a >= 16384 for every normalised light
     rep["bil_a_min"] = min(abs(x) + abs(y) + abs(z) for x, y, z in lights)
+    for l in lights:                # 0 <= X, Y <= (G - 1) 2^16 and 0 <= fx, fy <= 2^16 (asserted inside)
+        for G in (2, 5, 64):
+            bil_coords(G, l)
+    rep["bil_lights"] = len(lights)
     return rep
 
 
@@ -4899,9 +4904,28 @@ def selftest():
     assert row_undelta(row_delta(bytes(range(16)), 2, 2), 2, 2) == bytes(range(16))
 
 
+def p4_assert_bounds():
+    """the bounds section 16 claims, checked numerically (see SPEC-QUESTIONS.md Q42-Q52)"""
+    r = p4_bound_checks()
+    assert not r["sh_K"] and not r["hsh_K"] and not r["T"], r      # K_j and T[h] as the text derives them
+    assert r["E_err"][0] < 3e-7, r["E_err"]                          # "within 3*10^-7 of exp"
+    assert all(v < B21 for v in r["beta_max"].values()) and r["bil_beta_max"] < B21   # |beta| < 2^21
+    assert r["ux_max"] <= 16385                                       # |ux|, |uy| <= 16385 (in fact <= 16384)
+    assert r["w_bound"] and r["k_bound"] and r["e39_ok"], r           # |w| < 2^56, |k| < 2^63, e = 39 passes
+    assert r["bil_a_min"] >= 16384                                    # a >= 16384
+    assert r["lum_YC_max"] == 1 << 52                                 # "< 2^52": reached exactly (Q50)
+    return r
+
+
 def main(argv):
     selftest()
     assert worked_example()
+    p4_worked_example()
+    bounds = p4_assert_bounds()
+    if "--bounds" in argv:
+        for k, v in bounds.items():
+            print("%s: %s" % (k, v))
+        return 0
     if "--check" in argv:
         tmp = tempfile.mkdtemp(prefix="ptlf-vectors-")
         try:
@@ -4912,8 +4936,8 @@ def main(argv):
                 for k in bad:
                     print("differs: " + k, file=sys.stderr)
                 return 1
-            print("conformance vectors up to date (%d files), max relight |int-float| = %d LSB"
-                  % (len(a), MAXDIFF[0]))
+            print("conformance vectors up to date (%d files), max relight |int-float| = %d LSB, "
+                  "profile 4: %d LSB" % (len(a), MAXDIFF[0], max(P4_MAXDIFF.values())))
             return 0
         finally:
             shutil.rmtree(tmp)
@@ -4938,8 +4962,8 @@ def main(argv):
         if k not in made:
             os.remove(os.path.join(HERE, k))
     total = sum(len(v) for v in tree_files(HERE).values())
-    print("wrote %d vectors (%d bytes), max relight |int-float| = %d LSB"
-          % (len(table), total, MAXDIFF[0]))
+    print("wrote %d vectors (%d bytes), max relight |int-float| = %d LSB, profile 4: %d LSB"
+          % (len(table), total, MAXDIFF[0], max(P4_MAXDIFF.values())))
     return 0
 
 
