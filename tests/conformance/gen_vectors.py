@@ -3080,6 +3080,15 @@ def v_p4_srcf_meta():
                "section 16.9 (format 1, a CHI .rti text header; decoders skip it)")
 
 
+def v_p4_shift_0():
+    m = p4_model(PTM6, 6, RGB, 3, 1, 0x6010)
+    r = XorShift32(0x6011)
+    m["qlin"] = [[0, r.range(-16, 16)] for _ in range(18)]
+    m["shift_0"] = True
+    return m, ("READING-DEPENDENT (Q42: rshr(x, 0) = x). profile 4 PTM6 RGB 3x1 whose QLIN scales are 0 and "
+               "offsets in -16..16 (valid, Q3): every light's shift is e = 0 (F = 40), every pixel 0")
+
+
 P4_VALID = [
     ("v19_p4_ptm6_lum", v_p4_ptm6_lum),
     ("v20_p4_ptm6_rgb_zstd", v_p4_ptm6_rgb),
@@ -3096,6 +3105,7 @@ P4_VALID = [
     ("v31_p4_bilinear", v_p4_bilinear),
     ("v32_p4_bilinear_g2_k48", v_p4_bilinear_g2),
     ("v33_p4_srcf_meta", v_p4_srcf_meta),
+    ("v34_p4_shift_0", v_p4_shift_0),
 ]
 
 
@@ -3135,6 +3145,10 @@ def expect_p4_relights(name, m, info):
             assert out[3 * m["example_pixel"]] == 247, out[3 * m["example_pixel"]]
     for small, big in SCALE_PAIRS:
         assert outs[small] == outs[big], (name, small)
+    if m.get("shift_0"):
+        assert set(es) == {0} and not any(any(o) for o in outs.values()), (name, es)
+        m["e_range"] = (0, 0)
+        return L
     if md["min_lz"] < 16384 and not (btab and btab["N"] == 1):   # else every light relights alike
         assert len(crcs) >= 3, (name, "relights hardly differ")
     assert any(any(o) for o in outs.values()), name
