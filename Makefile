@@ -21,7 +21,8 @@ RT_CFLAGS := $(RT_WARN) -O3 -fPIC -Iruntime
 # "How it fits together"); every folder is on the include path, so files
 # include each other by name ("writer.h").
 ENC_DIRS  := encoder/common encoder/mesh encoder/render encoder/acquire \
-             encoder/ptm encoder/container encoder/image encoder/model
+             encoder/ptm encoder/container encoder/image encoder/model \
+             encoder/rti
 ENC_INC   := -Iruntime $(ENC_DIRS:%=-I%)
 ENC_CFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O2 -g $(ENC_INC) -Iencoder/cli
 ENC_LIBS  := -lzstd -llapacke -llapack -lpng -ljpeg -lgif -lm -ldraco -lcjson -lOSMesa -lstdc++ -lpthread
