@@ -69,7 +69,7 @@ static int terms_ok(rti_basis b, uint32_t n)
     return 0;
 }
 
-int rti_image_check(const rti_image *im, char *err, size_t cap)
+static int check(const rti_image *im, int full, char *err, size_t cap)
 {
     uint32_t p, want;
     size_t n;
@@ -123,7 +123,7 @@ int rti_image_check(const rti_image *im, char *err, size_t cap)
             rti_basis_name(im->basis), rti_colour_name(im->colour));
         return -1;
     }
-    if (!im->planes || !im->scale || !im->bias) {
+    if ((full && !im->planes) || !im->scale || !im->bias) {
         msg(err, cap, "planes, scale or bias missing");
         return -1;
     }
@@ -164,7 +164,7 @@ int rti_image_check(const rti_image *im, char *err, size_t cap)
                 im->resolution, RTI_MAX_RESOLUTION);
             return -1;
         }
-        if (!im->basis_u8 || !im->basis_f || !im->range) {
+        if ((full && (!im->basis_u8 || !im->basis_f)) || !im->range) {
             msg(err, cap, "%s %s needs its basis table and ranges",
                 rti_basis_name(im->basis), rti_colour_name(im->colour));
             return -1;
@@ -180,6 +180,16 @@ int rti_image_check(const rti_image *im, char *err, size_t cap)
     return 0;
 }
 
+int rti_image_check(const rti_image *im, char *err, size_t cap)
+{
+    return check(im, 1, err, cap);
+}
+
+int rti_image_check_header(const rti_image *im, char *err, size_t cap)
+{
+    return check(im, 0, err, cap);
+}
+
 int rti_image_alloc(rti_image *im, char *err, size_t cap)
 {
     size_t n;
@@ -189,9 +199,12 @@ int rti_image_alloc(rti_image *im, char *err, size_t cap)
             im->width, im->height);
         return -1;
     }
-    im->planes = malloc(n ? n : 1);
-    im->scale = calloc(im->nplanes ? im->nplanes : 1, sizeof *im->scale);
-    im->bias = calloc(im->nplanes ? im->nplanes : 1, sizeof *im->bias);
+    if (!im->planes)
+        im->planes = malloc(n ? n : 1);
+    if (!im->scale)
+        im->scale = calloc(im->nplanes ? im->nplanes : 1, sizeof *im->scale);
+    if (!im->bias)
+        im->bias = calloc(im->nplanes ? im->nplanes : 1, sizeof *im->bias);
     if (!im->planes || !im->scale || !im->bias) {
         msg(err, cap, "out of memory for %u planes of %ux%u", im->nplanes,
             im->width, im->height);

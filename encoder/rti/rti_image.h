@@ -136,11 +136,15 @@ static inline uint8_t *rti_plane(const rti_image *im, uint32_t p)
 /* Check the model is self-consistent (counts, layout for its basis and
  * colour, finite scale/bias, basis table sizes). 0, or -1 with a message. */
 int rti_image_check(const rti_image *im, char *err, size_t cap);
+/* The same without requiring planes and the basis table (a parsed header
+ * whose data is still to be read). */
+int rti_image_check_header(const rti_image *im, char *err, size_t cap);
 
 /* The real coefficient a code stands for, in the image's own convention. */
 double rti_dequant(const rti_image *im, uint32_t plane, uint8_t code);
 
-/* Allocate planes, scale, bias (zeroed) for the counts already set;
+/* Allocate whichever of planes, scale, bias (zeroed) is still NULL, for
+ * the counts already set;
  * 0 or -1 with a message (sizes are checked for overflow first). */
 int rti_image_alloc(rti_image *im, char *err, size_t cap);
 void rti_image_free(rti_image *im);
