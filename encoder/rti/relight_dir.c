@@ -562,6 +562,29 @@ static int dir_state(const char *dir)
     return n ? 2 : 1; /* 1 empty, 2 not empty */
 }
 
+/* A number printed with the fewest of 15..17 significant digits that read
+ * back to the same double (cJSON's own printing accepts 1 ulp off). */
+static cJSON *num(double d)
+{
+    char b[40];
+    int prec;
+    for (prec = 15; prec <= 17; prec++) {
+        snprintf(b, sizeof b, "%.*g", prec, d);
+        if (strtod(b, NULL) == d)
+            break;
+    }
+    return cJSON_CreateRaw(b);
+}
+
+static cJSON *nums(const double *v, uint32_t n)
+{
+    cJSON *a = cJSON_CreateArray();
+    uint32_t i;
+    for (i = 0; a && i < n; i++)
+        cJSON_AddItemToArray(a, num(v[i]));
+    return a;
+}
+
 static char *info_json(const rti_image *im, const double *scale,
                        const double *bias, int quality)
 {
@@ -575,11 +598,9 @@ static char *info_json(const rti_image *im, const double *scale,
     cJSON_AddStringToObject(root, "type", rti_basis_name(im->basis));
     cJSON_AddStringToObject(root, "colorspace", rti_colour_name(im->colour));
     if (im->basis == RTI_BASIS_RBF || im->sigma > 0)
-        cJSON_AddNumberToObject(root, "sigma", im->sigma);
+        cJSON_AddItemToObject(root, "sigma", num(im->sigma));
     if (im->nlights)
-        cJSON_AddItemToObject(root, "lights",
-                              cJSON_CreateDoubleArray(im->lights,
-                                                      (int)(3 * im->nlights)));
+        cJSON_AddItemToObject(root, "lights", nums(im->lights, 3 * im->nlights));
     cJSON_AddNumberToObject(root, "nplanes", im->nplanes);
     if (im->colour == RTI_COLOUR_MYCC) {
         int y[3] = {(int)im->yccplanes[0], (int)im->yccplanes[1],
@@ -593,13 +614,9 @@ static char *info_json(const rti_image *im, const double *scale,
     m = cJSON_CreateObject();
     cJSON_AddItemToArray(mats, m);
     if (im->range)
-        cJSON_AddItemToObject(m, "range",
-                              cJSON_CreateDoubleArray(im->range,
-                                                      (int)im->nplanes));
-    cJSON_AddItemToObject(m, "scale",
-                          cJSON_CreateDoubleArray(scale, (int)im->nplanes));
-    cJSON_AddItemToObject(m, "bias",
-                          cJSON_CreateDoubleArray(bias, (int)im->nplanes));
+        cJSON_AddItemToObject(m, "range", nums(im->range, im->nplanes));
+    cJSON_AddItemToObject(m, "scale", nums(scale, im->nplanes));
+    cJSON_AddItemToObject(m, "bias", nums(bias, im->nplanes));
     s = cJSON_PrintUnformatted(root);
     cJSON_Delete(root);
     return s;

@@ -86,6 +86,13 @@ static int check(const rti_image *im, int full, char *err, size_t cap)
             im->width, im->height);
         return -1;
     }
+    if (pca != (im->colour == RTI_COLOUR_MRGB || im->colour == RTI_COLOUR_MYCC)) {
+        msg(err, cap, "basis %s cannot have colour layout %s (rbf and "
+                      "bilinear go with mrgb/mycc, the polynomials with "
+                      "rgb/lrgb/ycc)",
+            rti_basis_name(im->basis), rti_colour_name(im->colour));
+        return -1;
+    }
     if (!terms_ok(im->basis, im->nterms)) {
         msg(err, cap, "%u terms is not a %s basis", im->nterms,
             rti_basis_name(im->basis));
@@ -114,13 +121,6 @@ static int check(const rti_image *im, int full, char *err, size_t cap)
         msg(err, cap, "%s %s with %u terms needs %u planes, not %u",
             rti_basis_name(im->basis), rti_colour_name(im->colour),
             im->nterms, want, im->nplanes);
-        return -1;
-    }
-    if (pca != (im->colour == RTI_COLOUR_MRGB || im->colour == RTI_COLOUR_MYCC)) {
-        msg(err, cap, "basis %s cannot have colour layout %s (rbf and "
-                      "bilinear go with mrgb/mycc, the polynomials with "
-                      "rgb/lrgb/ycc)",
-            rti_basis_name(im->basis), rti_colour_name(im->colour));
         return -1;
     }
     if ((full && !im->planes) || !im->scale || !im->bias) {
