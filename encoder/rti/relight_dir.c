@@ -622,15 +622,48 @@ static char *info_json(const rti_image *im, const double *scale,
     return s;
 }
 
+char *relight_info_serialise(const rti_image *im, int quality, char *err,
+                             size_t cap)
+{
+    double *scale, *bias;
+    char *json = NULL;
+    uint32_t p;
+    if (rti_image_check_header(im, err, cap) != 0)
+        return NULL;
+    scale = malloc(im->nplanes * sizeof *scale);
+    bias = malloc(im->nplanes * sizeof *bias);
+    if (!scale || !bias) {
+        msg(err, cap, "out of memory");
+        goto done;
+    }
+    for (p = 0; p < im->nplanes; p++) {
+        scale[p] = im->scale[p];
+        bias[p] = im->bias[p];
+        if (im->quant == RTI_QUANT_RTI) {
+            if (im->scale[p] == 0) {
+                msg(err, cap, "plane %u has scale 0: not expressible as "
+                              "(c/255 - bias) * scale", p);
+                goto done;
+            }
+            bias[p] = -im->bias[p] / im->scale[p];
+        }
+    }
+    if (!(json = info_json(im, scale, bias, quality)))
+        msg(err, cap, "out of memory");
+done:
+    free(scale);
+    free(bias);
+    return json;
+}
+
 int relight_dir_write(const char *dir, const rti_image *im, int quality,
                       char *err, size_t cap)
 {
     char tmp[4096], path[4200], sub[512];
-    double *scale = NULL, *bias = NULL;
     uint8_t *rgb = NULL, *jpg = NULL;
     char *json = NULL;
     size_t plane, len, i;
-    uint32_t j, p, njpegs;
+    uint32_t j, njpegs;
     int st;
     if (rti_image_check(im, sub, sizeof sub) != 0) {
         msg(err, cap, "%s: %s", dir, sub);
@@ -649,28 +682,13 @@ int relight_dir_write(const char *dir, const rti_image *im, int quality,
                                               "exists and is not empty");
         return -1;
     }
-    scale = malloc(im->nplanes * sizeof *scale);
-    bias = malloc(im->nplanes * sizeof *bias);
-    if (!scale || !bias) {
-        msg(err, cap, "out of memory");
-        goto fail0;
+    if (!(json = relight_info_serialise(im, quality, sub, sizeof sub))) {
+        msg(err, cap, "%s: %s", dir, sub);
+        return -1;
     }
-    for (p = 0; p < im->nplanes; p++) {
-        scale[p] = im->scale[p];
-        bias[p] = im->bias[p];
-        if (im->quant == RTI_QUANT_RTI) {
-            if (im->scale[p] == 0) {
-                msg(err, cap, "%s: plane %u has scale 0: not expressible as "
-                              "(c/255 - bias) * scale", dir, p);
-                goto fail0;
-            }
-            bias[p] = -im->bias[p] / im->scale[p];
-        }
-    }
-    json = info_json(im, scale, bias, quality);
     plane = rti_plane_size(im);
     rgb = malloc(plane * 3);
-    if (!json || !rgb) {
+    if (!rgb) {
         msg(err, cap, "out of memory");
         goto fail0;
     }
@@ -721,8 +739,6 @@ int relight_dir_write(const char *dir, const rti_image *im, int quality,
             strerror(errno));
         goto fail;
     }
-    free(scale);
-    free(bias);
     free(rgb);
     free(json);
     return 0;
@@ -730,8 +746,6 @@ fail:
     remove_tmp(tmp);
 fail0:
     free(jpg);
-    free(scale);
-    free(bias);
     free(rgb);
     free(json);
     return -1;

@@ -37,6 +37,11 @@ int relight_basis_decode(rti_image *im, char *err, size_t cap);
  * size, a missing or corrupt file is refused naming the file. */
 int relight_dir_read(const char *dir, rti_image *out, char *err, size_t cap);
 
+/* The info.json the writer would write for im (a malloc'd NUL-terminated
+ * string; planes not needed), or NULL with a message. */
+char *relight_info_serialise(const rti_image *im, int quality, char *err,
+                             size_t cap);
+
 /* Write a folder openlime reads: info.json, plane_k.jpg at quality (1..100;
  * 0: the source's quality, else 95), materials.bin when the image has a
  * basis table (or carried one from its source). .rti-convention scales and
