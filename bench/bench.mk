@@ -175,3 +175,14 @@ bench-slurm: $(B)/ptlf
 	@sh tools/deps.sh slurm
 	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 642 --lights 42 --size 256
 	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 162 --lights 162 --size 512
+
+# Source-format readers (encoder/rti) on ../shared/data: read MB/s, sizes.
+$(B)/bench/rti_read_bench: bench/rti_read_bench.c $(B)/libptlf_encoder.a
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -D_DEFAULT_SOURCE -O2 $(ENC_INC) -o $@ $< $(B)/libptlf_encoder.a -lcjson -ljpeg -lm -lzstd
+
+.PHONY: bench-rti
+bench: bench-rti
+bench-rti: $(B)/bench/rti_read_bench
+	@echo "== encoder/rti readers (best of 5)"
+	@$(B)/bench/rti_read_bench ../shared 5
