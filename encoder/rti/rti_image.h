@@ -18,7 +18,8 @@
  * - term order per basis: PTM 1, x, y, x^2, xy, y^2 (relight, openlime;
  *   HP's .ptm is x^2, y^2, xy, x, y, 1); HSH 4/9/16 as RTIViewer's and
  *   openlime's; SH 9 as the source (relight and openlime differ; see the
- *   doc). Light directions in the source's frame, unmodified.
+ *   doc). Light directions as the source states them: x right, y up
+ *   (towards row 0), z towards the camera (measured, see the doc).
  * - scale/bias exactly as the source states them, per plane, with the
  *   convention they belong to (quant): a value is never re-derived unless
  *   a writer of the other convention is asked for it.

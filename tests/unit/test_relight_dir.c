@@ -476,6 +476,89 @@ static void test_rti_to_relight(void **state)
     rm_dir(tmp("vase"));
 }
 
+/* The light frame: with rows stored top first, are the lights' y axis
+ * image-up? The slopes (p, q) the planes imply must be a gradient field,
+ * so p_row + q_col (y up) or p_row - q_col (y down) is near zero. PTM:
+ * the luminance maximum; HSH: the first-order terms over the constant. */
+static void curl_energies(const rti_image *im, int ptm, double *up,
+                          double *down)
+{
+    uint32_t W = im->width, H = im->height, x, y;
+    double *P = calloc((size_t)W * H, sizeof *P), *Q = calloc((size_t)W * H, sizeof *Q);
+    char *ok = calloc((size_t)W * H, 1);
+    size_t i;
+    long n = 0;
+    *up = *down = 0;
+    for (i = 0; i < (size_t)W * H; i++) {
+        double c[6];
+        int t;
+        for (t = 0; t < (ptm ? 6 : 4); t++) {
+            uint32_t p = im->colour == RTI_COLOUR_LRGB ? 3 + (uint32_t)t
+                                                       : 3 * (uint32_t)t + 1;
+            c[t] = rti_dequant(im, p, rti_plane(im, p)[i]);
+        }
+        if (ptm) { /* 1 x y x^2 xy y^2: grad = 0 */
+            double a = 2 * c[3], b = c[4], d = 2 * c[5], det = a * d - b * b,
+                   lx, ly;
+            if (det <= 1e-9 || a >= 0)
+                continue;
+            lx = (-c[1] * d + c[2] * b) / det;
+            ly = (-a * c[2] + b * c[1]) / det;
+            if (lx * lx + ly * ly >= 0.8)
+                continue;
+            P[i] = lx / sqrt(1 - lx * lx - ly * ly);
+            Q[i] = ly / sqrt(1 - lx * lx - ly * ly);
+        } else {
+            if (fabs(c[0]) < 1e-3)
+                continue;
+            P[i] = c[1] / c[0];
+            Q[i] = c[3] / c[0];
+        }
+        ok[i] = 1;
+    }
+    for (y = 1; y + 1 < H; y++)
+        for (x = 1; x + 1 < W; x++) {
+            double pr, qc;
+            i = (size_t)y * W + x;
+            if (!ok[i] || !ok[i - 1] || !ok[i + 1] || !ok[i - W] || !ok[i + W])
+                continue;
+            pr = (P[i + W] - P[i - W]) / 2;
+            qc = (Q[i + 1] - Q[i - 1]) / 2;
+            *up += (pr + qc) * (pr + qc);
+            *down += (pr - qc) * (pr - qc);
+            n++;
+        }
+    assert_true(n > 10000);
+    free(P);
+    free(Q);
+    free(ok);
+}
+
+static void test_light_frame(void **state)
+{
+    const char *lptm = set_path("lptm");
+    const char *root = getenv("PTLF_SHARED");
+    char vase[512], err[1024];
+    rti_image im;
+    double up, down;
+    (void)state;
+    snprintf(vase, sizeof vase, "%s/data/rti/vase.rti", root ? root : "../shared");
+    if (!lptm || access(vase, R_OK) != 0) {
+        print_message("skipped: ../shared/data is absent\n");
+        skip();
+    }
+    assert_int_equal(relight_dir_read(lptm, &im, err, sizeof err), 0);
+    curl_energies(&im, 1, &up, &down);
+    print_message("lptm: curl with y up %.3g, with y down %.3g\n", up, down);
+    assert_true(up * 1.5 < down);
+    rti_image_free(&im);
+    assert_int_equal(rti_file_read(vase, &im, err, sizeof err), 0);
+    curl_energies(&im, 0, &up, &down);
+    print_message("vase.rti: curl with y up %.3g, with y down %.3g\n", up, down);
+    assert_true(up * 1.5 < down);
+    rti_image_free(&im);
+}
+
 /* ---- broken folders ---- */
 
 static char *base_json;
@@ -742,6 +825,7 @@ int main(void)
         cmocka_unit_test(test_real_sets),
         cmocka_unit_test(test_every_kind_round_trips),
         cmocka_unit_test(test_rti_to_relight),
+        cmocka_unit_test(test_light_frame),
         cmocka_unit_test(test_lying_json),
         cmocka_unit_test(test_broken_files),
         cmocka_unit_test(test_writer_refuses),
