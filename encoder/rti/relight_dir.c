@@ -739,6 +739,22 @@ int relight_dir_write(const char *dir, const rti_image *im, int quality,
             strerror(errno));
         goto fail;
     }
+    { /* the rename itself made durable, as atomic_file does */
+        char parent[4096], *slash;
+        int fd;
+        snprintf(parent, sizeof parent, "%s", dir);
+        slash = strrchr(parent, '/');
+        if (slash == parent)
+            slash[1] = 0;
+        else if (slash)
+            *slash = 0;
+        else
+            strcpy(parent, ".");
+        if ((fd = open(parent, O_RDONLY)) >= 0) {
+            fsync(fd);
+            close(fd);
+        }
+    }
     free(rgb);
     free(json);
     return 0;
