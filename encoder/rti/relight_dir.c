@@ -610,6 +610,15 @@ static char *info_json(const rti_image *im, const double *scale,
     if (im->basis == RTI_BASIS_BILINEAR)
         cJSON_AddNumberToObject(root, "resolution", im->resolution);
     cJSON_AddNumberToObject(root, "quality", quality);
+    /* The basis inline as well as in materials.bin: the openlime ShaderRTI
+     * and relight Rti::loadJSON versions read take it from info.json
+     * ("basis"), newer relight writes only materials.bin. */
+    if (im->basis_u8) {
+        size_t n = ((size_t)im->nplanes + 1) * im->ndim * 3, i;
+        cJSON *b = cJSON_AddArrayToObject(root, "basis");
+        for (i = 0; b && i < n; i++)
+            cJSON_AddItemToArray(b, cJSON_CreateNumber(im->basis_u8[i]));
+    }
     mats = cJSON_AddArrayToObject(root, "materials");
     m = cJSON_CreateObject();
     cJSON_AddItemToArray(mats, m);

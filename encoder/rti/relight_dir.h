@@ -44,7 +44,9 @@ char *relight_info_serialise(const rti_image *im, int quality, char *err,
 
 /* Write a folder openlime reads: info.json, plane_k.jpg at quality (1..100;
  * 0: the source's quality, else 95), materials.bin when the image has a
- * basis table (or carried one from its source). .rti-convention scales and
+ * basis table (or carried one from its source); a basis table is also
+ * written inline as info.json "basis" (what openlime's ShaderRTI.init and
+ * relight's Rti::loadJSON read). .rti-convention scales and
  * biases are converted (bias = -bias_rti / scale_rti, relight's own
  * LRti::loadHSH rule). Built in a temporary folder beside dir and renamed
  * into place: dir must not exist or be empty. Nothing is left on error. */

@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <cjson/cJSON.h>
 
 #include "image_io.h"
 #include "relight_dir.h"
@@ -429,6 +430,15 @@ static void test_every_kind_round_trips(void **state)
                          (int)(im.nplanes + 2) / 3);
         assert_int_equal(count_entries(tmp("kind"), "materials.bin"),
                          im.basis_u8 ? 1 : 0);
+        { /* and inline, for the openlime and relight that read it there */
+            char p[600];
+            size_t n;
+            char *text;
+            snprintf(p, sizeof p, "%s/info.json", tmp("kind"));
+            text = (char *)read_all(p, &n);
+            assert_true(!strstr(text, "\"basis\":[") == !im.basis_u8);
+            free(text);
+        }
         if (relight_dir_read(tmp("kind"), &back, err, sizeof err) != 0)
             fail_msg("%s %s: %s", rti_basis_name(kinds[k].b),
                      rti_colour_name(kinds[k].c), err);
@@ -580,6 +590,20 @@ static void make_bases(void)
     if (relight_dir_write(tmp("rbf"), &im, 90, err, sizeof err) != 0)
         fail_msg("%s", err);
     rti_image_free(&im);
+    { /* as newer relight writes it: the basis only in materials.bin */
+        char *text, *out;
+        cJSON *root;
+        snprintf(p, sizeof p, "%s/info.json", tmp("rbf"));
+        text = (char *)read_all(p, &n);
+        root = cJSON_Parse(text);
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(root, "basis"));
+        cJSON_DeleteItemFromObjectCaseSensitive(root, "basis");
+        out = cJSON_PrintUnformatted(root);
+        write_all(p, out, strlen(out));
+        free(out);
+        free(text);
+        cJSON_Delete(root);
+    }
     snprintf(p, sizeof p, "%s/info.json", tmp("base"));
     base_json = (char *)read_all(p, &n);
     assert_non_null(base_json);
