@@ -48,6 +48,7 @@ test-cli: $(B)/ptlf
 	sh tests/cli/test_cli.sh $(B)/ptlf
 	sh tests/cli/test_parts.sh $(B)/ptlf
 	sh tests/cli/test_model.sh $(B)/ptlf
+	PTLF_SHARED=../shared sh tests/cli/test_rti.sh $(B)/ptlf
 
 # A real one-node Slurm cluster on localhost runs the array job script
 # (tools/cluster/encode_slurm.sh) as a 4-part encode; the merged file must

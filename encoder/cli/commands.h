@@ -17,5 +17,6 @@ int cmd_view(int argc, char **argv);
 int cmd_render_mesh(int argc, char **argv);
 int cmd_encode(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
+int cmd_rti(int argc, char **argv);
 
 #endif

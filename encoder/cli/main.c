@@ -28,6 +28,8 @@ static void usage(FILE *f)
             "                                     3D PTM render of the mesh itself\n"
             "  synth -o OUT.ptlf                  light field of the built-in scene\n"
             "  view FILE --eye X,Y,Z --light X,Y,Z -o OUT.png   a novel view\n"
+            "  rti IN [-o OUT]                    a .rti file or relight folder,\n"
+            "                                     described or converted\n"
             "\n"
             "  ptlf COMMAND --help    options of a command\n"
             "  ptlf --version         versions of the tool and the format\n"
@@ -77,6 +79,8 @@ int main(int argc, char **argv)
         return cmd_render_mesh(argc - 2, argv + 2);
     if (!strcmp(argv[1], "synth"))
         return cmd_synth(argc - 2, argv + 2);
+    if (!strcmp(argv[1], "rti"))
+        return cmd_rti(argc - 2, argv + 2);
     fprintf(stderr, "ptlf: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return 2;
