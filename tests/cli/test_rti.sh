@@ -52,7 +52,7 @@ grep -q "not empty" "$T/err" && ok || no "non-empty destination: $(cat "$T/err")
 # back to .rti: relight's header form, the same size
 expect 0 "$PTLF" rti "$T/folder" -o "$T/back.rti"
 [ "$(head -n 4 "$T/back.rti" | tr '\n' '|')" = '#HSH1.2|3|5 3 3|4 2 1|' ] && ok || no "back.rti header"
-# the same bytes but the 4 CRs of the source's header
+# as long as the source but for the 4 CRs of its header
 [ "$(wc -c < "$T/back.rti")" -eq $(( $(wc -c < "$T/small.rti") - 4 )) ] && ok || no "back.rti size"
 rm "$T/folder/plane_2.jpg"
 expect 1 "$PTLF" rti "$T/folder"
