@@ -50,7 +50,7 @@ def main():
     infos = {
         "ptm_rgb.json": info("ptm", "rgb", 18),
         "ptm_lrgb.json": info("ptm", "lrgb", 9, quality=95),
-        "ptm_ycc.json": info("ptm", "ycc", 18),
+        "ptm_ycc.json": info("ptm", "ycc", 18, yccplanes=[6, 1, 1]),
         "hsh_rgb.json": info("hsh", "rgb", 27),
         "hsh4_lrgb.json": info("hsh", "lrgb", 7),
         "sh_rgb.json": info("sh", "rgb", 27),

@@ -602,7 +602,8 @@ static char *info_json(const rti_image *im, const double *scale,
     if (im->nlights)
         cJSON_AddItemToObject(root, "lights", nums(im->lights, 3 * im->nlights));
     cJSON_AddNumberToObject(root, "nplanes", im->nplanes);
-    if (im->colour == RTI_COLOUR_MYCC) {
+    if (im->colour == RTI_COLOUR_MYCC || im->yccplanes[0] ||
+        im->yccplanes[1] || im->yccplanes[2]) {
         int y[3] = {(int)im->yccplanes[0], (int)im->yccplanes[1],
                     (int)im->yccplanes[2]};
         cJSON_AddItemToObject(root, "yccplanes", cJSON_CreateIntArray(y, 3));

@@ -392,7 +392,7 @@ static void make_image(rti_image *im, rti_basis b, rti_colour c, uint32_t w,
             im->basis_u8[i] = (uint8_t)(i * 37 + 11);
         assert_int_equal(relight_basis_decode(im, err, sizeof err), 0);
     }
-    if (c == RTI_COLOUR_MYCC) {
+    if (c == RTI_COLOUR_MYCC || c == RTI_COLOUR_YCC) { /* ycc: kept as given */
         im->yccplanes[1] = im->yccplanes[2] = 1;
         im->yccplanes[0] = im->nplanes - 2;
     }
