@@ -40,6 +40,15 @@ run 0 import fuzz/corpus-ptm/lrgb12.ptm -o "$T/p.ptlf"
 run 0 import fuzz/corpus-ptm/rgb12.ptm -o "$T/q.ptlf"
 run 1 import fuzz/corpus-ptm/jpeg_header.ptm -o "$T/j.ptlf"
 run 0 export "$T/p.ptlf" -o "$T/p.ptm"
+# single-image RTIs (encoder/rti): a .rti made here, to a relight folder
+# (JPEG encode), back (JPEG decode, cJSON), and refusals
+python3 fuzz/make_rti_seeds.py "$T/seeds-rti" "$T/seeds-relight"
+run 0 rti "$T/seeds-rti/hsh16_comments.rti" -o "$T/rti-web"
+run 0 rti "$T/rti-web" -o "$T/rti-back.rti"
+run 1 rti "$T/seeds-rti/hsh_short.rti"
+run 1 rti "$T/rti-web" -o "$T/rti-web"
+rm "$T/rti-web/plane_1.jpg"
+run 1 rti "$T/rti-web"
 run 2 frobnicate
 echo "valgrind cli: $pass passed, $fail failed"
 [ $fail -eq 0 ]
