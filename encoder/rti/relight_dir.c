@@ -449,6 +449,31 @@ int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
         if (relight_basis_decode(im, err, cap) != 0)
             goto fail;
     }
+    /* plane_0.jpg's size before anything image-sized is allocated: a
+     * header that lies about width/height costs no memory */
+    {
+        uint32_t jw, jh;
+        snprintf(path, sizeof path, "%s/plane_0.jpg", dir);
+        if (!(data = slurp(path, RELIGHT_MAX_FILE, &n, &missing, sub,
+                           sizeof sub))) {
+            if (missing)
+                msg(err, cap, "%s: missing: info.json \"nplanes\" %u "
+                              "implies %u plane JPEGs", path, im->nplanes,
+                    (im->nplanes + 2) / 3);
+            else
+                msg(err, cap, "%s", sub);
+            goto fail;
+        }
+        if (relight_jpeg_size(path, data, n, &jw, &jh, err, cap) != 0)
+            goto fail;
+        if (jw != im->width || jh != im->height) {
+            msg(err, cap, "%s: JPEG is %ux%u, info.json width/height say "
+                          "%ux%u", path, jw, jh, im->width, im->height);
+            goto fail;
+        }
+        free(data);
+        data = NULL;
+    }
     if (rti_image_alloc(im, err, cap) != 0)
         goto fail;
     plane = rti_plane_size(im);

@@ -85,6 +85,36 @@ int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
     return 0;
 }
 
+int relight_jpeg_size(const char *name, const uint8_t *data, size_t size,
+                      uint32_t *w, uint32_t *h, char *err, size_t cap)
+{
+    struct jpeg_decompress_struct ci;
+    jerr e;
+    char text[JMSG_LENGTH_MAX];
+    memset(&ci, 0, sizeof ci);
+    memset(&e, 0, sizeof e);
+    if (size < 4 || data[0] != 0xFF || data[1] != 0xD8) {
+        msg(err, cap, "%s: not a JPEG file", name);
+        return -1;
+    }
+    ci.err = jpeg_std_error(&e.mgr);
+    e.mgr.error_exit = on_error;
+    e.mgr.emit_message = on_message;
+    if (setjmp(e.jump)) {
+        (*ci.err->format_message)((j_common_ptr)&ci, text);
+        msg(err, cap, "%s: corrupt JPEG: %s", name, text);
+        jpeg_destroy_decompress(&ci);
+        return -1;
+    }
+    jpeg_create_decompress(&ci);
+    jpeg_mem_src(&ci, data, (unsigned long)size);
+    jpeg_read_header(&ci, TRUE);
+    *w = ci.image_width;
+    *h = ci.image_height;
+    jpeg_destroy_decompress(&ci);
+    return 0;
+}
+
 int relight_jpeg_encode(const uint8_t *rgb, uint32_t w, uint32_t h,
                         int quality, uint8_t **out, size_t *size, char *err,
                         size_t cap)

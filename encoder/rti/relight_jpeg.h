@@ -16,6 +16,11 @@ int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
                         uint32_t w, uint32_t h, uint8_t *rgb, char *err,
                         size_t cap);
 
+/* The size a JPEG declares, from its header alone (before anything the
+ * size of the image is allocated). 0, or -1 with a message. */
+int relight_jpeg_size(const char *name, const uint8_t *data, size_t size,
+                      uint32_t *w, uint32_t *h, char *err, size_t cap);
+
 /* Encode w x h RGB at quality (1..100), no chroma subsampling (4:4:4:
  * every channel is a plane of its own), into a malloc'd buffer. */
 int relight_jpeg_encode(const uint8_t *rgb, uint32_t w, uint32_t h,

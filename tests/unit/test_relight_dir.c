@@ -19,7 +19,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -691,6 +693,36 @@ static void test_lying_json(void **state)
     json_case("\"width\":17", "\"width\":16", "plane_0.jpg", "17x11");
     json_case("\"height\":11", "\"height\":12", "plane_0.jpg", "17x11");
     json_case("\"width\":17", "\"width\":1000000000", "\"width\"", NULL);
+    /* in range, 20000 x 20000 x 9 planes (3.6 GB): refused by plane_0.jpg's
+     * header before the 3.6 GB are asked for (in a child limited to 1 GiB
+     * of address space, where asking would fail with "out of memory") */
+    {
+        char p[600], *j = replace(base_json, "\"width\":17", "\"width\":20000"),
+             *k = replace(j, "\"height\":11", "\"height\":20000");
+        pid_t pid;
+        int status;
+        rm_dir(tmp("case"));
+        copy_dir(tmp("base"), tmp("case"));
+        snprintf(p, sizeof p, "%s/info.json", tmp("case"));
+        write_all(p, k, strlen(k));
+        free(j);
+        free(k);
+        fflush(NULL);
+        pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0) {
+            struct rlimit rl = {1ul << 30, 1ul << 30};
+            rti_image im;
+            char err[1024] = "";
+            setrlimit(RLIMIT_AS, &rl);
+            _exit(relight_dir_read(tmp("case"), &im, err, sizeof err) == -1 &&
+                          strstr(err, "plane_0.jpg") && strstr(err, "17x11")
+                      ? 0 : 1);
+        }
+        assert_int_equal(waitpid(pid, &status, 0), pid);
+        assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+        rm_dir(tmp("case"));
+    }
     json_case("\"width\":17", "\"width\":-17", "\"width\"", NULL);
     json_case("\"width\":17", "\"width\":17.5", "\"width\"", NULL);
     json_case("\"width\":17,", "", "\"width\" is missing", NULL);
