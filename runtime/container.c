@@ -113,18 +113,21 @@ void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c)
 
 unsigned ptlf_known_rank(uint32_t type, int global)
 {
-    static const uint32_t known[2 * PTLF_GROUP_TYPES] = {
+    static const uint32_t known[PTLF_GROUP_TYPES + PTLF_CAMERA_TYPES] = {
         PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT, PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
-#if PTLF_MODEL
+#if PTLF_MODL_TYPES
         PTLF_CHUNK_MODL, PTLF_CHUNK_QUAN, PTLF_CHUNK_VDIR,
 #endif
+#if PTLF_IMAGE_MODEL
+        PTLF_CHUNK_QLIN, PTLF_CHUNK_BTAB,
+#endif
         PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB, PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
-#if PTLF_MODEL
+#if PTLF_MODL_TYPES
         PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM, PTLF_CHUNK_VISB,
 #endif
     };
-    unsigned i;
-    for (i = 0; i < PTLF_GROUP_TYPES; i++)
+    unsigned i, n = global ? PTLF_GROUP_TYPES : PTLF_CAMERA_TYPES;
+    for (i = 0; i < n; i++)
         if (known[i + (global ? 0u : PTLF_GROUP_TYPES)] == type)
             return i;
     return PTLF_GROUP_TYPES;
@@ -143,7 +146,7 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     uint8_t h[PTLF_HEADER_SIZE];
     ptlf_status s;
     uint32_t crc, cc, n, f;
-    int lf, p2, p3;
+    int lf, p2, p3, p4;
 
     if (actual < PTLF_HEADER_SIZE)
         return PTLF_E_TRUNCATED; /* R1 */
@@ -168,7 +171,9 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     /* profile 3 is a light field without HAS_BACK (spec 1.1 §4) */
     p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     lf = d->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
-    p2 = d->profile == PTLF_PROFILE_PTM_2D;
+    /* profile 4 is one planar image like profile 2 (spec 1.2 §16) */
+    p4 = d->profile == PTLF_PROFILE_IMAGE_MODEL;
+    p2 = d->profile == PTLF_PROFILE_PTM_2D || p4;
     /* header_size and index_offset (h + 16, h + 40) are both 64 */
     if (ptlf_load32(h + 16) != PTLF_HEADER_SIZE ||
         ptlf_load64(h + 40) != PTLF_HEADER_SIZE || !(lf || p2) || cc < 1 ||
@@ -194,6 +199,12 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
 #if !PTLF_MODEL
     if (p3)
         return PTLF_E_UNSUPPORTED; /* R10a: built without profile 3 */
+#endif
+#if !PTLF_IMAGE_MODEL
+    if (p4)
+        return PTLF_E_UNSUPPORTED; /* R10a: built without profile 4 */
+#else
+    (void)p4;
 #endif
     return PTLF_OK;
 }
@@ -221,6 +232,12 @@ static unsigned need_mask(const ptlf_decoder *d, int global)
     if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
         return global ? 0x37u : 0x1cu;
 #endif
+#if PTLF_IMAGE_MODEL
+    /* profile 4: CAMS LGHT MODL QLIN; LUMQ (BTAB and CHRM as MODL names
+     * them: ptlf_check_image_modl) */
+    if (d->profile == PTLF_PROFILE_IMAGE_MODEL)
+        return global ? 0x93u : 0x10u;
+#endif
     if (global) /* CAMS, LGHT, and TOPO for light fields */
         return d->profile == PTLF_PROFILE_LIGHT_FIELD ? 7u : 3u;
     /* LUMF, CHRM, and LUMB / DPTH as the flags say */
@@ -236,6 +253,10 @@ static unsigned may_mask(const ptlf_decoder *d, int global)
 #if PTLF_MODEL
     if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
         m |= global ? 1u << RANK_VDIR : 1u << RANK_HNRM | 1u << RANK_VISB;
+#endif
+#if PTLF_IMAGE_MODEL
+    if (d->profile == PTLF_PROFILE_IMAGE_MODEL)
+        m |= global ? 1u << RANK_BTAB : 1u << 2; /* BTAB, CHRM */
 #endif
     return m;
 }
@@ -320,6 +341,12 @@ static ptlf_status check_entry(ptlf_decoder *d, const ptlf_chunk *c,
             d->quan_offset = c->offset;
         else if (rank == RANK_VDIR)
             d->vdir_offset = c->offset;
+#endif
+#if PTLF_IMAGE_MODEL
+        else if (rank == RANK_QLIN)
+            d->qlin_offset = c->offset;
+        else if (rank == RANK_BTAB)
+            d->btab_offset = c->offset;
 #endif
     }
     return PTLF_OK;

@@ -158,16 +158,21 @@ ptlf_status ptlf_chunk_in_place(ptlf_decoder *d, const ptlf_chunk *c,
 /* The camera's plane types, in index order, and whether each is needed:
  * LUMF (not in profile 3), LUMB (HAS_BACK), CHRM, DPTH (HAS_DEPTH), and
  * profile 3's LUMQ, HNRM and VISB (as MODL names them). */
-static const uint32_t plane_types[PTLF_GROUP_TYPES] = {
+static const uint32_t plane_types[PTLF_CAMERA_TYPES] = {
     PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB, PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
-#if PTLF_MODEL
+#if PTLF_MODL_TYPES
     PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM, PTLF_CHUNK_VISB,
 #endif
 };
 
 static int plane_present(const ptlf_decoder *d, int i)
 {
-#if PTLF_MODEL
+#if PTLF_IMAGE_MODEL
+    /* profile 4: LUMQ, and CHRM for layout LUM (flags are 0) */
+    if (d->profile == PTLF_PROFILE_IMAGE_MODEL)
+        return i == 4 || (i == 2 && d->layout == PTLF_LAYOUT_LUM);
+#endif
+#if PTLF_MODL_TYPES
     int p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     if (i == 0 || i == 4)
         return p3 == (i == 4);
@@ -191,7 +196,7 @@ ptlf_status ptlf_camera_buffer_size(ptlf_decoder *d, uint32_t camera,
         return s;
     if (!size || camera >= d->camera_count)
         return PTLF_E_ARGUMENT;
-    for (i = 0; i < (int)PTLF_GROUP_TYPES; i++) {
+    for (i = 0; i < (int)PTLF_CAMERA_TYPES; i++) {
         ptlf_chunk c;
         if (!plane_present(d, i))
             continue;
@@ -214,7 +219,7 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
                                ptlf_planes *planes, uint8_t *buf,
                                size_t buf_size, uint32_t flags)
 {
-    const uint8_t *ptr[PTLF_GROUP_TYPES] = {0};
+    const uint8_t *ptr[PTLF_CAMERA_TYPES] = {0};
     ptlf_camera cam;
     size_t used = 0;
     int i;
@@ -223,7 +228,7 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
         return s;
     if (!planes)
         return PTLF_E_ARGUMENT;
-    for (i = 0; i < (int)PTLF_GROUP_TYPES; i++) {
+    for (i = 0; i < (int)PTLF_CAMERA_TYPES; i++) {
         ptlf_chunk c;
         if (!plane_present(d, i))
             continue;
@@ -248,7 +253,7 @@ ptlf_status ptlf_decode_camera(ptlf_decoder *d, uint32_t camera,
     planes->lum_back = ptr[1];
     planes->chroma = ptr[2];
     planes->depth_le = ptr[3];
-#if PTLF_MODEL
+#if PTLF_MODL_TYPES
     planes->lum_model = ptr[4];
     planes->horizon = ptr[5];
     planes->visibility = ptr[6];

@@ -91,10 +91,13 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     ptlf_camera cam;
     /* light fields: profile 1, and 3 (C1-C4 as profile 1; C5's scales are
      * reserved, the model's are in QUAN: C6) */
-    int lf = d->profile != PTLF_PROFILE_PTM_2D;
+    int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
+             d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     int back = (d->flags & PTLF_FLAG_HAS_BACK) != 0;
-#if PTLF_MODEL
-    int front = d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL;
+#if PTLF_MODEL || PTLF_IMAGE_MODEL
+    /* profiles 3 and 4 quantise in QUAN and QLIN: the scales are C6's */
+    int front = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
+                d->profile == PTLF_PROFILE_PTM_2D;
 #else
     const int front = 1;
 #endif
@@ -292,7 +295,11 @@ static ptlf_status check_plane_length(ptlf_decoder *d, const ptlf_chunk *c,
     rank = ptlf_known_rank(c->type, 0);
     if (rank < 4) /* LUMF, LUMB: 6 bytes a pixel; CHRM 3; DPTH 2 */
         want = (rank < 2 ? 6u : 5u - rank) * pixels;
-    else if (rank < PTLF_GROUP_TYPES)
+#if PTLF_IMAGE_MODEL
+    else if (rank == RANK_LUMQ && d->profile == PTLF_PROFILE_IMAGE_MODEL)
+        want = d->planes * pixels; /* §16.4: P planes (P <= 48, C1) */
+#endif
+    else if (rank < PTLF_CAMERA_TYPES)
         return PTLF_OK; /* LUMQ, HNRM, VISB: R34, after MODL and VDIR */
     else if (c->filter == PTLF_FILTER_ROW_DELTA &&
              c->raw_length != ptlf_udiv64(c->raw_length, width) * width)
@@ -310,6 +317,9 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d)
     uint32_t i, cam = PTLF_GLOBAL, crc;
     uint8_t wh[8];
     int pass;
+#if PTLF_IMAGE_MODEL
+    int p4 = d->profile == PTLF_PROFILE_IMAGE_MODEL;
+#endif
     for (pass = 0; pass < 2; pass++) {
         for (i = 0; i < d->chunk_count; i++) {
             ptlf_chunk c;
@@ -322,6 +332,14 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d)
                     if (s == PTLF_OK && crc != c.crc)
                         s = PTLF_E_CHUNK_CRC;
                 } else if (c.camera != PTLF_GLOBAL) {
+#if PTLF_IMAGE_MODEL
+                    /* R35 and BTAB/CHRM presence after R25, before R26 */
+                    if (p4 && cam == PTLF_GLOBAL) {
+                        s = ptlf_check_image_modl(d);
+                        if (s != PTLF_OK)
+                            return s;
+                    }
+#endif
                     s = check_plane_length(d, &c, &cam, wh);
                 } else if (ptlf_known_rank(c.type, 1) == 3) {
                     s = check_meta(d, &c);
@@ -336,6 +354,10 @@ ptlf_status ptlf_check_globals(ptlf_decoder *d)
 #if PTLF_MODEL
     if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
         return ptlf_check_model(d); /* R31-R34 */
+#endif
+#if PTLF_IMAGE_MODEL
+    if (p4)
+        return ptlf_check_image(d); /* R36, R37 */
 #endif
     return PTLF_OK;
 }
@@ -381,6 +403,30 @@ ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m)
     m->visibility = d->model[3];
     m->direction_count = d->vdir_count;
     m->vdir_triangle_count = d->vdir_triangles;
+    m->layout = d->layout;
+    m->min_lz_q14 = d->min_lz_q14;
+    m->plane_count = d->planes;
+    m->sample_count = d->btab_count;
+    m->grid = d->btab_grid;
+    m->rbf_k_q16 = d->btab_k_q16;
+    return PTLF_OK;
+}
+
+ptlf_status ptlf_get_qlin(ptlf_decoder *d, uint32_t i, int32_t *scale_q24,
+                          int32_t *offset_q24)
+{
+    uint8_t r[8];
+    ptlf_status s = ptlf_check_open(d);
+    if (s != PTLF_OK)
+        return s;
+    if (!scale_q24 || !offset_q24 || d->profile != 4u ||
+        i >= d->planes + (d->layout == 0 ? 3u : 0u))
+        return PTLF_E_ARGUMENT;
+    s = ptlf_read(d, d->qlin_offset + 8 * (uint64_t)i, r, 8);
+    if (s != PTLF_OK)
+        return ptlf_fail(d, s, PTLF_GLOBAL);
+    *scale_q24 = ptlf_lei32(r);
+    *offset_q24 = ptlf_lei32(r + 4);
     return PTLF_OK;
 }
 

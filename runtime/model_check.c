@@ -97,7 +97,7 @@ static ptlf_status check_presence(ptlf_decoder *d)
         r = ptlf_known_rank(c.type, c.camera == PTLF_GLOBAL);
         /* the optional ones: VDIR (global), HNRM and VISB (camera) */
         if (r >= (c.camera == PTLF_GLOBAL ? RANK_VDIR : RANK_HNRM) &&
-            r < PTLF_GROUP_TYPES) {
+            r <= (c.camera == PTLF_GLOBAL ? RANK_VDIR : RANK_VISB)) {
             if (!(want >> r & 1u))
                 return ptlf_fail(d, PTLF_E_CHUNK_UNKNOWN, i);
             seen |= 1u << r;

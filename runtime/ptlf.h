@@ -26,6 +26,14 @@
  * damaged file still gets the status of its damage; the paper-only device
  * build pays nothing for it. Define PTLF_MODEL the same way for the
  * runtime and the code that includes this header.
+ *
+ * PTLF_IMAGE_MODEL=1 (the default when PTLF_MODEL is 1) compiles in
+ * profile 4 IMAGE_MODEL (spec 1.2 §16): ptlf_open_* validate it (R35-R37),
+ * ptlf_relight_prepare_camera computes its per-light weights (§16.5-§16.8)
+ * and ptlf_relight_rows relights it. -DPTLF_IMAGE_MODEL=0 (the default
+ * with -DPTLF_MODEL=0) refuses profile 4 files with PTLF_E_UNSUPPORTED
+ * after phase A (R10a). Define it the same way for the runtime and the
+ * code that includes this header (ptlf_relight_setup's size depends on it).
  */
 #ifndef PTLF_H
 #define PTLF_H
@@ -73,7 +81,7 @@ typedef enum ptlf_status {
     PTLF_E_ZSTD_FRAME = 29,
     PTLF_E_ZSTD_DATA = 30,
     PTLF_E_PADDING = 31,
-    PTLF_E_MODEL = 32 /* spec 1.1: R31 */
+    PTLF_E_MODEL = 32 /* spec 1.1: R31; 1.2: R35-R37 */
 } ptlf_status;
 
 /* "PTLF_E_CHUNK_CRC" for PTLF_E_CHUNK_CRC; "PTLF_E_?" for unknown values. */
@@ -95,6 +103,7 @@ const char *ptlf_status_message(ptlf_status s);
 #define PTLF_PROFILE_LIGHT_FIELD 1u
 #define PTLF_PROFILE_PTM_2D 2u
 #define PTLF_PROFILE_LIGHT_FIELD_MODEL 3u /* spec 1.1 §15 */
+#define PTLF_PROFILE_IMAGE_MODEL 4u       /* spec 1.2 §16 */
 #define PTLF_FLAG_HAS_BACK 1u
 #define PTLF_FLAG_HAS_DEPTH 2u
 #define PTLF_PROJ_PLANAR 0u
@@ -122,6 +131,24 @@ const char *ptlf_status_message(ptlf_status s);
 #define PTLF_CHUNK_LUMQ PTLF_FOURCC('L', 'U', 'M', 'Q')
 #define PTLF_CHUNK_HNRM PTLF_FOURCC('H', 'N', 'R', 'M')
 #define PTLF_CHUNK_VISB PTLF_FOURCC('V', 'I', 'S', 'B')
+/* spec 1.2 §16: profile 4's global chunks */
+#define PTLF_CHUNK_QLIN PTLF_FOURCC('Q', 'L', 'I', 'N')
+#define PTLF_CHUNK_BTAB PTLF_FOURCC('B', 'T', 'A', 'B')
+#define PTLF_CHUNK_SRCF PTLF_FOURCC('s', 'r', 'c', 'f') /* ancillary, §16.9 */
+
+/* Profile 4's bases, layouts and limits (spec 1.2 §16.1, §16.3). */
+#define PTLF_BASIS_QUAD9 1u
+#define PTLF_BASIS_PTM6 2u
+#define PTLF_BASIS_HSH 3u
+#define PTLF_BASIS_SH 4u
+#define PTLF_BASIS_RBF 16u
+#define PTLF_BASIS_BILINEAR 17u
+#define PTLF_LAYOUT_LUM 0u
+#define PTLF_LAYOUT_RGB 1u
+#define PTLF_LAYOUT_MRGB 2u
+#define PTLF_IMAGE_PLANES_MAX 48u /* P */
+#define PTLF_BTAB_RBF_MAX 4096u   /* N for RBF */
+#define PTLF_BTAB_GRID_MAX 64u    /* G for BILINEAR */
 
 #ifndef PTLF_MODEL
 #define PTLF_MODEL 1
@@ -131,6 +158,11 @@ const char *ptlf_status_message(ptlf_status s);
  * conformance runner checks the vectors' status_without_profile3 lines. */
 #define PTLF_OPENS_PROFILE_MODEL PTLF_MODEL
 #define PTLF_MODEL_K_MAX 9 /* coefficients of the QUAD9 basis */
+#ifndef PTLF_IMAGE_MODEL
+#define PTLF_IMAGE_MODEL PTLF_MODEL
+#endif
+/* 1 when ptlf_open_* open profile 4 files (PTLF_IMAGE_MODEL=1). */
+#define PTLF_OPENS_PROFILE_IMAGE PTLF_IMAGE_MODEL
 
 /* Limits the caller sets. A file beyond them is refused with PTLF_E_LIMIT.
  * The workspace size depends on these alone, never on the file. */
@@ -194,6 +226,13 @@ typedef struct ptlf_decoder {
     uint8_t model[4];
     uint64_t quan_offset, vdir_offset;
     uint32_t vdir_count, vdir_triangles;
+    /* profile 4 (§16): MODL's layout and min_lz_q14, P; QLIN and BTAB
+     * (its sample count N, grid G, rbf_k_q16 K) */
+    uint8_t layout;
+    uint8_t planes;
+    uint16_t min_lz_q14;
+    uint64_t qlin_offset, btab_offset;
+    uint32_t btab_count, btab_grid, btab_k_q16;
     ptlf_zstd_fn zstd_fn; /* ptlf_set_zstd_hook */
     void *zstd_user;
 } ptlf_decoder;
@@ -242,11 +281,19 @@ ptlf_status ptlf_get_info(ptlf_decoder *d, ptlf_info *info);
 
 /* The per-pixel model of a profile 3 file (spec 1.1 §15.1, §15.3): the
  * MODL fields and VDIR's counts. All zero for profiles 1 and 2 (basis 0
- * is the paper's front/back pair, quantised in CAMS). */
+ * is the paper's front/back pair, quantised in CAMS). Profile 4 (spec
+ * 1.2 §16.1, §16.3): basis (PTLF_BASIS_*), coef_count k, layout
+ * (PTLF_LAYOUT_*), min_lz_q14, the plane count P, and BTAB's N, G, K. */
 typedef struct ptlf_model_info {
     uint32_t basis, coef_count, horizon, visibility;
     uint32_t direction_count, vdir_triangle_count; /* 0 without VDIR */
+    uint32_t layout, min_lz_q14, plane_count;      /* profile 4 */
+    uint32_t sample_count, grid, rbf_k_q16;        /* profile 4 with BTAB */
 } ptlf_model_info;
+
+/* Profile 4's QLIN record i (spec 1.2 §16.2; i < P, or P + 3 for LUM). */
+ptlf_status ptlf_get_qlin(ptlf_decoder *d, uint32_t i, int32_t *scale_q24,
+                          int32_t *offset_q24);
 
 ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m);
 
@@ -366,6 +413,16 @@ typedef struct ptlf_relight_setup {
     int32_t w[PTLF_MODEL_K_MAX]; /* W_j */
     uint16_t omega[3];  /* the visibility triangle's weights */
     uint16_t dir[3];    /* and its directions e0..e2 */
+#if PTLF_IMAGE_MODEL
+    /* profile 4 (spec 1.2 §16.8), model 2: the light's weights W and
+     * constants K after its shift e (F = 40 - e fraction bits). iw[p] for
+     * LUM and RGB (plane p feeds channel p / k), iw[ch * P + p] for MRGB;
+     * cs, co: the CHRM planes' QLIN records (LUM) */
+    uint8_t layout, shift_e, planes, coef_count;
+    int32_t ik[3];
+    int32_t cs[3], co[3];
+    int32_t iw[3 * PTLF_IMAGE_PLANES_MAX];
+#endif
 } ptlf_relight_setup;
 
 /* Prepare a light (Lx, Ly, Lz) in the camera frame, |component| <= 2^24,
@@ -379,13 +436,17 @@ ptlf_status ptlf_relight_prepare(const ptlf_camera *cam, uint32_t has_back,
  * profiles 1 and 2 as ptlf_relight_prepare with the file's record, flags
  * and tau; profile 3 by §15.5 (the camera's QUAN records, the visibility
  * triangle of VDIR that holds the light: one pass over VDIR's triangles,
- * read through the decoder). */
+ * read through the decoder); profile 4 by §16.5-§16.8 (QLIN, and for the
+ * sampled bases BTAB, read in place or a record at a time through the
+ * decoder: a few passes over its samples). */
 ptlf_status ptlf_relight_prepare_camera(ptlf_decoder *d, uint32_t camera,
                                         const int32_t light[3],
                                         ptlf_relight_setup *s);
 
 /* Relight rows row0 .. row0+rows-1 of a camera into dst, stride bytes
- * apart (spec §9.4-9.5; §15.5 when s->model is 1). */
+ * apart (spec §9.4-9.5; §15.5 when s->model is 1; §16.8 when s->model is
+ * 2, a profile 4 setup: p->lum_model holds the P planes, p->chroma the
+ * CHRM planes for layout LUM and may be NULL otherwise). */
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,

@@ -152,17 +152,28 @@ ptlf_status ptlf_crc_range(ptlf_decoder *d, uint64_t offset, uint64_t len,
 void ptlf_parse_entry(const uint8_t *e, uint32_t index, ptlf_chunk *c);
 
 /* Known types per group (spec §5): CAMS LGHT TOPO META, LUMF LUMB CHRM
- * DPTH, and with profile 3 compiled in MODL QUAN VDIR, LUMQ HNRM VISB.
- * Without it those are unknown critical types, refused by R12 with the
- * status a profile 1 or 2 file gets for them anyway (CHUNK_UNKNOWN). */
-#if PTLF_MODEL
+ * DPTH, and with profile 3 or 4 compiled in MODL QUAN VDIR, LUMQ HNRM
+ * VISB, with profile 4 also QLIN BTAB (global). Without them those are
+ * unknown critical types, refused by R12 with the status a profile 1 or 2
+ * file gets for them anyway (CHUNK_UNKNOWN). PTLF_GROUP_TYPES is the
+ * global group's count (and the rank of an unknown type),
+ * PTLF_CAMERA_TYPES the camera group's. */
+#define PTLF_MODL_TYPES (PTLF_MODEL || PTLF_IMAGE_MODEL)
+#if PTLF_IMAGE_MODEL
+#define PTLF_GROUP_TYPES 9u
+#define PTLF_CAMERA_TYPES 7u
+#elif PTLF_MODEL
 #define PTLF_GROUP_TYPES 7u
+#define PTLF_CAMERA_TYPES 7u
 #else
 #define PTLF_GROUP_TYPES 4u
+#define PTLF_CAMERA_TYPES 4u
 #endif
 #define RANK_MODL 4u /* global group */
 #define RANK_QUAN 5u
 #define RANK_VDIR 6u
+#define RANK_QLIN 7u
+#define RANK_BTAB 8u
 #define RANK_LUMQ 4u /* camera group */
 #define RANK_HNRM 5u
 #define RANK_VISB 6u
@@ -177,6 +188,21 @@ uint64_t ptlf_type_rank(uint32_t type, int global);
 /* Profile 3's checks of phase C (model_check.c): R31, the presence of
  * VDIR, HNRM and VISB as MODL names them, R32, R33, R34. */
 ptlf_status ptlf_check_model(ptlf_decoder *d);
+
+#if PTLF_IMAGE_MODEL
+/* Profile 4's checks of phase C (image_check.c): R35 and the presence of
+ * BTAB and CHRM (ptlf_check_image_modl, before R26, which needs P), then
+ * R36 and R37 (ptlf_check_image, after R26). */
+ptlf_status ptlf_check_image_modl(ptlf_decoder *d);
+ptlf_status ptlf_check_image(ptlf_decoder *d);
+/* §16.5-§16.8 for profile 4 (relight_image.c). */
+ptlf_status ptlf_image_prepare(ptlf_decoder *d, const int32_t light[3],
+                               ptlf_relight_setup *s);
+/* §16.8's per-pixel part for rows row0.. of p (relight_image.c). */
+ptlf_status ptlf_image_rows(const ptlf_relight_setup *s, const ptlf_planes *p,
+                            uint32_t row0, uint32_t rows,
+                            ptlf_pixel_format fmt, void *dst, size_t stride);
+#endif
 
 #if PTLF_MODEL
 /* The exact triple product (p x q) . r of vectors with components of at
@@ -205,7 +231,7 @@ ptlf_status ptlf_check_open(const ptlf_decoder *d);
 /* Parse a 144-byte camera record (no validation). */
 void ptlf_parse_camera(const uint8_t *r, ptlf_camera *cam);
 
-#if PTLF_MODEL
+#if PTLF_MODEL || PTLF_IMAGE_MODEL
 /* §9.1: the caller's light (|component| <= 2^24, not all 0) as the unit
  * vector l[0..2] in q14; PTLF_E_ARGUMENT otherwise. Both relights (§9,
  * §15.5) start from it (relight.c). */

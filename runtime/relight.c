@@ -47,7 +47,7 @@ void ptlf_relight_pixel_small(const ptlf_relight_setup *s,
 
 /* Shared with relight_model.c; without it, local (and inlined: the
  * paper-only device build pays no call for the split). */
-#if !PTLF_MODEL
+#if !PTLF_MODEL && !PTLF_IMAGE_MODEL
 static
 #endif
 ptlf_status ptlf_normalise_light(const int32_t light[3], int32_t l[3])
@@ -300,6 +300,10 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
 {
     size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
     uint32_t r, j, w;
+#if PTLF_IMAGE_MODEL
+    if (s && s->model == 2)
+        return ptlf_image_rows(s, p, row0, rows, fmt, dst, stride);
+#endif
     if (!s || !p || !dst || !p->chroma || !planes_ok(s, p) ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565))
         return PTLF_E_ARGUMENT;

@@ -122,6 +122,10 @@ ptlf_status ptlf_relight_prepare_camera(ptlf_decoder *d, uint32_t camera,
     if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
         return ptlf_model_prepare(d, camera, light, s);
 #endif
+#if PTLF_IMAGE_MODEL
+    if (d->profile == PTLF_PROFILE_IMAGE_MODEL)
+        return ptlf_image_prepare(d, light, s);
+#endif
     return ptlf_relight_prepare(&cam, d->flags & PTLF_FLAG_HAS_BACK,
                                 d->tau_q14, light, s);
 }
