@@ -2,6 +2,7 @@
  * cmd_info.c - `ptlf info FILE [--json]`: header, cameras, lights,
  * topology, metadata and the chunk index of a container.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +16,54 @@ static const char *profile_name(uint32_t p)
     return p == PTLF_PROFILE_LIGHT_FIELD ? "LIGHT_FIELD"
            : p == PTLF_PROFILE_PTM_2D    ? "PTM_2D"
            : p == PTLF_PROFILE_LIGHT_FIELD_MODEL ? "LIGHT_FIELD_MODEL"
+           : p == PTLF_PROFILE_IMAGE_MODEL ? "IMAGE_MODEL"
                                          : "?";
+}
+
+/* Profile 4's names (spec 1.2 §16.1). */
+static const char *basis_name(uint32_t b)
+{
+    return b == PTLF_BASIS_QUAD9      ? "quad9"
+           : b == PTLF_BASIS_PTM6     ? "ptm6"
+           : b == PTLF_BASIS_HSH      ? "hsh"
+           : b == PTLF_BASIS_SH       ? "sh"
+           : b == PTLF_BASIS_RBF      ? "rbf"
+           : b == PTLF_BASIS_BILINEAR ? "bilinear"
+                                      : "unknown";
+}
+
+static const char *layout_name(uint32_t l)
+{
+    return l == PTLF_LAYOUT_LUM ? "lum" : l == PTLF_LAYOUT_RGB ? "rgb"
+           : l == PTLF_LAYOUT_MRGB ? "mrgb" : "?";
+}
+
+/* The srcf chunk's format (§16.9): 1 .rti, 2 relight info.json; 0 none. */
+static uint32_t srcf_format(ptlf_decoder *d, uint64_t *len)
+{
+    ptlf_chunk ch;
+    uint8_t b[8];
+    *len = 0;
+    if (ptlf_find_chunk(d, PTLF_GLOBAL, PTLF_CHUNK_SRCF, &ch) != PTLF_OK ||
+        ch.raw_length < 8)
+        return 0;
+    {
+        uint8_t *all = malloc((size_t)ch.raw_length);
+        uint32_t f = 0;
+        if (all && ptlf_decode_chunk(d, &ch, all, (size_t)ch.raw_length, 0) ==
+                       PTLF_OK) {
+            memcpy(b, all, 8);
+            f = b[0] | b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+            *len = ch.raw_length - 8;
+        }
+        free(all);
+        return f;
+    }
+}
+
+static const char *srcf_name(uint32_t f)
+{
+    return f == 1 ? "rti" : f == 2 ? "relight" : "unknown";
 }
 
 static void fourcc(uint32_t t, char out[5])
@@ -123,6 +171,28 @@ static int print_info(container *c, int json)
                 else
                     printf("visibility:    none\n");
             }
+        } else if (in.profile == PTLF_PROFILE_IMAGE_MODEL) {
+            ptlf_model_info mi;
+            uint64_t sl;
+            uint32_t sf;
+            if (ptlf_get_model(d, &mi) == PTLF_OK) {
+                printf("model:         %s, %u terms, layout %s, %u planes\n",
+                       basis_name(mi.basis), mi.coef_count,
+                       layout_name(mi.layout), mi.plane_count);
+                printf("min_lz:        %u (q14, %.4f)\n", mi.min_lz_q14,
+                       mi.min_lz_q14 / 16384.0);
+                if (mi.basis == PTLF_BASIS_RBF)
+                    printf("btab:          %u samples, K %u (sigma %.4f)\n",
+                           mi.sample_count, mi.rbf_k_q16,
+                           mi.rbf_k_q16 ? 256.0 / sqrt((double)mi.rbf_k_q16)
+                                        : 0.0);
+                else if (mi.basis == PTLF_BASIS_BILINEAR)
+                    printf("btab:          %ux%u grid\n", mi.grid, mi.grid);
+            }
+            sf = srcf_format(d, &sl);
+            if (sf)
+                printf("source file:   %s (srcf, %llu bytes)\n", srcf_name(sf),
+                       (unsigned long long)sl);
         } else if (in.profile == PTLF_PROFILE_LIGHT_FIELD) {
             printf("model:         paper (front%s PTMs)\n",
                    in.flags & PTLF_FLAG_HAS_BACK ? " and back" : "");
@@ -151,6 +221,20 @@ static int print_info(container *c, int json)
                        md.basis == 1 ? "quad9" : "unknown", md.k,
                        md.horizon ? "oct8" : "none",
                        md.visibility ? "bits" : "none", md.dirs);
+        } else if (in.profile == PTLF_PROFILE_IMAGE_MODEL) {
+            ptlf_model_info mi;
+            uint64_t sl;
+            uint32_t sf = srcf_format(d, &sl);
+            if (ptlf_get_model(d, &mi) == PTLF_OK)
+                printf("  \"model\": \"%s\",\n  \"coef_count\": %u,\n"
+                       "  \"layout\": \"%s\",\n  \"plane_count\": %u,\n"
+                       "  \"min_lz_q14\": %u,\n  \"sample_count\": %u,\n"
+                       "  \"grid\": %u,\n  \"rbf_k_q16\": %u,\n",
+                       basis_name(mi.basis), mi.coef_count,
+                       layout_name(mi.layout), mi.plane_count, mi.min_lz_q14,
+                       mi.sample_count, mi.grid, mi.rbf_k_q16);
+            if (sf)
+                printf("  \"source_format\": \"%s\",\n", srcf_name(sf));
         } else if (in.profile == PTLF_PROFILE_LIGHT_FIELD) {
             printf("  \"model\": \"paper\",\n");
         }

@@ -221,12 +221,15 @@ int cmd_relight(int argc, char **argv)
     }
     ptlf_get_info(&c.dec, &j.info);
     if (j.mode.mode != PTLF_MODE_DEFAULT &&
-        j.info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+        (j.info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL ||
+         j.info.profile == PTLF_PROFILE_IMAGE_MODEL)) {
         /* the RTI viewer modes are defined on the paper's biquadratics */
         fprintf(stderr, "ptlf relight: %s: --mode %s is defined for the "
                         "paper's PTMs (profiles 1 and 2); this file is "
-                        "profile 3 (QUAD9): use --mode default\n",
-                path, mode_name);
+                        "profile %u (%s): use --mode default\n",
+                path, mode_name, j.info.profile,
+                j.info.profile == PTLF_PROFILE_IMAGE_MODEL ? "IMAGE_MODEL"
+                                                           : "QUAD9");
         goto done;
     }
     if (camera >= j.info.camera_count) {

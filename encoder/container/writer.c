@@ -37,11 +37,27 @@ struct ptlfw_writer {
     ptlfw_quan *quan;
     uint32_t quan_entry;
     uint64_t quan_offset;
+    ptlfw_image image; /* profile 4: a copy (its arrays are used at open) */
 };
 
 static int is_model(const ptlfw_writer *w)
 {
     return w->desc.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+}
+
+static int is_image(const ptlfw_writer *w)
+{
+    return w->desc.profile == PTLF_PROFILE_IMAGE_MODEL;
+}
+
+uint32_t ptlfw_image_planes(const ptlfw_image *m)
+{
+    return m->layout == PTLF_LAYOUT_RGB ? 3u * m->coef_count : m->coef_count;
+}
+
+static int sampled(const ptlfw_image *m)
+{
+    return m->basis == PTLF_BASIS_RBF || m->basis == PTLF_BASIS_BILINEAR;
 }
 
 static void put16(uint8_t *p, uint32_t v)
@@ -349,6 +365,64 @@ static int put_model(ptlfw_writer *w, char *err, size_t cap)
     return rc;
 }
 
+/* Profile 4's MODL, QLIN and (sampled bases) BTAB. */
+static int put_image(ptlfw_writer *w, char *err, size_t cap)
+{
+    const ptlfw_image *m = w->desc.image;
+    uint32_t P = ptlfw_image_planes(m), nq = P + (m->layout == 0 ? 3u : 0u), i;
+    uint8_t modl[16], *buf;
+    size_t n;
+    int rc;
+    memset(modl, 0, sizeof modl);
+    modl[0] = m->basis;
+    modl[1] = m->coef_count;
+    modl[4] = m->layout;
+    put16(modl + 5, m->min_lz_q14);
+    if (put_chunk(w, PTLF_CHUNK_MODL, PTLF_GLOBAL, 0, 0, modl, sizeof modl,
+                  sizeof modl, err, cap) != 0)
+        return -1;
+    buf = calloc(nq, 8);
+    if (!buf) {
+        msg(err, cap, "out of memory");
+        return -1;
+    }
+    for (i = 0; i < nq; i++) {
+        put32(buf + 8 * i, (uint32_t)m->qlin[i][0]);
+        put32(buf + 8 * i + 4, (uint32_t)m->qlin[i][1]);
+    }
+    rc = put_chunk(w, PTLF_CHUNK_QLIN, PTLF_GLOBAL, 0, 0, buf, 8 * (size_t)nq,
+                   8 * (size_t)nq, err, cap);
+    free(buf);
+    if (rc || !sampled(m))
+        return rc;
+    {
+        int rbf = m->basis == PTLF_BASIS_RBF;
+        size_t N = m->sample_count, nv = 3 * ((size_t)m->coef_count + 1) * N;
+        uint8_t *v;
+        n = 16 + (rbf ? 8 * N : 0) + 4 * nv;
+        buf = calloc(1, n);
+        if (!buf) {
+            msg(err, cap, "out of memory");
+            return -1;
+        }
+        put32(buf, m->sample_count);
+        put32(buf + 4, rbf ? 0 : m->grid);
+        put32(buf + 8, rbf ? m->rbf_k_q16 : 0);
+        for (i = 0; rbf && i < N; i++) {
+            put16(buf + 16 + 8 * i, (uint16_t)m->samples[i][0]);
+            put16(buf + 18 + 8 * i, (uint16_t)m->samples[i][1]);
+            put16(buf + 20 + 8 * i, (uint16_t)m->samples[i][2]);
+        }
+        v = buf + 16 + (rbf ? 8 * N : 0);
+        for (i = 0; i < nv; i++)
+            put32(v + 4 * i, (uint32_t)m->values[i]);
+        rc = put_chunk(w, PTLF_CHUNK_BTAB, PTLF_GLOBAL, 0, 0, buf, n, n, err,
+                       cap);
+        free(buf);
+    }
+    return rc;
+}
+
 static int put_globals(ptlfw_writer *w, char *err, size_t cap)
 {
     const ptlfw_desc *d = &w->desc;
@@ -378,7 +452,7 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     if (rc)
         return rc;
 
-    if (d->profile != PTLF_PROFILE_PTM_2D) {
+    if (d->profile != PTLF_PROFILE_PTM_2D && !is_image(w)) {
         n = 4 + 6 * (size_t)d->triangle_count;
         buf = malloc(n);
         if (!buf) {
@@ -400,6 +474,8 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     if (d->meta_count && put_meta(w, err, cap) != 0)
         return -1;
     if (is_model(w) && put_model(w, err, cap) != 0)
+        return -1;
+    if (is_image(w) && put_image(w, err, cap) != 0)
         return -1;
     for (i = 0; i < d->extra_count; i++)
         if (put_chunk(w, d->extra[i].type, PTLF_GLOBAL, PTLF_CODEC_RAW,
@@ -447,6 +523,101 @@ static int check_model(const ptlfw_desc *d, char *err, size_t cap)
     return 0;
 }
 
+/* Profile 4's model: R35's P5-P9, R36's Q3, R37's B1, B3, B4 (spec 1.2
+ * §16.1-§16.3), so that the writer never writes a file the runtime
+ * refuses. */
+static int check_image(const ptlfw_desc *d, char *err, size_t cap)
+{
+    const ptlfw_image *m = d->image;
+    uint32_t b, k, P, nq, i;
+    int ok;
+    if (!m) {
+        msg(err, cap, "profile 4 needs an image model");
+        return -1;
+    }
+    b = m->basis;
+    k = m->coef_count;
+    ok = b == PTLF_BASIS_QUAD9   ? k == 9
+         : b == PTLF_BASIS_PTM6  ? k == 6
+         : b == PTLF_BASIS_HSH   ? k == 4 || k == 9 || k == 16
+         : b == PTLF_BASIS_SH    ? k == 4 || k == 9
+         : sampled(m)            ? k >= 1 && k <= 48
+                                 : 0;
+    if (!ok) {
+        msg(err, cap, "profile 4: basis %u with %u terms is not in spec "
+                      "§16.1", b, k);
+        return -1;
+    }
+    if (sampled(m) ? m->layout != PTLF_LAYOUT_MRGB
+                   : m->layout > PTLF_LAYOUT_RGB) {
+        msg(err, cap, "profile 4: layout %u not allowed for basis %u",
+            m->layout, b);
+        return -1;
+    }
+    if (b == PTLF_BASIS_HSH ? m->min_lz_q14 > 16384 : m->min_lz_q14 != 0) {
+        msg(err, cap, "profile 4: min_lz_q14 %u (HSH: 0..16384, else 0)",
+            m->min_lz_q14);
+        return -1;
+    }
+    P = ptlfw_image_planes(m);
+    nq = P + (m->layout == PTLF_LAYOUT_LUM ? 3u : 0u);
+    if (!m->qlin) {
+        msg(err, cap, "profile 4: QLIN records missing");
+        return -1;
+    }
+    for (i = 0; i < nq; i++)
+        if (m->qlin[i][0] > (1 << 27) || m->qlin[i][0] < -(1 << 27) ||
+            m->qlin[i][1] > (1 << 28) || m->qlin[i][1] < -(1 << 28)) {
+            msg(err, cap, "QLIN record %u: scale %d, offset %d break rule "
+                          "Q3", i, m->qlin[i][0], m->qlin[i][1]);
+            return -1;
+        }
+    if (d->camera_count != 1 || d->flags != 0 || d->tau_q14 != 0 ||
+        !d->cameras || d->cameras[0].projection != PTLF_PROJ_PLANAR) {
+        msg(err, cap, "profile 4: one PLANAR camera, flags 0, tau 0");
+        return -1;
+    }
+    for (i = 0; i < d->light_count; i++)
+        if (d->lights[i].use != 1) {
+            msg(err, cap, "profile 4: light %u's use must be 1", i);
+            return -1;
+        }
+    if (sampled(m)) {
+        size_t nv, j;
+        if (b == PTLF_BASIS_RBF
+                ? m->sample_count < 1 || m->sample_count > 4096 ||
+                      m->rbf_k_q16 < 1 || m->rbf_k_q16 > (1u << 26) ||
+                      !m->samples
+                : m->grid < 2 || m->grid > 64 ||
+                      m->sample_count != m->grid * m->grid) {
+            msg(err, cap, "profile 4: BTAB breaks rule B1 (N %u, G %u, K %u)",
+                m->sample_count, m->grid, m->rbf_k_q16);
+            return -1;
+        }
+        for (i = 0; b == PTLF_BASIS_RBF && i < m->sample_count; i++) {
+            int64_t x = m->samples[i][0], y = m->samples[i][1],
+                    z = m->samples[i][2], n2 = x * x + y * y + z * z;
+            if (n2 - (1 << 28) > (1 << 18) || (1 << 28) - n2 > (1 << 18)) {
+                msg(err, cap, "BTAB sample %u is not a unit direction (B3)",
+                    i);
+                return -1;
+            }
+        }
+        nv = 3 * ((size_t)k + 1) * m->sample_count;
+        for (j = 0; m->values && j < nv; j++)
+            if (m->values[j] > (1 << 24) || m->values[j] < -(1 << 24)) {
+                msg(err, cap, "BTAB value %zu: %d is over 16 (B4)", j,
+                    m->values[j]);
+                return -1;
+            }
+        if (!m->values) {
+            msg(err, cap, "profile 4: BTAB values missing");
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
 {
     uint32_t i;
@@ -454,12 +625,16 @@ static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
              d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     if (d->profile != PTLF_PROFILE_LIGHT_FIELD &&
         d->profile != PTLF_PROFILE_PTM_2D &&
-        d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+        d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL &&
+        d->profile != PTLF_PROFILE_IMAGE_MODEL) {
         msg(err, cap, "unknown profile %u", d->profile);
         return -1;
     }
     if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL &&
         check_model(d, err, cap) != 0)
+        return -1;
+    if (d->profile == PTLF_PROFILE_IMAGE_MODEL &&
+        check_image(d, err, cap) != 0)
         return -1;
     if (d->camera_count < (lf ? 3u : 1u) ||
         d->camera_count > (lf ? PTLF_MAX_CAMERAS : 1u) || !d->cameras) {
@@ -493,6 +668,12 @@ static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
     return 0;
 }
 
+static uint32_t lf_profile(uint32_t profile)
+{
+    return profile == PTLF_PROFILE_LIGHT_FIELD ||
+           profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+}
+
 ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
                          const ptlfw_options *opt, char *err, size_t cap)
 {
@@ -506,6 +687,10 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
         return NULL;
     }
     w->desc = *desc;
+    if (desc->image) {
+        w->image = *desc->image;
+        w->desc.image = &w->image;
+    }
     if (opt)
         w->opt = *opt;
     w->cameras = malloc(desc->camera_count * sizeof *w->cameras);
@@ -513,9 +698,12 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
                  ((desc->flags & PTLF_FLAG_HAS_DEPTH) ? 1u : 0u);
     if (is_model(w)) /* CHRM, DPTH, LUMQ, HNRM?, VISB? */
         per_camera = 3u + desc->model->horizon + desc->model->visibility;
-    w->chunk_count = 2u + (desc->profile != PTLF_PROFILE_PTM_2D) +
+    if (desc->profile == PTLF_PROFILE_IMAGE_MODEL) /* LUMQ, CHRM for LUM */
+        per_camera = 1u + (desc->image->layout == PTLF_LAYOUT_LUM);
+    w->chunk_count = 2u + lf_profile(desc->profile) +
                      (desc->meta_count > 0) + desc->extra_count +
                      (is_model(w) ? 2u + desc->model->visibility : 0u) +
+                     (is_image(w) ? 2u + sampled(desc->image) : 0u) +
                      per_camera * desc->camera_count;
     if (is_model(w)) {
         const ptlfw_model *m = desc->model;
@@ -547,6 +735,9 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
         if (w->opt.version_minor < 1)
             w->opt.version_minor = 1;
     }
+    /* spec §4: profile 4 is written as 1.2 or later */
+    if (is_image(w) && w->opt.version_minor < 2)
+        w->opt.version_minor = 2;
     w->extra = desc->extra_count
                    ? malloc(desc->extra_count * sizeof *w->extra) : NULL;
     if (desc->extra_count && w->extra) {
@@ -613,9 +804,10 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
         msg(err, cap, "more cameras than declared (%u)", w->desc.camera_count);
         return -1;
     }
-    if (is_model(w)) {
-        msg(err, cap, "internal: a profile 3 camera goes through "
-                      "ptlfw_add_camera_model");
+    if (is_model(w) || is_image(w)) {
+        msg(err, cap, "internal: a profile %u camera goes through "
+                      "ptlfw_add_camera_%s", w->desc.profile,
+            is_model(w) ? "model" : "image");
         return -1;
     }
     if (!lum_front || !chroma || (back && !lum_back) || (dep && !depth)) {
@@ -689,6 +881,32 @@ int ptlfw_add_camera_model(ptlfw_writer *w, const ptlfw_model_planes *p,
          put_plane(w, PTLF_CHUNK_VISB, p->visb,
                    (size_t)m->dir_count * ((c->width + 7) / 8) * c->height,
                    c->width, err, cap)))
+        return -1;
+    w->next_camera++;
+    return 0;
+}
+
+int ptlfw_add_camera_image(ptlfw_writer *w, const uint8_t *lumq,
+                           const uint8_t *chroma, char *err, size_t cap)
+{
+    const ptlf_camera *c;
+    const ptlfw_image *m = w->desc.image;
+    size_t px;
+    if (!is_image(w) || w->next_camera != 0) {
+        msg(err, cap, "internal: not a profile 4 file, or camera 0 written");
+        return -1;
+    }
+    if (!lumq || (m->layout == PTLF_LAYOUT_LUM && !chroma)) {
+        msg(err, cap, "camera 0: a plane the model requires is missing");
+        return -1;
+    }
+    c = &w->cameras[0];
+    px = (size_t)c->width * c->height;
+    /* spec §5's camera group order: CHRM, LUMQ */
+    if ((m->layout == PTLF_LAYOUT_LUM &&
+         put_plane(w, PTLF_CHUNK_CHRM, chroma, 3 * px, c->width, err, cap)) ||
+        put_plane(w, PTLF_CHUNK_LUMQ, lumq, ptlfw_image_planes(m) * px,
+                  c->width, err, cap))
         return -1;
     w->next_camera++;
     return 0;
@@ -927,7 +1145,7 @@ int ptlfw_finish(ptlfw_writer *w, char *err, size_t cap)
         }
         for (i = 0; i < w->desc.camera_count; i++) {
             ptlf_camera cam = w->cameras[i];
-            if (is_model(w)) /* C6: the scales and biases are reserved */
+            if (is_model(w) || is_image(w)) /* C6: scales, biases reserved */
                 memset(cam.scale_q24, 0, sizeof cam.scale_q24),
                     memset(cam.bias, 0, sizeof cam.bias);
             encode_camera(buf + i * PTLF_CAMERA_RECORD_SIZE, &cam);

@@ -30,7 +30,7 @@ typedef enum ptlfw_filter_mode {
 typedef struct ptlfw_options {
     int zstd_level;                /* 0: store planes raw; 1..22: zstd */
     ptlfw_filter_mode filter;      /* ROW_DELTA use, with zstd only */
-    uint16_t version_minor;        /* 0; profile 3 is written as 1.1 at least */
+    uint16_t version_minor;        /* 0; profile 3 is written as 1.1 at least, 4 as 1.2 */
 } ptlfw_options;
 
 typedef struct ptlfw_meta {
@@ -67,6 +67,21 @@ typedef struct ptlfw_model_planes {
     const uint16_t *depth;
 } ptlfw_model_planes;
 
+/* Profile 4 (spec 1.2 §16): MODL's fields, QLIN's records and, for the
+ * sampled bases (RBF, BILINEAR), BTAB's. The arrays are read by
+ * ptlfw_open only. */
+typedef struct ptlfw_image {
+    uint8_t basis, coef_count, layout; /* PTLF_BASIS_*, k, PTLF_LAYOUT_* */
+    uint16_t min_lz_q14;               /* HSH only */
+    const int32_t (*qlin)[2]; /* P records (P + 3 for LUM): scale, offset q24 */
+    uint32_t sample_count, grid, rbf_k_q16; /* BTAB's N, G, K */
+    const int16_t (*samples)[3]; /* RBF: N directions, q14, image frame */
+    const int32_t *values;       /* 3 (k + 1) N q20, at (p N + n) 3 + c */
+} ptlfw_image;
+
+/* The plane count P of a profile 4 model (k, or 3 k for RGB). */
+uint32_t ptlfw_image_planes(const ptlfw_image *m);
+
 /* Everything global, known before the first camera is written. */
 typedef struct ptlfw_desc {
     uint32_t profile; /* PTLF_PROFILE_* */
@@ -90,6 +105,9 @@ typedef struct ptlfw_desc {
      * reserved and written 0 whatever the cameras say. */
     const ptlfw_model *model;
     const ptlfw_quan *quan;
+    /* Profile 4 only (one PLANAR camera, flags 0, tau 0; the camera's
+     * scales and biases are reserved and written 0). */
+    const ptlfw_image *image;
 } ptlfw_desc;
 
 typedef struct ptlfw_extra {
@@ -127,6 +145,11 @@ int ptlfw_add_camera(ptlfw_writer *w, const uint8_t *lum_front,
 /* Profile 3: the next camera's planes (as ptlfw_add_camera). */
 int ptlfw_add_camera_model(ptlfw_writer *w, const ptlfw_model_planes *p,
                            char *err, size_t err_cap);
+
+/* Profile 4: camera 0's planes: lumq P*w*h bytes (spec 1.2 §16.4),
+ * chroma 3*w*h for layout LUM (NULL otherwise). */
+int ptlfw_add_camera_image(ptlfw_writer *w, const uint8_t *lumq,
+                           const uint8_t *chroma, char *err, size_t err_cap);
 
 /* Profile 3: camera c's coef_count QUAN records, before ptlfw_finish.
  * Returns 0, or -1 with the message in err (a record breaking rule Q1). */
