@@ -28,7 +28,13 @@ test: deps
 	@$(MAKE) --no-print-directory test-web
 	@echo "make test: all test groups passed"
 
-test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner
+test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner $(B)/tests/p4_sample
+
+# A random profile 4 file by the encoder's ptlf_image_write (test-cli,
+# fuzz seeds, bench).
+$(B)/tests/p4_sample: tests/cli/p4_sample.c tests/unit/p4_file.h tests/unit/p3_file.h $(B)/libptlf_encoder.a $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
 
 # The checked-in vectors are exactly what the spec-only generator makes.
 test-vectors:
@@ -44,10 +50,11 @@ test-conformance: $(B)/tests/conformance_runner
 	$(B)/tests/conformance_runner tests/conformance
 	@$(MAKE) --no-print-directory test-conformance-nomodel
 
-test-cli: $(B)/ptlf
+test-cli: $(B)/ptlf $(B)/tests/p4_sample
 	sh tests/cli/test_cli.sh $(B)/ptlf
 	sh tests/cli/test_parts.sh $(B)/ptlf
 	sh tests/cli/test_model.sh $(B)/ptlf
+	sh tests/cli/test_image.sh $(B)/ptlf $(B)/tests/p4_sample
 
 # A real one-node Slurm cluster on localhost runs the array job script
 # (tools/cluster/encode_slurm.sh) as a 4-part encode; the merged file must
