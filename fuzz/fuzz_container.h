@@ -96,6 +96,12 @@ void check_prepare_any(const uint8_t *data, size_t size, const params *p);
  * and relight against a §15.5 reference; the §9.1 light of the
  * reference relight (fuzz_container_relight.c). */
 void oracle_model(const ctx *c);
+/* Profile 4 (spec 1.2 §16, fuzz_container_image.c): R35-R37, the BTAB /
+ * CHRM presence and LUMQ's length from the file's bytes; camera 0's
+ * planes and relight. */
+void oracle_image(const ctx *c);
+void check_image_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,
+                        const ptlf_planes *pr);
 void check_model_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,
                         const ptlf_planes *pr);
 void ref_light_q14(const int32_t L[3], int64_t l[3]);

@@ -60,6 +60,11 @@ void oracle_model(const ctx *c)
     modl = global_chunk(c, PTLF_CHUNK_MODL, &ml);
     quan = global_chunk(c, PTLF_CHUNK_QUAN, &ql);
     vdir = global_chunk(c, PTLF_CHUNK_VDIR, &vl);
+    if (in->profile == PTLF_PROFILE_IMAGE_MODEL) { /* oracle_image */
+        FZ_ASSERT(!quan && !vdir && mi.direction_count == 0,
+                  "profile 4 with QUAN or VDIR");
+        return;
+    }
     if (in->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
         FZ_ASSERT(!modl && !quan && !vdir && mi.basis == 0 && mi.coef_count == 0 &&
                       mi.direction_count == 0,

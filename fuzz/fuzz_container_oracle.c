@@ -108,7 +108,7 @@ static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
                   "camera %u: depth range", i);
     } else {
         FZ_ASSERT(cam->depth_near_q16 == 0 && cam->depth_far_q16 == 0,
-                  "PTM_2D camera: depth range");
+                  "PTM_2D / IMAGE_MODEL camera: depth range");
         for (j = 0; j < 3; j++) {
             FZ_ASSERT(cam->position_q16[j] == 0, "PTM_2D camera: position");
             for (k = 0; k < 3; k++)
@@ -119,7 +119,9 @@ static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
     for (h = 0; h < 2; h++)
         for (k = 0; k < 6; k++) {
             int64_t s = cam->scale_q24[h][k], b = cam->bias[h][k];
-            if ((h == 1 && !back) || (h == 0 && p3)) {
+            /* profiles 3 and 4 quantise in QUAN / QLIN: C6 */
+            if ((h == 1 && !back) ||
+                (h == 0 && (p3 || in->profile == PTLF_PROFILE_IMAGE_MODEL))) {
                 FZ_ASSERT(s == 0 && b == 0, "camera %u: reserved set %d not 0",
                           i, h);
                 continue;
@@ -130,22 +132,24 @@ static void oracle_camera(const ctx *c, uint32_t i, const ptlf_camera *cam)
         }
 }
 
-/* §5's order: CAMS LGHT TOPO META MODL QUAN VDIR; LUMF LUMB CHRM DPTH
- * LUMQ HNRM VISB (ranks 0-6), then ancillary types by value. Without the
- * model compiled in, the 1.1 types are unknown: refused anyway (R12). */
-#define KNOWN_TYPES 7u
+/* §5's order: CAMS LGHT TOPO META MODL QUAN VDIR QLIN BTAB; LUMF LUMB
+ * CHRM DPTH LUMQ HNRM VISB (ranks 0-8 and 0-6), then ancillary types by
+ * value. Without the models compiled in, the 1.1 and 1.2 types are
+ * unknown: refused anyway (R12). */
+#define KNOWN_TYPES 9u
 static uint64_t type_rank(uint32_t type, int global)
 {
-    static const uint32_t g[7] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
+    static const uint32_t g[9] = {PTLF_CHUNK_CAMS, PTLF_CHUNK_LGHT,
                                   PTLF_CHUNK_TOPO, PTLF_CHUNK_META,
                                   PTLF_CHUNK_MODL, PTLF_CHUNK_QUAN,
-                                  PTLF_CHUNK_VDIR};
+                                  PTLF_CHUNK_VDIR, PTLF_CHUNK_QLIN,
+                                  PTLF_CHUNK_BTAB};
     static const uint32_t p[7] = {PTLF_CHUNK_LUMF, PTLF_CHUNK_LUMB,
                                   PTLF_CHUNK_CHRM, PTLF_CHUNK_DPTH,
                                   PTLF_CHUNK_LUMQ, PTLF_CHUNK_HNRM,
                                   PTLF_CHUNK_VISB};
     uint64_t i;
-    for (i = 0; i < KNOWN_TYPES; i++)
+    for (i = 0; i < (global ? 9u : 7u); i++)
         if ((global ? g : p)[i] == type)
             return i;
     return KNOWN_TYPES + type;
@@ -170,17 +174,23 @@ static void oracle_index(const ctx *c)
     uint64_t prev = 0, end = 0, i, group = 0;
     unsigned seen = 0, need_g, need_c, may_g, may_c;
     int p3 = in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+    int p4 = in->profile == PTLF_PROFILE_IMAGE_MODEL;
     int lf = in->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
     /* R17: bit k = known type of rank k in the group; profile 3's VDIR,
-     * HNRM, VISB follow MODL (oracle_model) */
-    need_g = 1u | 2u | (lf ? 4u : 0u) | (p3 ? 16u | 32u : 0u);
-    need_c = p3 ? 4u | 8u | 16u
-                : 1u | 4u | ((in->flags & PTLF_FLAG_HAS_BACK) ? 2u : 0u) |
-                      ((in->flags & PTLF_FLAG_HAS_DEPTH) ? 8u : 0u);
-    may_g = need_g | 8u | (p3 ? 64u : 0u);
-    may_c = need_c | (p3 ? 32u | 64u : 0u);
+     * HNRM, VISB and profile 4's BTAB and CHRM follow MODL (oracle_model,
+     * oracle_image) */
+    need_g = 1u | 2u | (lf ? 4u : 0u) | (p3 ? 16u | 32u : 0u) |
+             (p4 ? 16u | 128u : 0u);
+    need_c = p3   ? 4u | 8u | 16u
+             : p4 ? 16u
+                  : 1u | 4u | ((in->flags & PTLF_FLAG_HAS_BACK) ? 2u : 0u) |
+                        ((in->flags & PTLF_FLAG_HAS_DEPTH) ? 8u : 0u);
+    may_g = need_g | 8u | (p3 ? 64u : 0u) | (p4 ? 256u : 0u);
+    may_c = need_c | (p3 ? 32u | 64u : 0u) | (p4 ? 4u : 0u);
     FZ_ASSERT(!p3 || PTLF_OPENS_PROFILE_MODEL,
               "profile 3 opened by a runtime without it (R10a)");
+    FZ_ASSERT(!p4 || PTLF_OPENS_PROFILE_IMAGE,
+              "profile 4 opened by a runtime without it (R10a)");
     FZ_ASSERT(in->file_size == c->size, "file_size %llu of a %zu-byte file",
               (unsigned long long)in->file_size, c->size);
     FZ_ASSERT(in->version_major == 1, "version %u", in->version_major);
@@ -189,8 +199,8 @@ static void oracle_index(const ctx *c)
               "counts beyond limits");
     FZ_ASSERT(lf ? in->camera_count >= 3 && (in->flags & ~1u) == 2u &&
                        (!p3 || in->flags == 2u)
-                  : in->profile == PTLF_PROFILE_PTM_2D && in->camera_count == 1 &&
-                        in->flags == 0,
+                  : (in->profile == PTLF_PROFILE_PTM_2D || p4) &&
+                        in->camera_count == 1 && in->flags == 0,
               "profile %u flags %u cameras %u", in->profile, in->flags,
               in->camera_count);
     /* CAMS first (file_dims relies on it). */
@@ -235,7 +245,8 @@ static void oracle_index(const ctx *c)
         FZ_ASSERT(type != PTLF_CHUNK_VISB || filter == PTLF_FILTER_NONE,
                   "entry %llu: VISB with a filter", (unsigned long long)i);
         if (!global && type_rank(type, 0) >= 4 && type_rank(type, 0) < KNOWN_TYPES) {
-            /* LUMQ, HNRM, VISB: R34, oracle_model */
+            /* LUMQ, HNRM, VISB: R34, oracle_model; profile 4's LUMQ:
+             * oracle_image */
         } else if (!global && type_rank(type, 0) < 4) {
             uint64_t w, h, k = type == PTLF_CHUNK_CHRM   ? 3u
                                : type == PTLF_CHUNK_DPTH ? 2u
@@ -280,8 +291,7 @@ static void oracle_index(const ctx *c)
               (unsigned long long)group, in->camera_count, seen);
     FZ_ASSERT(end == c->size, "last chunk ends at %llu of %zu",
               (unsigned long long)end, c->size);
-    FZ_ASSERT(in->profile != PTLF_PROFILE_PTM_2D || in->triangle_count == 0,
-              "PTM_2D with triangles");
+    FZ_ASSERT(lf || in->triangle_count == 0, "PTM_2D or IMAGE_MODEL with triangles");
     FZ_ASSERT(in->tau_q14 < 16384u &&
                   (in->profile == PTLF_PROFILE_LIGHT_FIELD || in->tau_q14 == 0),
               "tau %u", in->tau_q14);
@@ -305,6 +315,7 @@ void check_accessors(ctx *c)
 
     oracle_index(c);
     oracle_model(c);
+    oracle_image(c);
     {
         ptlf_chunk ch;
         size_t sz;

@@ -485,6 +485,13 @@ void check_cameras(ctx *c)
                   pm.width, pm.height, pr.width, pr.height, cam.width,
                   cam.height);
         pixels = (size_t)cam.width * cam.height;
+        if (c->info.profile == PTLF_PROFILE_IMAGE_MODEL) {
+            /* spec 1.2 §16.8 */
+            check_image_camera(c, ci, &pm, &pr);
+            fz_buf_free(&bm);
+            fz_buf_free(&br);
+            continue;
+        }
         if (c->info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
             /* spec 1.1 §15.5: its own planes and relight */
             check_model_camera(c, ci, &pm, &pr);

@@ -252,6 +252,49 @@ def model_field():
     return container(3, 2, ncam, chunks, minor=1)
 
 
+def image_model(basis, k, layout, w, h, minlz=0, n_or_g=0, seed=1):
+    """Profile 4 (spec 1.2 §16): one PLANAR camera, MODL with its layout
+    and min_lz_q14, QLIN (P records, + 3 for LUM), BTAB for RBF (16) and
+    BILINEAR (17), CHRM for layout LUM (zstd, ROW_DELTA), LUMQ (zstd for
+    odd seeds), a META entry and an srcf chunk (§16.9)."""
+    P = 3 * k if layout == 1 else k
+    cam = camera(w, h, 0, 65536, (0, 0, 0), [(Q30, 0, 0), (0, Q30, 0), (0, 0, Q30)],
+                 0, 0, [0] * 6, [0] * 6, [0] * 6, [0] * 6)
+    qlin = b""
+    for p in range(P + (3 if layout == 0 else 0)):
+        scale = 65793 * (p % 5 + 1) // (2 if p % k else 1)
+        off = -(1 << 22) * (p % 3) if p < P else 0
+        qlin += struct.pack("<ii", scale if p % 7 else -scale, off)
+    modl = bytes([basis, k, 0, 0, layout]) + struct.pack("<H", minlz) + bytes(9)
+    chunks = [
+        chunk("CAMS", GLOBAL, cam),
+        chunk("LGHT", GLOBAL, lights_chunk(0, [(0, 0, 16384, 1), (0, 11585, 11585, 1)])),
+        chunk("META", GLOBAL, meta_chunk([(b"source", b"seed.rti")])),
+        chunk("MODL", GLOBAL, modl),
+        chunk("QLIN", GLOBAL, qlin),
+    ]
+    if basis in (16, 17):
+        if basis == 16:
+            dirs = [(0, 0, 16384), (16384, 0, 0), (0, 16384, 0), (-11585, 0, 11585),
+                    (0, -11585, 11585), (9459, 9459, 9459), (-16384, 0, 0)][:n_or_g]
+            N, G, K = len(dirs), 0, 400000
+        else:
+            N, G, K = n_or_g * n_or_g, n_or_g, 0
+            dirs = []
+        b = struct.pack("<IIII", N, G, K, 0)
+        b += b"".join(struct.pack("<3hH", *d, 0) for d in dirs)
+        vals = [((i * 7919 + seed * 104729) % 2000001) - 1000000 for i in range(3 * (k + 1) * N)]
+        vals = [v + (1 << 19) if i < 3 * N else v >> 2 for i, v in enumerate(vals)]
+        b += struct.pack("<%di" % len(vals), *vals)
+        chunks.append(chunk("BTAB", GLOBAL, b))
+    chunks.append(chunk("srcf", GLOBAL, struct.pack("<II", 1, 0) + b"PTM_1.2 header"))
+    if layout == 0:
+        chunks.append(chunk("CHRM", 0, planes(w, h, 70 + seed, 3), codec=1, filt=1, width=w))
+    chunks.append(chunk("LUMQ", 0, planes(w, h, 80 + seed, P), codec=seed % 2,
+                        filt=seed % 2, width=w))
+    return container(4, 0, 1, chunks, minor=2)
+
+
 # ---- parameter trailers (fuzz_container.c, parse_params) ----
 def trailer(mode=0, trunc=0, fault_at=0, limit_bits=0, cams=0, w=0, h=0, chunks=0,
             io=0, ws_mode=0, light=(0, 0, 0), tau=0, relight_bits=0, fmt=0, row0=0,
@@ -290,7 +333,11 @@ def main():
     out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "corpus")
     os.makedirs(out, exist_ok=True)
     for name, data in (("ptm2d_70x5", ptm2d()), ("lf_3cam_back", light_field()),
-                       ("p3_3cam_model", model_field())):
+                       ("p3_3cam_model", model_field()),
+                       ("p4_hsh9_rgb", image_model(3, 9, 1, 67, 3, minlz=655, seed=1)),
+                       ("p4_ptm6_lum", image_model(2, 6, 0, 9, 5, seed=2)),
+                       ("p4_rbf5_mrgb", image_model(16, 5, 2, 11, 4, n_or_g=7, seed=3)),
+                       ("p4_bilinear3_mrgb", image_model(17, 3, 2, 5, 6, n_or_g=3, seed=4))):
         with open(os.path.join(out, "seed_%s.ptlf" % name), "wb") as f:
             f.write(data)
         for v, t in VARIANTS.items():
