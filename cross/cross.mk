@@ -65,15 +65,26 @@ $(foreach t,$(CROSS_TARGETS),$(eval $(call cross_target,$(t))))
 # (profile 3 refused on open, R10a), for the paper-only viewer link.
 $(CROSS_B)/cortex-m4-nomodel/rt/%.o: runtime/%.c $(RT_HDR)
 	@mkdir -p $(dir $@)
-	$(XCC_cortex-m4) $(XFL_cortex-m4) $(CROSS_RT_FLAGS) -DPTLF_MODEL=0 -c $< -o $@
+	$(XCC_cortex-m4) $(XFL_cortex-m4) $(CROSS_RT_FLAGS) -DPTLF_MODEL=0 -DPTLF_IMAGE_MODEL=0 -c $< -o $@
 CROSS_RT_cortex-m4-nomodel := $(RT_SRC:runtime/%.c=$(CROSS_B)/cortex-m4-nomodel/rt/%.o)
 CROSS_ALL_RT += $(CROSS_RT_cortex-m4-nomodel)
+
+# The profile 3 device build: Cortex-M4 objects with -DPTLF_IMAGE_MODEL=0
+# (profile 4 refused on open, R10a), for the viewer_model link; the
+# default objects (both models) make the viewer_image link.
+$(CROSS_B)/cortex-m4-noimage/rt/%.o: runtime/%.c $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(XCC_cortex-m4) $(XFL_cortex-m4) $(CROSS_RT_FLAGS) -DPTLF_IMAGE_MODEL=0 -c $< -o $@
+CROSS_RT_cortex-m4-noimage := $(RT_SRC:runtime/%.c=$(CROSS_B)/cortex-m4-noimage/rt/%.o)
+CROSS_ALL_RT += $(CROSS_RT_cortex-m4-noimage)
 
 # Bare-metal links with --gc-sections against libgcc only: what a device
 # carries, and which helpers (64-bit division, soft float) get pulled in.
 # full: every public function; viewer: decode + relight + render as
 # examples/embedded_view.c uses them, paper-only (-DPTLF_MODEL=0 objects:
-# argument 4); viewer_model: the same with profile 3 (PTLF_MODEL=1).
+# argument 4); viewer_model: the same with profile 3 (PTLF_MODEL=1,
+# PTLF_IMAGE_MODEL=0 objects); viewer_image: with profiles 3 and 4 (the
+# default objects: -DLINK_IMAGE relights a profile 4 file too).
 define cross_link
 $(CROSS_B)/$(1)/link_$(2).elf: cross/link_main.c $$(CROSS_RT_$(4))
 	$(XCC_$(1)) $(XFL_$(1)) -std=c99 -Wall -Wextra -Werror -ffunction-sections -fdata-sections $(3) -Iruntime \
@@ -82,8 +93,9 @@ $(CROSS_B)/$(1)/link_$(2).elf: cross/link_main.c $$(CROSS_RT_$(4))
 CROSS_LINKS += $(CROSS_B)/$(1)/link_$(2).elf
 endef
 $(eval $(call cross_link,cortex-m4,full,,cortex-m4))
-$(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER -DPTLF_MODEL=0,cortex-m4-nomodel))
-$(eval $(call cross_link,cortex-m4,viewer_model,-DLINK_VIEWER -DLINK_MODEL,cortex-m4))
+$(eval $(call cross_link,cortex-m4,viewer,-DLINK_VIEWER -DPTLF_MODEL=0 -DPTLF_IMAGE_MODEL=0,cortex-m4-nomodel))
+$(eval $(call cross_link,cortex-m4,viewer_model,-DLINK_VIEWER -DLINK_MODEL -DPTLF_IMAGE_MODEL=0,cortex-m4-noimage))
+$(eval $(call cross_link,cortex-m4,viewer_image,-DLINK_VIEWER -DLINK_MODEL -DLINK_IMAGE,cortex-m4))
 $(eval $(call cross_link,cortex-m0,full,,cortex-m0))
 $(eval $(call cross_link,cortex-m0,viewer,-DLINK_VIEWER,cortex-m0))
 

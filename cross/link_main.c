@@ -9,6 +9,9 @@
  *                  linked against -DPTLF_MODEL=0 objects (paper-only)
  *   -DLINK_MODEL   with -DLINK_VIEWER: the same viewer on PTLF_MODEL=1
  *                  objects, opening and relighting profile 3 too
+ *                  (-DPTLF_IMAGE_MODEL=0 objects), or with -DLINK_IMAGE
+ *                  profiles 3 and 4 (the default objects: the same calls
+ *                  reach spec 1.2 §16's open and relight)
  *   (default)      every public function of ptlf.h
  *
  * Never run: it only has to link. memcpy/memset are provided here, as on a
@@ -118,7 +121,9 @@ int main(void)
         acc += (uint32_t)ptlf_get_chunk(&d, 0, &c);
         {
             ptlf_model_info mi;
+            int32_t qs, qo;
             acc += (uint32_t)ptlf_get_model(&d, &mi);
+            acc += (uint32_t)ptlf_get_qlin(&d, 0, &qs, &qo);
             acc += (uint32_t)ptlf_relight_prepare_camera(&d, 1, l, &rs);
         }
         acc += (uint32_t)ptlf_find_chunk(&d, 0, PTLF_CHUNK_LUMF, &c);

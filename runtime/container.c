@@ -171,7 +171,8 @@ static ptlf_status check_header(ptlf_decoder *d, uint64_t actual)
     /* profile 3 is a light field without HAS_BACK (spec 1.1 §4) */
     p3 = d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
     lf = d->profile == PTLF_PROFILE_LIGHT_FIELD || p3;
-    /* profile 4 is one planar image like profile 2 (spec 1.2 §16) */
+    /* profile 4 is one planar image like profile 2 (spec 1.2 §16); it
+     * passes phase A in every build (R10a comes after it) */
     p4 = d->profile == PTLF_PROFILE_IMAGE_MODEL;
     p2 = d->profile == PTLF_PROFILE_PTM_2D || p4;
     /* header_size and index_offset (h + 16, h + 40) are both 64 */

@@ -91,13 +91,19 @@ static ptlf_status check_camera(ptlf_decoder *d, const uint8_t *r)
     ptlf_camera cam;
     /* light fields: profile 1, and 3 (C1-C4 as profile 1; C5's scales are
      * reserved, the model's are in QUAN: C6) */
+#if PTLF_IMAGE_MODEL
     int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
              d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
+#else
+    int lf = d->profile != PTLF_PROFILE_PTM_2D;
+#endif
     int back = (d->flags & PTLF_FLAG_HAS_BACK) != 0;
-#if PTLF_MODEL || PTLF_IMAGE_MODEL
+#if PTLF_IMAGE_MODEL
     /* profiles 3 and 4 quantise in QUAN and QLIN: the scales are C6's */
     int front = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
                 d->profile == PTLF_PROFILE_PTM_2D;
+#elif PTLF_MODEL
+    int front = d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL;
 #else
     const int front = 1;
 #endif
@@ -403,6 +409,7 @@ ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m)
     m->visibility = d->model[3];
     m->direction_count = d->vdir_count;
     m->vdir_triangle_count = d->vdir_triangles;
+    /* profile 4's fields: all 0 unless a profile 4 file was opened */
     m->layout = d->layout;
     m->min_lz_q14 = d->min_lz_q14;
     m->plane_count = d->planes;
@@ -419,6 +426,13 @@ ptlf_status ptlf_get_qlin(ptlf_decoder *d, uint32_t i, int32_t *scale_q24,
     ptlf_status s = ptlf_check_open(d);
     if (s != PTLF_OK)
         return s;
+#if !PTLF_IMAGE_MODEL
+    (void)r;
+    (void)i;
+    (void)scale_q24;
+    (void)offset_q24;
+    return PTLF_E_ARGUMENT; /* no profile 4 file opens */
+#endif
     if (!scale_q24 || !offset_q24 || d->profile != 4u ||
         i >= d->planes + (d->layout == 0 ? 3u : 0u))
         return PTLF_E_ARGUMENT;

@@ -11,6 +11,14 @@
 
 #if PTLF_IMAGE_MODEL
 
+/* Kept out of line where the compiler honours it, so that their frames do
+ * not add up on open's deepest path (Cortex-M4 stack report). */
+#if defined(__GNUC__)
+#define CHK_NOINLINE __attribute__((noinline))
+#else
+#define CHK_NOINLINE
+#endif
+
 /* The global entry of a rank (index number, PTLF_GLOBAL when absent). */
 static ptlf_status find_global(ptlf_decoder *d, unsigned rank, ptlf_chunk *out,
                                uint32_t *at)
@@ -52,7 +60,7 @@ static int coef_ok(uint32_t basis, uint32_t k)
 }
 
 /* R35: MODL is 16 bytes, P5-P9, then bytes 7-15. */
-static ptlf_status check_modl(ptlf_decoder *d, const ptlf_chunk *c)
+static CHK_NOINLINE ptlf_status check_modl(ptlf_decoder *d, const ptlf_chunk *c)
 {
     uint8_t b[16];
     uint32_t basis, k, layout, minlz;
@@ -92,7 +100,7 @@ static ptlf_status check_modl(ptlf_decoder *d, const ptlf_chunk *c)
 /* §4 for profile 4: BTAB iff the basis is sampled, camera 0's CHRM iff the
  * layout is LUM. In index order: a forbidden chunk is R12's status at its
  * entry, a missing one R17's. */
-static ptlf_status check_presence(ptlf_decoder *d)
+static CHK_NOINLINE ptlf_status check_presence(ptlf_decoder *d)
 {
     int want_btab = d->model[0] >= PTLF_BASIS_RBF;
     int want_chrm = d->layout == PTLF_LAYOUT_LUM;
@@ -139,7 +147,7 @@ ptlf_status ptlf_check_image_modl(ptlf_decoder *d)
 }
 
 /* R36: Q2, then Q3 record by record. */
-static ptlf_status check_qlin(ptlf_decoder *d, const ptlf_chunk *c)
+static CHK_NOINLINE ptlf_status check_qlin(ptlf_decoder *d, const ptlf_chunk *c)
 {
     uint32_t n = d->planes + (d->layout == PTLF_LAYOUT_LUM ? 3u : 0u), i;
     if (c->raw_length != 8 * (uint64_t)n)
@@ -161,9 +169,9 @@ static ptlf_status check_qlin(ptlf_decoder *d, const ptlf_chunk *c)
 
 /* R37: the header's B1, B2, its reserved field, then B3 and each sample's
  * reserved field, then B4, in file order. */
-static ptlf_status check_btab(ptlf_decoder *d, const ptlf_chunk *c)
+static CHK_NOINLINE ptlf_status check_btab(ptlf_decoder *d, const ptlf_chunk *c)
 {
-    uint8_t b[96];
+    uint8_t b[24];
     uint32_t N, G, K, i;
     uint64_t pos, n, want;
     int rbf = d->model[0] == PTLF_BASIS_RBF;
@@ -206,10 +214,10 @@ static ptlf_status check_btab(ptlf_decoder *d, const ptlf_chunk *c)
         if (ptlf_le16(b + 6) != 0)
             return PTLF_E_RESERVED;
     }
-    /* B4: 3 (k + 1) N values, in blocks of 24 */
+    /* B4: 3 (k + 1) N values, in blocks of 6 (a small stack) */
     n = 3 * ((uint64_t)d->model[1] + 1) * N;
     while (n > 0) {
-        uint32_t m = n < 24 ? (uint32_t)n : 24u, j;
+        uint32_t m = n < 6 ? (uint32_t)n : 6u, j;
         s = ptlf_read(d, pos, b, 4 * (size_t)m);
         if (s != PTLF_OK)
             return s;

@@ -32,6 +32,20 @@ static int64_t rdiv(int64_t a, int64_t b)
 
 /* ---- §16.5: the analytic bases ---- */
 
+/* Out of line where the compiler honours it: the per-basis functions
+ * below then show their own sizes (and a build for size keeps one copy). */
+#if defined(__GNUC__)
+#define IMG_NOINLINE __attribute__((noinline))
+#else
+#define IMG_NOINLINE
+#endif
+
+/* rshr(a b, 14) of two values whose product fits 64 bits. */
+static IMG_NOINLINE int32_t m14(int32_t a, int32_t b)
+{
+    return (int32_t)ptlf_rshr64((int64_t)a * b, 14);
+}
+
 static const int32_t sh_k[9] = {18487, 32021, 32021, 32021, 71601,
                                 71601, 41339, 71601, 35801};
 static const int32_t hsh_k[16] = {26145,  90569,  45285,  90569,
@@ -39,90 +53,104 @@ static const int32_t hsh_k[16] = {26145,  90569,  45285,  90569,
                                   202519, 437491, 535815, 338879,
                                   69173,  338879, 535815, 437491};
 
-static void analytic(uint32_t basis, uint32_t k, int64_t minlz,
-                     const int32_t l[3], int32_t beta[16])
+/* QUAD9 (§15.5's monomials) and PTM6 (§9.2's): beta_j = 4 m_j. */
+static IMG_NOINLINE void betas_monomial(uint32_t basis, const int32_t l[3],
+                                        int32_t beta[16])
 {
-    int64_t x = l[0], y = l[1], z = l[2], P[16];
-    const int32_t *K = sh_k;
-    uint32_t j;
-    if (basis == PTLF_BASIS_QUAD9 || basis == PTLF_BASIS_PTM6) {
-        int64_t m[9];
-        if (basis == PTLF_BASIS_QUAD9) { /* §15.5's monomials */
-            m[0] = 16384;
-            m[1] = x;
-            m[2] = y;
-            m[3] = z;
-            m[4] = rshr(x * y, 14);
-            m[5] = rshr(y * z, 14);
-            m[6] = rshr(z * x, 14);
-            m[7] = rshr(x * x - y * y, 14);
-            m[8] = rshr(3 * z * z - ((int64_t)1 << 28), 15);
-        } else { /* §9.2's */
-            m[0] = rshr(x * x, 14);
-            m[1] = rshr(y * y, 14);
-            m[2] = rshr(x * y, 14);
-            m[3] = x;
-            m[4] = y;
-            m[5] = 16384;
-        }
-        for (j = 0; j < k; j++)
-            beta[j] = (int32_t)(4 * m[j]);
-        return;
-    }
-    if (basis == PTLF_BASIS_SH) {
-        P[0] = 16384;
-        P[1] = x;
-        P[2] = z;
-        P[3] = y;
-        P[4] = rshr(x * y, 14);
-        P[5] = rshr(x * z, 14);
-        P[6] = rshr(3 * z * z - ((int64_t)1 << 28), 14);
-        P[7] = rshr(y * z, 14);
-        P[8] = rshr(y * y - x * x, 14);
-    } else { /* HSH */
-        int64_t c = z > minlz ? z : minlz, q, s, p, d, r2, ux, uy, c2, s2, c3,
-                s3, t, g, cc, ccc;
-        q = 16384 * c - c * c;
-        s = (int64_t)ptlf_isqrt64((uint64_t)q);
-        p = -rshr(q, 14);
-        d = 2 * c - 16384;
-        r2 = x * x + y * y;
-        if (r2 == 0) {
-            ux = 16384;
-            uy = 0;
-        } else {
-            int64_t R = (int64_t)ptlf_isqrt64((uint64_t)r2 << 28);
-            ux = rdiv(x * ((int64_t)1 << 28), R);
-            uy = rdiv(y * ((int64_t)1 << 28), R);
-        }
-        c2 = rshr(ux * ux - uy * uy, 14);
-        s2 = rshr(ux * uy, 13);
-        c3 = rshr(c2 * ux - s2 * uy, 14);
-        s3 = rshr(s2 * ux + c2 * uy, 14);
-        t = rshr(rshr(s * s, 14) * s, 14);
-        g = rshr(5 * c * c - 81920 * c, 14) + 16384;
-        cc = rshr(c * c, 14);
-        ccc = rshr(cc * c, 14);
-        P[0] = 16384;
-        P[1] = rshr(ux * s, 14);
-        P[2] = d;
-        P[3] = rshr(uy * s, 14);
-        P[4] = rshr(c2 * p, 14);
-        P[5] = rshr(rshr(ux * d, 14) * s, 14);
-        P[6] = rshr(6 * c * c - 98304 * c, 14) + 16384;
-        P[7] = rshr(rshr(uy * d, 14) * s, 14);
-        P[8] = rshr(s2 * p, 14);
-        P[9] = rshr(c3 * t, 14);
-        P[10] = rshr(rshr(c2 * d, 14) * p, 14);
-        P[11] = rshr(P[1] * g, 14);
-        P[12] = 20 * ccc - 30 * cc + 12 * c - 16384;
-        P[13] = rshr(P[3] * g, 14);
-        P[14] = rshr(rshr(s2 * d, 14) * p, 14);
-        P[15] = rshr(s3 * t, 14);
-        K = hsh_k;
+    int32_t x = l[0], y = l[1], z = l[2], m[9];
+    uint32_t j, k = 6;
+    if (basis == PTLF_BASIS_QUAD9) {
+        m[0] = 16384;
+        m[1] = x;
+        m[2] = y;
+        m[3] = z;
+        m[4] = m14(x, y);
+        m[5] = m14(y, z);
+        m[6] = m14(z, x);
+        m[7] = m14(x - y, x + y); /* rshr(x x - y y, 14) */
+        /* rshr(3 z z - 2^28, 15): 2^28 is a multiple of 2^15 */
+        m[8] = (int32_t)ptlf_rshr64((int64_t)3 * z * z, 15) - 8192;
+        k = 9;
+    } else {
+        m[0] = m14(x, x);
+        m[1] = m14(y, y);
+        m[2] = m14(x, y);
+        m[3] = x;
+        m[4] = y;
+        m[5] = 16384;
     }
     for (j = 0; j < k; j++)
-        beta[j] = (int32_t)rshr(K[j] * P[j], 14);
+        beta[j] = 4 * m[j];
+}
+
+/* SH and HSH: the P_j of §16.5's tables, beta_j = rshr(K_j P_j, 14).
+ * Every rshr(u v, 14) below is m14 (u v as a product: 5 c c - 81920 c
+ * = c (5 c - 81920), y y - x x = (y - x)(y + x), and 2^28 a multiple of
+ * 2^14 in 3 z z - 2^28). */
+static IMG_NOINLINE void betas_sh(const int32_t l[3], uint32_t k,
+                                  int32_t beta[16])
+{
+    int32_t x = l[0], y = l[1], z = l[2], P[9];
+    uint32_t j;
+    P[0] = 16384;
+    P[1] = x;
+    P[2] = z;
+    P[3] = y;
+    P[4] = m14(x, y);
+    P[5] = m14(x, z);
+    P[6] = m14(3 * z, z) - 16384;
+    P[7] = m14(y, z);
+    P[8] = m14(y - x, y + x);
+    for (j = 0; j < k; j++)
+        beta[j] = m14(sh_k[j], P[j]);
+}
+
+static IMG_NOINLINE void betas_hsh(const int32_t l[3], uint32_t k,
+                                   int32_t minlz, int32_t beta[16])
+{
+    int32_t x = l[0], y = l[1], c = l[2] > minlz ? l[2] : minlz, s, p, d, ux,
+            uy, c2, s2, c3, s3, t, g, cc, ccc, P[16];
+    int64_t r2;
+    uint32_t j;
+    int32_t q = 16384 * c - c * c; /* 0 <= q <= 2^26 */
+    s = (int32_t)ptlf_isqrt64((uint64_t)q);
+    p = -(int32_t)ptlf_rshr64(q, 14);
+    d = 2 * c - 16384;
+    r2 = (int64_t)x * x + (int64_t)y * y;
+    if (r2 == 0) {
+        ux = 16384;
+        uy = 0;
+    } else {
+        int64_t R = (int64_t)ptlf_isqrt64((uint64_t)r2 << 28);
+        ux = (int32_t)rdiv((int64_t)x * ((int64_t)1 << 28), R);
+        uy = (int32_t)rdiv((int64_t)y * ((int64_t)1 << 28), R);
+    }
+    c2 = m14(ux - uy, ux + uy);
+    s2 = m14(2 * ux, uy); /* rshr(ux uy, 13) */
+    c3 = (int32_t)ptlf_rshr64((int64_t)c2 * ux - (int64_t)s2 * uy, 14);
+    s3 = (int32_t)ptlf_rshr64((int64_t)s2 * ux + (int64_t)c2 * uy, 14);
+    t = m14(m14(s, s), s);
+    g = m14(c, 5 * c - 81920) + 16384;
+    cc = m14(c, c);
+    ccc = m14(cc, c);
+    P[0] = 16384;
+    P[1] = m14(ux, s);
+    P[2] = d;
+    P[3] = m14(uy, s);
+    P[4] = m14(c2, p);
+    P[5] = m14(m14(ux, d), s);
+    P[6] = m14(c, 6 * c - 98304) + 16384;
+    P[7] = m14(m14(uy, d), s);
+    P[8] = m14(s2, p);
+    P[9] = m14(c3, t);
+    P[10] = m14(m14(c2, d), p);
+    P[11] = m14(P[1], g);
+    P[12] = 20 * ccc - 30 * cc + 12 * c - 16384;
+    P[13] = m14(P[3], g);
+    P[14] = m14(m14(s2, d), p);
+    P[15] = m14(s3, t);
+    for (j = 0; j < k; j++)
+        beta[j] = m14(hsh_k[j], P[j]);
 }
 
 /* ---- §16.6, §16.7: the sampled bases ---- */
@@ -195,7 +223,7 @@ static ptlf_status rbf_w(ptlf_decoder *d, const int32_t l[3], uint32_t n,
 /* beta(p, ch) for p in [p0, p1), each pass over the kept samples summing
  * omega_n t(p, n, ch) in 64 bits. Written as MRGB's mu (p = 0, into ik)
  * and beta (p >= 1, into iw[ch P + p - 1]). */
-static ptlf_status rbf_betas(ptlf_decoder *d, const int32_t l[3],
+static IMG_NOINLINE ptlf_status rbf_betas(ptlf_decoder *d, const int32_t l[3],
                              ptlf_relight_setup *s)
 {
     uint32_t N = d->btab_count, n, P = d->planes, k1 = d->model[1] + 1u, p0;
@@ -260,7 +288,7 @@ static ptlf_status rbf_betas(ptlf_decoder *d, const int32_t l[3],
 }
 
 /* §16.7 into the same places as rbf_betas. */
-static ptlf_status bilinear_betas(ptlf_decoder *d, const int32_t l[3],
+static IMG_NOINLINE ptlf_status bilinear_betas(ptlf_decoder *d, const int32_t l[3],
                                   ptlf_relight_setup *s)
 {
     uint32_t G = d->btab_grid, N = G * G, P = d->planes, k1 = d->model[1] + 1u,
@@ -322,7 +350,7 @@ static void channel_planes(const ptlf_relight_setup *s, uint32_t ch,
 }
 
 /* iw holds beta(ch, p), ik mu_ch: fold QLIN in, find e, shift. */
-static ptlf_status fold(ptlf_decoder *d, ptlf_relight_setup *s)
+static IMG_NOINLINE ptlf_status fold(ptlf_decoder *d, ptlf_relight_setup *s)
 {
     int32_t qs[PTLF_IMAGE_PLANES_MAX], qo[PTLF_IMAGE_PLANES_MAX];
     int64_t kk[3];
@@ -402,7 +430,12 @@ ptlf_status ptlf_image_prepare(ptlf_decoder *d, const int32_t light[3],
     s->coef_count = (uint8_t)k;
     if (basis < PTLF_BASIS_RBF) {
         int32_t beta[16];
-        analytic(basis, k, d->min_lz_q14, l, beta);
+        if (basis == PTLF_BASIS_SH)
+            betas_sh(l, k, beta);
+        else if (basis == PTLF_BASIS_HSH)
+            betas_hsh(l, k, d->min_lz_q14, beta);
+        else
+            betas_monomial(basis, l, beta);
         for (p = 0; p < d->planes; p++)
             s->iw[p] = beta[p % k]; /* LUM: p < k; RGB: term p mod k */
     } else {
@@ -418,7 +451,7 @@ ptlf_status ptlf_image_prepare(ptlf_decoder *d, const int32_t light[3],
 
 /* ---- §16.8: per pixel ---- */
 
-#define IBLOCK 64
+#define IBLOCK 32 /* pixels a block: 3 x 32 sums on the stack */
 
 static void put_px(uint8_t *o, uint32_t j, ptlf_pixel_format fmt, uint32_t r,
                    uint32_t g, uint32_t b)

@@ -23,15 +23,19 @@ if [ "${1:-}" = "--check" ]; then check=1; shift; fi
 D=${1:-build/cross}
 TARGET_TEXT=12288
 MODEL_TEXT=16384 # the viewer with every per-pixel feature of spec 1.1 §15
+# (built -DPTLF_IMAGE_MODEL=0); the viewer with profile 4 too is reported
+# (link_viewer_image) against IMAGE_TEXT
+IMAGE_TEXT=23552 # measured 22288 when set (spec 1.2, branch p4rt)
 # (Until the target was met this was a looser ceiling; now the target is
 # the limit, so the argument repeats it.)
 CEILING_TEXT=$TARGET_TEXT
 
-exec python3 - "$D" "$check" "$TARGET_TEXT" "$CEILING_TEXT" "$MODEL_TEXT" <<'EOF'
+exec python3 - "$D" "$check" "$TARGET_TEXT" "$CEILING_TEXT" "$MODEL_TEXT" "$IMAGE_TEXT" <<'EOF'
 import os, re, subprocess, sys
 
 D, check, target, ceiling = sys.argv[1], sys.argv[2] == "1", int(sys.argv[3]), int(sys.argv[4])
 model_target = int(sys.argv[5])
+image_target = int(sys.argv[6])
 targets = [("cortex-m4", "arm-none-eabi-size"), ("cortex-m0", "arm-none-eabi-size"),
            ("aarch64", "aarch64-linux-gnu-size"), ("arm32", "arm-linux-gnueabihf-size"),
            ("ppc", "powerpc-linux-gnu-size")]
@@ -40,7 +44,8 @@ features = [("decode", ["container", "globals", "decode", "crc32c", "status", "a
             ("render", ["render", "render_depth", "render_rows"]),
             ("zstd frame check", ["zstd_frame"]),
             ("zstd glue", ["zstd_glue"]), ("zstd hook", ["zstd_hook"]),
-            ("model (spec 1.1 §15)", ["relight_model", "model_check"])]
+            ("model (spec 1.1 §15)", ["relight_model", "model_check"]),
+            ("image model (spec 1.2 §16)", ["relight_image", "image_check"])]
 failures = []
 
 def obj_sizes(t, size_tool):
@@ -172,6 +177,13 @@ print("  Cortex-M4 viewer + model relight (spec 1.1 §15) .text %d with libgcc <
       % (mtot, model_target, "met" if mtot <= model_target else "MISSED"))
 if mtot > model_target:
     failures.append("Cortex-M4 viewer with the model relight: .text %d above %d" % (mtot, model_target))
+# The same viewer with profile 4 (spec 1.2 §16) compiled in as well.
+iu = map_sizes(os.path.join(D, "cortex-m4", "link_viewer_image.map"))
+itot = sum(v[0] for v in iu.values())
+print("  Cortex-M4 viewer + model + image model (spec 1.2 §16) .text %d with libgcc <= %d: %s"
+      % (itot, image_target, "met" if itot <= image_target else "MISSED"))
+if itot > image_target:
+    failures.append("Cortex-M4 viewer with the image model: .text %d above %d" % (itot, image_target))
 # The largest functions, to say where the bytes are.
 nm = subprocess.run(["arm-none-eabi-nm", "-S", "--size-sort", os.path.join(D, "cortex-m4", "link_viewer.elf")],
                     check=True, capture_output=True, text=True).stdout.splitlines()
