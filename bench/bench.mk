@@ -175,3 +175,31 @@ bench-slurm: $(B)/ptlf
 	@sh tools/deps.sh slurm
 	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 642 --lights 42 --size 256
 	ONE_RUN=1 sh bench/slurm_bench.sh 4 builtin --cameras 162 --lights 162 --size 512
+
+# Profile 4 (spec 1.2 §16): relight of a 512x512 image in each basis the
+# importers write, side by side with a memcpy of its planes, the per-light
+# prepare, and callgrind instructions per pixel of the generic build
+# (4 frames minus 0 frames, prepare included).
+$(B)/bench/image_bench_native: bench/image_bench.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_BENCH_NATIVE)
+	$(CC) $(BENCH_CFLAGS) -o $@ $(filter-out %.h,$^) -lzstd -lm
+$(B)/bench/image_bench_generic: bench/image_bench.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_BENCH_GENERIC)
+	$(CC) $(BENCH_CFLAGS) -o $@ $(filter-out %.h,$^) -lzstd -lm
+
+.PHONY: bench-relight-image
+bench: bench-relight-image
+bench-relight-image: $(B)/bench/image_bench_native $(B)/bench/image_bench_generic
+	@echo "== profile 4 relight, -O3 -march=native"
+	@$(B)/bench/image_bench_native
+	@$(B)/bench/image_bench_native --prepare
+	@echo "== profile 4 relight, -O3 generic x86-64"
+	@$(B)/bench/image_bench_generic
+	@command -v valgrind >/dev/null || { echo "bench-relight-image: no valgrind"; exit 0; }; \
+	for c in 0 1 2 3 4 5; do \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.im4 \
+	    $(B)/bench/image_bench_generic --callgrind $$c 4 >$(B)/bench/im.out 2>$(B)/bench/callgrind.im4.log || exit 1; \
+	  valgrind --tool=callgrind --callgrind-out-file=$(B)/bench/callgrind.im0 \
+	    $(B)/bench/image_bench_generic --callgrind $$c 0 >/dev/null 2>$(B)/bench/callgrind.im0.log || exit 1; \
+	  t4=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.im4.log); \
+	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.im0.log); \
+	  echo "callgrind (generic build), $$(sed 's/relit 4 frames of //' $(B)/bench/im.out): $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 instructions per pixel"; \
+	done
