@@ -410,12 +410,17 @@ ptlf_status ptlf_get_model(ptlf_decoder *d, ptlf_model_info *m)
     m->direction_count = d->vdir_count;
     m->vdir_triangle_count = d->vdir_triangles;
     /* profile 4's fields: all 0 unless a profile 4 file was opened */
+#if PTLF_IMAGE_MODEL
     m->layout = d->layout;
     m->min_lz_q14 = d->min_lz_q14;
     m->plane_count = d->planes;
     m->sample_count = d->btab_count;
     m->grid = d->btab_grid;
     m->rbf_k_q16 = d->btab_k_q16;
+#else
+    m->layout = m->min_lz_q14 = m->plane_count = 0;
+    m->sample_count = m->grid = m->rbf_k_q16 = 0;
+#endif
     return PTLF_OK;
 }
 
@@ -432,7 +437,7 @@ ptlf_status ptlf_get_qlin(ptlf_decoder *d, uint32_t i, int32_t *scale_q24,
     (void)scale_q24;
     (void)offset_q24;
     return PTLF_E_ARGUMENT; /* no profile 4 file opens */
-#endif
+#else
     if (!scale_q24 || !offset_q24 || d->profile != 4u ||
         i >= d->planes + (d->layout == 0 ? 3u : 0u))
         return PTLF_E_ARGUMENT;
@@ -442,6 +447,7 @@ ptlf_status ptlf_get_qlin(ptlf_decoder *d, uint32_t i, int32_t *scale_q24,
     *scale_q24 = ptlf_lei32(r);
     *offset_q24 = ptlf_lei32(r + 4);
     return PTLF_OK;
+#endif
 }
 
 ptlf_status ptlf_get_camera(ptlf_decoder *d, uint32_t camera, ptlf_camera *cam)

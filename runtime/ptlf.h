@@ -226,6 +226,7 @@ typedef struct ptlf_decoder {
     uint8_t model[4];
     uint64_t quan_offset, vdir_offset;
     uint32_t vdir_count, vdir_triangles;
+#if PTLF_IMAGE_MODEL
     /* profile 4 (§16): MODL's layout and min_lz_q14, P; QLIN and BTAB
      * (its sample count N, grid G, rbf_k_q16 K) */
     uint8_t layout;
@@ -233,6 +234,7 @@ typedef struct ptlf_decoder {
     uint16_t min_lz_q14;
     uint64_t qlin_offset, btab_offset;
     uint32_t btab_count, btab_grid, btab_k_q16;
+#endif
     ptlf_zstd_fn zstd_fn; /* ptlf_set_zstd_hook */
     void *zstd_user;
 } ptlf_decoder;
