@@ -46,9 +46,20 @@ test-unit: $(UNIT_BIN)
 # With profile 3 (the default build: real statuses and relights of the
 # profile 3 vectors) and without it (-DPTLF_MODEL=0: their
 # status_without_profile3, R10a; cross/cross.mk).
-test-conformance: $(B)/tests/conformance_runner
+test-conformance: $(B)/tests/conformance_runner $(B)/tests/image_r10a $(B)/tests/image_r10a_nomodel
 	$(B)/tests/conformance_runner tests/conformance
 	@$(MAKE) --no-print-directory test-conformance-nomodel
+	$(B)/tests/image_r10a
+	$(B)/tests/image_r10a_nomodel
+
+# R10a for profile 4: the runtime built without it (with profile 3, and
+# the paper-only build) refuses it after phase A.
+$(B)/tests/image_r10a: tests/image_r10a.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -DPTLF_IMAGE_MODEL=0 -o $@ tests/image_r10a.c $(RT_SRC) -lzstd -lm
+$(B)/tests/image_r10a_nomodel: tests/image_r10a.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -DPTLF_MODEL=0 -o $@ tests/image_r10a.c $(RT_SRC) -lzstd -lm
 
 test-cli: $(B)/ptlf $(B)/tests/p4_sample
 	sh tests/cli/test_cli.sh $(B)/ptlf
