@@ -9,7 +9,8 @@
  *
  * The weights live in the caller's ptlf_relight_setup (iw, ik); the stack
  * holds at most one block of 16 x 3 64-bit sums (RBF) or the QLIN records
- * of 51 planes, never both.
+ * of 48 planes, never both, and in the rows one block of 32 pixels' sums
+ * and bytes.
  *
  * Compiled in when PTLF_IMAGE_MODEL is 1 (default).
  */
@@ -451,42 +452,64 @@ ptlf_status ptlf_image_prepare(ptlf_decoder *d, const int32_t light[3],
 
 /* ---- §16.8: per pixel ---- */
 
-#define IBLOCK 32 /* pixels a block: 3 x 32 sums on the stack */
+#define IBLOCK 32 /* pixels a block */
 
-static void put_px(uint8_t *o, uint32_t j, ptlf_pixel_format fmt, uint32_t r,
-                   uint32_t g, uint32_t b)
+/* The dot product of a block: A = K + sum W c in 32 bits (the e test
+ * bounds every partial sum below 2^31 in magnitude, whatever the order),
+ * kept as its bits. */
+static void dot_block(const ptlf_relight_setup *s, const ptlf_planes *p,
+                      size_t plane, size_t at, uint32_t n, uint32_t ch,
+                      uint32_t *acc)
 {
-    if (fmt == PTLF_RGB888) {
-        o[3 * (size_t)j] = (uint8_t)r;
-        o[3 * (size_t)j + 1] = (uint8_t)g;
-        o[3 * (size_t)j + 2] = (uint8_t)b;
-    } else {
-        uint16_t v = (uint16_t)((r >> 3) << 11 | (g >> 2) << 5 | (b >> 3));
-        memcpy(o + 2 * (size_t)j, &v, 2);
+    int32_t a[IBLOCK];
+    uint32_t p0, pn, wb, q, j;
+    channel_planes(s, ch, &p0, &pn, &wb);
+    for (j = 0; j < n; j++)
+        a[j] = s->ik[ch];
+    for (q = p0; q < p0 + pn; q++) {
+        const uint8_t *c = p->lum_model + (size_t)q * plane + at;
+        int32_t W = s->iw[wb + q];
+        for (j = 0; j < n; j++)
+            a[j] += W * (int32_t)c[j];
+    }
+    for (j = 0; j < n; j++)
+        acc[j] = (uint32_t)a[j];
+}
+
+/* RGB, MRGB: clamp(rshr(A, F), 0, 255) of a block; the sums' bits are
+ * read as the signed A. */
+static void out_block(const uint32_t *acc, uint32_t n, uint32_t F,
+                      uint8_t *o)
+{
+    uint32_t j;
+    if (F >= 32) { /* |A| < 2^31 <= 2^(F-1): rshr(A, F) is 0 */
+        for (j = 0; j < n; j++)
+            o[j] = 0;
+        return;
+    }
+    for (j = 0; j < n; j++) {
+        uint32_t a = acc[j], v = (a + (1u << (F - 1))) >> F;
+        /* A < 0: rshr(A, F) <= 0 */
+        v = a >= 0x80000000u ? 0u : v;
+        o[j] = (uint8_t)(v > 255u ? 255u : v);
     }
 }
 
-/* clamp(rshr(A, F), 0, 255) for |A| < 2^31, 1 <= F <= 40 */
-static uint32_t out8(int32_t A, uint32_t F)
+/* LUM: Y (255 x luminance, q14) from A, clamped to [0, 2^25], exactly as
+ * §16.8's 64-bit Y: for F < 14 the clamp comes first, so the shift stays
+ * in 32 bits. */
+static uint32_t lum_y(uint32_t a, uint32_t F)
 {
-    uint32_t v;
-    if (A < 0 || F >= 32)
-        return 0; /* rshr(A, F) <= 0, or A + 2^(F-1) < 2^F */
-    v = ((uint32_t)A + (1u << (F - 1))) >> F;
-    return v > 255u ? 255u : v;
-}
-
-/* LUM: Y (255 x luminance, q14) from A, clamped to [0, 2^25]. */
-static uint32_t lum_y(int32_t A, uint32_t F)
-{
-    uint64_t y;
-    if (A <= 0)
-        return 0;
-    if (F > 14)
-        y = ((uint64_t)(uint32_t)A + ((uint64_t)1 << (F - 15))) >> (F - 14);
-    else
-        y = (uint64_t)(uint32_t)A << (14 - F);
-    return y > ((uint64_t)1 << 25) ? 1u << 25 : (uint32_t)y;
+    uint32_t y;
+    if (a >= 0x80000000u || a == 0)
+        return 0; /* A <= 0 */
+    if (F > 14) {
+        y = (a + (1u << (F - 15))) >> (F - 14); /* a < 2^31: no wrap */
+        return y > (1u << 25) ? 1u << 25 : y;
+    }
+    if (a >= (1u << 25) >> (14 - F))
+        return 1u << 25;
+    return a << (14 - F);
 }
 
 static uint32_t lum_out(uint32_t Y, int32_t cs, int32_t co, uint8_t code)
@@ -506,7 +529,7 @@ ptlf_status ptlf_image_rows(const ptlf_relight_setup *s, const ptlf_planes *p,
                             ptlf_pixel_format fmt, void *dst, size_t stride)
 {
     size_t bpp = fmt == PTLF_RGB888 ? 3u : 2u, plane;
-    uint32_t w, r, F = 40u - s->shift_e, nch, P = s->planes;
+    uint32_t w, r, F = 40u - s->shift_e, P = s->planes;
     if (!p || !dst || !p->lum_model ||
         (s->layout == PTLF_LAYOUT_LUM && !p->chroma) ||
         (fmt != PTLF_RGB888 && fmt != PTLF_RGB565) || P == 0 ||
@@ -518,41 +541,43 @@ ptlf_status ptlf_image_rows(const ptlf_relight_setup *s, const ptlf_planes *p,
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
     plane = (size_t)w * p->height;
-    nch = s->layout == PTLF_LAYOUT_LUM ? 1u : 3u;
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
         size_t base = (size_t)(row0 + r) * w;
         uint32_t i0;
         for (i0 = 0; i0 < w; i0 += IBLOCK) {
-            int32_t acc[3][IBLOCK];
-            uint32_t n = w - i0 < IBLOCK ? w - i0 : IBLOCK, ch, q, j;
+            uint32_t acc[IBLOCK], n = w - i0 < IBLOCK ? w - i0 : IBLOCK, j, ch;
+            uint8_t rgb[3][IBLOCK];
             size_t at = base + i0;
-            for (ch = 0; ch < nch; ch++) {
-                uint32_t p0, pn, wb;
-                int32_t *a = acc[ch];
-                channel_planes(s, ch, &p0, &pn, &wb);
-                for (j = 0; j < n; j++)
-                    a[j] = s->ik[ch];
-                /* the e test bounds every partial sum: int32 is exact */
-                for (q = p0; q < p0 + pn; q++) {
-                    const uint8_t *c = p->lum_model + (size_t)q * plane + at;
-                    int32_t W = s->iw[wb + q];
-                    for (j = 0; j < n; j++)
-                        a[j] += W * (int32_t)c[j];
-                }
-            }
-            if (nch == 3) {
-                for (j = 0; j < n; j++)
-                    put_px(o, i0 + j, fmt, out8(acc[0][j], F),
-                           out8(acc[1][j], F), out8(acc[2][j], F));
-            } else {
+            if (s->layout == PTLF_LAYOUT_LUM) {
                 const uint8_t *cr = p->chroma + at, *cg = cr + plane,
                               *cb = cg + plane;
+                dot_block(s, p, plane, at, n, 0, acc);
                 for (j = 0; j < n; j++) {
-                    uint32_t Y = lum_y(acc[0][j], F);
-                    put_px(o, i0 + j, fmt, lum_out(Y, s->cs[0], s->co[0], cr[j]),
-                           lum_out(Y, s->cs[1], s->co[1], cg[j]),
-                           lum_out(Y, s->cs[2], s->co[2], cb[j]));
+                    uint32_t Y = lum_y(acc[j], F);
+                    rgb[0][j] = (uint8_t)lum_out(Y, s->cs[0], s->co[0], cr[j]);
+                    rgb[1][j] = (uint8_t)lum_out(Y, s->cs[1], s->co[1], cg[j]);
+                    rgb[2][j] = (uint8_t)lum_out(Y, s->cs[2], s->co[2], cb[j]);
+                }
+            } else {
+                for (ch = 0; ch < 3; ch++) {
+                    dot_block(s, p, plane, at, n, ch, acc);
+                    out_block(acc, n, F, rgb[ch]);
+                }
+            }
+            if (fmt == PTLF_RGB888) {
+                uint8_t *d = o + 3 * (size_t)i0;
+                for (j = 0; j < n; j++) {
+                    d[3 * j] = rgb[0][j];
+                    d[3 * j + 1] = rgb[1][j];
+                    d[3 * j + 2] = rgb[2][j];
+                }
+            } else {
+                for (j = 0; j < n; j++) {
+                    uint16_t v = (uint16_t)((rgb[0][j] >> 3) << 11 |
+                                            (rgb[1][j] >> 2) << 5 |
+                                            (rgb[2][j] >> 3));
+                    memcpy(o + 2 * ((size_t)i0 + j), &v, 2);
                 }
             }
         }
