@@ -28,7 +28,13 @@ test: deps
 	@$(MAKE) --no-print-directory test-web
 	@echo "make test: all test groups passed"
 
-test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner
+test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner $(B)/tests/p4_sample
+
+# A random profile 4 file by the encoder's ptlf_image_write (test-cli,
+# fuzz seeds, bench).
+$(B)/tests/p4_sample: tests/cli/p4_sample.c tests/unit/p4_file.h tests/unit/p3_file.h $(B)/libptlf_encoder.a $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
 
 # The independent float64 reference relight of the classic RTI formats
 # (tests/reference/rti_ref.py, issue 16) checks itself: its bases against
@@ -48,15 +54,27 @@ test-unit: $(UNIT_BIN)
 # With profile 3 (the default build: real statuses and relights of the
 # profile 3 vectors) and without it (-DPTLF_MODEL=0: their
 # status_without_profile3, R10a; cross/cross.mk).
-test-conformance: $(B)/tests/conformance_runner
+test-conformance: $(B)/tests/conformance_runner $(B)/tests/image_r10a $(B)/tests/image_r10a_nomodel
 	$(B)/tests/conformance_runner tests/conformance
 	@$(MAKE) --no-print-directory test-conformance-nomodel
+	$(B)/tests/image_r10a
+	$(B)/tests/image_r10a_nomodel
 
-test-cli: $(B)/ptlf
+# R10a for profile 4: the runtime built without it (with profile 3, and
+# the paper-only build) refuses it after phase A.
+$(B)/tests/image_r10a: tests/image_r10a.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -DPTLF_IMAGE_MODEL=0 -o $@ tests/image_r10a.c $(RT_SRC) -lzstd -lm
+$(B)/tests/image_r10a_nomodel: tests/image_r10a.c tests/unit/p4_file.h tests/unit/p3_file.h $(RT_SRC) $(RT_HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -DPTLF_MODEL=0 -o $@ tests/image_r10a.c $(RT_SRC) -lzstd -lm
+
+test-cli: $(B)/ptlf $(B)/tests/p4_sample
 	sh tests/cli/test_cli.sh $(B)/ptlf
 	sh tests/cli/test_parts.sh $(B)/ptlf
 	sh tests/cli/test_model.sh $(B)/ptlf
 	PTLF_SHARED=../shared sh tests/cli/test_rti.sh $(B)/ptlf
+	sh tests/cli/test_image.sh $(B)/ptlf $(B)/tests/p4_sample
 
 # A real one-node Slurm cluster on localhost runs the array job script
 # (tools/cluster/encode_slurm.sh) as a 4-part encode; the merged file must
