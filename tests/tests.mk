@@ -74,6 +74,7 @@ test-cli: $(B)/ptlf $(B)/tests/p4_sample
 	sh tests/cli/test_parts.sh $(B)/ptlf
 	sh tests/cli/test_model.sh $(B)/ptlf
 	PTLF_SHARED=../shared sh tests/cli/test_rti.sh $(B)/ptlf
+	PTLF_SHARED=../shared sh tests/cli/test_rti_import.sh $(B)/ptlf
 	sh tests/cli/test_image.sh $(B)/ptlf $(B)/tests/p4_sample
 
 # A real one-node Slurm cluster on localhost runs the array job script
