@@ -183,9 +183,11 @@ $(B)/bench/rti_read_bench: bench/rti_read_bench.c $(B)/libptlf_encoder.a
 
 .PHONY: bench-rti
 bench: bench-rti
-bench-rti: $(B)/bench/rti_read_bench
+bench-rti: $(B)/bench/rti_read_bench $(B)/ptlf
 	@echo "== encoder/rti readers (best of 5)"
 	@$(B)/bench/rti_read_bench ../shared 5
+	@echo "== ptlf import of each source: container size and time"
+	@sh bench/rti_import_bench.sh $(B)/ptlf ../shared
 
 # Profile 4 (spec 1.2 §16): relight of a 512x512 image in each basis the
 # importers write, side by side with a memcpy of its planes, the per-light
