@@ -32,7 +32,7 @@
 /* ptlf_render_workspace_size() for the limits above, rounded up; checked
  * at start-up. (Pointers make it larger on a 64-bit host, and builds not
  * for size add 512 bytes a slot of relit-pixel cache.) */
-#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 4992u : 3328u)
+#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 5056u : 3392u)
 
 static ptlf_decoder decoder;
 static ptlf_renderer renderer;

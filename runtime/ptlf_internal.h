@@ -225,6 +225,17 @@ ptlf_status ptlf_model_prepare(ptlf_decoder *d, uint32_t camera,
                                const int32_t light[3], ptlf_relight_setup *s);
 #endif
 
+/* Bytes of a ptlf_relight_setup that profiles 1-3 use: the renderer's
+ * slots hold only these (profile 4, whose weights fill the rest, is never
+ * rendered), so its workspace does not grow with PTLF_IMAGE_MODEL. The
+ * prepares of profiles 1-3 write no byte beyond them. */
+#if PTLF_IMAGE_MODEL
+#define PTLF_SETUP_CORE_SIZE                                                   \
+    ((offsetof(ptlf_relight_setup, layout) + 3u) & ~(size_t)3u)
+#else
+#define PTLF_SETUP_CORE_SIZE sizeof(ptlf_relight_setup)
+#endif
+
 /* Check the decoder is open and not failed. */
 ptlf_status ptlf_check_open(const ptlf_decoder *d);
 

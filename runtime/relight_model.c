@@ -73,7 +73,7 @@ ptlf_status ptlf_model_prepare(ptlf_decoder *d, uint32_t camera,
                    sizeof q);
     if (st != PTLF_OK)
         return ptlf_fail(d, st, PTLF_GLOBAL);
-    memset(s, 0, sizeof *s);
+    memset(s, 0, PTLF_SETUP_CORE_SIZE); /* the renderer's slots hold no more */
     s->model = 1;
     s->horizon = d->model[2];
     s->visibility = d->model[3];

@@ -91,7 +91,8 @@ static size_t workspace_size(const ptlf_limits *lim, uint32_t slots,
         return 0;
     n = a64(sizeof(rcam) * lim->max_cameras) +
         a64(sizeof(rtri) * 2u * lim->max_cameras) +
-        a64(sizeof(rslot) * slots) + cache_size(lim) * slots;
+        a64((sizeof(rslot) + PTLF_SETUP_CORE_SIZE) * slots) +
+        cache_size(lim) * slots;
     if (!in_place_only) {
         size_t b = slot_bytes;
         if (b == 0 || b > ((size_t)-1 - n) / slots)
@@ -236,7 +237,7 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     rcam *cams;
     rtri *tris;
     rslot *sl;
-    uint8_t *caches;
+    uint8_t *caches, *setups;
     uint32_t i, k;
     int64_t radius = 0;
     int32_t min_near = INT32_MAX;
@@ -262,7 +263,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     tris = (rtri *)(void *)(w + off);
     off += a64(sizeof(rtri) * 2u * d->lim.max_cameras);
     sl = (rslot *)(void *)(w + off);
-    off += a64(sizeof(rslot) * slots);
+    setups = w + off + sizeof(rslot) * slots; /* 4-byte aligned at least */
+    off += a64((sizeof(rslot) + PTLF_SETUP_CORE_SIZE) * slots);
     caches = w + off;
     off += cache_size(&d->lim) * slots;
     for (i = 0; i < in.camera_count; i++) {
@@ -321,6 +323,8 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         memset(&sl[i], 0, sizeof sl[i]);
         sl[i].camera = PTLF_GLOBAL;
         sl[i].cache_bits = cache_bits(&d->lim);
+        sl[i].setup = (ptlf_relight_setup *)(void *)(setups +
+                                                     (size_t)i * PTLF_SETUP_CORE_SIZE);
         sl[i].cache = (rcache *)(void *)(caches + (size_t)i * cache_size(&d->lim));
         sl[i].buf = in_place_only
                         ? 0

@@ -99,7 +99,10 @@ typedef struct rslot {
     uint32_t frame;  /* view the setup belongs to */
     uint32_t cache_bits;
     ptlf_planes planes;
-    ptlf_relight_setup setup;
+    /* the light prepared for this camera: PTLF_SETUP_CORE_SIZE bytes of
+     * the workspace after the slot array, the part of a ptlf_relight_setup
+     * that profiles 1-3 use */
+    ptlf_relight_setup *setup;
     ptlf_camera cam;
     rcache *cache;
     uint8_t *buf;
