@@ -32,7 +32,11 @@
 /* ptlf_render_workspace_size() for the limits above, rounded up; checked
  * at start-up. (Pointers make it larger on a 64-bit host, and builds not
  * for size add 512 bytes a slot of relit-pixel cache.) */
+#if PTLF_IMAGE_MODEL /* slots point to their prepared light: 64 more */
 #define RENDER_WS_BYTES (sizeof(void *) > 4 ? 5056u : 3392u)
+#else
+#define RENDER_WS_BYTES (sizeof(void *) > 4 ? 4992u : 3328u)
+#endif
 
 static ptlf_decoder decoder;
 static ptlf_renderer renderer;

@@ -91,7 +91,7 @@ static size_t workspace_size(const ptlf_limits *lim, uint32_t slots,
         return 0;
     n = a64(sizeof(rcam) * lim->max_cameras) +
         a64(sizeof(rtri) * 2u * lim->max_cameras) +
-        a64((sizeof(rslot) + PTLF_SETUP_CORE_SIZE) * slots) +
+        a64((sizeof(rslot) + SLOT_SETUP_BYTES) * slots) +
         cache_size(lim) * slots;
     if (!in_place_only) {
         size_t b = slot_bytes;
@@ -237,7 +237,10 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     rcam *cams;
     rtri *tris;
     rslot *sl;
-    uint8_t *caches, *setups;
+    uint8_t *caches;
+#if PTLF_IMAGE_MODEL
+    uint8_t *setups;
+#endif
     uint32_t i, k;
     int64_t radius = 0;
     int32_t min_near = INT32_MAX;
@@ -263,8 +266,10 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
     tris = (rtri *)(void *)(w + off);
     off += a64(sizeof(rtri) * 2u * d->lim.max_cameras);
     sl = (rslot *)(void *)(w + off);
+#if PTLF_IMAGE_MODEL
     setups = w + off + sizeof(rslot) * slots; /* 4-byte aligned at least */
-    off += a64((sizeof(rslot) + PTLF_SETUP_CORE_SIZE) * slots);
+#endif
+    off += a64((sizeof(rslot) + SLOT_SETUP_BYTES) * slots);
     caches = w + off;
     off += cache_size(&d->lim) * slots;
     for (i = 0; i < in.camera_count; i++) {
@@ -323,8 +328,10 @@ ptlf_status ptlf_render_init(ptlf_renderer *r, ptlf_decoder *d, void *ws,
         memset(&sl[i], 0, sizeof sl[i]);
         sl[i].camera = PTLF_GLOBAL;
         sl[i].cache_bits = cache_bits(&d->lim);
+#if PTLF_IMAGE_MODEL
         sl[i].setup = (ptlf_relight_setup *)(void *)(setups +
                                                      (size_t)i * PTLF_SETUP_CORE_SIZE);
+#endif
         sl[i].cache = (rcache *)(void *)(caches + (size_t)i * cache_size(&d->lim));
         sl[i].buf = in_place_only
                         ? 0

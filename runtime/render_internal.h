@@ -99,14 +99,28 @@ typedef struct rslot {
     uint32_t frame;  /* view the setup belongs to */
     uint32_t cache_bits;
     ptlf_planes planes;
+#if PTLF_IMAGE_MODEL
     /* the light prepared for this camera: PTLF_SETUP_CORE_SIZE bytes of
      * the workspace after the slot array, the part of a ptlf_relight_setup
-     * that profiles 1-3 use */
+     * that profiles 1-3 use (profile 4's weights would fill the rest) */
     ptlf_relight_setup *setup;
+#else
+    ptlf_relight_setup setup_in; /* the light prepared for this camera */
+#endif
     ptlf_camera cam;
     rcache *cache;
     uint8_t *buf;
 } rslot;
+
+/* A slot's prepared light, and the workspace bytes it takes beyond the
+ * slot array. */
+#if PTLF_IMAGE_MODEL
+#define SLOT_SETUP(s) ((s)->setup)
+#define SLOT_SETUP_BYTES PTLF_SETUP_CORE_SIZE
+#else
+#define SLOT_SETUP(s) (&(s)->setup_in)
+#define SLOT_SETUP_BYTES 0u
+#endif
 
 /* Dot products of 32-bit vectors (64-bit sums), and the q30 one: a q30
  * direction or rotation row against another (q30) or a position (q16

@@ -44,11 +44,11 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
         /* profile 3: §15.5's weights, light and visibility triangle, once
          * per camera and view */
         if (r->dec->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL)
-            s = ptlf_model_prepare(r->dec, c, lc, victim->setup);
+            s = ptlf_model_prepare(r->dec, c, lc, SLOT_SETUP(victim));
         else
 #endif
         s = ptlf_relight_prepare(&victim->cam, r->has_back, r->tau_q14, lc,
-                                 victim->setup);
+                                 SLOT_SETUP(victim));
         if (s != PTLF_OK)
             return s;
         victim->frame = r->frame;
@@ -125,7 +125,7 @@ static const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
     rcache *c = &s->cache[e];
     if (c->q != q) {
         uint32_t o[3];
-        PTLF_PIXEL(s->setup, &s->planes, q, o);
+        PTLF_PIXEL(SLOT_SETUP(s), &s->planes, q, o);
         c->q = q;
         c->rgb[0] = (uint8_t)o[0];
         c->rgb[1] = (uint8_t)o[1];
@@ -174,7 +174,7 @@ static void relight_taps(const rslot *s, const probe *pr, uint32_t rgb[3])
         uint32_t o[3];
         if (!pr->w[i])
             continue;
-        PTLF_PIXEL(s->setup, &s->planes,
+        PTLF_PIXEL(SLOT_SETUP(s), &s->planes,
                    (size_t)pr->y[i >> 1] * s->planes.width + pr->x[i & 1], o);
         for (k = 0; k < 3; k++)
             acc[k] += pr->w[i] * o[k];
