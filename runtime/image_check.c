@@ -167,8 +167,8 @@ static CHK_NOINLINE ptlf_status check_qlin(ptlf_decoder *d, const ptlf_chunk *c)
     return PTLF_OK;
 }
 
-/* R37: the header's B1, B2, its reserved field, then B3 and each sample's
- * reserved field, then B4, in file order. */
+/* R37: B0 (the header fits), the header's B1, B2, its reserved field,
+ * then B3 and each sample's reserved field, then B4, in file order. */
 static CHK_NOINLINE ptlf_status check_btab(ptlf_decoder *d, const ptlf_chunk *c)
 {
     uint8_t b[24];
@@ -177,7 +177,7 @@ static CHK_NOINLINE ptlf_status check_btab(ptlf_decoder *d, const ptlf_chunk *c)
     int rbf = d->model[0] == PTLF_BASIS_RBF;
     ptlf_status s;
     if (c->raw_length < 16)
-        return PTLF_E_MODEL;
+        return PTLF_E_CHUNK_LENGTH; /* B0 */
     s = ptlf_read(d, c->offset, b, 16);
     if (s != PTLF_OK)
         return s;

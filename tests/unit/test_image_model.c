@@ -751,7 +751,7 @@ static void test_rules(void **state)
     assert_int_equal(open_mutated(R, 7, MRGB, m_qlin_o), PTLF_E_MODEL);
     assert_int_equal(open_mutated(S, 4, LUM, m_qlin_chrm), PTLF_E_MODEL);
     /* R37 */
-    assert_int_equal(open_mutated(R, 4, MRGB, m_btab_short), PTLF_E_MODEL);
+    assert_int_equal(open_mutated(R, 4, MRGB, m_btab_short), PTLF_E_CHUNK_LENGTH);
     assert_int_equal(open_mutated(R, 4, MRGB, m_btab_len), PTLF_E_CHUNK_LENGTH);
     assert_int_equal(open_mutated(B, 4, MRGB, m_btab_len), PTLF_E_CHUNK_LENGTH);
     assert_int_equal(open_mutated(R, 4, MRGB, m_n0), PTLF_E_MODEL);
