@@ -22,7 +22,7 @@
 #include "ptlf.h"
 #include "memory_source.h"
 
-static int failures, checks, skipped, p3_refused;
+static int failures, checks, skipped, p3_refused, p4_refused;
 
 static void fail(const char *vec, const char *mode, const char *fmt,
                  const char *a, unsigned long long x, unsigned long long y)
@@ -279,7 +279,8 @@ static int check_valid(const char *vec, const char *mode, ptlf_decoder *d,
             memset(&rs, 0, sizeof rs);
             if (s == PTLF_OK)
                 s = ptlf_relight_prepare_camera(d, ci, l, &rs);
-            if (s == PTLF_OK && in.profile != PTLF_PROFILE_LIGHT_FIELD_MODEL) {
+            if (s == PTLF_OK && in.profile != PTLF_PROFILE_LIGHT_FIELD_MODEL &&
+                in.profile != PTLF_PROFILE_IMAGE_MODEL) {
                 ptlf_relight_setup r2;
                 memset(&r2, 0, sizeof r2);
                 s = ptlf_relight_prepare(&cam, in.flags & PTLF_FLAG_HAS_BACK,
@@ -311,7 +312,7 @@ static void run_vector(const char *dir, const char *name)
 {
     char path[4096], expath[4096], line[512], want_status[64] = "",
          want_stage[64] = "", kind[64] = "", want_verify[64] = "",
-         want_no_p3[64] = "";
+         want_no_p3[64] = "", want_no_p4[64] = "";
     size_t size = 0;
     uint8_t *data;
     FILE *ex;
@@ -338,6 +339,8 @@ static void run_vector(const char *dir, const char *name)
             snprintf(want_verify, sizeof want_verify, "%s", b);
         else if (!strcmp(a, "status_without_profile3"))
             snprintf(want_no_p3, sizeof want_no_p3, "%s", b);
+        else if (!strcmp(a, "status_without_profile4"))
+            snprintf(want_no_p4, sizeof want_no_p4, "%s", b);
     }
     if (!want_verify[0])
         snprintf(want_verify, sizeof want_verify, "%s", want_status);
@@ -365,7 +368,18 @@ static void run_vector(const char *dir, const char *name)
             s = ptlf_open_reader(&d, read_cb, &sr, size, &lim, ws, wsn);
         else
             s = ptlf_open_memory(&d, data, size, &lim, ws, wsn);
-        if (want_no_p3[0] && !PTLF_OPENS_PROFILE_MODEL) {
+        if (want_no_p4[0] && !PTLF_OPENS_PROFILE_IMAGE) {
+            /* A profile 4 file, and this runtime does not open profile 4
+             * (spec 1.2 R10a): the vector's status_without_profile4. */
+            checks++;
+            if (strcmp(ptlf_status_name(s), want_no_p4) != 0) {
+                char got[300];
+                snprintf(got, sizeof got, "open without profile 4: %s "
+                         "(expected %s)", ptlf_status_name(s), want_no_p4);
+                fail(name, mname, "%s", got, 0, 0);
+            }
+            p4_refused++;
+        } else if (want_no_p3[0] && !PTLF_OPENS_PROFILE_MODEL) {
             /* A profile 3 file, and this runtime does not open profile 3:
              * spec R10a, the vector's status_without_profile3 on open
              * (whatever its result with the feature). */
@@ -472,6 +486,10 @@ int main(int argc, char **argv)
     int invalid = run_dir(root, "invalid");
     printf("conformance: %d valid and %d invalid vectors, %d checks\n", valid,
            invalid, checks);
+    if (p4_refused)
+        printf("conformance: %d runs of profile 4 vectors checked as a decoder "
+               "without profile 4 (R10a: PTLF_OPENS_PROFILE_IMAGE is 0)\n",
+               p4_refused);
     if (p3_refused)
         printf("conformance: %d runs of profile 3 vectors checked as a decoder "
                "without profile 3 (R10a: PTLF_OPENS_PROFILE_MODEL is 0)\n",
