@@ -111,14 +111,14 @@ $(B)/bench/img_compare: bench/img_compare.c $(B)/libptlf_encoder.a
 	$(CC) -std=c11 -O2 $(ENC_INC) -o $@ $< $(B)/libptlf_encoder.a $(ENC_LIBS)
 
 # Novel views of acquired meshes against OSMesa renders of the meshes.
+# Every mesh of MESHES with UVs or that can get them (bench/mesh_views_all.sh:
+# the torus only, with a message, when the folder is absent).
 MESHES ?= ../shared/data/meshes
+MESH_VIEW_COUNTS ?= 12 42 162
 .PHONY: bench-mesh-views
 bench: bench-mesh-views
 bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
-	@sh bench/mesh_view_quality.sh builtin "" "12 42 162"
-	@if [ -r $(MESHES)/demosthenes-low-res.drc ]; then \
-	    sh bench/mesh_view_quality.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" "12 42 162"; \
-	else echo "bench-mesh-views: $(MESHES) absent, bust skipped"; fi
+	@B=$(B) sh bench/mesh_views_all.sh $(MESHES) "$(MESH_VIEW_COUNTS)"
 
 # The working tree's novel-view speed against git revision REV's, side by
 # side in one run (`make bench-view-vs REV=3d52fe8`).

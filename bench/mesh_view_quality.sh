@@ -14,7 +14,9 @@
 # e.g. "quad9 paper" for both against the same ground truth; SHEETS DIR: truth | result | error sheets
 # of the first 4 views, render-mesh ones as sheet-gt-I.png (truth at the
 # view size | the same truth at 1/MAG, magnified | error) and light field
-# ones as sheet-lf-CAMERAS-MODEL-I.png)
+# ones as sheet-lf-CAMERAS-MODEL-I.png; LF_CACHE DIR: keep the ground
+# truths and light fields there and reuse them, so that runtimes can be
+# compared on the same files without encoding again)
 set -eu
 B=${B:-build}
 MESH=$1
@@ -32,6 +34,18 @@ MAG=$((OUT / SIZE))
 [ $((MAG * SIZE)) -eq "$OUT" ] || MAG=1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+KEY=""
+if [ -n "${LF_CACHE:-}" ]; then
+    mkdir -p "$LF_CACHE"
+    KEY=$(printf '%s|%s|%s|%s|%s|%s' "$MESH" "$OPTS" "$VIEWS" "$SIZE" "$OUT" "$LIGHTS" | cksum | cut -d' ' -f1)
+fi
+# cached NAME: does LF_CACHE hold NAME? keep FILE NAME: put it there
+cached() { [ -n "$KEY" ] && [ -s "$LF_CACHE/$KEY-$1" ]; }
+keep() {
+    if [ -n "$KEY" ]; then
+        cp "$1" "$LF_CACHE/$KEY-$2.tmp.$$" && mv "$LF_CACHE/$KEY-$2.tmp.$$" "$LF_CACHE/$KEY-$2"
+    fi
+}
 echo "novel views of $MESH ($OPTS), $VIEWS views ${OUT}x${OUT}, cameras ${SIZE}x${SIZE}, $LIGHTS lights"
 # PSNR of the summed squared error of img_compare lines (not the mean of
 # per-view PSNRs), and their mean SSIM
@@ -48,7 +62,12 @@ while [ $i -lt "$VIEWS" ]; do
     eye=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=0.6*(1-2*(i+0.5)/n); r=sqrt(1-z*z); a=i*2.39996323+0.3; printf "%.5f,%.5f,%.5f", 4.2*r*cos(a), 4.2*z, 4.2*r*sin(a)}')
     light=$(awk -v i=$i -v n="$VIEWS" 'BEGIN{z=1-2*(i+0.5)/n; r=sqrt(1-z*z); a=i*2.39996323+1.9; printf "%.5f,%.5f,%.5f", r*cos(a), z, r*sin(a)}')
     echo "$eye $light" >>"$T/views"
-    "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt$i.png" >/dev/null 2>&1
+    if cached "gt$i.png"; then
+        cp "$LF_CACHE/$KEY-gt$i.png" "$T/gt$i.png"
+    else
+        "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size "$OUT" --background 255,0,255 -o "$T/gt$i.png" >/dev/null 2>&1
+        keep "$T/gt$i.png" "gt$i.png"
+    fi
     if [ "$MAG" -gt 1 ]; then
         "$B/ptlf" render-mesh "$MESH" $OPTS --eye "$eye" --light "$light" --fov 30 --size $((OUT / MAG)) --background 255,0,255 -o "$T/gt-small.png" >/dev/null 2>&1
         if [ -n "${SHEETS:-}" ] && [ $i -lt 4 ]; then
@@ -62,10 +81,15 @@ done
 printf '%8s %6s %10s %9s %8s %10s\n' cameras model "file MB" "PSNR dB" SSIM "ms/view"
 for n in $COUNTS; do
   for model in $MODELS; do
-    "$B/ptlf" encode "$MESH" $OPTS --model "$model" --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
+    if cached "lf-$n-$model.ptlf"; then
+        cp "$LF_CACHE/$KEY-lf-$n-$model.ptlf" "$T/lf.ptlf"
+    else
+        "$B/ptlf" encode "$MESH" $OPTS --model "$model" --cameras "$n" --lights "$LIGHTS" --size "$SIZE" -q -o "$T/lf.ptlf" >/dev/null
+        keep "$T/lf.ptlf" "lf-$n-$model.ptlf"
+    fi
     i=0
     while read -r eye light; do
-        "$B/ptlf" view "$T/lf.ptlf" --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
+        "$B/ptlf" view "$T/lf.ptlf" ${VIEW_OPTS:-} --eye "$eye" --light "$light" --fov 30 --size "${OUT}x${OUT}" --background 255,0,255 -o "$T/lf.png" 2>"$T/view.log" >/dev/null
         if [ -n "${SHEETS:-}" ] && [ $i -lt 4 ]; then
             PTLF_SHEET="$SHEETS/sheet-lf-$n-$model-$i.png" "$B/bench/img_compare" "$T/lf.png" "$T/gt$i.png" 255,0,255 >>"$T/scores"
         else
