@@ -10,6 +10,7 @@
 
 #include "cli_args.h"
 #include "commands.h"
+#include "image_modes.h"
 #include "open_container.h"
 #include "png_out.h"
 
@@ -50,6 +51,7 @@ typedef struct relight_job {
     int world;
     int mask;               /* --background given */
     uint8_t background[3];  /* for pixels whose depth is the sentinel */
+    image_modes *im;        /* profile 4 in a mode other than default */
 } relight_job;
 
 /* Relight into rgb (w*h*3): exactly the bytes of spec §9, in which depth
@@ -64,6 +66,13 @@ static int render(relight_job *j, const double light[3], uint8_t *rgb)
     size_t px = (size_t)j->cam.width * j->cam.height, i;
     if (to_light(light, !j->world, l) != 0)
         return -1;
+    if (j->im) {
+        if (image_modes_render(j->im, &j->mode, light, rgb) != 0) {
+            fprintf(stderr, "ptlf relight: %s\n", j->im->err);
+            return -1;
+        }
+        return 0;
+    }
     if (j->world) {
         int32_t q16[3] = {l[0] >> 8, l[1] >> 8, l[2] >> 8};
         ptlf_world_to_camera(&j->cam, q16, lc);
@@ -95,15 +104,18 @@ static int usage(void)
             "usage: ptlf relight FILE (--light X,Y,Z | --light-sweep N) -o OUT.png\n"
             "       [--camera N] [--world] [--mode default|diffuse-gain|specular|normals]\n"
             "       [--gain G] [--kd KD] [--ks KS] [--exponent E]\n"
-            "       [--background R,G,B]\n"
+            "       [--normals three-light|analytic] [--background R,G,B]\n"
             "Writes the relit pixels exactly as spec section 9 defines them; a\n"
             "light field's background pixels (depth 0xFFFF) are relit like any\n"
-            "other unless --background paints them in that colour.\n");
+            "other unless --background paints them in that colour.\n"
+            "Profile 4 files: normals and specular for every basis, the\n"
+            "normal by openlime's three-light estimate (or --normals analytic:\n"
+            "PTM6, HSH, SH); diffuse-gain for PTM6 only.\n");
     return 2;
 }
 
 enum { O_HELP, O_WORLD, O_OUTPUT, O_LIGHT, O_LIGHT_SWEEP, O_CAMERA, O_MODE,
-       O_GAIN, O_KD, O_KS, O_EXPONENT, O_BACKGROUND };
+       O_GAIN, O_KD, O_KS, O_EXPONENT, O_BACKGROUND, O_NORMALS };
 static const cli_opt relight_opts[] = {
     {"--help", "-h", O_HELP, 0},             {"--world", NULL, O_WORLD, 0},
     {"-o", NULL, O_OUTPUT, 1},               {"--light", NULL, O_LIGHT, 1},
@@ -111,6 +123,7 @@ static const cli_opt relight_opts[] = {
     {"--mode", NULL, O_MODE, 1},             {"--gain", NULL, O_GAIN, 1},
     {"--kd", NULL, O_KD, 1},                 {"--ks", NULL, O_KS, 1},
     {"--exponent", NULL, O_EXPONENT, 1},     {"--background", NULL, O_BACKGROUND, 1},
+    {"--normals", NULL, O_NORMALS, 1},
     {NULL, NULL, 0, 0}};
 
 int cmd_relight(int argc, char **argv)
@@ -120,6 +133,9 @@ int cmd_relight(int argc, char **argv)
     int have_light = 0, rc = 1, i;
     unsigned long camera = 0, sweep = 0;
     relight_job j;
+    image_modes im;
+    image_normals method = IMAGE_NORMALS_THREE_LIGHT;
+    int have_method = 0;
     container c;
     uint8_t *buf = NULL;
     size_t need;
@@ -149,6 +165,18 @@ int cmd_relight(int argc, char **argv)
         i++;
         if (id == O_OUTPUT)
             out = v;
+        else if (id == O_NORMALS) {
+            if (!strcmp(v, "three-light"))
+                method = IMAGE_NORMALS_THREE_LIGHT;
+            else if (!strcmp(v, "analytic"))
+                method = IMAGE_NORMALS_ANALYTIC;
+            else {
+                fprintf(stderr, "ptlf relight: --normals takes three-light "
+                                "or analytic\n");
+                return 2;
+            }
+            have_method = 1;
+        }
         else if (id == O_BACKGROUND) {
             if (cli_parse_rgb("relight", a, v, j.background))
                 return 2;
@@ -220,17 +248,33 @@ int cmd_relight(int argc, char **argv)
         return 1;
     }
     ptlf_get_info(&c.dec, &j.info);
+    memset(&im, 0, sizeof im);
     if (j.mode.mode != PTLF_MODE_DEFAULT &&
-        (j.info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL ||
-         j.info.profile == PTLF_PROFILE_IMAGE_MODEL)) {
+        j.info.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL) {
         /* the RTI viewer modes are defined on the paper's biquadratics */
         fprintf(stderr, "ptlf relight: %s: --mode %s is defined for the "
-                        "paper's PTMs (profiles 1 and 2); this file is "
-                        "profile %u (%s): use --mode default\n",
-                path, mode_name, j.info.profile,
-                j.info.profile == PTLF_PROFILE_IMAGE_MODEL ? "IMAGE_MODEL"
-                                                           : "QUAD9");
+                        "paper's PTMs (profiles 1 and 2) and profile 4; this "
+                        "file is profile %u (QUAD9): use --mode default\n",
+                path, mode_name, j.info.profile);
         goto done;
+    }
+    if (have_method && j.info.profile != PTLF_PROFILE_IMAGE_MODEL) {
+        fprintf(stderr, "ptlf relight: %s: --normals applies to profile 4 "
+                        "files; the paper's PTMs use the polynomial's "
+                        "maximum\n", path);
+        goto done;
+    }
+    if (j.mode.mode != PTLF_MODE_DEFAULT &&
+        j.info.profile == PTLF_PROFILE_IMAGE_MODEL) {
+        ptlf_model_info m;
+        const char *why;
+        if (ptlf_get_model(&c.dec, &m) != PTLF_OK)
+            goto done;
+        why = image_modes_refusal(&m, j.mode.mode, method);
+        if (why) {
+            fprintf(stderr, "ptlf relight: %s: %s\n", path, why);
+            goto done;
+        }
     }
     if (camera >= j.info.camera_count) {
         fprintf(stderr, "ptlf relight: %s has %u cameras; no camera %lu\n",
@@ -254,6 +298,14 @@ int cmd_relight(int argc, char **argv)
             report_status(&c, "cannot decode", st);
             goto done;
         }
+    }
+    if (j.mode.mode != PTLF_MODE_DEFAULT &&
+        j.info.profile == PTLF_PROFILE_IMAGE_MODEL) {
+        if (image_modes_init(&im, &c.dec, &j.planes, method) != 0) {
+            fprintf(stderr, "ptlf relight: %s: %s\n", path, im.err);
+            goto done;
+        }
+        j.im = &im;
     }
     if (!sweep) {
         uint8_t *rgb = malloc((size_t)j.cam.width * j.cam.height * 3);
@@ -303,6 +355,7 @@ int cmd_relight(int argc, char **argv)
     }
     rc = 0;
 done:
+    image_modes_free(&im);
     free(buf);
     container_close(&c);
     return rc;
