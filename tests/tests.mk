@@ -28,11 +28,16 @@ test: deps
 	@$(MAKE) --no-print-directory test-web
 	@echo "make test: all test groups passed"
 
-test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner $(B)/tests/p4_sample
+test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner $(B)/tests/p4_sample $(B)/tests/p4_normals
 
 # A random profile 4 file by the encoder's ptlf_image_write (test-cli,
 # fuzz seeds, bench).
 $(B)/tests/p4_sample: tests/cli/p4_sample.c tests/unit/p4_file.h tests/unit/p3_file.h $(B)/libptlf_encoder.a $(B)/libptlf.a
+	@mkdir -p $(dir $@)
+	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
+
+# A profile 4 file of known normals (test_image_modes.sh, issue 16).
+$(B)/tests/p4_normals: tests/cli/p4_normals.c $(B)/libptlf_encoder.a $(B)/libptlf.a
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
 
@@ -69,13 +74,14 @@ $(B)/tests/image_r10a_nomodel: tests/image_r10a.c tests/unit/p4_file.h tests/uni
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CFLAGS) -DPTLF_MODEL=0 -o $@ tests/image_r10a.c $(RT_SRC) -lzstd -lm
 
-test-cli: $(B)/ptlf $(B)/tests/p4_sample
+test-cli: $(B)/ptlf $(B)/tests/p4_sample $(B)/tests/p4_normals
 	sh tests/cli/test_cli.sh $(B)/ptlf
 	sh tests/cli/test_parts.sh $(B)/ptlf
 	sh tests/cli/test_model.sh $(B)/ptlf
 	PTLF_SHARED=../shared sh tests/cli/test_rti.sh $(B)/ptlf
 	PTLF_SHARED=../shared sh tests/cli/test_rti_import.sh $(B)/ptlf
 	sh tests/cli/test_image.sh $(B)/ptlf $(B)/tests/p4_sample
+	PTLF_SHARED=../shared sh tests/cli/test_image_modes.sh $(B)/ptlf $(B)/tests/p4_normals
 
 # A real one-node Slurm cluster on localhost runs the array job script
 # (tools/cluster/encode_slurm.sh) as a 4-part encode; the merged file must

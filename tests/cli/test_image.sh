@@ -4,7 +4,7 @@
 # the encoder's ptlf_image_write (tests/cli/p4_sample.c): info names the
 # basis, k, layout, planes and min_lz, the srcf format and the META
 # source; verify passes; relight writes a PNG of the image's size, and
-# refuses the paper's modes. Usage: test_image.sh path/to/ptlf path/to/p4_sample
+# the viewer modes run (diffuse gain refused but for PTM6). Usage: test_image.sh path/to/ptlf path/to/p4_sample
 set -u
 ptlf=$(realpath "${1:-build/ptlf}")
 sample=$(realpath "${2:-build/tests/p4_sample}")
@@ -51,9 +51,19 @@ assert b[:8] == b"\x89PNG\r\n\x1a\n"
 w, h = struct.unpack(">II", b[16:24])
 assert (w, h) == (33, 17), (w, h)
 ' "$t/o.png" && ok || no "relight $spec: $(cat "$t/out")"
-        "$ptlf" relight "$f" --light 0,0,1 --mode normals -o "$t/m.png" > "$t/out" 2>&1
-        [ $? -ne 0 ] && grep -q "profile 4 (IMAGE_MODEL)" "$t/out" && [ ! -e "$t/m.png" ] \
-            && ok || no "relight --mode normals $spec: $(cat "$t/out")"
+        # the viewer modes (test_image_modes.sh checks their values):
+        # normals and specular for every basis, diffuse gain for PTM6
+        for mode in normals specular diffuse-gain; do
+            rm -f "$t/m.png"
+            "$ptlf" relight "$f" --light 0.3,0.2,1 --mode $mode -o "$t/m.png" > "$t/out" 2>&1
+            rc=$?
+            if [ $mode = diffuse-gain ] && [ "$1" != ptm6 ]; then
+                [ $rc -eq 1 ] && grep -q "diffuse-gain is defined on the PTM biquadratic" "$t/out" \
+                    && [ ! -e "$t/m.png" ] && ok || no "relight --mode $mode $spec refused: $(cat "$t/out")"
+            else
+                [ $rc -eq 0 ] && [ -s "$t/m.png" ] && ok || no "relight --mode $mode $spec: $(cat "$t/out")"
+            fi
+        done
     done
 done
 "$ptlf" relight "$t/hsh-9-rgb.ptlf" --light-sweep 4 -o "$t/sweep.gif" > "$t/out" 2>&1 \
