@@ -129,12 +129,21 @@ static int relit(image_modes *im, const double l[3], double *out, double *Y)
     uint8_t *bytes;
     ptlf_status st;
     size_t bad = 0;
+    double *Yraw = NULL;
     int i;
+    if (layout == PTLF_LAYOUT_LUM) {
+        Yraw = malloc(px * sizeof *Yraw + 1);
+        if (!Yraw) {
+            snprintf(im->err, sizeof im->err, "out of memory");
+            return -1;
+        }
+    }
     for (i = 0; i < 3; i++)
         li[i] = (int32_t)lround(l[i] / r * 16777216.0);
     st = ptlf_relight_prepare_camera(im->dec, 0, li, &s);
     if (st != PTLF_OK) {
         snprintf(im->err, sizeof im->err, "%s", ptlf_status_message(st));
+        free(Yraw);
         return -1;
     }
     scale = ldexp(1.0, -(40 - (int)s.shift_e));
@@ -153,6 +162,7 @@ static int relit(image_modes *im, const double l[3], double *out, double *Y)
                                              : (v[0] + v[1] + v[2]) / 3;
         if (layout == PTLF_LAYOUT_LUM) {
             double y = v[0];
+            Yraw[q] = y;
             for (ch = 0; ch < 3; ch++) {
                 double c = ((double)s.cs[ch] * p->chroma[ch * px + q] +
                             s.co[ch]) / 16777216.0;
@@ -161,18 +171,23 @@ static int relit(image_modes *im, const double l[3], double *out, double *Y)
         }
         memcpy(out + 3 * q, v, sizeof v);
     }
+    /* (LUM: §16.8 clamps Y to 255 x 8.03 before the colour; such pixels
+     * are left out of the check below) */
     bytes = malloc(3 * px + 1);
     if (!bytes) {
         snprintf(im->err, sizeof im->err, "out of memory");
+        free(Yraw);
         return -1;
     }
     st = ptlf_relight_rows(&s, p, 0, im->height, PTLF_RGB888, bytes,
                            (size_t)im->width * 3);
     for (q = 0; st == PTLF_OK && q < 3 * px; q++)
         if (out[q] > 0.5 && out[q] < 254.5 &&
-            fabs(out[q] - bytes[q]) > 1.0)
+            fabs(out[q] - bytes[q]) > 1.0 &&
+            !(layout == PTLF_LAYOUT_LUM && Yraw && Yraw[q / 3] > 2040))
             bad++;
     free(bytes);
+    free(Yraw);
     if (st != PTLF_OK || bad) {
         snprintf(im->err, sizeof im->err,
                  "internal: relit values disagree with the runtime (%s, "
