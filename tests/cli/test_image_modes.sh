@@ -73,6 +73,10 @@ done
 # bad --normals values, and --normals outside profile 4
 "$ptlf" relight "$t/sh-4-lum.ptlf" --light 0,0,1 --mode normals --normals best -o "$t/x.png" 2> "$t/err"
 [ $? -eq 2 ] && grep -q "three-light or analytic" "$t/err" && ok || no "--normals best: $(cat "$t/err")"
+v01="$root/tests/conformance/valid/v01_ptm2d_minimal.ptlf"
+"$ptlf" relight "$v01" --light 0,0,1 --mode normals --normals analytic -o "$t/x.png" 2> "$t/err"
+[ $? -eq 1 ] && grep -q "normals applies to profile 4 files" "$t/err" && ok || no "--normals on profile 2: $(cat "$t/err")"
+"$ptlf" relight "$v01" --light 0,0,1 --mode normals -o "$t/x.png" && ok || no "--mode normals on profile 2"
 
 if [ ! -d "$shared/data/relight" ] || [ ! -f "$shared/data/rti/vase.rti" ]; then
     echo "test_image_modes.sh: shared data not found under $shared: real-file checks skipped"
