@@ -92,6 +92,20 @@ static uint32_t crc_setup(const ptlf_relight_setup *s)
     crc = crc_u32(crc, (uint32_t)(int32_t)s->lx_q14);
     crc = crc_u32(crc, (uint32_t)(int32_t)s->ly_q14);
     crc = crc_u32(crc, (uint32_t)(int32_t)s->lz_q14);
+#if PTLF_IMAGE_MODEL
+    if (s->model == 2) { /* profile 4 (spec 1.2 §16.8) */
+        for (k = 0; k < (int)(3 * PTLF_IMAGE_PLANES_MAX); k++)
+            crc = crc_u32(crc, (uint32_t)s->iw[k]);
+        for (k = 0; k < 3; k++) {
+            crc = crc_u32(crc, (uint32_t)s->ik[k]);
+            crc = crc_u32(crc, (uint32_t)s->cs[k] ^ (uint32_t)s->co[k] << 1);
+        }
+        crc = crc_u32(crc, s->layout | (uint32_t)s->shift_e << 8 |
+                               (uint32_t)s->planes << 16 |
+                               (uint32_t)s->coef_count << 24);
+        return crc;
+    }
+#endif
     if (s->model) { /* profile 3 (spec 1.1 §15.5) */
         for (k = 0; k < PTLF_MODEL_K_MAX; k++)
             crc = crc_u32(crc, (uint32_t)s->w[k]);
@@ -134,7 +148,8 @@ static void check_relight(ptlf_decoder *d, const ptlf_info *in, uint32_t ci,
         /* profile 3 through the decoder (its QUAN and VDIR), the others
          * through the camera record */
         ptlf_status s =
-            in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL
+            in->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL ||
+                    in->profile == PTLF_PROFILE_IMAGE_MODEL
                 ? ptlf_relight_prepare_camera(d, ci, lights[li], &rs)
                 : ptlf_relight_prepare(&cam, in->flags & PTLF_FLAG_HAS_BACK,
                                        in->tau_q14, lights[li], &rs);
@@ -357,14 +372,23 @@ static void check_file(const char *path)
                 continue;
             /* profile 3: LUMQ and HNRM in the places of LUMF and LUMB,
              * VISB folded into the CHRM CRC */
-            crc[path_i][0] =
-                p->lum_front ? ptlf_crc32c(0, p->lum_front, 6 * px)
-                             : ptlf_crc32c(0, p->lum_model, 9 * px);
+            if (p->lum_front)
+                crc[path_i][0] = ptlf_crc32c(0, p->lum_front, 6 * px);
+            else {
+                /* profile 3: k = 9 planes; profile 4: P planes (§16.4) */
+                ptlf_model_info mi;
+                ptlf_get_model(&dm, &mi);
+                crc[path_i][0] = ptlf_crc32c(
+                    0, p->lum_model,
+                    (in.profile == PTLF_PROFILE_IMAGE_MODEL ? mi.plane_count
+                                                            : 9u) * px);
+            }
             crc[path_i][1] =
                 p->lum_back    ? ptlf_crc32c(0, p->lum_back, 6 * px)
                 : p->horizon   ? ptlf_crc32c(0, p->horizon, 2 * px)
                                : 0;
-            crc[path_i][2] = ptlf_crc32c(0, p->chroma, 3 * px);
+            /* profile 4 has CHRM only in layout LUM */
+            crc[path_i][2] = p->chroma ? ptlf_crc32c(0, p->chroma, 3 * px) : 0;
             if (p->visibility) {
                 ptlf_model_info mi;
                 ptlf_get_model(&dm, &mi);
@@ -392,7 +416,8 @@ static void check_file(const char *path)
         free(bm);
         free(br);
     }
-    if (in.profile != PTLF_PROFILE_PTM_2D) { /* light fields, profile 3 too */
+    if (in.profile != PTLF_PROFILE_PTM_2D &&
+        in.profile != PTLF_PROFILE_IMAGE_MODEL) { /* light fields, profile 3 too */
         check_render(data, size, &in, maxw, maxh, 0, 3, 1);
         check_render(data, size, &in, maxw, maxh, 1, 4, 0);
     }
