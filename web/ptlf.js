@@ -22,6 +22,20 @@ export const PTLF_OK = 0;
 export const PROFILE_LIGHT_FIELD = 1;
 export const PROFILE_PTM_2D = 2;
 export const PROFILE_LIGHT_FIELD_MODEL = 3; // spec 1.1 §15: the QUAD9 per-pixel model
+export const PROFILE_IMAGE_MODEL = 4;       // spec 1.2 §16: one image, a named basis per pixel
+// MODL's basis and layout (runtime/ptlf.h PTLF_BASIS_*, PTLF_LAYOUT_*)
+export const BASIS_NAMES = { 1: 'QUAD9', 2: 'PTM6', 3: 'HSH', 4: 'SH', 16: 'RBF', 17: 'BILINEAR' };
+export const LAYOUT_NAMES = ['LUM', 'RGB', 'MRGB'];
+
+// A profile 4 model (Ptlf.model()) as the page names it: "HSH9 RGB",
+// "PTM6 LUM", "RBF MRGB k=27, 60 samples", "BILINEAR MRGB k=9, 8x8 grid".
+export function imageModelName(m) {
+  const b = BASIS_NAMES[m.basis] || `basis ${m.basis}`;
+  const l = LAYOUT_NAMES[m.layout] || `layout ${m.layout}`;
+  if (m.basis === 16) return `${b} ${l} k=${m.coefCount}, ${m.sampleCount} samples`;
+  if (m.basis === 17) return `${b} ${l} k=${m.coefCount}, ${m.grid}x${m.grid} grid`;
+  return `${b}${b.endsWith(String(m.coefCount)) ? '' : m.coefCount} ${l}`;
+}
 export const FLAG_HAS_BACK = 1;
 export const FLAG_HAS_DEPTH = 2;
 export const MODES = { default: 0, 'diffuse-gain': 1, specular: 2, normals: 3 };
@@ -110,15 +124,19 @@ export class Ptlf {
     return { status: s, width, height, projection, extentQ16 };
   }
 
-  // The per-pixel model of a profile 3 file (MODL, VDIR's counts; all 0
-  // for profiles 1 and 2).
+  // The per-pixel model (ptlf_get_model): profile 3's MODL and VDIR's
+  // counts; profile 4's MODL (basis, coefCount k, layout, minLzQ14), its
+  // plane count P and BTAB's sample count N, grid G and rbfKQ16 K. All 0
+  // for profiles 1 and 2.
   model() {
     const s = this.x.web_model();
-    const [basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount] = this.out(6);
-    return { status: s, basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount };
+    const [basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount,
+      layout, minLzQ14, planeCount, sampleCount, grid, rbfKQ16] = this.out(12);
+    return { status: s, basis, coefCount, horizon, visibility, directionCount, vdirTriangleCount,
+      layout, minLzQ14, planeCount, sampleCount, grid, rbfKQ16 };
   }
 
-  // Relight camera (0 for a 2D PTM) for a camera-frame light given as the
+  // Relight camera (0 for a 2D PTM or a profile 4 image) for a camera-frame light given as the
   // runtime's integers (lightQ24), into rgba (a Uint8ClampedArray of
   // width*height*4, e.g. an ImageData's data). Returns the status.
   relight(camera, lq, rgba, mode = 0, mp = {}) {

@@ -3,14 +3,22 @@
  * library functions the runtime needs (memcpy, memset), a bump allocator
  * over the module's memory, the zstd hook that calls JavaScript, and
  * flat-integer entry points for web/ptlf.js. The runtime itself is
- * the files of runtime/, unchanged, compiled with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
- * and the profile 3 model (PTLF_MODEL=1, spec 1.1 §15) in.
+ * the files of runtime/, unchanged, compiled with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1,
+ * the profile 3 model (PTLF_MODEL=1, spec 1.1 §15) and the profile 4
+ * image model (PTLF_IMAGE_MODEL=1, spec 1.2 §16) in.
  *
  * One file is open at a time (module state below); a page that wants two
  * instantiates the module twice. This file is not the runtime: it may keep
  * state, as any embedding does.
  */
 #include "ptlf.h"
+
+/* web/web.mk passes -DPTLF_MODEL=1 -DPTLF_IMAGE_MODEL=1: the page opens
+ * every profile, and ptlf_relight_setup (its size depends on the switch)
+ * is the runtime's own. */
+#if !PTLF_MODEL || !PTLF_IMAGE_MODEL
+#error "the WebAssembly module is built with profiles 3 and 4 (PTLF_MODEL=1, PTLF_IMAGE_MODEL=1)"
+#endif
 
 #define WEB_EXPORT(name) __attribute__((export_name(#name)))
 #define WEB_IMPORT(name)                                                       \
@@ -265,7 +273,8 @@ static int zstd_hook(void *user, const uint8_t *frame, size_t len,
     return 0;
 }
 
-/* ---- relighting a camera (the 2D PTM, or one camera of a light field) ---- */
+/* ---- relighting a camera (the 2D PTM, a profile 4 image, or one camera
+ * of a light field) ---- */
 
 static uint8_t *strip_buffer(size_t n)
 {
@@ -317,11 +326,12 @@ static void rgb_to_rgba(const uint8_t *rgb, uint8_t *rgba, size_t pixels)
 #define STRIP_ROWS 16u
 
 /* Relight camera for the camera-frame light (lx, ly, lz) (any scale,
- * |component| <= 2^24) in a mode (ptlf_mode; 0 = spec §9, or §15.5 for a
- * profile 3 camera's LUMQ/HNRM/VISB planes) into rgba (width * height * 4
- * bytes), as `ptlf relight` does. The mode parameters are those of
- * ptlf_mode_params; 0 takes the default. The other modes are the
- * paper's (PTLF_E_UNSUPPORTED for a profile 3 camera). */
+ * |component| <= 2^24) in a mode (ptlf_mode; 0 = spec §9, §15.5 for a
+ * profile 3 camera's LUMQ/HNRM/VISB planes, or §16.8 for a profile 4
+ * image: its P planes in LUMQ, CHRM for layout LUM) into rgba (width *
+ * height * 4 bytes), as `ptlf relight` does. The mode parameters are
+ * those of ptlf_mode_params; 0 takes the default. The other modes are the
+ * paper's (PTLF_E_UNSUPPORTED for profiles 3 and 4). */
 WEB_EXPORT(web_relight)
 int32_t web_relight(uint32_t camera, int32_t lx, int32_t ly, int32_t lz,
                     uint32_t mode, uint32_t gain_q8, uint32_t kd_q14,
@@ -500,9 +510,11 @@ WEB_EXPORT(web_plane) int32_t web_plane(uint32_t camera, uint32_t type)
     return (int32_t)s;
 }
 
-/* The per-pixel model (spec 1.1 §15.1, §15.3); out: basis, coef_count,
- * horizon, visibility, VDIR direction and triangle counts (all 0 for
- * profiles 1 and 2). */
+/* The per-pixel model (ptlf_get_model: spec 1.1 §15.1, §15.3; 1.2 §16.1,
+ * §16.3); out: basis, coef_count, horizon, visibility, VDIR direction and
+ * triangle counts, and for profile 4 layout, min_lz_q14, the plane count
+ * P, BTAB's sample count N, grid G and rbf_k_q16 K (all 0 for profiles 1
+ * and 2). */
 WEB_EXPORT(web_model) int32_t web_model(void)
 {
     ptlf_model_info m;
@@ -515,6 +527,12 @@ WEB_EXPORT(web_model) int32_t web_model(void)
     W.out[3] = m.visibility;
     W.out[4] = m.direction_count;
     W.out[5] = m.vdir_triangle_count;
+    W.out[6] = m.layout;
+    W.out[7] = m.min_lz_q14;
+    W.out[8] = m.plane_count;
+    W.out[9] = m.sample_count;
+    W.out[10] = m.grid;
+    W.out[11] = m.rbf_k_q16;
     return (int32_t)s;
 }
 

@@ -1,8 +1,10 @@
 // viewer.js - the ptlf page: open a file (picker, drag and drop, ?src=URL),
-// relight a 2D PTM by dragging the light, orbit a light field (profile 1,
-// or profile 3's QUAD9 model), or relight one of its cameras. All pixels
-// come from the runtime in ptlf.wasm; this file handles input and timing.
-import { loadPtlf, lightQ24, PROFILE_PTM_2D, PROFILE_LIGHT_FIELD_MODEL } from './ptlf.js';
+// relight a 2D PTM or a profile 4 image (PTM6, HSH, SH, QUAD9, RBF,
+// BILINEAR) by dragging the light, orbit a light field (profile 1, or
+// profile 3's QUAD9 model), or relight one of its cameras. All pixels come
+// from the runtime in ptlf.wasm; this file handles input and timing.
+import { loadPtlf, lightQ24, imageModelName, PROFILE_PTM_2D, PROFILE_LIGHT_FIELD_MODEL,
+  PROFILE_IMAGE_MODEL } from './ptlf.js';
 import { ZSTDDecoder } from './zstddec.mjs';
 
 const $ = (id) => document.getElementById(id);
@@ -25,12 +27,19 @@ const st = {
   image: null, lowImage: null,
 };
 
-// A camera image relit by light2d (a 2D PTM, or a light field's camera),
-// not a novel view.
-const cameraImage = () => st.profile === PROFILE_PTM_2D || st.camera >= 0;
+// A single image (a 2D PTM, profile 2, or a profile 4 IMAGE_MODEL file):
+// one camera, relit, no novel views.
+const singleImage = () => st.profile === PROFILE_PTM_2D || st.profile === PROFILE_IMAGE_MODEL;
+// A camera image relit by light2d (a single image, or a light field's
+// camera), not a novel view.
+const cameraImage = () => singleImage() || st.camera >= 0;
+// The RTIViewer modes are the paper's PTMs' (profiles 1 and 2); profiles 3
+// and 4 relight in the default mode only (`ptlf relight` refuses the rest).
+const modesapply = () => st.profile !== PROFILE_IMAGE_MODEL;
 
 function kind() {
   if (st.profile === PROFILE_PTM_2D) return '2D PTM';
+  if (st.profile === PROFILE_IMAGE_MODEL) return `image model ${imageModelName(st.model)}`;
   if (st.profile !== PROFILE_LIGHT_FIELD_MODEL) return 'light field';
   const m = st.model;
   return `light field, QUAD9 model${m.horizon ? ', horizon' : ''}` +
@@ -53,11 +62,19 @@ function stats() {
   const i = st.info;
   const lines = [];
   if (i) {
+    const m = st.model;
     lines.push(i.profile === PROFILE_PTM_2D ? `2D PTM ${i.width}x${i.height}`
+      : i.profile === PROFILE_IMAGE_MODEL ? `${kind()} ${i.width}x${i.height}, ${m.planeCount} planes` +
+        `${m.minLzQ14 ? `, min_lz ${(m.minLzQ14 / 16384).toFixed(3)}` : ''}`
       : `${kind()}: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
     lines.push(`file ${(i.fileSize / 1048576).toFixed(2)} MiB, open ${st.openMs.toFixed(1)} ms`);
   }
-  if (i) lines.push(`${i.profile === PROFILE_PTM_2D ? 'decode planes' : 'renderer set-up'} ${st.decodeMs.toFixed(1)} ms, ` +
+  if (i && cameraImage()) {
+    const [x, y, z] = st.light2d;
+    lines.push(`light ${x.toFixed(2)},${y.toFixed(2)},${z.toFixed(2)} ` +
+      `(elevation ${(Math.asin(Math.max(-1, Math.min(1, z))) * 180 / Math.PI).toFixed(0)}°)`);
+  }
+  if (i) lines.push(`${singleImage() ? 'decode planes' : 'renderer set-up'} ${st.decodeMs.toFixed(1)} ms, ` +
     `zstd so far ${st.ptlf.zstdMs.toFixed(1)} ms`);
   lines.push(`frame ${st.lastMs.toFixed(1)} ms, ${st.frames.length} frames/s`);
   if (st.firstImageMs) lines.push(`first image ${st.firstImageMs.toFixed(0)} ms after load start`);
@@ -145,10 +162,11 @@ async function openBytes(bytes, name) {
   st.camera = -1;
   $('camera').value = '-1';
   $('camera').max = String(st.info.cameraCount - 1);
-  $('camera-box').classList.toggle('hidden', st.profile === PROFILE_PTM_2D);
+  $('camera-box').classList.toggle('hidden', singleImage());
+  if (!modesapply()) { st.mode = 0; $('mode').value = '0'; }
   showControls();
   const td = performance.now();
-  if (st.profile === PROFILE_PTM_2D) {
+  if (singleImage()) { // decode the planes now: the first frame only relights
     canvas.width = st.info.width; canvas.height = st.info.height;
     s = p.x.web_relight(0, 0, 0, 1 << 24, 0, 0, 0, 0, 0, p.scratch(st.info.width * st.info.height * 4));
   } else {
@@ -163,12 +181,12 @@ async function openBytes(bytes, name) {
 }
 
 function showControls() {
-  $('mode-box').classList.toggle('hidden', !cameraImage());
+  $('mode-box').classList.toggle('hidden', !cameraImage() || !modesapply());
 }
 
 // A light field's camera k relit (-1: back to novel views).
 function setCamera(k) {
-  if (!st.open || st.profile === PROFILE_PTM_2D) return;
+  if (!st.open || singleImage()) return;
   st.camera = Math.max(-1, Math.min(st.info.cameraCount - 1, Math.trunc(Number(k)) || 0));
   $('camera').value = String(st.camera);
   if (st.camera < 0) { canvas.width = st.view.width; canvas.height = st.view.height; }
@@ -193,6 +211,13 @@ async function openFile(f) {
 
 // ---- input ----
 
+// The light from the pointer, as openlime's (Controller2D and ShaderRTI's
+// setLight) and RTIViewer's: the canvas is [-1, 1] on both axes (y up),
+// the square is mapped onto the unit disk (a point outside it is pulled to
+// the rim) and the disk onto the upper hemisphere, z = sqrt(1 - x^2 - y^2):
+// the centre is the light from the camera, the rim the horizon. A basis
+// with an elevation limit (HSH's min_lz) is held there by the runtime
+// (spec §16.5: cos θ = max(lz, min_lz)), as `ptlf relight` is.
 function diskLight(ev) {
   const r = canvas.getBoundingClientRect();
   let x = 2 * (ev.clientX - r.left) / r.width - 1;
@@ -270,9 +295,9 @@ window.addEventListener('keydown', (ev) => safe(() => {
     } else if (ev.shiftKey) moveLight(dx, dy); else orbitEye(dx, dy);
   } else if (k === '+' || k === '=') zoom(1 / 1.08);
   else if (k === '-' || k === '_') zoom(1.08);
-  else if (k === 'm' && cameraImage()) {
+  else if (k === 'm' && cameraImage() && modesapply()) {
     st.mode = (st.mode + 1) % 4; $('mode').value = String(st.mode); request();
-  } else if (k === 'c' && st.profile !== PROFILE_PTM_2D) {
+  } else if (k === 'c' && !singleImage()) {
     setCamera(st.camera + 1 < st.info.cameraCount ? st.camera + 1 : -1);
   } else if (k === 'r') {
     st.view = structuredClone(DEFAULT_VIEW); st.light2d = [0, 0, 1]; request();
@@ -324,7 +349,7 @@ async function init() {
       Object.assign(st.view, Object.fromEntries(Object.entries(o).filter(([k]) => k in DEFAULT_VIEW)));
       if (o.light2d) st.light2d = o.light2d;
       if (o.mode !== undefined) { st.mode = o.mode; $('mode').value = String(o.mode); }
-      if (o.camera !== undefined && st.profile !== PROFILE_PTM_2D) {
+      if (o.camera !== undefined && !singleImage()) {
         st.camera = o.camera; $('camera').value = String(o.camera); showControls();
       }
       if (!cameraImage() && st.open) { canvas.width = st.view.width; canvas.height = st.view.height; }

@@ -8,12 +8,17 @@
 #                   chromium against `ptlf view` / `ptlf relight`, byte for byte
 #   make bench-web  frames/s in headless chromium against the native
 #                   runtime (novel views of the paper's model and of
-#                   quad9, in one run), module sizes, time to first image
+#                   quad9, profile 4 relights of HSH9 RGB and RBF MRGB
+#                   k=27, in one run), module sizes, time to first image
 #
 # The runtime is compiled as it is, with -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1
-# and the profile 3 model compiled in (PTLF_MODEL's default, runtime/ptlf.h):
-# web/ptlf_web.c opens, relights and renders profiles 1, 2 and 3 (spec 1.1
-# §15, LIGHT_FIELD_MODEL) as the native tool does. And linked with LTO:
+# and the profile 3 and 4 models compiled in (-DPTLF_MODEL=1
+# -DPTLF_IMAGE_MODEL=1, the defaults of runtime/ptlf.h, stated here so that
+# a changed default cannot drop them; web/ptlf_web.c refuses to build
+# without them): web/ptlf_web.c opens, relights and renders profiles 1, 2
+# and 3 (spec 1.1 §15, LIGHT_FIELD_MODEL) and relights profile 4 (spec 1.2
+# §16, IMAGE_MODEL: PTM6, HSH, SH, QUAD9, RBF, BILINEAR in LUM, RGB or
+# MRGB) as the native tool does. And linked with LTO:
 # the module is one artifact, and calls between the renderer's files
 # (render.c, render_depth.c, render_rows.c) are real calls in WebAssembly
 # (novel views 5.1 -> 7.4 frames/s under node, one run).
@@ -24,7 +29,8 @@
 WEB_B := $(B)/web
 WASM_CC ?= $(CLANG)
 WASM_FLAGS := --target=wasm32 -ffreestanding -nostdlib -O3 -flto -mbulk-memory \
-    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -Iweb/include -Iruntime \
+    $(RT_WARN) -DPTLF_NO_ZSTD -DPTLF_ZSTD_HOOK=1 -DPTLF_MODEL=1 -DPTLF_IMAGE_MODEL=1 \
+    -Iweb/include -Iruntime \
     -Wl,--no-entry -Wl,--strip-all -Wl,--gc-sections
 WEB_C := web/ptlf_web.c web/include/string.h
 WEB_STATIC := web/index.html web/viewer.js web/ptlf.js
