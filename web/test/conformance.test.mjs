@@ -1,5 +1,6 @@
 // The conformance vectors (tests/conformance, see its README) through both
 // WebAssembly builds under node: the same statuses, stages, header values,
+// model fields (profile 3's model/vdir, profile 4's image_model/btab lines),
 // plane CRCs and relight CRCs as the .expect files, which the native runner
 // (build/tests/conformance_runner) checks too. zstd frames go through
 // ptlf_set_zstd_hook to zstddec; each vector runs memory-opened and through
@@ -37,9 +38,9 @@ function runVector(p, dir, name, reader) {
   const bad = [];
   const sname = (s) => p.statusName(s);
   const open = () => (reader ? p.openReader(bytes) : p.open(bytes));
-  // Profile 3 (spec 1.1 §15) is compiled in (web/web.mk), so a profile 3
-  // vector must give its own result, as the native runner's; its
-  // status_without_profile3 line is for builds without the feature.
+  // Profiles 3 and 4 (spec 1.1 §15, 1.2 §16) are compiled in (web/web.mk),
+  // so their vectors must give their own results, as the native runner's;
+  // status_without_profile3/4 lines are for builds without the feature.
   let s = open();
   if (dir === 'invalid') {
     let stage = 'open';
@@ -68,10 +69,12 @@ function runVector(p, dir, name, reader) {
   const keyPtr = p.alloc(256);
   for (const t of e) {
     if (keys[t[0]] && inf[keys[t[0]]] !== Number(t[1])) bad.push(`${t[0]} ${inf[keys[t[0]]]}`);
-    else if (t[0] === 'model' || t[0] === 'vdir') {
+    else if (t[0] === 'model' || t[0] === 'vdir' || t[0] === 'image_model' || t[0] === 'btab') {
       const m = p.model();
-      const got = t[0] === 'model' ? [m.basis, m.coefCount, m.horizon, m.visibility]
-        : [m.directionCount, m.vdirTriangleCount];
+      const got = { model: [m.basis, m.coefCount, m.horizon, m.visibility],
+        vdir: [m.directionCount, m.vdirTriangleCount],
+        image_model: [m.layout, m.minLzQ14, m.planeCount], // profile 4: MODL bytes 4-6, P
+        btab: [m.sampleCount, m.grid, m.rbfKQ16] }[t[0]];
       if (m.status || got.join(' ') !== t.slice(1).map(Number).join(' '))
         bad.push(`${t[0]} ${sname(m.status)} ${got.join(' ')}`);
     } else if (t[0] === 'version' && (inf.versionMajor !== +t[1] || inf.versionMinor !== +t[2]))
@@ -107,12 +110,13 @@ for (const simd of [false, true]) {
     const p = await loadPtlf({ simd, zstd: decompress, base: pathToFileURL(WEB + '/') });
     assert.equal(p.simd, simd);
     const fails = [];
-    let n = 0, checks = 0, p3 = 0;
+    let n = 0, checks = 0, p3 = 0, p4 = 0, p4valid = 0;
     for (const dir of ['valid', 'invalid']) {
       for (const name of fs.readdirSync(path.join(VEC, dir)).filter((f) => f.endsWith('.ptlf')).sort()) {
         n++;
-        if (/^status_without_profile3 /m.test(fs.readFileSync(path.join(VEC, dir, name.replace(/\.ptlf$/, '.expect')), 'utf8')) ||
-            /_p3_/.test(name)) p3++;
+        const ex = fs.readFileSync(path.join(VEC, dir, name.replace(/\.ptlf$/, '.expect')), 'utf8');
+        if (/^(status_without_profile4 |profile 4$)/m.test(ex)) { p4++; if (dir === 'valid') p4valid++; }
+        else if (/^status_without_profile3 /m.test(ex) || /_p3_/.test(name)) p3++;
         for (const reader of [false, true]) {
           checks++;
           for (const b of runVector(p, dir, name, reader))
@@ -120,8 +124,10 @@ for (const simd of [false, true]) {
         }
       }
     }
-    console.log(`# ${simd ? 'simd' : 'scalar'}: ${n} vectors (${p3} of profile 3), ${checks} runs, ` +
-      `${fails.length} mismatches`);
+    console.log(`# ${simd ? 'simd' : 'scalar'}: ${n} vectors (${p3} of profile 3, ${p4} of profile 4, ` +
+      `${p4valid} of them valid), ${checks} runs, ${fails.length} mismatches`);
+    // v19-v34: the valid profile 4 vectors (the vectors' README)
+    assert.ok(p4valid >= 16, `only ${p4valid} valid profile 4 vectors`);
     assert.deepEqual(fails, []);
   });
 }
