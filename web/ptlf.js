@@ -92,9 +92,18 @@ export class Ptlf {
     return p;
   }
 
+  // Give back the module's memory (web_reset): the buffers this object
+  // allocated (scratch, params) go with it and are allocated again.
+  reset() {
+    this.x.web_reset();
+    this.scratchPtr = 0;
+    this.scratchSize = 0;
+    this.params = 0;
+  }
+
   // Open a file held in memory: its bytes are copied into the module.
   open(bytes) {
-    this.x.web_reset();
+    this.reset();
     const p = this.alloc(bytes.length);
     this.mem().set(bytes, p);
     this.fileBytes = null;
@@ -104,7 +113,7 @@ export class Ptlf {
   // Open through the runtime's read callback (ptlf_open_reader), the
   // bytes staying in JavaScript.
   openReader(bytes) {
-    this.x.web_reset();
+    this.reset();
     this.fileBytes = bytes;
     return this.x.web_open_reader(bytes.length);
   }

@@ -49,9 +49,14 @@ void *memset(void *d, int c, size_t n)
 extern unsigned char __heap_base;
 static uintptr_t heap_top;
 
+static void forget_buffers(void);
+
+/* Everything allocated is given back: the next file starts at __heap_base,
+ * and no buffer of the last one (the strip) is used again. */
 WEB_EXPORT(web_reset) void web_reset(void)
 {
     heap_top = (uintptr_t)&__heap_base;
+    forget_buffers();
 }
 
 /* n bytes, 64-byte aligned; 0 when memory cannot grow. */
@@ -99,6 +104,16 @@ static struct {
 
 static int zstd_hook(void *user, const uint8_t *frame, size_t len,
                      uint8_t *dst, size_t raw);
+
+static void forget_buffers(void)
+{
+    W.strip = 0;
+    W.strip_size = 0;
+    W.cam_buf = 0;
+    W.cam_buf_size = 0;
+    W.camera = 0xffffffffu;
+    W.r_ready = 0;
+}
 
 static int read_cb(void *user, uint64_t offset, void *dst, size_t len)
 {
