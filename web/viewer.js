@@ -367,6 +367,7 @@ async function init() {
       return n / ((performance.now() - t) / 1000);
     },
     pixels,
+    light: () => st.light2d.slice(), // the camera-frame light of the camera image
     status: () => ({ text: $('status').textContent, error: $('status').classList.contains('error') }),
     stats: () => ({ firstImageMs: st.firstImageMs, openMs: st.openMs, decodeMs: st.decodeMs,
       zstdMs: st.ptlf.zstdMs }),

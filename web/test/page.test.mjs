@@ -4,6 +4,11 @@
 // made from the first, and the coin of ../shared when present render to
 // exactly the bytes of `ptlf view` / `ptlf relight` (novel views, and
 // cameras of the light fields relit), with the SIMD and the scalar build;
+// so do profile 4 images (spec 1.2 §16): `ptlf import` of ../shared's
+// vase.rti and relight folders (HSH9 RGB, PTM6 LUM, PTM6 RGB, RBF MRGB
+// k=27) when present, of synthetic .rti files written here (HSH9 and HSH16
+// RGB) and the profile 4 conformance vectors (every basis and layout),
+// lit from the page's inputs and from the mouse (openlime's hemisphere);
 // bad files show their status and no uncaught error reaches the console.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -56,6 +61,86 @@ const LF_CAMERAS = [
   { camera: 5, light2d: [0.3, 0.3, 0.7], mode: 'specular', paperOnly: true },
 ];
 
+// Profile 4 (IMAGE_MODEL) images: `ptlf import` of ../shared's sources
+// (when present), of synthetic .rti files written here, and the valid
+// profile 4 conformance vectors as they are. name: what the page's info
+// line must show (ptlf_get_model's basis and layout).
+const SHARED_P4 = [
+  { src: 'rti/vase.rti', file: 'p4-vase.ptlf', name: 'HSH9 RGB' },
+  { src: 'relight/hsh', file: 'p4-hsh.ptlf', name: 'HSH9 RGB' },
+  { src: 'relight/lptm', file: 'p4-lptm.ptlf', name: 'PTM6 LUM' },
+  { src: 'relight/ptm', file: 'p4-ptm.ptlf', name: 'PTM6 RGB' },
+  { src: 'relight/rbf27', file: 'p4-rbf27.ptlf', name: 'RBF MRGB k=27' },
+];
+const SYN_P4 = [
+  { terms: 9, w: 48, h: 32, file: 'p4-syn9.ptlf', name: 'HSH9 RGB', zstd: '3' },
+  { terms: 16, w: 21, h: 13, file: 'p4-syn16.ptlf', name: 'HSH16 RGB', zstd: '0' },
+];
+const VEC_P4 = fs.readdirSync(path.resolve('../tests/conformance/valid'))
+  .filter((f) => /^v\d+_p4_.*\.ptlf$/.test(f));
+// Lights: overhead, mid, low (below HSH's elevation limits), near the
+// horizon, each quadrant.
+const LIGHTS_P4 = [[0.5, 0.3, 0.8], [-0.6, 0.7, 0.12], [0.9, -0.2, 0.05], [-0.3, -0.4, 0.86], [0.02, -0.01, 0.99]];
+const p4Files = []; // { file, name } made in before()
+let p4Note = '';
+
+// A CHI .rti (HSH, RGB bands, 1 byte a term: encoder/rti/rti_file.h) of a
+// smooth pattern with noise, T terms.
+function synthRti(file, terms, w, h) {
+  const head = Buffer.from(`#HSH1.2\n# written by web/test/page.test.mjs\n3\n${w} ${h} 3\n${terms} 2 1\n`);
+  const f = Buffer.alloc(8 * terms);
+  for (let t = 0; t < terms; t++) {
+    f.writeFloatLE(t === 0 ? 1.5 : 0.9 / (1 + t / 4), 4 * t);
+    f.writeFloatLE(t === 0 ? 0.01 : -0.45 / (1 + t / 4), 4 * (terms + t));
+  }
+  const body = Buffer.alloc(w * h * 3 * terms);
+  let x = 2463534242;
+  for (let i = 0; i < body.length; i++) {
+    x ^= x << 13; x >>>= 0; x ^= x >>> 17; x ^= x << 5; x >>>= 0;
+    const px = Math.floor(i / (3 * terms)), t = i % terms;
+    const smooth = 128 + 90 * Math.sin((px % w) / 5 + t) * Math.cos(Math.floor(px / w) / 4);
+    body[i] = Math.max(0, Math.min(255, Math.round(smooth + (x & 31) - 16)));
+  }
+  fs.writeFileSync(file, Buffer.concat([head, f, body]));
+}
+
+function makeP4() {
+  const tried = [];
+  for (const c of SHARED_P4) {
+    const src = path.join(SHARED, 'data', c.src);
+    if (!fs.existsSync(src)) { tried.push(`${c.src} absent`); continue; }
+    try {
+      ptlf('import', src, '-o', path.join(DATA, c.file), '--zstd', '3');
+      p4Files.push({ file: c.file, name: c.name, big: true });
+    } catch (e) { tried.push(`import ${c.src}: ${e.message}`); }
+  }
+  for (const c of SYN_P4) {
+    try {
+      const rti = path.join(DATA, c.file.replace(/\.ptlf$/, '.rti'));
+      synthRti(rti, c.terms, c.w, c.h);
+      ptlf('import', rti, '-o', path.join(DATA, c.file), '--zstd', c.zstd);
+      p4Files.push({ file: c.file, name: c.name });
+    } catch (e) { tried.push(`synthetic .rti: ${e.message}`); }
+  }
+  for (const v of VEC_P4) {
+    fs.copyFileSync(path.join('../tests/conformance/valid', v), path.join(DATA, v));
+    p4Files.push({ file: v, name: 'image model' });
+  }
+  p4Note = tried.join('; ');
+}
+
+// `ptlf relight` of a profile 4 file, once per file and light.
+const relit = new Map();
+function toolRelight(f, l) {
+  const key = `${f} ${l.join(',')}`;
+  if (!relit.has(key)) {
+    const out = path.join(DATA, `relight-${f}-${relit.size}.png`);
+    ptlf('relight', path.join(DATA, f), '--light', l.join(','), '-o', out);
+    relit.set(key, png(out));
+  }
+  return relit.get(key);
+}
+
 function png(file) {
   const p = PNG.sync.read(fs.readFileSync(file));
   const rgb = Buffer.alloc(p.width * p.height * 3);
@@ -81,6 +166,7 @@ before(async () => {
   fs.writeFileSync(path.join(DATA, 'bad-notptlf.ptlf'), '<html>not a ptlf file</html>\n');
   const q9 = fs.readFileSync(path.join(DATA, 'lf-q9.ptlf'));
   fs.writeFileSync(path.join(DATA, 'bad-q9-truncated.ptlf'), q9.subarray(0, q9.length - 1000));
+  makeP4();
   srv = await serve(WEB);
   browser = await puppeteer.launch({ executablePath: CHROMIUM, headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
@@ -173,6 +259,76 @@ for (const simd of [true, false]) {
     await page.close();
   });
 }
+
+for (const simd of [true, false]) {
+  const build = simd ? 'SIMD' : 'scalar';
+  test(`page, ${build} build: profile 4 images (IMAGE_MODEL) equal ptlf relight byte for byte`, async (t) => {
+    if (p4Note) t.diagnostic(`profile 4: ${p4Note}`);
+    if (!p4Files.some((f) => !f.file.startsWith('v'))) {
+      t.skip(`no profile 4 image could be made (${p4Note}); the conformance vectors only`);
+    }
+    const { page, errors } = await openPage(simd);
+    for (const f of p4Files) {
+      assert.equal(await page.evaluate((u) => window.ptlfViewer.openUrl(u), `test-data/${f.file}`), 0, f.file);
+      assert.equal(await page.evaluate(() => window.ptlfViewer.ptlf.info().profile), 4, f.file);
+      const st = await page.evaluate(() => window.ptlfViewer.status());
+      assert.ok(!st.error && st.text.includes(f.name), `${f.file}: status "${st.text}" lacks ${f.name}`);
+      const stats = await page.evaluate(() => document.getElementById('stats').textContent);
+      assert.ok(stats.includes(f.name), `${f.file}: info "${stats}" lacks ${f.name}`);
+      for (const l of (f.big ? LIGHTS_P4.slice(0, 3) : LIGHTS_P4)) {
+        assert.equal(await page.evaluate((o) => window.ptlfViewer.show(o), { light2d: l }), 0, `${f.file} ${l}`);
+        same(await page.evaluate(() => window.ptlfViewer.pixels()), toolRelight(f.file, l), `${f.file} light ${l}`);
+      }
+      // the RTIViewer modes are the paper's: refused as `ptlf relight --mode` is
+      assert.notEqual(await page.evaluate(() => window.ptlfViewer.show({ mode: 2 })), 0, `${f.file} mode 2`);
+      assert.ok((await page.evaluate(() => window.ptlfViewer.status())).text.includes('PTLF_E_UNSUPPORTED'));
+      await page.evaluate(() => window.ptlfViewer.show({ mode: 0 }));
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}
+
+// The light from the mouse, as openlime's: [-1, 1] on the canvas (y up),
+// the square pulled onto the disk, z = sqrt(1 - x^2 - y^2); the drawn
+// frame is `ptlf relight` of that light.
+test('page: a profile 4 image lit from the mouse over the hemisphere, as openlime', async () => {
+  const f = p4Files.find((x) => x.name.startsWith('RBF')) || p4Files.find((x) => !x.file.startsWith('v')) ||
+    p4Files[0];
+  const { page, errors } = await openPage(true);
+  assert.equal(await page.evaluate((u) => window.ptlfViewer.openUrl(u), `test-data/${f.file}`), 0);
+  const r = await page.evaluate(() => {
+    const b = document.getElementById('view').getBoundingClientRect();
+    return { left: b.left, top: b.top, width: b.width, height: b.height };
+  });
+  const openlime = (cx, cy) => {
+    let x = 2 * (cx - r.left) / r.width - 1, y = 1 - 2 * (cy - r.top) / r.height;
+    const d = Math.sqrt(x * x + y * y);
+    if (d > 1) { x /= d; y /= d; }
+    return [x, y, Math.sqrt(Math.max(0, 1 - x * x - y * y))];
+  };
+  // centre, a point inside, a corner (outside the disk: the rim, z = 0), an edge
+  const at = [[0.5, 0.5], [0.7, 0.3], [0.98, 0.02], [0.02, 0.6]];
+  const frame = () => page.evaluate(() => new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok))));
+  for (const [k, [fx, fy]] of at.entries()) {
+    const cx = r.left + fx * r.width, cy = r.top + fy * r.height;
+    if (k === 0) await page.mouse.move(cx, cy);
+    if (k === 0) await page.mouse.down(); else await page.mouse.move(cx, cy, { steps: 2 });
+    await frame();
+    // the event's position is whole (or rounded) CSS pixels: x and y within
+    // a pixel or two of the point's, z exactly openlime's of the page's x, y
+    const want = openlime(cx, cy);
+    const got = await page.evaluate(() => window.ptlfViewer.light());
+    for (let i = 0; i < 2; i++) assert.ok(Math.abs(got[i] - want[i]) < 4 / r.width, `${f.file} at ${fx},${fy}: ${got} != ${want}`);
+    assert.ok(Math.hypot(got[0], got[1]) <= 1 + 1e-12, `${got}: outside the disk`);
+    assert.equal(got[2], Math.sqrt(Math.max(0, 1 - got[0] * got[0] - got[1] * got[1])), `${got}: z`);
+    if (fx === 0.98) assert.ok(got[2] < 1e-6, `corner: z ${got[2]}`);
+    same(await page.evaluate(() => window.ptlfViewer.pixels()), toolRelight(f.file, got), `${f.file} mouse ${fx},${fy}`);
+  }
+  await page.mouse.up();
+  assert.deepEqual(errors, []);
+  await page.close();
+});
 
 test('page: bad files show the runtime status, no uncaught error', async () => {
   const { page, errors } = await openPage(true);
