@@ -11,6 +11,8 @@
  *   image_bench                 every case, side by side
  *   image_bench --callgrind C N relight case C (0..5) N times, nothing else
  *   image_bench --prepare       the per-light prepare alone, microseconds
+ *   image_bench --write C FILE  write case C's file (web/bench/bench_web.mjs
+ *                               relights the same bytes in the browser)
  */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -49,6 +51,7 @@ typedef struct opened {
     ptlf_decoder d;
     ptlf_planes p;
     size_t bytes; /* the planes relight reads */
+    size_t size;  /* of file */
 } opened;
 
 static double now(void)
@@ -71,6 +74,7 @@ static int open_case(int c, opened *o)
     p4_random(&o->m, cases[c].basis, cases[c].k, cases[c].layout, W, H,
               cases[c].n_or_g, &st);
     o->file = p4_make(&o->m, &size);
+    o->size = size;
     o->bytes = (size_t)(o->m.P + (o->m.layout == PTLF_LAYOUT_LUM ? 3 : 0)) * W * H;
     if (p3_open(&o->d, o->file, size, &o->ws) != PTLF_OK ||
         ptlf_decode_camera(&o->d, 0, &o->p, NULL, 0, 0) != PTLF_OK)
@@ -99,6 +103,20 @@ int main(int argc, char **argv)
     int32_t light[3] = {3000000, -2000000, 14000000};
     uint32_t sink = 0;
     int c, r, f;
+    if (argc > 3 && !strcmp(argv[1], "--write")) {
+        FILE *fp;
+        c = atoi(argv[2]);
+        if (c < 0 || c > 5 || open_case(c, &o[c]) != 0)
+            return 1;
+        fp = fopen(argv[3], "wb");
+        if (!fp || fwrite(o[c].file, 1, o[c].size, fp) != o[c].size ||
+            fclose(fp) != 0) {
+            fprintf(stderr, "image_bench: cannot write %s\n", argv[3]);
+            return 1;
+        }
+        printf("%s: %s, %zu bytes\n", argv[3], cases[c].name, o[c].size);
+        return 0;
+    }
     if (argc > 3 && !strcmp(argv[1], "--callgrind")) {
         int n = atoi(argv[3]);
         c = atoi(argv[2]);

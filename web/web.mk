@@ -66,5 +66,6 @@ test-web: web $(B)/ptlf
 	    node --test --test-concurrency=1 test/
 
 bench-web: web $(B)/ptlf $(B)/bench/view_speed $(B)/bench/view_speed_generic $(B)/bench/relight_bench_native $(B)/bench/relight_bench_generic \
+           $(B)/bench/image_bench_native $(B)/bench/image_bench_generic \
            $(B)/bench/speed-42.ptlf $(B)/bench/speed-q9-42.ptlf
 	cd web && PTLF=../$(B)/ptlf PTLF_WEB=../$(WEB_B) B=../$(B) node bench/bench_web.mjs

@@ -3,7 +3,9 @@
 // shared and noisy): 2D relight 512x512 and novel views 512x512 of the
 // 42-camera benchmark light fields (bench/bench_views.h's views) of the
 // paper's model (speed-42, profile 1) and of quad9 (speed-q9-42, profile
-// 3: horizon, visibility bits on 162 directions), both
+// 3: horizon, visibility bits on 162 directions); profile 4 relights
+// 512x512 of bench/image_bench.c's own HSH9 RGB and RBF MRGB k=27 files
+// (written by it, the same bytes natively and in the page); both
 // WebAssembly builds; the module sizes, raw and gzipped; the time to the
 // first image of the demo light field (build/demo/scene.ptlf) from a local
 // server. Figures, not tests: nothing here fails on a slow machine.
@@ -44,11 +46,22 @@ const LFS = [{ name: 'paper', file: 'speed-42.ptlf' }, { name: 'quad9', file: 's
 for (const l of LFS) fs.copyFileSync(path.join(B, 'bench', l.file), path.join(DATA, l.file));
 ptm512();
 const viewFps = (out) => Number(/([\d.]+) fps 1 thread/.exec(out)[1]);
+// Profile 4: image_bench's cases 0 and 4, written by it.
+const P4 = [{ c: 0, name: 'HSH9 RGB', file: 'p4-hsh9-rgb.ptlf' },
+  { c: 4, name: 'RBF MRGB k=27 N=60', file: 'p4-rbf27-mrgb.ptlf' }];
+for (const q of P4) run(path.join(B, 'bench/image_bench_native'), '--write', String(q.c), path.join(DATA, q.file));
+const imageFps = (out, name) => {
+  const l = out.split('\n').find((x) => x.trim().startsWith(name + ' '));
+  return Number(/([\d.]+) frames\/s/.exec(l)[1]);
+};
 
 console.log('== native (bench/relight_bench.c, bench/view_speed.c; runtime -O3 -march=native)');
 const nr = run(path.join(B, 'bench/relight_bench_native'));
 const nativeRelight = Number(/(\d+) frames\/s/.exec(nr)[1]);
 process.stdout.write(nr.split('\n').find((l) => l.startsWith('relight')) + '\n');
+const ni = run(path.join(B, 'bench/image_bench_native'));
+process.stdout.write(ni);
+const nativeImage = Object.fromEntries(P4.map((q) => [q.name, imageFps(ni, q.name)]));
 const nativeView = {};
 for (const l of LFS) {
   const nv = run(path.join(B, 'bench/view_speed'), path.join(B, 'bench', l.file), '--size', '512',
@@ -64,6 +77,9 @@ console.log('== native, generic x86-64 (runtime -O3, no -march)');
 const gr = run(path.join(B, 'bench/relight_bench_generic'));
 const genericRelight = Number(/(\d+) frames\/s/.exec(gr)[1]);
 process.stdout.write(gr.split('\n').find((l) => l.startsWith('relight')) + '\n');
+const gi = run(path.join(B, 'bench/image_bench_generic'));
+process.stdout.write(gi);
+const genericImage = Object.fromEntries(P4.map((q) => [q.name, imageFps(gi, q.name)]));
 const genericView = {};
 for (const l of LFS) {
   const gv = run(path.join(B, 'bench/view_speed_generic'), path.join(B, 'bench', l.file), '--size', '512',
@@ -80,7 +96,7 @@ for (const simd of [true, false]) {
   const page = await browser.newPage();
   await page.goto(`${srv.url}web/index.html?simd=${simd ? 1 : 0}`);
   await page.waitForFunction(() => window.ptlfViewer !== undefined);
-  const r = await page.evaluate(async (views, passes, lfs) => {
+  const r = await page.evaluate(async (views, passes, lfs, p4) => {
     const V = window.ptlfViewer, p = V.ptlf;
     const out = {};
     // 2D relight: the runtime's relight of the 512x512 camera into the
@@ -97,6 +113,26 @@ for (const simd of [true, false]) {
     out.relight = 1000 / best;
     // the page's own frames (relight + canvas), for reference
     out.relightPage = V.bench(60);
+    // profile 4: web_relight (prepare + §16.8 rows + RGBA) of image_bench's
+    // files, its light moving each frame; the median of 11 rounds of 8
+    // frames, as image_bench takes its medians (not the best round)
+    out.image = {};
+    out.imagePage = {};
+    for (const q of p4) {
+      if (await V.openUrl(`bench-data/${q.file}`) !== 0) return { error: `${q.file}: ${V.status().text}` };
+      const ms = [];
+      for (let k = 0; k < 11; k++) {
+        const t = performance.now();
+        for (let f = 0; f < 8; f++) {
+          const s = p.x.web_relight(0, lq[0] + f, lq[1], lq[2], 0, 0, 0, 0, 0, buf);
+          if (s !== 0) return { error: `${q.file}: ${p.statusName(s)}` };
+        }
+        ms.push((performance.now() - t) / 8);
+      }
+      ms.sort((x, y) => x - y);
+      out.image[q.name] = 1000 / ms[5];
+      out.imagePage[q.name] = V.bench(30);
+    }
     // novel views: bench_views.h's eyes and lights, 30 degrees, 512x512
     const rgba = new Uint8ClampedArray(512 * 512 * 4);
     const view = (v) => {
@@ -127,7 +163,7 @@ for (const simd of [true, false]) {
       out.viewPage[l.name] = V.bench(20);
     }
     return out;
-  }, VIEWS, PASSES, LFS);
+  }, VIEWS, PASSES, LFS, P4);
   if (r.error) throw new Error(r.error);
   rows.push({ simd, ...r });
   await page.close();
@@ -138,6 +174,13 @@ for (const r of rows) {
   console.log(`${r.simd ? 'ptlf-simd.wasm' : 'ptlf.wasm     '}: relight 512x512 ${r.relight.toFixed(0)} frames/s ` +
     `(${(r.relight / nativeRelight).toFixed(2)}x native, ${(r.relight / genericRelight).toFixed(2)}x generic; ` +
     `page with canvas ${r.relightPage.toFixed(0)})`);
+  for (const q of P4) {
+    const v = r.image[q.name];
+    console.log(`${' '.repeat(16)}profile 4 relight 512x512, ${q.name.padEnd(18)}: ${v.toFixed(0)} frames/s ` +
+      `(${(v / nativeImage[q.name]).toFixed(2)}x native ${nativeImage[q.name].toFixed(0)}, ` +
+      `${(v / genericImage[q.name]).toFixed(2)}x generic ${genericImage[q.name].toFixed(0)}; ` +
+      `page with canvas ${r.imagePage[q.name].toFixed(0)})`);
+  }
   for (const l of LFS) {
     const v = r.view[l.name];
     console.log(`${' '.repeat(16)}views 512x512 42 cameras, ${l.name.padEnd(5)} (${l.file}): ${v.toFixed(1)} frames/s ` +
