@@ -167,6 +167,10 @@ before(async () => {
   const q9 = fs.readFileSync(path.join(DATA, 'lf-q9.ptlf'));
   fs.writeFileSync(path.join(DATA, 'bad-q9-truncated.ptlf'), q9.subarray(0, q9.length - 1000));
   makeP4();
+  if (fs.existsSync(path.join(DATA, 'p4-syn9.ptlf'))) {
+    const p4 = fs.readFileSync(path.join(DATA, 'p4-syn9.ptlf'));
+    fs.writeFileSync(path.join(DATA, 'bad-p4-truncated.ptlf'), p4.subarray(0, p4.length - 500));
+  }
   srv = await serve(WEB);
   browser = await puppeteer.launch({ executablePath: CHROMIUM, headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'] });
@@ -334,6 +338,7 @@ test('page: bad files show the runtime status, no uncaught error', async () => {
   const { page, errors } = await openPage(true);
   const cases = { 'bad-truncated.ptlf': 'PTLF_E_TRUNCATED', 'bad-bitflip.ptlf': 'PTLF_E_CHUNK_CRC',
     'bad-notptlf.ptlf': 'PTLF_E_', 'missing.ptlf': 'HTTP 404', 'bad-q9-truncated.ptlf': 'PTLF_E_TRUNCATED' };
+  if (fs.existsSync(path.join(DATA, 'bad-p4-truncated.ptlf'))) cases['bad-p4-truncated.ptlf'] = 'PTLF_E_TRUNCATED';
   for (const [f, want] of Object.entries(cases)) {
     await page.evaluate((u) => window.ptlfViewer.openUrl(u), `test-data/${f}`);
     const s = await page.evaluate(() => window.ptlfViewer.status());
@@ -343,6 +348,7 @@ test('page: bad files show the runtime status, no uncaught error', async () => {
   // a bad file after a good one, and a good one after the bad ones
   assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/ptm2d.ptlf')), 0);
   assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/lf-q9.ptlf')), 0);
+  assert.equal(await page.evaluate(() => window.ptlfViewer.openUrl('test-data/v29_p4_rbf.ptlf')), 0);
   // the 404 of missing.ptlf is the browser's own resource log line, not an error of the page
   assert.deepEqual(errors.filter((e) => !/Failed to load resource.*404/.test(e)), []);
   await page.close();
