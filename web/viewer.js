@@ -64,7 +64,7 @@ function stats() {
   if (i) {
     const m = st.model;
     lines.push(i.profile === PROFILE_PTM_2D ? `2D PTM ${i.width}x${i.height}`
-      : i.profile === PROFILE_IMAGE_MODEL ? `${kind()} ${i.width}x${i.height}, ${m.planeCount} planes` +
+      : i.profile === PROFILE_IMAGE_MODEL ? `${kind()}\n${i.width}x${i.height}, ${m.planeCount} planes` +
         `${m.minLzQ14 ? `, min_lz ${(m.minLzQ14 / 16384).toFixed(3)}` : ''}`
       : `${kind()}: ${i.cameraCount} cameras ${i.width}x${i.height}, ${i.lightCount} lights`);
     lines.push(`file ${(i.fileSize / 1048576).toFixed(2)} MiB, open ${st.openMs.toFixed(1)} ms`);
