@@ -25,9 +25,13 @@ static void on_message(j_common_ptr ci, int level)
         ((jerr *)ci->err)->warnings++;
 }
 
-int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
-                        uint32_t w, uint32_t h, uint8_t *rgb, char *err,
-                        size_t cap)
+/* Read a JPEG's header and, when rgb is given, its pixels, which must be
+ * *w x *h; without rgb only the size is read into *w, *h. One function for
+ * both so that libjpeg's error exit (a longjmp) always lands in the frame
+ * that set it. */
+static int jpeg_read(const char *name, const uint8_t *data, size_t size,
+                     uint32_t *w, uint32_t *h, uint8_t *rgb, char *err,
+                     size_t cap)
 {
     struct jpeg_decompress_struct ci;
     jerr e;
@@ -50,9 +54,15 @@ int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
     jpeg_create_decompress(&ci);
     jpeg_mem_src(&ci, data, (unsigned long)size);
     jpeg_read_header(&ci, TRUE);
-    if (ci.image_width != w || ci.image_height != h) {
+    if (!rgb) {
+        *w = ci.image_width;
+        *h = ci.image_height;
+        jpeg_destroy_decompress(&ci);
+        return 0;
+    }
+    if (ci.image_width != *w || ci.image_height != *h) {
         msg(err, cap, "%s: JPEG is %ux%u, info.json width/height say %ux%u",
-            name, ci.image_width, ci.image_height, w, h);
+            name, ci.image_width, ci.image_height, *w, *h);
         jpeg_destroy_decompress(&ci);
         return -1;
     }
@@ -65,13 +75,13 @@ int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
     ci.out_color_space = JCS_RGB;
     jpeg_start_decompress(&ci);
     while (ci.output_scanline < ci.output_height) {
-        JSAMPROW row = rgb + (size_t)ci.output_scanline * w * 3;
+        JSAMPROW row = rgb + (size_t)ci.output_scanline * *w * 3;
         if (jpeg_read_scanlines(&ci, &row, 1) != 1)
             break;
     }
     if (ci.output_scanline < ci.output_height) {
         msg(err, cap, "%s: JPEG data ends at row %u of %u", name,
-            ci.output_scanline, h);
+            ci.output_scanline, *h);
         jpeg_destroy_decompress(&ci);
         return -1;
     }
@@ -85,34 +95,21 @@ int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
     return 0;
 }
 
+int relight_jpeg_decode(const char *name, const uint8_t *data, size_t size,
+                        uint32_t w, uint32_t h, uint8_t *rgb, char *err,
+                        size_t cap)
+{
+    if (!rgb) {
+        msg(err, cap, "%s: no pixel buffer", name);
+        return -1;
+    }
+    return jpeg_read(name, data, size, &w, &h, rgb, err, cap);
+}
+
 int relight_jpeg_size(const char *name, const uint8_t *data, size_t size,
                       uint32_t *w, uint32_t *h, char *err, size_t cap)
 {
-    struct jpeg_decompress_struct ci;
-    jerr e;
-    char text[JMSG_LENGTH_MAX];
-    memset(&ci, 0, sizeof ci);
-    memset(&e, 0, sizeof e);
-    if (size < 4 || data[0] != 0xFF || data[1] != 0xD8) {
-        msg(err, cap, "%s: not a JPEG file", name);
-        return -1;
-    }
-    ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = on_error;
-    e.mgr.emit_message = on_message;
-    if (setjmp(e.jump)) {
-        (*ci.err->format_message)((j_common_ptr)&ci, text);
-        msg(err, cap, "%s: corrupt JPEG: %s", name, text);
-        jpeg_destroy_decompress(&ci);
-        return -1;
-    }
-    jpeg_create_decompress(&ci);
-    jpeg_mem_src(&ci, data, (unsigned long)size);
-    jpeg_read_header(&ci, TRUE);
-    *w = ci.image_width;
-    *h = ci.image_height;
-    jpeg_destroy_decompress(&ci);
-    return 0;
+    return jpeg_read(name, data, size, w, h, NULL, err, cap);
 }
 
 int relight_jpeg_encode(const uint8_t *rgb, uint32_t w, uint32_t h,
