@@ -5,22 +5,14 @@
 #include "rti_ptlf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "diag.h"
 #include "image_file.h"
 #include "relight_dir.h"
 #include "rti_file.h"
-
-static void msg(char *err, size_t cap, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, cap, fmt, ap);
-    va_end(ap);
-}
 
 /* Term j of §16.5's table for a basis is factor times term `src` of the
  * source's own order. */
