@@ -355,46 +355,6 @@ int relight_info_parse(const char *json, size_t n, rti_image *im, char *err,
     return 0;
 }
 
-/* A whole file, at most max bytes; NULL with a message (missing: errno
- * ENOENT left for the caller in *missing). */
-static uint8_t *slurp(const char *path, size_t max, size_t *n, int *missing,
-                      char *err, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *buf;
-    long len;
-    if (missing)
-        *missing = 0;
-    if (!f) {
-        if (missing)
-            *missing = errno == ENOENT;
-        msg(err, cap, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        msg(err, cap, "%s: not a regular file", path);
-        fclose(f);
-        return NULL;
-    }
-    if ((unsigned long)len > max) {
-        msg(err, cap, "%s: %ld bytes: larger than allowed (%zu)", path, len,
-            max);
-        fclose(f);
-        return NULL;
-    }
-    buf = malloc(len > 0 ? (size_t)len : 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        msg(err, cap, "%s: cannot read", path);
-        free(buf);
-        fclose(f);
-        return NULL;
-    }
-    fclose(f);
-    *n = (size_t)len;
-    return buf;
-}
-
 int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
 {
     char path[4096], sub[512];
@@ -404,7 +364,7 @@ int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
     int missing;
     memset(im, 0, sizeof *im);
     snprintf(path, sizeof path, "%s/info.json", dir);
-    if (!(data = slurp(path, RELIGHT_MAX_JSON, &n, NULL, err, cap)))
+    if (!(data = rti_read_file(path, RELIGHT_MAX_JSON, &n, NULL, err, cap)))
         return -1;
     if (relight_info_parse((const char *)data, n, im, sub, sizeof sub) != 0) {
         msg(err, cap, "%s: %s", dir, sub);
@@ -415,7 +375,7 @@ int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
     data = NULL;
     /* materials.bin: the basis of mrgb/mycc; kept as found otherwise. */
     snprintf(path, sizeof path, "%s/materials.bin", dir);
-    data = slurp(path, RELIGHT_MAX_FILE, &n, &missing, sub, sizeof sub);
+    data = rti_read_file(path, RELIGHT_MAX_FILE, &n, &missing, sub, sizeof sub);
     if (data) {
         im->materials_bin = data;
         im->materials_bin_len = n;
@@ -454,7 +414,7 @@ int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
     {
         uint32_t jw, jh;
         snprintf(path, sizeof path, "%s/plane_0.jpg", dir);
-        if (!(data = slurp(path, RELIGHT_MAX_FILE, &n, &missing, sub,
+        if (!(data = rti_read_file(path, RELIGHT_MAX_FILE, &n, &missing, sub,
                            sizeof sub))) {
             if (missing)
                 msg(err, cap, "%s: missing: info.json \"nplanes\" %u "
@@ -487,7 +447,7 @@ int relight_dir_read(const char *dir, rti_image *im, char *err, size_t cap)
         uint32_t c;
         size_t i;
         snprintf(path, sizeof path, "%s/plane_%u.jpg", dir, j);
-        if (!(data = slurp(path, RELIGHT_MAX_FILE, &n, &missing, sub,
+        if (!(data = rti_read_file(path, RELIGHT_MAX_FILE, &n, &missing, sub,
                            sizeof sub))) {
             if (missing)
                 msg(err, cap, "%s: missing: info.json \"nplanes\" %u implies "

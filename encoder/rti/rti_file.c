@@ -10,7 +10,6 @@
 #include "atomic_file.h"
 #include "diag.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -269,38 +268,6 @@ fail:
     return -1;
 }
 
-static uint8_t *slurp(const char *path, size_t *n, char *err, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *buf;
-    long len;
-    if (!f) {
-        msg(err, cap, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
-        fseek(f, 0, SEEK_SET) != 0) {
-        msg(err, cap, "%s: not a regular file", path);
-        fclose(f);
-        return NULL;
-    }
-    if ((unsigned long long)len > RTI_MAX_FILE) {
-        msg(err, cap, "%s: %ld bytes: too large", path, len);
-        fclose(f);
-        return NULL;
-    }
-    buf = malloc(len > 0 ? (size_t)len : 1);
-    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
-        msg(err, cap, "%s: cannot read", path);
-        free(buf);
-        fclose(f);
-        return NULL;
-    }
-    fclose(f);
-    *n = (size_t)len;
-    return buf;
-}
-
 int rti_file_read(const char *path, rti_image *out, char *err, size_t cap)
 {
     char sub[512];
@@ -308,7 +275,7 @@ int rti_file_read(const char *path, rti_image *out, char *err, size_t cap)
     uint8_t *buf;
     int rc;
     memset(out, 0, sizeof *out);
-    if (!(buf = slurp(path, &n, err, cap)))
+    if (!(buf = rti_read_file(path, RTI_MAX_FILE, &n, NULL, err, cap)))
         return -1;
     rc = rti_file_parse(buf, n, out, sub, sizeof sub);
     if (rc != 0)

@@ -6,7 +6,9 @@
 #include "rti_image.h"
 #include "diag.h"
 
+#include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -226,4 +228,42 @@ void rti_image_free(rti_image *im)
     free(im->rti.header);
     free(im->relight.info_json);
     memset(im, 0, sizeof *im);
+}
+
+uint8_t *rti_read_file(const char *path, unsigned long long max, size_t *n,
+                       int *missing, char *err, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    uint8_t *buf;
+    long len;
+    if (missing)
+        *missing = 0;
+    if (!f) {
+        if (missing)
+            *missing = errno == ENOENT;
+        msg(err, cap, "%s: cannot open: %s", path, strerror(errno));
+        return NULL;
+    }
+    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 ||
+        fseek(f, 0, SEEK_SET) != 0) {
+        msg(err, cap, "%s: not a regular file", path);
+        fclose(f);
+        return NULL;
+    }
+    if ((unsigned long long)len > max) {
+        msg(err, cap, "%s: %ld bytes: too large (over %llu)", path, len,
+            max);
+        fclose(f);
+        return NULL;
+    }
+    buf = malloc(len > 0 ? (size_t)len : 1);
+    if (!buf || fread(buf, 1, (size_t)len, f) != (size_t)len) {
+        msg(err, cap, "%s: cannot read", path);
+        free(buf);
+        fclose(f);
+        return NULL;
+    }
+    fclose(f);
+    *n = (size_t)len;
+    return buf;
 }

@@ -150,4 +150,10 @@ double rti_dequant(const rti_image *im, uint32_t plane, uint8_t code);
 int rti_image_alloc(rti_image *im, char *err, size_t cap);
 void rti_image_free(rti_image *im);
 
+/* The whole of a source file (a .rti, an info.json, a plane JPEG), at most
+ * max bytes, into a new buffer of *n bytes. NULL with a message naming the
+ * file on failure; *missing (when given) says the file does not exist. */
+uint8_t *rti_read_file(const char *path, unsigned long long max, size_t *n,
+                       int *missing, char *err, size_t cap);
+
 #endif
