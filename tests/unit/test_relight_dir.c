@@ -26,6 +26,8 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+
+#include "test_support.h"
 #include <cjson/cJSON.h>
 
 #include "image_io.h"
@@ -37,28 +39,6 @@ static double seconds(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + t.tv_nsec * 1e-9;
-}
-
-static uint8_t *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *b;
-    long len;
-    *n = 0;
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    b = malloc((size_t)len + 1);
-    if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-        free(b);
-        b = NULL;
-    } else if (b)
-        b[len] = 0;
-    fclose(f);
-    *n = (size_t)len;
-    return b;
 }
 
 static void write_all(const char *path, const void *b, size_t n)
@@ -112,7 +92,7 @@ static void copy_dir(const char *from, const char *to)
             uint8_t *buf;
             snprintf(a, sizeof a, "%s/%s", from, e->d_name);
             snprintf(b, sizeof b, "%s/%s", to, e->d_name);
-            buf = read_all(a, &n);
+            buf = ts_read_file(a, &n);
             assert_non_null(buf);
             write_all(b, buf, n);
             free(buf);
@@ -259,7 +239,7 @@ static void test_real_sets(void **state)
             continue;
         ran++;
         snprintf(path, sizeof path, "%s/info.json", dir);
-        text = read_all(path, &n);
+        text = ts_read_file(path, &n);
         assert_non_null(text);
         np = (uint32_t)json_number((char *)text, "nplanes", 0);
         t0 = seconds();
@@ -295,7 +275,7 @@ static void test_real_sets(void **state)
             image_free(&jp);
         }
         snprintf(path, sizeof path, "%s/materials.bin", dir);
-        mat = read_all(path, &mn);
+        mat = ts_read_file(path, &mn);
         assert_int_equal(im.materials_bin_len, mat ? mn : 0);
         if (mat)
             assert_memory_equal(im.materials_bin, mat, mn);
@@ -437,7 +417,7 @@ static void test_every_kind_round_trips(void **state)
             size_t n;
             char *text;
             snprintf(p, sizeof p, "%s/info.json", tmp("kind"));
-            text = (char *)read_all(p, &n);
+            text = (char *)ts_read_file(p, &n);
             assert_true(!strstr(text, "\"basis\":[") == !im.basis_u8);
             free(text);
         }
@@ -596,7 +576,7 @@ static void make_bases(void)
         char *text, *out;
         cJSON *root;
         snprintf(p, sizeof p, "%s/info.json", tmp("rbf"));
-        text = (char *)read_all(p, &n);
+        text = (char *)ts_read_file(p, &n);
         root = cJSON_Parse(text);
         assert_non_null(cJSON_GetObjectItemCaseSensitive(root, "basis"));
         cJSON_DeleteItemFromObjectCaseSensitive(root, "basis");
@@ -607,7 +587,7 @@ static void make_bases(void)
         cJSON_Delete(root);
     }
     snprintf(p, sizeof p, "%s/info.json", tmp("base"));
-    base_json = (char *)read_all(p, &n);
+    base_json = (char *)ts_read_file(p, &n);
     assert_non_null(base_json);
 }
 
@@ -775,7 +755,7 @@ static void test_broken_files(void **state)
     size_t n, i;
     (void)state;
     snprintf(p, sizeof p, "%s/plane_1.jpg", tmp("base"));
-    jpg = read_all(p, &n);
+    jpg = ts_read_file(p, &n);
     assert_non_null(jpg);
     file_case("base", "info.json", NULL, 0, "info.json", "cannot open");
     file_case("base", "plane_1.jpg", NULL, 0, "plane_1.jpg", "missing");
@@ -822,10 +802,10 @@ static void test_writer_refuses(void **state)
     make_image(&im, RTI_BASIS_HSH, RTI_COLOUR_RGB, 9, 5, 9);
     /* into the non-empty base folder: refused, base unchanged */
     snprintf(p, sizeof p, "%s/info.json", tmp("base"));
-    before = read_all(p, &n);
+    before = ts_read_file(p, &n);
     assert_int_equal(relight_dir_write(tmp("base"), &im, 90, err, sizeof err), -1);
     assert_non_null(strstr(err, "not empty"));
-    after = read_all(p, &n);
+    after = ts_read_file(p, &n);
     assert_string_equal(before, after);
     free(before);
     free(after);

@@ -21,28 +21,9 @@
 
 #include <cmocka.h>
 
-#include "rti_file.h"
+#include "test_support.h"
 
-static uint8_t *read_all(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    uint8_t *b;
-    long len;
-    *n = 0;
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    b = malloc((size_t)len + 1);
-    if (b && fread(b, 1, (size_t)len, f) != (size_t)len) {
-        free(b);
-        b = NULL;
-    }
-    fclose(f);
-    *n = (size_t)len;
-    return b;
-}
+#include "rti_file.h"
 
 static const char *vase_path(void)
 {
@@ -76,7 +57,7 @@ static void test_vase(void **state)
         print_message("skipped: ../shared/data/rti/vase.rti is absent\n");
         skip();
     }
-    orig = read_all(path, &n);
+    orig = ts_read_file(path, &n);
     assert_non_null(orig);
     assert_memory_equal(orig, head, hl);
     assert_int_equal(n, body + (size_t)320 * 470 * 27);
@@ -306,7 +287,7 @@ static void test_write(void **state)
     assert_int_equal(stat(path, &st), -1);
     im.scale[0] = 0.5;
     assert_int_equal(rti_file_write(path, &im, err, sizeof err), 0);
-    back = read_all(path, &m);
+    back = ts_read_file(path, &m);
     assert_int_equal(m, n);
     assert_memory_equal(back, f, n);
     free(back);

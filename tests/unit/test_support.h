@@ -27,6 +27,8 @@ static inline uint32_t ts_rand(void)
     return ts_rng_state = x;
 }
 
+/* A whole file into a new buffer of *size bytes and a terminating 0 (so
+ * a text file can be used as a string). NULL if it cannot be read. */
 static inline uint8_t *ts_read_file(const char *path, size_t *size)
 {
     FILE *f = fopen(path, "rb");
@@ -38,11 +40,12 @@ static inline uint8_t *ts_read_file(const char *path, size_t *size)
     fseek(f, 0, SEEK_END);
     n = ftell(f);
     fseek(f, 0, SEEK_SET);
-    buf = malloc(n > 0 ? (size_t)n : 1);
+    buf = malloc(n > 0 ? (size_t)n + 1 : 1);
     if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
         free(buf);
         buf = NULL;
-    }
+    } else if (buf)
+        buf[n > 0 ? n : 0] = 0;
     fclose(f);
     *size = (size_t)n;
     return buf;
