@@ -10,7 +10,8 @@ FUZZ_TARGET_SECONDS ?= 60
 FUZZ_XSAN := -fsanitize=address,undefined -fno-sanitize-recover=all -g -O1
 FUZZ_XFLAGS := -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror $(ENC_INC) -Ifuzz
 FUZZ_PARSER_SRC := encoder/ptm/hp_ptm.c encoder/ptm/ptm_convert.c encoder/container/quantize.c \
-                   encoder/common/diag.c encoder/container/atomic_file.c encoder/container/writer.c
+                   encoder/common/diag.c encoder/container/atomic_file.c encoder/container/writer.c \
+                   encoder/container/writer_check.c
 FUZZ_RTI_SRC := encoder/rti/rti_image.c encoder/rti/rti_file.c encoder/common/diag.c \
                 encoder/container/atomic_file.c
 FUZZ_RELIGHT_SRC := encoder/rti/rti_image.c encoder/rti/relight_dir.c encoder/rti/relight_jpeg.c \

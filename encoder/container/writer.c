@@ -55,7 +55,7 @@ uint32_t ptlfw_image_planes(const ptlfw_image *m)
     return m->layout == PTLF_LAYOUT_RGB ? 3u * m->coef_count : m->coef_count;
 }
 
-static int sampled(const ptlfw_image *m)
+int ptlfw_image_sampled(const ptlfw_image *m)
 {
     return m->basis == PTLF_BASIS_RBF || m->basis == PTLF_BASIS_BILINEAR;
 }
@@ -393,7 +393,7 @@ static int put_image(ptlfw_writer *w, char *err, size_t cap)
     rc = put_chunk(w, PTLF_CHUNK_QLIN, PTLF_GLOBAL, 0, 0, buf, 8 * (size_t)nq,
                    8 * (size_t)nq, err, cap);
     free(buf);
-    if (rc || !sampled(m))
+    if (rc || !ptlfw_image_sampled(m))
         return rc;
     {
         int rbf = m->basis == PTLF_BASIS_RBF;
@@ -485,189 +485,6 @@ static int put_globals(ptlfw_writer *w, char *err, size_t cap)
     return 0;
 }
 
-/* Rule Q1 (spec 1.1 §15.2). */
-static int q1_ok(const ptlfw_quan *q)
-{
-    uint64_t b = (uint64_t)(q->bias < 0 ? -(int32_t)q->bias : q->bias);
-    return q->scale_q24 >= 1 && (uint64_t)q->scale_q24 * (255 + b) <= (1u << 27);
-}
-
-static int check_model(const ptlfw_desc *d, char *err, size_t cap)
-{
-    const ptlfw_model *m = d->model;
-    uint32_t i;
-    if (!m || m->basis != 1 || m->coef_count != 9 || m->horizon > 1 ||
-        m->visibility > 1) {
-        msg(err, cap, "profile 3 needs a model of basis 1 (QUAD9), 9 "
-                      "coefficients, horizon and visibility 0 or 1");
-        return -1;
-    }
-    if (d->flags != PTLF_FLAG_HAS_DEPTH || d->tau_q14 != 0) {
-        msg(err, cap, "profile 3: flags must be HAS_DEPTH alone and tau 0");
-        return -1;
-    }
-    if (m->visibility &&
-        (m->dir_count < 4 || m->dir_count > 2562 || !m->dirs ||
-         m->dir_triangle_count < 1 || m->dir_triangle_count > 2 * m->dir_count ||
-         !m->dir_triangles)) {
-        msg(err, cap, "profile 3: 4..2562 visibility directions and 1..2D "
-                      "triangles");
-        return -1;
-    }
-    for (i = 0; d->quan && i < 9 * d->camera_count; i++)
-        if (!q1_ok(&d->quan[i])) {
-            msg(err, cap, "QUAN record %u: scale %u, bias %d break rule Q1",
-                i, d->quan[i].scale_q24, d->quan[i].bias);
-            return -1;
-        }
-    return 0;
-}
-
-/* Profile 4's model: R35's P5-P9, R36's Q3, R37's B1, B3, B4 (spec 1.2
- * §16.1-§16.3), so that the writer never writes a file the runtime
- * refuses. */
-static int check_image(const ptlfw_desc *d, char *err, size_t cap)
-{
-    const ptlfw_image *m = d->image;
-    uint32_t b, k, P, nq, i;
-    int ok;
-    if (!m) {
-        msg(err, cap, "profile 4 needs an image model");
-        return -1;
-    }
-    b = m->basis;
-    k = m->coef_count;
-    ok = b == PTLF_BASIS_QUAD9   ? k == 9
-         : b == PTLF_BASIS_PTM6  ? k == 6
-         : b == PTLF_BASIS_HSH   ? k == 4 || k == 9 || k == 16
-         : b == PTLF_BASIS_SH    ? k == 4 || k == 9
-         : sampled(m)            ? k >= 1 && k <= 48
-                                 : 0;
-    if (!ok) {
-        msg(err, cap, "profile 4: basis %u with %u terms is not in spec "
-                      "§16.1", b, k);
-        return -1;
-    }
-    if (sampled(m) ? m->layout != PTLF_LAYOUT_MRGB
-                   : m->layout > PTLF_LAYOUT_RGB) {
-        msg(err, cap, "profile 4: layout %u not allowed for basis %u",
-            m->layout, b);
-        return -1;
-    }
-    if (b == PTLF_BASIS_HSH ? m->min_lz_q14 > 16384 : m->min_lz_q14 != 0) {
-        msg(err, cap, "profile 4: min_lz_q14 %u (HSH: 0..16384, else 0)",
-            m->min_lz_q14);
-        return -1;
-    }
-    P = ptlfw_image_planes(m);
-    nq = P + (m->layout == PTLF_LAYOUT_LUM ? 3u : 0u);
-    if (!m->qlin) {
-        msg(err, cap, "profile 4: QLIN records missing");
-        return -1;
-    }
-    for (i = 0; i < nq; i++)
-        if (m->qlin[i][0] > (1 << 27) || m->qlin[i][0] < -(1 << 27) ||
-            m->qlin[i][1] > (1 << 28) || m->qlin[i][1] < -(1 << 28)) {
-            msg(err, cap, "QLIN record %u: scale %d, offset %d break rule "
-                          "Q3", i, m->qlin[i][0], m->qlin[i][1]);
-            return -1;
-        }
-    if (d->camera_count != 1 || d->flags != 0 || d->tau_q14 != 0 ||
-        !d->cameras || d->cameras[0].projection != PTLF_PROJ_PLANAR) {
-        msg(err, cap, "profile 4: one PLANAR camera, flags 0, tau 0");
-        return -1;
-    }
-    for (i = 0; i < d->light_count; i++)
-        if (d->lights[i].use != 1) {
-            msg(err, cap, "profile 4: light %u's use must be 1", i);
-            return -1;
-        }
-    if (sampled(m)) {
-        size_t nv, j;
-        if (b == PTLF_BASIS_RBF
-                ? m->sample_count < 1 || m->sample_count > 4096 ||
-                      m->rbf_k_q16 < 1 || m->rbf_k_q16 > (1u << 26) ||
-                      !m->samples
-                : m->grid < 2 || m->grid > 64 ||
-                      m->sample_count != m->grid * m->grid) {
-            msg(err, cap, "profile 4: BTAB breaks rule B1 (N %u, G %u, K %u)",
-                m->sample_count, m->grid, m->rbf_k_q16);
-            return -1;
-        }
-        for (i = 0; b == PTLF_BASIS_RBF && i < m->sample_count; i++) {
-            int64_t x = m->samples[i][0], y = m->samples[i][1],
-                    z = m->samples[i][2], n2 = x * x + y * y + z * z;
-            if (n2 - (1 << 28) > (1 << 18) || (1 << 28) - n2 > (1 << 18)) {
-                msg(err, cap, "BTAB sample %u is not a unit direction (B3)",
-                    i);
-                return -1;
-            }
-        }
-        nv = 3 * ((size_t)k + 1) * m->sample_count;
-        for (j = 0; m->values && j < nv; j++)
-            if (m->values[j] > (1 << 24) || m->values[j] < -(1 << 24)) {
-                msg(err, cap, "BTAB value %zu: %d is over 16 (B4)", j,
-                    m->values[j]);
-                return -1;
-            }
-        if (!m->values) {
-            msg(err, cap, "profile 4: BTAB values missing");
-            return -1;
-        }
-    }
-    return 0;
-}
-
-static int check_desc(const ptlfw_desc *d, char *err, size_t cap)
-{
-    uint32_t i;
-    int lf = d->profile == PTLF_PROFILE_LIGHT_FIELD ||
-             d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
-    if (d->profile != PTLF_PROFILE_LIGHT_FIELD &&
-        d->profile != PTLF_PROFILE_PTM_2D &&
-        d->profile != PTLF_PROFILE_LIGHT_FIELD_MODEL &&
-        d->profile != PTLF_PROFILE_IMAGE_MODEL) {
-        msg(err, cap, "unknown profile %u", d->profile);
-        return -1;
-    }
-    if (d->profile == PTLF_PROFILE_LIGHT_FIELD_MODEL &&
-        check_model(d, err, cap) != 0)
-        return -1;
-    if (d->profile == PTLF_PROFILE_IMAGE_MODEL &&
-        check_image(d, err, cap) != 0)
-        return -1;
-    if (d->camera_count < (lf ? 3u : 1u) ||
-        d->camera_count > (lf ? PTLF_MAX_CAMERAS : 1u) || !d->cameras) {
-        msg(err, cap, "%u cameras: a %s needs %s", d->camera_count,
-            lf ? "light field" : "2D PTM", lf ? "3 to 16384" : "exactly 1");
-        return -1;
-    }
-    if ((d->flags & ~3u) || (lf && !(d->flags & PTLF_FLAG_HAS_DEPTH)) ||
-        (!lf && d->flags)) {
-        msg(err, cap, "flags 0x%x not allowed for this profile", d->flags);
-        return -1;
-    }
-    if (lf && (d->triangle_count < 1 ||
-               d->triangle_count > 2u * d->camera_count || !d->triangles)) {
-        msg(err, cap, "a light field needs 1 to 2*cameras triangles");
-        return -1;
-    }
-    if (d->light_count > 65536 || (d->light_count && !d->lights)) {
-        msg(err, cap, "at most 65536 lights");
-        return -1;
-    }
-    for (i = 0; i < d->extra_count; i++) {
-        uint32_t t = d->extra[i].type, first = t & 0xffu;
-        if (first < 'a' || first > 'z' || d->extra[i].len < 1 ||
-            (i > 0 && t <= d->extra[i - 1].type)) {
-            msg(err, cap, "ancillary chunk %u: type 0x%08x is not ancillary, "
-                          "empty or out of order", i, t);
-            return -1;
-        }
-    }
-    return 0;
-}
-
 static uint32_t lf_profile(uint32_t profile)
 {
     return profile == PTLF_PROFILE_LIGHT_FIELD ||
@@ -679,7 +496,7 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
 {
     ptlfw_writer *w;
     uint32_t per_camera;
-    if (check_desc(desc, err, cap) != 0)
+    if (ptlfw_check_desc(desc, err, cap) != 0)
         return NULL;
     w = calloc(1, sizeof *w);
     if (!w) {
@@ -703,7 +520,7 @@ ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
     w->chunk_count = 2u + lf_profile(desc->profile) +
                      (desc->meta_count > 0) + desc->extra_count +
                      (is_model(w) ? 2u + desc->model->visibility : 0u) +
-                     (is_image(w) ? 2u + sampled(desc->image) : 0u) +
+                     (is_image(w) ? 2u + ptlfw_image_sampled(desc->image) : 0u) +
                      per_camera * desc->camera_count;
     if (is_model(w)) {
         const ptlfw_model *m = desc->model;
@@ -921,7 +738,7 @@ int ptlfw_set_quan(ptlfw_writer *w, uint32_t c, const ptlfw_quan *rec,
         return -1;
     }
     for (j = 0; j < w->model.coef_count; j++)
-        if (!q1_ok(&rec[j])) {
+        if (!ptlfw_quan_ok(&rec[j])) {
             msg(err, cap, "camera %u coefficient %u: scale %u, bias %d break "
                           "rule Q1", c, j, rec[j].scale_q24, rec[j].bias);
             return -1;

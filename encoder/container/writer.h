@@ -81,6 +81,8 @@ typedef struct ptlfw_image {
 
 /* The plane count P of a profile 4 model (k, or 3 k for RGB). */
 uint32_t ptlfw_image_planes(const ptlfw_image *m);
+/* 1 for the sampled bases (RBF, BILINEAR), which carry a BTAB. */
+int ptlfw_image_sampled(const ptlfw_image *m);
 
 /* Everything global, known before the first camera is written. */
 typedef struct ptlfw_desc {
@@ -129,6 +131,13 @@ typedef int (*ptlfw_read_fn)(void *user, uint64_t offset, void *dst,
                              size_t len);
 
 typedef struct ptlfw_writer ptlfw_writer;
+
+/* Rule Q1 of spec 1.1 §15.2 for one QUAN record (writer_check.c). */
+int ptlfw_quan_ok(const ptlfw_quan *q);
+
+/* Whether desc can be written (writer_check.c): 0, or -1 with the rule it
+ * breaks in err. ptlfw_open runs it first. */
+int ptlfw_check_desc(const ptlfw_desc *d, char *err, size_t cap);
 
 /* Start writing path. On failure returns NULL and puts a message in err. */
 ptlfw_writer *ptlfw_open(const char *path, const ptlfw_desc *desc,
