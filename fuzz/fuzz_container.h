@@ -105,6 +105,23 @@ void check_image_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,
 void check_model_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,
                         const ptlf_planes *pr);
 void ref_light_q14(const int32_t L[3], int64_t l[3]);
+/* What the reference relights share (fuzz_container_relight.c): spec
+ * §2's rshr(x, n) = floor(x / 2^n + 1/2), rshr(x, 0) = x; and one
+ * prepared camera's rows against a reference pixel function: the whole
+ * image from the memory and the reader decoder's planes (the same bytes),
+ * RGB888 and RGB565, every pixel equal to ref's, and a strip from the
+ * trailer's rows equal to the same rows of the whole image. `what` names
+ * the profile in the messages. */
+int64_t fz_rshr(int64_t x, unsigned n);
+typedef void (*fz_ref_pixel)(const void *arg, size_t q, uint8_t rgb[3]);
+void check_relit_rows(ctx *c, const char *what, uint32_t ci,
+                      const ptlf_relight_setup *s, const ptlf_planes *pm,
+                      const ptlf_planes *pr, const int32_t L[3],
+                      fz_ref_pixel ref, const void *arg);
+/* A global chunk from the file's own index (its stored bytes and length,
+ * for the RAW and X2 chunks the oracles read), NULL and 0 when absent.
+ * (fuzz_container_oracle.c) */
+const uint8_t *fz_global_chunk(const ctx *c, uint32_t type, uint64_t *len);
 void check_in_place(ctx *c);                                /* _io.c */
 void check_verify(ctx *c);
 void check_faults(ctx *c);

@@ -16,21 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const uint8_t *global_chunk(const ctx *c, uint32_t type, uint64_t *len)
-{
-    uint32_t i;
-    for (i = 0; i < c->info.chunk_count; i++) {
-        const uint8_t *e = c->file + 64 + 40 * (size_t)i;
-        if (fz_le32(e + 4) != PTLF_GLOBAL)
-            break;
-        if (fz_le32(e) == type) {
-            *len = fz_le64(e + 32);
-            return c->file + fz_le64(e + 16);
-        }
-    }
-    *len = 0;
-    return NULL;
-}
 
 static int has_camera_chunk(const ctx *c, uint32_t type, uint64_t *raw)
 {
@@ -59,9 +44,9 @@ void oracle_image(const ctx *c)
         return;
     FZ_ASSERT(ptlf_get_model((ptlf_decoder *)&c->dm, &mi) == PTLF_OK,
               "get_model (profile 4)");
-    modl = global_chunk(c, PTLF_CHUNK_MODL, &ml);
-    qlin = global_chunk(c, PTLF_CHUNK_QLIN, &ql);
-    btab = global_chunk(c, PTLF_CHUNK_BTAB, &bl);
+    modl = fz_global_chunk(c, PTLF_CHUNK_MODL, &ml);
+    qlin = fz_global_chunk(c, PTLF_CHUNK_QLIN, &ql);
+    btab = fz_global_chunk(c, PTLF_CHUNK_BTAB, &bl);
     FZ_ASSERT(modl && ml == 16 && qlin, "profile 4 without MODL or QLIN");
     basis = modl[0];
     k = modl[1];
@@ -134,14 +119,6 @@ void oracle_image(const ctx *c)
     }
 }
 
-static int64_t rshr(int64_t x, unsigned n)
-{
-    int64_t y;
-    if (n == 0)
-        return x;
-    y = x + ((int64_t)1 << (n - 1));
-    return y >= 0 ? y >> n : -((-y + ((int64_t)1 << n) - 1) >> n);
-}
 
 /* Channel ch's planes and weight index for a setup (§16.8). */
 static void planes_of(const ptlf_relight_setup *s, uint32_t ch, uint32_t *p0,
@@ -169,13 +146,13 @@ static void ref_pixel(const ptlf_relight_setup *s, const uint8_t *qlin,
     }
     if (nch == 3) {
         for (ch = 0; ch < 3; ch++) {
-            int64_t v = rshr(A[ch], (unsigned)F);
+            int64_t v = fz_rshr(A[ch], (unsigned)F);
             rgb[ch] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
         }
         return;
     }
     {
-        int64_t Y = F > 14 ? rshr(A[0], (unsigned)(F - 14))
+        int64_t Y = F > 14 ? fz_rshr(A[0], (unsigned)(F - 14))
                            : A[0] * ((int64_t)1 << (14 - F));
         Y = Y < 0 ? 0 : Y > ((int64_t)1 << 25) ? (int64_t)1 << 25 : Y;
         for (ch = 0; ch < 3; ch++) {
@@ -184,7 +161,7 @@ static void ref_pixel(const ptlf_relight_setup *s, const uint8_t *qlin,
                         s32(qlin + 8 * (s->planes + ch) + 4);
             int64_t v;
             C = C < 0 ? 0 : C > ((int64_t)1 << 27) ? (int64_t)1 << 27 : C;
-            v = rshr(Y * C, 38);
+            v = fz_rshr(Y * C, 38);
             rgb[ch] = (uint8_t)(v > 255 ? 255 : v);
         }
     }
@@ -207,13 +184,25 @@ static void check_shift(const ptlf_relight_setup *s)
     }
 }
 
+/* ref_pixel for check_relit_rows */
+typedef struct image_arg {
+    const ptlf_relight_setup *s;
+    const uint8_t *qlin;
+    const ptlf_planes *p;
+} image_arg;
+
+static void image_ref(const void *arg, size_t q, uint8_t rgb[3])
+{
+    const image_arg *a = (const image_arg *)arg;
+    ref_pixel(a->s, a->qlin, a->p, q, rgb);
+}
+
 static void relight_one(ctx *c, uint32_t ci, const ptlf_planes *pm,
                         const ptlf_planes *pr, const int32_t L[3])
 {
     ptlf_relight_setup s, s2;
-    fz_buf a, b, d565;
-    uint32_t w = pm->width, h = pm->height, x, y;
-    size_t pixels = (size_t)w * h, stride = (size_t)w * 3u + (c->p.stride_slack & 7u);
+    image_arg pa;
+    size_t pixels = (size_t)pm->width * pm->height;
     const uint8_t *qlin;
     uint64_t ql;
     int valid = 1, k;
@@ -237,55 +226,11 @@ static void relight_one(ctx *c, uint32_t ci, const ptlf_planes *pm,
     FZ_ASSERT(s.model == 2, "profile 4 setup model %u", s.model);
     check_shift(&s);
     c->relit += pixels;
-    qlin = global_chunk(c, PTLF_CHUNK_QLIN, &ql);
-    fz_buf_init(&a, stride * h, 0);
-    fz_buf_init(&b, stride * h, 0);
-    fz_buf_init(&d565, (size_t)w * 2u * h, 0);
-    FZ_ASSERT(ptlf_relight_rows(&s, pm, 0, h, PTLF_RGB888, a.data, stride) ==
-                      PTLF_OK &&
-                  ptlf_relight_rows(&s, pr, 0, h, PTLF_RGB888, b.data, stride) ==
-                      PTLF_OK &&
-                  ptlf_relight_rows(&s, pm, 0, h, PTLF_RGB565, d565.data,
-                                    (size_t)w * 2u) == PTLF_OK,
-              "relight_rows of a profile 4 camera %u", ci);
-    fz_buf_check(&a, "ptlf_relight_rows (profile 4)");
-    fz_buf_check(&b, "ptlf_relight_rows (profile 4, reader)");
-    fz_buf_check(&d565, "ptlf_relight_rows (profile 4, RGB565)");
-    for (y = 0; y < h; y++) {
-        const uint8_t *row = a.data + (size_t)y * stride;
-        FZ_ASSERT(memcmp(row, b.data + (size_t)y * stride, (size_t)w * 3u) == 0,
-                  "profile 4 relight: memory and reader planes differ");
-        for (x = 0; x < w; x++) {
-            uint8_t rgb[3];
-            uint16_t v, e;
-            ref_pixel(&s, qlin, pm, (size_t)y * w + x, rgb);
-            FZ_ASSERT(memcmp(row + 3u * x, rgb, 3) == 0,
-                      "profile 4 pixel (%u,%u), light (%d %d %d): relit %u %u "
-                      "%u, spec %u %u %u",
-                      x, y, (int)L[0], (int)L[1], (int)L[2], row[3 * x],
-                      row[3 * x + 1], row[3 * x + 2], rgb[0], rgb[1], rgb[2]);
-            e = (uint16_t)((rgb[0] >> 3) << 11 | (rgb[1] >> 2) << 5 | (rgb[2] >> 3));
-            memcpy(&v, d565.data + ((size_t)y * w + x) * 2u, 2);
-            FZ_ASSERT(v == e, "profile 4 RGB565 pixel (%u,%u)", x, y);
-        }
-    }
-    if (h > 0) {
-        uint32_t row0 = (uint32_t)(c->p.row0 % h), rows = 1u + (uint32_t)(c->p.rows % (h - row0));
-        fz_buf sb;
-        fz_buf_init(&sb, stride * rows, 0);
-        FZ_ASSERT(ptlf_relight_rows(&s, pm, row0, rows, PTLF_RGB888, sb.data,
-                                    stride) == PTLF_OK,
-                  "profile 4 strip");
-        for (y = 0; y < rows; y++)
-            FZ_ASSERT(memcmp(sb.data + (size_t)y * stride,
-                             a.data + (size_t)(row0 + y) * stride, (size_t)w * 3u) == 0,
-                      "profile 4 strip row %u differs", row0 + y);
-        fz_buf_check(&sb, "ptlf_relight_rows (profile 4 strip)");
-        fz_buf_free(&sb);
-    }
-    fz_buf_free(&a);
-    fz_buf_free(&b);
-    fz_buf_free(&d565);
+    qlin = fz_global_chunk(c, PTLF_CHUNK_QLIN, &ql);
+    pa.s = &s;
+    pa.qlin = qlin;
+    pa.p = pm;
+    check_relit_rows(c, "profile 4", ci, &s, pm, pr, L, image_ref, &pa);
 }
 
 void check_image_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,

@@ -18,22 +18,6 @@ static int16_t le16s(const uint8_t *p)
 }
 static uint32_t le16(const uint8_t *p) { return (uint32_t)(p[0] | p[1] << 8); }
 
-/* The global chunk of a type: its bytes (RAW, X2) and length; NULL. */
-static const uint8_t *global_chunk(const ctx *c, uint32_t type, uint64_t *len)
-{
-    uint32_t i;
-    for (i = 0; i < c->info.chunk_count; i++) {
-        const uint8_t *e = c->file + 64 + 40 * (size_t)i;
-        if (fz_le32(e + 4) != PTLF_GLOBAL)
-            break;
-        if (fz_le32(e) == type) {
-            *len = fz_le64(e + 32);
-            return c->file + fz_le64(e + 16);
-        }
-    }
-    *len = 0;
-    return NULL;
-}
 
 static void dir_of(const uint8_t *vdir, uint32_t i, int64_t v[3])
 {
@@ -57,9 +41,9 @@ void oracle_model(const ctx *c)
     ptlf_model_info mi;
     FZ_ASSERT(ptlf_get_model((ptlf_decoder *)&c->dm, &mi) == PTLF_OK,
               "get_model on an open file");
-    modl = global_chunk(c, PTLF_CHUNK_MODL, &ml);
-    quan = global_chunk(c, PTLF_CHUNK_QUAN, &ql);
-    vdir = global_chunk(c, PTLF_CHUNK_VDIR, &vl);
+    modl = fz_global_chunk(c, PTLF_CHUNK_MODL, &ml);
+    quan = fz_global_chunk(c, PTLF_CHUNK_QUAN, &ql);
+    vdir = fz_global_chunk(c, PTLF_CHUNK_VDIR, &vl);
     if (in->profile == PTLF_PROFILE_IMAGE_MODEL) { /* oracle_image */
         FZ_ASSERT(!quan && !vdir && mi.direction_count == 0,
                   "profile 4 with QUAN or VDIR");
@@ -162,11 +146,6 @@ void oracle_model(const ctx *c)
 /* ------------------------------------------------------------------ */
 /* §15.5 reference.                                                    */
 
-static int64_t rshr(int64_t x, unsigned n)
-{
-    int64_t d = (int64_t)1 << n, a = x + d / 2, q = a / d;
-    return (a % d != 0 && a < 0) ? q - 1 : q;
-}
 
 typedef struct ref_model {
     int64_t l[3], W[9], b[9];
@@ -179,9 +158,9 @@ static void ref_prepare(const ctx *c, uint32_t ci, const int32_t L[3],
                         ref_model *r)
 {
     uint64_t ql, vl;
-    const uint8_t *modl = global_chunk(c, PTLF_CHUNK_MODL, &ql);
-    const uint8_t *quan = global_chunk(c, PTLF_CHUNK_QUAN, &ql);
-    const uint8_t *vdir = global_chunk(c, PTLF_CHUNK_VDIR, &vl);
+    const uint8_t *modl = fz_global_chunk(c, PTLF_CHUNK_MODL, &ql);
+    const uint8_t *quan = fz_global_chunk(c, PTLF_CHUNK_QUAN, &ql);
+    const uint8_t *vdir = fz_global_chunk(c, PTLF_CHUNK_VDIR, &vl);
     int64_t m[9], x, y, z;
     int j;
     ref_light_q14(L, r->l);
@@ -192,14 +171,14 @@ static void ref_prepare(const ctx *c, uint32_t ci, const int32_t L[3],
     m[1] = x;
     m[2] = y;
     m[3] = z;
-    m[4] = rshr(x * y, 14);
-    m[5] = rshr(y * z, 14);
-    m[6] = rshr(z * x, 14);
-    m[7] = rshr(x * x - y * y, 14);
-    m[8] = rshr(3 * z * z - ((int64_t)1 << 28), 15);
+    m[4] = fz_rshr(x * y, 14);
+    m[5] = fz_rshr(y * z, 14);
+    m[6] = fz_rshr(z * x, 14);
+    m[7] = fz_rshr(x * x - y * y, 14);
+    m[8] = fz_rshr(3 * z * z - ((int64_t)1 << 28), 15);
     for (j = 0; j < 9; j++) {
         const uint8_t *q = quan + 72 * (size_t)ci + 8 * (size_t)j;
-        r->W[j] = rshr((int64_t)fz_le32(q) * m[j], 14);
+        r->W[j] = fz_rshr((int64_t)fz_le32(q) * m[j], 14);
         r->b[j] = le16s(q + 4);
     }
     r->horizon = modl[2];
@@ -241,7 +220,7 @@ static void ref_pixel(const ref_model *r, const ptlf_planes *p, size_t q,
         L += r->W[j] * ((int64_t)p->lum_model[(size_t)j * plane + q] - r->b[j]);
     FZ_ASSERT(L < ((int64_t)1 << 31) && L > -((int64_t)1 << 31),
               "§15.5: |L| = %lld >= 2^31 for an accepted file", (long long)L);
-    Y = rshr(L, 10);
+    Y = fz_rshr(L, 10);
     Y = Y < 0 ? 0 : Y > (1 << 17) ? (1 << 17) : Y;
     if (r->horizon) {
         int64_t U = 2 * (int64_t)p->horizon[q] - 255,
@@ -266,11 +245,23 @@ static void ref_pixel(const ref_model *r, const ptlf_planes *p, size_t q,
                       (i % 8) &
                   1);
     }
-    Yp = H ? rshr(Y * V, 14) : 0;
+    Yp = H ? fz_rshr(Y * V, 14) : 0;
     for (j = 0; j < 3; j++) {
-        int64_t v = rshr(Yp * p->chroma[(size_t)j * plane + q], 14);
+        int64_t v = fz_rshr(Yp * p->chroma[(size_t)j * plane + q], 14);
         rgb[j] = (uint8_t)(v > 255 ? 255 : v);
     }
+}
+
+/* ref_pixel for check_relit_rows */
+typedef struct model_arg {
+    const ref_model *r;
+    const ptlf_planes *p;
+} model_arg;
+
+static void model_ref(const void *arg, size_t q, uint8_t rgb[3])
+{
+    const model_arg *a = (const model_arg *)arg;
+    ref_pixel(a->r, a->p, q, rgb);
 }
 
 static void relight_one(ctx *c, uint32_t ci, const ptlf_planes *pm,
@@ -278,9 +269,8 @@ static void relight_one(ctx *c, uint32_t ci, const ptlf_planes *pm,
 {
     ptlf_relight_setup s;
     ref_model r;
-    fz_buf a, b, d565;
-    uint32_t w = pm->width, h = pm->height, x, y;
-    size_t pixels = (size_t)w * h, stride = (size_t)w * 3u + (c->p.stride_slack & 7u);
+    model_arg pa;
+    size_t pixels = (size_t)pm->width * pm->height;
     int valid = 1, k;
     ptlf_status st;
     for (k = 0; k < 3; k++)
@@ -301,55 +291,9 @@ static void relight_one(ctx *c, uint32_t ci, const ptlf_planes *pm,
               "profile 3 setup: light (%d %d %d), spec (%lld %lld %lld)",
               s.lx_q14, s.ly_q14, s.lz_q14, (long long)r.l[0],
               (long long)r.l[1], (long long)r.l[2]);
-    fz_buf_init(&a, stride * h, 0);
-    fz_buf_init(&b, stride * h, 0);
-    fz_buf_init(&d565, (size_t)w * 2u * h, 0);
-    FZ_ASSERT(ptlf_relight_rows(&s, pm, 0, h, PTLF_RGB888, a.data, stride) ==
-                      PTLF_OK &&
-                  ptlf_relight_rows(&s, pr, 0, h, PTLF_RGB888, b.data, stride) ==
-                      PTLF_OK &&
-                  ptlf_relight_rows(&s, pm, 0, h, PTLF_RGB565, d565.data,
-                                    (size_t)w * 2u) == PTLF_OK,
-              "relight_rows of a profile 3 camera %u", ci);
-    fz_buf_check(&a, "ptlf_relight_rows (profile 3)");
-    fz_buf_check(&b, "ptlf_relight_rows (profile 3, reader)");
-    fz_buf_check(&d565, "ptlf_relight_rows (profile 3, RGB565)");
-    for (y = 0; y < h; y++) {
-        const uint8_t *row = a.data + (size_t)y * stride;
-        FZ_ASSERT(memcmp(row, b.data + (size_t)y * stride, (size_t)w * 3u) == 0,
-                  "profile 3 relight: memory and reader planes differ");
-        for (x = 0; x < w; x++) {
-            uint8_t rgb[3];
-            uint16_t v, e;
-            ref_pixel(&r, pm, (size_t)y * w + x, rgb);
-            FZ_ASSERT(memcmp(row + 3u * x, rgb, 3) == 0,
-                      "camera %u pixel (%u,%u), light (%d %d %d): relit %u %u "
-                      "%u, spec %u %u %u",
-                      ci, x, y, (int)L[0], (int)L[1], (int)L[2], row[3 * x],
-                      row[3 * x + 1], row[3 * x + 2], rgb[0], rgb[1], rgb[2]);
-            e = (uint16_t)((rgb[0] >> 3) << 11 | (rgb[1] >> 2) << 5 | (rgb[2] >> 3));
-            memcpy(&v, d565.data + ((size_t)y * w + x) * 2u, 2);
-            FZ_ASSERT(v == e, "profile 3 RGB565 pixel (%u,%u)", x, y);
-        }
-    }
-    /* a strip in the trailer's place: the same rows */
-    if (h > 0) {
-        uint32_t row0 = (uint32_t)(c->p.row0 % h), rows = 1u + (uint32_t)(c->p.rows % (h - row0));
-        fz_buf sb;
-        fz_buf_init(&sb, stride * rows, 0);
-        FZ_ASSERT(ptlf_relight_rows(&s, pm, row0, rows, PTLF_RGB888, sb.data,
-                                    stride) == PTLF_OK,
-                  "profile 3 strip");
-        for (y = 0; y < rows; y++)
-            FZ_ASSERT(memcmp(sb.data + (size_t)y * stride,
-                             a.data + (size_t)(row0 + y) * stride, (size_t)w * 3u) == 0,
-                      "profile 3 strip row %u differs", row0 + y);
-        fz_buf_check(&sb, "ptlf_relight_rows (profile 3 strip)");
-        fz_buf_free(&sb);
-    }
-    fz_buf_free(&a);
-    fz_buf_free(&b);
-    fz_buf_free(&d565);
+    pa.r = &r;
+    pa.p = pm;
+    check_relit_rows(c, "profile 3", ci, &s, pm, pr, L, model_ref, &pa);
 }
 
 void check_model_camera(ctx *c, uint32_t ci, const ptlf_planes *pm,

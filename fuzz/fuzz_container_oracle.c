@@ -491,3 +491,19 @@ void check_accessors(ctx *c)
                   "get_meta(meta_count)");
     }
 }
+
+const uint8_t *fz_global_chunk(const ctx *c, uint32_t type, uint64_t *len)
+{
+    uint32_t i;
+    for (i = 0; i < c->info.chunk_count; i++) {
+        const uint8_t *e = c->file + 64 + 40 * (size_t)i;
+        if (fz_le32(e + 4) != PTLF_GLOBAL)
+            break;
+        if (fz_le32(e) == type) {
+            *len = fz_le64(e + 32);
+            return c->file + fz_le64(e + 16);
+        }
+    }
+    *len = 0;
+    return NULL;
+}

@@ -18,9 +18,9 @@ static int64_t floor_div(int64_t a, int64_t b) /* b > 0 */
     return (a % b != 0 && a < 0) ? q - 1 : q;
 }
 
-static int64_t rshr(int64_t x, unsigned n)
+int64_t fz_rshr(int64_t x, unsigned n)
 {
-    return floor_div(x + ((int64_t)1 << (n - 1)), (int64_t)1 << n);
+    return n == 0 ? x : floor_div(x + ((int64_t)1 << (n - 1)), (int64_t)1 << n);
 }
 
 static int64_t rdiv(int64_t a, int64_t b)
@@ -75,15 +75,15 @@ static void ref_prepare(const ptlf_camera *cam, int has_back, int64_t tau,
     r->lx = l[0];
     r->ly = l[1];
     r->lz = l[2];
-    m[0] = rshr(r->lx * r->lx, 14);
-    m[1] = rshr(r->ly * r->ly, 14);
-    m[2] = rshr(r->lx * r->ly, 14);
+    m[0] = fz_rshr(r->lx * r->lx, 14);
+    m[1] = fz_rshr(r->ly * r->ly, 14);
+    m[2] = fz_rshr(r->lx * r->ly, 14);
     m[3] = r->lx;
     m[4] = r->ly;
     m[5] = 16384;
     for (k = 0; k < 6; k++) {
-        wf[k] = rshr((int64_t)cam->scale_q24[0][k] * m[k], 14);
-        wb[k] = rshr((int64_t)cam->scale_q24[1][k] * m[k], 14);
+        wf[k] = fz_rshr((int64_t)cam->scale_q24[0][k] * m[k], 14);
+        wb[k] = fz_rshr((int64_t)cam->scale_q24[1][k] * m[k], 14);
     }
     front = !has_back || (tau > 0 && r->lz >= tau) || (tau == 0 && r->lz >= 0);
     back = !front && ((tau > 0 && r->lz <= -tau) || (tau == 0 && r->lz < 0));
@@ -96,8 +96,8 @@ static void ref_prepare(const ptlf_camera *cam, int has_back, int64_t tau,
             r->B[k] = wb[k];
         } else {
             int64_t alpha = floor_div((tau - r->lz) * 16384 + tau, 2 * tau);
-            r->F[k] = rshr(wf[k] * (16384 - alpha), 14);
-            r->B[k] = rshr(wb[k] * alpha, 14);
+            r->F[k] = fz_rshr(wf[k] * (16384 - alpha), 14);
+            r->B[k] = fz_rshr(wb[k] * alpha, 14);
         }
     }
 }
@@ -119,11 +119,11 @@ static void ref_pixel(const ptlf_camera *cam, const ref_light *r,
     }
     FZ_ASSERT(L < ((int64_t)1 << 31) && L > -((int64_t)1 << 31),
               "§9.4: |L| = %lld >= 2^31 for an accepted camera", (long long)L);
-    Y = rshr(L, 10);
+    Y = fz_rshr(L, 10);
     if (Y < 0)
         Y = 0;
     for (k = 0; k < 3; k++) {
-        int64_t v = rshr(Y * p->chroma[(size_t)k * plane + q], 14);
+        int64_t v = fz_rshr(Y * p->chroma[(size_t)k * plane + q], 14);
         rgb[k] = (uint8_t)(v > 255 ? 255 : v);
     }
 }
@@ -573,4 +573,66 @@ void check_prepare_any(const uint8_t *data, size_t size, const params *p)
     st = fz_status(ptlf_relight_prepare(&cam, 0, 0, p->light, NULL),
                    "ptlf_relight_prepare");
     FZ_ASSERT(st == PTLF_E_ARGUMENT, "relight_prepare(NULL setup)");
+}
+
+void check_relit_rows(ctx *c, const char *what, uint32_t ci,
+                      const ptlf_relight_setup *s, const ptlf_planes *pm,
+                      const ptlf_planes *pr, const int32_t L[3],
+                      fz_ref_pixel ref, const void *arg)
+{
+    fz_buf a, b, d565;
+    uint32_t w = pm->width, h = pm->height, x, y;
+    size_t stride = (size_t)w * 3u + (c->p.stride_slack & 7u);
+    fz_buf_init(&a, stride * h, 0);
+    fz_buf_init(&b, stride * h, 0);
+    fz_buf_init(&d565, (size_t)w * 2u * h, 0);
+    FZ_ASSERT(ptlf_relight_rows(s, pm, 0, h, PTLF_RGB888, a.data, stride) ==
+                      PTLF_OK &&
+                  ptlf_relight_rows(s, pr, 0, h, PTLF_RGB888, b.data, stride) ==
+                      PTLF_OK &&
+                  ptlf_relight_rows(s, pm, 0, h, PTLF_RGB565, d565.data,
+                                    (size_t)w * 2u) == PTLF_OK,
+              "relight_rows of a %s camera %u", what, ci);
+    fz_buf_check(&a, "ptlf_relight_rows");
+    fz_buf_check(&b, "ptlf_relight_rows (reader)");
+    fz_buf_check(&d565, "ptlf_relight_rows (RGB565)");
+    for (y = 0; y < h; y++) {
+        const uint8_t *row = a.data + (size_t)y * stride;
+        FZ_ASSERT(memcmp(row, b.data + (size_t)y * stride, (size_t)w * 3u) == 0,
+                  "%s relight: memory and reader planes differ", what);
+        for (x = 0; x < w; x++) {
+            uint8_t rgb[3];
+            uint16_t v, e;
+            ref(arg, (size_t)y * w + x, rgb);
+            FZ_ASSERT(memcmp(row + 3u * x, rgb, 3) == 0,
+                      "%s camera %u pixel (%u,%u), light (%d %d %d): relit "
+                      "%u %u %u, spec %u %u %u",
+                      what, ci, x, y, (int)L[0], (int)L[1], (int)L[2],
+                      row[3 * x], row[3 * x + 1], row[3 * x + 2], rgb[0],
+                      rgb[1], rgb[2]);
+            e = (uint16_t)((rgb[0] >> 3) << 11 | (rgb[1] >> 2) << 5 | (rgb[2] >> 3));
+            memcpy(&v, d565.data + ((size_t)y * w + x) * 2u, 2);
+            FZ_ASSERT(v == e, "%s RGB565 pixel (%u,%u)", what, x, y);
+        }
+    }
+    /* a strip in the trailer's place: the same rows */
+    if (h > 0) {
+        uint32_t row0 = (uint32_t)(c->p.row0 % h),
+                 rows = 1u + (uint32_t)(c->p.rows % (h - row0));
+        fz_buf sb;
+        fz_buf_init(&sb, stride * rows, 0);
+        FZ_ASSERT(ptlf_relight_rows(s, pm, row0, rows, PTLF_RGB888, sb.data,
+                                    stride) == PTLF_OK,
+                  "%s strip", what);
+        for (y = 0; y < rows; y++)
+            FZ_ASSERT(memcmp(sb.data + (size_t)y * stride,
+                             a.data + (size_t)(row0 + y) * stride,
+                             (size_t)w * 3u) == 0,
+                      "%s strip row %u differs", what, row0 + y);
+        fz_buf_check(&sb, "ptlf_relight_rows (strip)");
+        fz_buf_free(&sb);
+    }
+    fz_buf_free(&a);
+    fz_buf_free(&b);
+    fz_buf_free(&d565);
 }
