@@ -32,7 +32,7 @@ test-build: all $(UNIT_BIN) $(B)/tests/conformance_runner $(B)/tests/p4_sample $
 
 # A random profile 4 file by the encoder's ptlf_image_write (test-cli,
 # fuzz seeds, bench).
-$(B)/tests/p4_sample: tests/cli/p4_sample.c tests/unit/p4_file.h tests/unit/p3_file.h $(B)/libptlf_encoder.a $(B)/libptlf.a
+$(B)/tests/p4_sample: tests/cli/p4_sample.c tests/unit/p4_file.h tests/unit/p4_image_src.h tests/unit/p3_file.h $(B)/libptlf_encoder.a $(B)/libptlf.a
 	@mkdir -p $(dir $@)
 	$(CC) $(TEST_CFLAGS) -o $@ $< $(TEST_LIBS)
 

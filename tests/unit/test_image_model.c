@@ -29,7 +29,7 @@
 
 #include <cmocka.h>
 
-#include "p4_file.h"
+#include "p4_image_src.h"
 #include "image_file.h"
 
 /* ---- the reference ---- */
@@ -894,39 +894,23 @@ static void test_image_write(void **state)
     close(fd);
     for (c = 0; c < 4; c++) {
         p4_model m;
-        ptlf_image_src src;
+        p4_src ps;
         ptlfw_options opt;
         ptlfw_meta meta = {"source", (const uint8_t *)"test.rti", 8};
-        double scale[51], offset[51], (*lights)[3], (*dirs)[3] = NULL,
-               *vals = NULL;
+        double (*lights)[3];
         char err[256];
         uint8_t *f, *f2, rgb1[3 * 40 * 6], rgb2[3 * 40 * 6];
-        size_t size, size2, i, nv;
+        size_t size, size2;
         ptlf_decoder d1, d2;
         ptlf_relight_setup s1, s2;
         ptlf_planes pl;
         int32_t light[3];
         void *ws1, *ws2;
         ptlf_status r;
-        uint32_t p;
         FILE *fp;
         p4_random(&m, cases[c][0], cases[c][1], cases[c][2], 40, 6,
                   cases[c][0] == PTLF_BASIS_RBF ? 9 : 4, &st);
-        memset(&src, 0, sizeof src);
-        src.basis = m.basis;
-        src.coef_count = m.k;
-        src.layout = m.layout;
-        src.min_lz = m.minlz / 16384.0;
-        src.width = m.w;
-        src.height = m.h;
-        for (p = 0; p < m.P + (m.layout == PTLF_LAYOUT_LUM ? 3u : 0u); p++) {
-            scale[p] = m.qs[p] / 16777216.0;
-            offset[p] = m.qo[p] / 16777216.0;
-        }
-        src.scale = scale;
-        src.offset = offset;
-        src.planes = m.lumq;
-        src.chroma = m.chroma;
+        p4_image_src(&m, &ps);
         lights = malloc(2 * sizeof *lights);
         lights[0][0] = 0;
         lights[0][1] = 0;
@@ -934,35 +918,16 @@ static void test_image_write(void **state)
         lights[1][0] = 1;
         lights[1][1] = 0;
         lights[1][2] = 1;
-        src.light_count = 2;
-        src.lights = (const double(*)[3])lights;
-        if (m.basis >= PTLF_BASIS_RBF) {
-            nv = 3 * ((size_t)m.k + 1) * m.N;
-            vals = malloc(nv * sizeof *vals);
-            for (i = 0; i < nv; i++)
-                vals[i] = m.vals[i] / 1048576.0;
-            src.values = vals;
-            src.sample_count = m.N;
-            src.grid = m.G;
-            if (m.basis == PTLF_BASIS_RBF) {
-                dirs = malloc(m.N * sizeof *dirs);
-                for (i = 0; i < m.N; i++) {
-                    dirs[i][0] = m.dirs[i][0] / 16384.0;
-                    dirs[i][1] = m.dirs[i][1] / 16384.0;
-                    dirs[i][2] = m.dirs[i][2] / 16384.0;
-                }
-                src.samples = (const double(*)[3])dirs;
-                src.rbf_sigma = 256.0 / sqrt((double)m.K);
-            }
-        }
-        src.meta_count = 1;
-        src.meta = &meta;
-        src.srcf_format = 1;
-        src.srcf = (const uint8_t *)"header";
-        src.srcf_len = 6;
+        ps.src.light_count = 2;
+        ps.src.lights = (const double(*)[3])lights;
+        ps.src.meta_count = 1;
+        ps.src.meta = &meta;
+        ps.src.srcf_format = 1;
+        ps.src.srcf = (const uint8_t *)"header";
+        ps.src.srcf_len = 6;
         memset(&opt, 0, sizeof opt);
         opt.zstd_level = c % 2 ? 3 : 0;
-        assert_int_equal(ptlf_image_write(path, &src, &opt, err, sizeof err), 0);
+        assert_int_equal(ptlf_image_write(path, &ps.src, &opt, err, sizeof err), 0);
         fp = fopen(path, "rb");
         assert_non_null(fp);
         fseek(fp, 0, SEEK_END);
@@ -1014,8 +979,7 @@ static void test_image_write(void **state)
         free(f);
         free(f2);
         free(lights);
-        free(dirs);
-        free(vals);
+        p4_src_free(&ps);
         p4_free(&m);
     }
     unlink(path);
