@@ -186,29 +186,18 @@ int cmd_encode(int argc, char **argv)
             force = 1;
             continue;
         }
-        if (scene_flag(a, &src, &cfg.gl))
+        switch (scene_arg("encode", argc, argv, &i, o != NULL, 0, &src, &cfg.gl)) {
+        case SCENE_ARG_TAKEN:
             continue;
-        if (a[0] != '-') {
-            if (src.mesh_path) {
-                fprintf(stderr, "ptlf encode: more than one mesh ('%s', '%s')\n",
-                        src.mesh_path, a);
-                return 2;
-            }
-            src.mesh_path = a;
-            continue;
-        }
-        if (!scene_takes_value(a) && !o) {
-            fprintf(stderr, "ptlf encode: unknown option '%s'\n", a);
+        case SCENE_ARG_UNKNOWN:
             usage(stderr);
             return 2;
-        }
-        if (cli_need_value("encode", a, val))
+        case SCENE_ARG_BAD:
             return 2;
-        i++;
-        if (scene_takes_value(a)) {
-            if (scene_value("encode", a, val, 0, &src, &cfg.gl))
-                return 2;
-        } else if (o->id == O_OUTPUT) {
+        case SCENE_ARG_OWN:
+            break;
+        }
+        if (o->id == O_OUTPUT) {
             out = val;
         } else if (o->id == O_MODEL) {
             if (model_parse_option(&cfg.model, a, val, err, sizeof err) != 0) {

@@ -150,29 +150,18 @@ int cmd_render_mesh(int argc, char **argv)
             usage(stdout);
             return 0;
         }
-        if (scene_flag(a, &src, &p.gl))
+        switch (scene_arg("render-mesh", argc, argv, &i, o != NULL, 1, &src, &p.gl)) {
+        case SCENE_ARG_TAKEN:
             continue;
-        if (a[0] != '-') {
-            if (src.mesh_path) {
-                fprintf(stderr, "ptlf render-mesh: more than one mesh ('%s', "
-                                "'%s')\n", src.mesh_path, a);
-                return 2;
-            }
-            src.mesh_path = a;
-            continue;
-        }
-        if (!scene_takes_value(a) && !o) {
-            fprintf(stderr, "ptlf render-mesh: unknown option '%s'\n", a);
+        case SCENE_ARG_UNKNOWN:
             usage(stderr);
             return 2;
-        }
-        if (cli_need_value("render-mesh", a, val))
+        case SCENE_ARG_BAD:
             return 2;
-        i++;
-        if (scene_takes_value(a)) {
-            if (scene_value("render-mesh", a, val, 1, &src, &p.gl))
-                return 2;
-        } else if (o->id == O_OUTPUT) {
+        case SCENE_ARG_OWN:
+            break;
+        }
+        if (o->id == O_OUTPUT) {
             out = val;
         } else if (o->id == O_EYE) {
             if (parse_vec(a, val, p.eye))

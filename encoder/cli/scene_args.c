@@ -79,3 +79,32 @@ int scene_value(const char *cmd, const char *a, const char *val,
     }
     return 0;
 }
+
+scene_arg_result scene_arg(const char *cmd, int argc, char **argv, int *i,
+                           int own, int allow_file_uv, scene_source *src,
+                           gl_ptm_options *gl)
+{
+    const char *a = argv[*i], *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    if (scene_flag(a, src, gl))
+        return SCENE_ARG_TAKEN;
+    if (a[0] != '-') {
+        if (src->mesh_path) {
+            fprintf(stderr, "ptlf %s: more than one mesh ('%s', '%s')\n", cmd,
+                    src->mesh_path, a);
+            return SCENE_ARG_BAD;
+        }
+        src->mesh_path = a;
+        return SCENE_ARG_TAKEN;
+    }
+    if (!scene_takes_value(a) && !own) {
+        fprintf(stderr, "ptlf %s: unknown option '%s'\n", cmd, a);
+        return SCENE_ARG_UNKNOWN;
+    }
+    if (cli_need_value(cmd, a, val))
+        return SCENE_ARG_BAD;
+    ++*i;
+    if (!scene_takes_value(a))
+        return SCENE_ARG_OWN;
+    return scene_value(cmd, a, val, allow_file_uv, src, gl) ? SCENE_ARG_BAD
+                                                            : SCENE_ARG_TAKEN;
+}

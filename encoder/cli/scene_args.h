@@ -22,4 +22,24 @@ int scene_takes_value(const char *a);
 int scene_value(const char *cmd, const char *a, const char *val,
                 int allow_file_uv, scene_source *src, gl_ptm_options *gl);
 
+/* One argument of a mesh command, argv[*i], read the way both commands
+ * read it: a scene flag, the mesh path (a word without a dash, once), or
+ * a scene option with its value. own: argv[*i] is an option of the
+ * command's own table (its value-less options already handled).
+ *  SCENE_ARG_TAKEN   applied; *i is on the last word it used
+ *  SCENE_ARG_OWN     the command's option: *i moved onto its value
+ *  SCENE_ARG_UNKNOWN not an option anybody knows (message printed; the
+ *                    caller shows its usage)
+ *  SCENE_ARG_BAD     a second mesh, a missing or bad value (message
+ *                    printed, prefixed "ptlf CMD:") */
+typedef enum scene_arg_result {
+    SCENE_ARG_TAKEN,
+    SCENE_ARG_OWN,
+    SCENE_ARG_UNKNOWN,
+    SCENE_ARG_BAD
+} scene_arg_result;
+scene_arg_result scene_arg(const char *cmd, int argc, char **argv, int *i,
+                           int own, int allow_file_uv, scene_source *src,
+                           gl_ptm_options *gl);
+
 #endif
