@@ -81,7 +81,10 @@ static int import_rti(const char *in, const char *out,
 int cmd_import(int argc, char **argv)
 {
     const char *in = NULL, *out = NULL;
-    ptlfw_options opt = {19, PTLFW_FILTER_AUTO, 0};
+    /* zstd 6, as `ptlf encode`: 19 is 6% (vase.rti) to 17% (relight's
+     * hsh set) smaller but 20-30 times slower, 14-46 s for one 512x512
+     * image on this machine: minutes for a real capture */
+    ptlfw_options opt = {6, PTLFW_FILTER_AUTO, 0};
     double min_el = -1;
     char err[1024], note[256];
     hp_ptm hp;
@@ -111,6 +114,8 @@ int cmd_import(int argc, char **argv)
         } else if (id == IM_HELP) {
             printf("usage: ptlf import IN -o OUT.ptlf [--zstd LEVEL] "
                    "[--hsh-min-elevation RAD]\n"
+                   "--zstd: 0 (raw planes) .. 22, default 6 (19: a few "
+                   "percent smaller, 20-30 times slower).\n"
                    "IN is an HP PTM (PTM_1.2/1.1 LRGB or RGB, JPEG_LRGB, "
                    "JPEG_RGB: a PTM_2D container), a CHI .rti (#HSH1.2) or a "
                    "relight folder (info.json + plane_k.jpg: ptm, hsh, sh, "
