@@ -124,7 +124,11 @@ fuzz-merge: $(FUZZ_LIBFUZZER)
 	@rm -rf fuzz/corpus-work && mv $(FUZZ_DIR)/corpus-merge fuzz/corpus-work
 	@echo "fuzz-merge: corpus-work holds $$(ls fuzz/corpus-work | wc -l) inputs"
 
-fuzz-smoke:
+# the container harness beside the other targets' campaigns (targets.mk):
+# with -j2 two at a time
+.PHONY: fuzz-smoke-container
+fuzz-smoke: fuzz-smoke-container
+fuzz-smoke-container:
 	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=60
 
 # AFL++ (optional): afl-clang-fast with ASan/UBSan, libFuzzer-style driver.

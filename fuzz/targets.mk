@@ -94,23 +94,27 @@ fuzz-replay-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/gcc/replay-$(t) $(FUZZ_DI
 	done; done
 
 # A campaign per target; findings go to $(B)/fuzz-artifacts-<target>/.
-fuzz-targets: $(foreach t,$(FUZZ_X),$(FUZZ_DIR)/libfuzzer/fuzz_$(t)) $(FUZZ_RTI_SEEDS)
-	@set -e; for t in $(FUZZ_X); do \
+# One rule per target, so that `make -j2 fuzz-smoke` runs two campaigns at
+# a time (each campaign is one process on one core).
+FUZZ_SMOKE_X := $(FUZZ_X:%=fuzz-smoke-%)
+.PHONY: $(FUZZ_SMOKE_X)
+fuzz-targets: $(FUZZ_SMOKE_X)
+$(FUZZ_SMOKE_X): fuzz-smoke-%: $(FUZZ_DIR)/libfuzzer/fuzz_% $(FUZZ_RTI_SEEDS)
+	@set -e; t=$*; \
 	    case $$t in render) s="$(fuzz_x_seeds_render)";; ptm) s="$(fuzz_x_seeds_ptm)";; lp) s="$(fuzz_x_seeds_lp)";; mesh) s="$(fuzz_x_seeds_mesh)";; \
 	        rti) s="$(fuzz_x_seeds_rti)";; relight) s="$(fuzz_x_seeds_relight)";; esac; \
 	    mkdir -p fuzz/corpus-work-$$t $(B)/fuzz-artifacts-$$t; \
 	    for d in $$s; do cp -n $$d/* fuzz/corpus-work-$$t/ 2>/dev/null || true; done; \
-	    echo "== fuzz $$t: $(FUZZ_TARGET_SECONDS) s"; \
 	    $(FUZZ_ENV) $(FUZZ_DIR)/libfuzzer/fuzz_$$t -max_len=65536 \
 	        -max_total_time=$(FUZZ_TARGET_SECONDS) -print_final_stats=1 -timeout=10 \
 	        -rss_limit_mb=2048 -artifact_prefix=$(B)/fuzz-artifacts-$$t/ \
 	        fuzz/corpus-work-$$t > $(B)/fuzz-$$t.log 2>&1 || true; \
+	    echo "== fuzz $$t: $(FUZZ_TARGET_SECONDS) s"; \
 	    grep -E '^#[0-9]+.*(DONE|cov:)' $(B)/fuzz-$$t.log | tail -n 1 || true; \
 	    grep -E 'stat::(number_of_executed_units|average_exec_per_sec)' $(B)/fuzz-$$t.log || true; \
 	    if ls $(B)/fuzz-artifacts-$$t/* >/dev/null 2>&1 || \
 	       grep -qE '^==[0-9]+==ERROR|runtime error:|==ptlf-fuzz== FAILURE|deadly signal' $(B)/fuzz-$$t.log; then \
 	        echo "fuzz $$t: FINDINGS (see $(B)/fuzz-$$t.log, $(B)/fuzz-artifacts-$$t/)"; exit 1; \
-	    fi; \
-	done
+	    fi
 
 fuzz-smoke: fuzz-targets
