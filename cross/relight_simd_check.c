@@ -1,7 +1,8 @@
 /*
  * relight_simd_check.c - the cases of tests/unit/relight_simd_cases.h
  * without cmocka, for targets run under qemu-user (the NEON kernel of
- * runtime/simd.h in an aarch64 -O2 build: `make test-simd-cross`).
+ * runtime/simd.h in an aarch64 -O2 build: `make test-simd-cross`), and
+ * those of tests/unit/image_simd_cases.h (profile 4, simd_image.h).
  * Prints the first mismatch and exits 1, or prints a summary.
  */
 #include <stdio.h>
@@ -31,6 +32,7 @@
         exit(1);                                                               \
     } while (0)
 #include "relight_simd_cases.h"
+#include "image_simd_cases.h"
 
 int main(void)
 {
@@ -38,5 +40,8 @@ int main(void)
     simd_random_lights();
     printf("relight rows = scalar pixels: 2100 setups, both formats (kernel: %s)\n",
            KERNEL);
+    printf("profile 4 relight rows = the 16.8 reference: %u runs of 2000 setups, "
+           "both formats (kernel: %s)\n",
+           (unsigned)simd_image_cases(2000), KERNEL);
     return 0;
 }

@@ -10,13 +10,18 @@
  * The weights live in the caller's ptlf_relight_setup (iw, ik); the stack
  * holds at most one block of 16 x 3 64-bit sums (RBF) or the QLIN records
  * of 48 planes, never both, and in the rows one block of 32 pixels' sums
- * and bytes.
+ * and bytes; builds with SIMD kernels (simd.h, simd_image.h) add their
+ * view of the weights (under 1 KB) and run them on each row's first
+ * w - w mod 16 pixels, this file's block loop on the rest.
  *
  * Compiled in when PTLF_IMAGE_MODEL is 1 (default).
  */
 #include "ptlf_internal.h"
 
 #if PTLF_IMAGE_MODEL
+
+#define PTLF_SIMD_IMAGE 1 /* simd.h: profile 4's kernels, simd_image.h */
+#include "simd.h"
 
 static int64_t rshr(int64_t x, unsigned n)
 {
@@ -423,6 +428,11 @@ ptlf_status ptlf_image_prepare(ptlf_decoder *d, const int32_t light[3],
         return st;
     memset(s, 0, sizeof *s);
     s->model = 2;
+#if PTLF_SIMD_AVX2
+    s->simd = (uint8_t)(ptlf_simd_has_avx2() ? 2 : 1); /* once per light */
+#elif PTLF_SIMD
+    s->simd = 1;
+#endif
     s->lx_q14 = (int16_t)l[0];
     s->ly_q14 = (int16_t)l[1];
     s->lz_q14 = (int16_t)l[2];
@@ -541,11 +551,42 @@ ptlf_status ptlf_image_rows(const ptlf_relight_setup *s, const ptlf_planes *p,
     if (stride < (size_t)w * bpp)
         return PTLF_E_BUFFER;
     plane = (size_t)w * p->height;
+#if PTLF_SIMD
+    ptlf_simd_iw sv;
+    uint32_t wv = 0; /* pixels per row the SIMD kernels do */
+#if PTLF_SIMD_AVX2
+    uint32_t wa = 0; /* of them, the AVX2 one's */
+#endif
+    if (ptlf_simd_image_prepare(s, plane, &sv)) {
+        wv = w / 16 * 16;
+#if PTLF_SIMD_AVX2
+        if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
+            wa = w / 32 * 32;
+#endif
+    }
+#endif
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
         size_t base = (size_t)(row0 + r) * w;
-        uint32_t i0;
-        for (i0 = 0; i0 < w; i0 += IBLOCK) {
+        uint32_t i0 = 0;
+#if PTLF_SIMD
+        if (wv) {
+            const uint8_t *ch = s->layout == PTLF_LAYOUT_LUM ? p->chroma + base : NULL;
+            int f565 = fmt == PTLF_RGB565;
+#if PTLF_SIMD_AVX2
+            if (wa)
+                ptlf_simd_image_row_avx2(&sv, p->lum_model + base, ch, plane,
+                                         wa, f565, o);
+            i0 = wa;
+#endif
+            if (wv > i0)
+                ptlf_simd_image_row(&sv, p->lum_model + base + i0,
+                                    ch ? ch + i0 : NULL, plane, wv - i0, f565,
+                                    o + bpp * i0);
+            i0 = wv;
+        }
+#endif
+        for (; i0 < w; i0 += IBLOCK) {
             uint32_t acc[IBLOCK], n = w - i0 < IBLOCK ? w - i0 : IBLOCK, j, ch;
             uint8_t rgb[3][IBLOCK];
             size_t at = base + i0;

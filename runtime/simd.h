@@ -7,7 +7,9 @@
  * (__OPTIMIZE_SIZE__), targets without SSE2 and builds with
  * -DPTLF_NO_SIMD use the scalar block loop of relight.c, the reference;
  * the kernels compute the same integers (bit for bit, tests/unit's
- * test_relight_simd.c).
+ * test_relight_simd.c). Profile 4's kernels (§16.8) are simd_image.h's,
+ * included at the end for relight_image.c (PTLF_SIMD_IMAGE defined),
+ * which then sees only them and the helpers they share.
  *
  * The arithmetic, 16 pixels at a time, for SSE2's 16-bit multiplies:
  *  - each weight w = wh 2^16 + wl modulo 2^32, wl and wh in int16; pairs of
@@ -59,6 +61,7 @@
 /* Pixels per step of the kernels. */
 #define PTLF_SIMD_N 16
 
+#ifndef PTLF_SIMD_IMAGE
 /* Two planes and their weights split: (wl_a, wl_b) and (wh_a, wh_b) in
  * each int32 lane. */
 typedef struct {
@@ -145,9 +148,11 @@ static __m128i ptlf_simd_shade(const __m128i yl4[2], const __m128i yh[2],
     return _mm_packus_epi16(v[0], v[1]);
 }
 
+#endif /* !PTLF_SIMD_IMAGE */
+
 /* 4 pixels (R, G, B, 0) as int32 lanes to two 6-byte halves: pixels 0-1
  * in bytes 0-5, pixels 2-3 in bytes 8-13. */
-static __m128i ptlf_simd_pack3(__m128i x)
+static __inline__ __m128i ptlf_simd_pack3(__m128i x)
 {
     const __m128i m0 = _mm_set_epi32(0, 0x00ffffff, 0, 0x00ffffff),
                   m1 = _mm_set_epi32(0x0000ffff, (int32_t)0xff000000u,
@@ -156,6 +161,7 @@ static __m128i ptlf_simd_pack3(__m128i x)
                         _mm_and_si128(_mm_srli_epi64(x, 8), m1));
 }
 
+#ifndef PTLF_SIMD_IMAGE
 /* 16 bytes of two planes as (a, b) int16 pairs: pixels 0-3, 4-7, 8-11,
  * 12-15. */
 static void ptlf_simd_load2(const uint8_t *pa, const uint8_t *pb, __m128i x[4])
@@ -169,6 +175,7 @@ static void ptlf_simd_load2(const uint8_t *pa, const uint8_t *pb, __m128i x[4])
     x[2] = _mm_unpacklo_epi8(h, z);
     x[3] = _mm_unpackhi_epi8(h, z);
 }
+#endif
 
 /* 16 pixels' R, G, B bytes to d as RGB888 or RGB565; last: write no byte
  * past the 16 pixels (else RGB888 writes 2 more, which the next group
@@ -220,6 +227,7 @@ ptlf_simd_store16(const __m128i rgb[3], uint8_t *d, int rgb565,
     }
 }
 
+#ifndef PTLF_SIMD_IMAGE
 /* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
  * (RGB888 or RGB565). */
 static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
@@ -267,6 +275,7 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                           j + PTLF_SIMD_N >= n);
     }
 }
+#endif /* !PTLF_SIMD_IMAGE */
 #endif
 
 #if PTLF_SIMD_AVX2
@@ -288,6 +297,7 @@ static int ptlf_simd_has_avx2(void)
 #endif
 }
 
+#ifndef PTLF_SIMD_IMAGE
 /* ptlf_simd_row for n a multiple of 32, 32 pixels a step in the two
  * 128-bit lanes (the unpacks and packs are per lane: they compose to the
  * pixels' order again), stored 16 at a time. */
@@ -358,6 +368,7 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
         }
     }
 }
+#endif /* !PTLF_SIMD_IMAGE */
 #endif
 
 #if PTLF_SIMD_NEON
@@ -368,6 +379,7 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
  * vst3. */
 #define PTLF_SIMD_N 16
 
+#ifndef PTLF_SIMD_IMAGE
 typedef struct {
     const uint8_t *a;
     int16_t wl, wh;
@@ -475,6 +487,12 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
             vst3q_u8(o + 3 * (size_t)j, rgb);
     }
 }
+#endif /* !PTLF_SIMD_IMAGE */
+#endif
+
+/* Profile 4's kernels (relight_image.c defines PTLF_SIMD_IMAGE). */
+#if defined(PTLF_SIMD_IMAGE) && PTLF_SIMD
+#include "simd_image.h"
 #endif
 
 #endif
