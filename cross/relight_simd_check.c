@@ -40,6 +40,11 @@ int main(void)
     simd_random_lights();
     printf("relight rows = scalar pixels: 2100 setups, both formats (kernel: %s)\n",
            KERNEL);
+#if PTLF_MODEL
+    simd_random_models();
+    printf("profile 3 relight rows = scalar pixels: 1500 setups, both formats (kernel: %s)\n",
+           KERNEL);
+#endif
     printf("profile 4 relight rows = the 16.8 reference: %u runs of 2000 setups, "
            "both formats (kernel: %s)\n",
            (unsigned)simd_image_cases(2000), KERNEL);

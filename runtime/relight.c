@@ -319,17 +319,15 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     uint32_t wa = 0; /* of them, the AVX2 one's */
 #endif
     sv.nhl = sv.nlo = 0;
-#if PTLF_MODEL
-    if (!s->model)
-#endif
-    {
-        ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
-        wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
+    ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
+    wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
 #if PTLF_SIMD_AVX2
+#if PTLF_MODEL
+    if (!s->model) /* profile 3: the SSE2 kernel alone */
+#endif
         if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
             wa = w / 32 * 32;
 #endif
-    }
 #endif
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
@@ -353,7 +351,14 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         size_t plane = (size_t)w * p->height;
         uint32_t i0 = 0;
 #if PTLF_SIMD
-        if (wv) {
+#if PTLF_MODEL
+        if (wv && s->model) {
+            ptlf_simd_model_row(&sv, s, p, plane, base, row0 + r, wv,
+                                fmt == PTLF_RGB565, o);
+            i0 = wv;
+        }
+#endif
+        if (wv && !i0) {
 #if PTLF_SIMD_AVX2
             if (wa) {
                 ptlf_simd_row_avx2(&sv, p->chroma, plane, base, wa,

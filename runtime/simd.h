@@ -103,6 +103,17 @@ static void ptlf_simd_prepare(const ptlf_relight_setup *s,
     const uint8_t *pl[12], *po[12];
     int32_t w[12], wo[12];
     int n = 0, k, i, o = 0, m;
+#if PTLF_MODEL
+    if (s->model) { /* §15.5's nine planes, and the ninth again, weight 0 */
+        for (k = 0; k < PTLF_MODEL_K_MAX; k++) {
+            pl[n] = p->lum_model + (size_t)k * plane;
+            w[n++] = s->w[k];
+        }
+        pl[n] = pl[n - 1];
+        w[n++] = 0;
+    } else
+#endif
+    {
     if (s->use_front)
         for (k = 0; k < 6; k++) {
             pl[n] = p->lum_front + (size_t)k * plane;
@@ -113,6 +124,7 @@ static void ptlf_simd_prepare(const ptlf_relight_setup *s,
             pl[n] = p->lum_back + (size_t)k * plane;
             w[n++] = s->wb[k];
         }
+    }
     for (m = 0; m < 2; m++) /* the large ones, then the small */
         for (k = 0; k < n; k++)
             if (ptlf_simd_small(w[k]) == m) {
@@ -228,38 +240,48 @@ ptlf_simd_store16(const __m128i rgb[3], uint8_t *d, int rgb565,
 }
 
 #ifndef PTLF_SIMD_IMAGE
+/* acc = L + 512 of the 16 pixels at at, pixels 0-3, 4-7, 8-11, 12-15. */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_dot16(const ptlf_simd_w *v, size_t at, __m128i lo[4])
+{
+    const __m128i z = _mm_setzero_si128();
+    __m128i hi[4];
+    int i, h;
+    for (h = 0; h < 4; h++) {
+        lo[h] = v->k512;
+        hi[h] = z;
+    }
+    for (i = 0; i < v->nhl; i++) {
+        __m128i x[4];
+        ptlf_simd_load2(v->hl[i].a + at, v->hl[i].b + at, x);
+        for (h = 0; h < 4; h++) {
+            lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->hl[i].wlo));
+            hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->hl[i].whi));
+        }
+    }
+    for (i = 0; i < v->nlo; i++) {
+        __m128i x[4];
+        ptlf_simd_load2(v->lo[i].a + at, v->lo[i].b + at, x);
+        for (h = 0; h < 4; h++)
+            lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->lo[i].wlo));
+    }
+    for (h = 0; h < 4; h++) /* acc = L + 512 */
+        lo[h] = _mm_add_epi32(lo[h], _mm_slli_epi32(hi[h], 16));
+}
+
 /* n pixels (a multiple of PTLF_SIMD_N) of one row from q on, to o in fmt
  * (RGB888 or RGB565). */
 static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                           size_t plane, size_t q, uint32_t n, int rgb565,
                           uint8_t *o)
 {
-    const __m128i z = _mm_setzero_si128(), m4 = _mm_set1_epi16((int16_t)0xfffc);
+    const __m128i m4 = _mm_set1_epi16((int16_t)0xfffc);
     uint32_t j;
-    int i, h, c;
+    int h, c;
     for (j = 0; j < n; j += PTLF_SIMD_N) {
-        __m128i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        __m128i lo[4], yl4[2], yh[2], rgb[3];
         size_t at = q + j;
-        for (h = 0; h < 4; h++) {
-            lo[h] = v->k512;
-            hi[h] = z;
-        }
-        for (i = 0; i < v->nhl; i++) {
-            __m128i x[4];
-            ptlf_simd_load2(v->hl[i].a + at, v->hl[i].b + at, x);
-            for (h = 0; h < 4; h++) {
-                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->hl[i].wlo));
-                hi[h] = _mm_add_epi32(hi[h], _mm_madd_epi16(x[h], v->hl[i].whi));
-            }
-        }
-        for (i = 0; i < v->nlo; i++) {
-            __m128i x[4];
-            ptlf_simd_load2(v->lo[i].a + at, v->lo[i].b + at, x);
-            for (h = 0; h < 4; h++)
-                lo[h] = _mm_add_epi32(lo[h], _mm_madd_epi16(x[h], v->lo[i].wlo));
-        }
-        for (h = 0; h < 4; h++) /* acc = L + 512 */
-            lo[h] = _mm_add_epi32(lo[h], _mm_slli_epi32(hi[h], 16));
+        ptlf_simd_dot16(v, at, lo);
         for (h = 0; h < 2; h++) {
             yh[h] = _mm_packs_epi32(_mm_srai_epi32(lo[2 * h], 24),
                                     _mm_srai_epi32(lo[2 * h + 1], 24));
@@ -275,6 +297,111 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                           j + PTLF_SIMD_N >= n);
     }
 }
+
+#if PTLF_MODEL
+/* §15.5 (profile 3, s->model 1; the planes paired by ptlf_simd_prepare)
+ * for n pixels (a multiple of 16) of row `row` from q (its column 0) on:
+ *  - Y = min(max(0, acc >> 10), 2^17) of dot16's acc = L + 512;
+ *  - the horizon in int16 lanes: U = 2 cu - 255 (odd, |U| <= 255), |U| =
+ *    max(U, -U), sgn(U) x = (x ^ m) - m with m = U >> 15, the select by
+ *    nz's sign; h = (nx, ny) . (lx, ly) + (nz, 0) . (lz, 0) by pmaddwd
+ *    (|h| < 2^24); Y = 0 where h <= 0;
+ *  - V = sum of omega_e over the set bits (<= 16384: int16 lanes), each
+ *    bit of a row's 2 bytes as a word mask (and, cmpeq with 1, 2, .. 128);
+ *    Y' = (Y V + 8192) >> 14 in 64-bit lanes (pmuludq; Y V <= 2^31);
+ *  - then shade's rshr(Y' c, 14) with Y' = yh 2^14 + yl, yh <= 8. */
+static void ptlf_simd_model_row(const ptlf_simd_w *v,
+                                const ptlf_relight_setup *s,
+                                const ptlf_planes *p, size_t plane, size_t q,
+                                uint32_t row, uint32_t n, int rgb565,
+                                uint8_t *o)
+{
+    const __m128i z = _mm_setzero_si128(), top = _mm_set1_epi32(1 << 17),
+                  c255 = _mm_set1_epi16(255),
+                  lxy = _mm_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
+                                                 (uint32_t)(uint16_t)s->ly_q14 << 16)),
+                  lz0 = _mm_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  bitm = _mm_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128),
+                  r13 = _mm_set1_epi64x(8192);
+    const uint8_t *bits[3] = {NULL, NULL, NULL};
+    uint32_t j;
+    int h, c, e, vis = s->visibility && !s->vis_all;
+    if (vis) {
+        size_t r = ((size_t)p->width + 7) / 8, b = r * p->height;
+        for (e = 0; e < 3; e++)
+            bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
+    }
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        __m128i y[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        ptlf_simd_dot16(v, at, y);
+        for (h = 0; h < 4; h++) {
+            __m128i t = _mm_srai_epi32(y[h], 10), m;
+            t = _mm_andnot_si128(_mm_srai_epi32(t, 31), t);
+            m = _mm_cmpgt_epi32(t, top);
+            y[h] = _mm_or_si128(_mm_andnot_si128(m, t), _mm_and_si128(m, top));
+        }
+        if (s->horizon) {
+            __m128i cu = _mm_loadu_si128((const __m128i *)(const void *)(p->horizon + at)),
+                    cv = _mm_loadu_si128((const __m128i *)(const void *)(p->horizon + plane + at));
+            for (h = 0; h < 2; h++) {
+                __m128i U = h ? _mm_unpackhi_epi8(cu, z) : _mm_unpacklo_epi8(cu, z),
+                        V = h ? _mm_unpackhi_epi8(cv, z) : _mm_unpacklo_epi8(cv, z);
+                __m128i au, av, nz, mz, su, sv, nx, ny, ax, ay;
+                U = _mm_sub_epi16(_mm_add_epi16(U, U), c255);
+                V = _mm_sub_epi16(_mm_add_epi16(V, V), c255);
+                au = _mm_max_epi16(U, _mm_sub_epi16(z, U));
+                av = _mm_max_epi16(V, _mm_sub_epi16(z, V));
+                nz = _mm_sub_epi16(_mm_sub_epi16(c255, au), av);
+                su = _mm_srai_epi16(U, 15);
+                sv = _mm_srai_epi16(V, 15);
+                ax = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, av), su), su);
+                ay = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, au), sv), sv);
+                mz = _mm_srai_epi16(nz, 15);
+                nx = _mm_or_si128(_mm_andnot_si128(mz, U), _mm_and_si128(mz, ax));
+                ny = _mm_or_si128(_mm_andnot_si128(mz, V), _mm_and_si128(mz, ay));
+                for (c = 0; c < 2; c++) {
+                    __m128i xy = c ? _mm_unpackhi_epi16(nx, ny) : _mm_unpacklo_epi16(nx, ny),
+                            zz = c ? _mm_unpackhi_epi16(nz, z) : _mm_unpacklo_epi16(nz, z);
+                    __m128i hv = _mm_add_epi32(_mm_madd_epi16(xy, lxy),
+                                               _mm_madd_epi16(zz, lz0));
+                    y[2 * h + c] = _mm_and_si128(y[2 * h + c], _mm_cmpgt_epi32(hv, z));
+                }
+            }
+        }
+        if (vis) {
+            __m128i V16[2] = {z, z};
+            for (e = 0; e < 3; e++) {
+                const uint8_t *b = bits[e] + j / 8;
+                __m128i w = _mm_set1_epi16((int16_t)s->omega[e]);
+                for (h = 0; h < 2; h++) {
+                    __m128i t = _mm_and_si128(_mm_set1_epi16((int16_t)b[h]), bitm);
+                    V16[h] = _mm_add_epi16(V16[h], _mm_and_si128(_mm_cmpeq_epi16(t, bitm), w));
+                }
+            }
+            for (h = 0; h < 4; h++) {
+                __m128i V = h & 1 ? _mm_unpackhi_epi16(V16[h / 2], z)
+                                  : _mm_unpacklo_epi16(V16[h / 2], z);
+                __m128i ev = _mm_mul_epu32(y[h], V),
+                        od = _mm_mul_epu32(_mm_srli_epi64(y[h], 32), _mm_srli_epi64(V, 32));
+                ev = _mm_srli_epi64(_mm_add_epi64(ev, r13), 14);
+                od = _mm_srli_epi64(_mm_add_epi64(od, r13), 14);
+                y[h] = _mm_or_si128(ev, _mm_slli_epi64(od, 32));
+            }
+        }
+        for (h = 0; h < 2; h++) { /* Y' = yh 2^14 + yl: yh and 4 yl as words */
+            yh[h] = _mm_packs_epi32(_mm_srli_epi32(y[2 * h], 14),
+                                    _mm_srli_epi32(y[2 * h + 1], 14));
+            yl4[h] = _mm_packs_epi32(_mm_srai_epi32(_mm_slli_epi32(y[2 * h], 18), 16),
+                                     _mm_srai_epi32(_mm_slli_epi32(y[2 * h + 1], 18), 16));
+        }
+        for (c = 0; c < 3; c++)
+            rgb[c] = ptlf_simd_shade(yl4, yh, p->chroma + (size_t)c * plane + at);
+        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                          j + PTLF_SIMD_N >= n);
+    }
+}
+#endif
 #endif /* !PTLF_SIMD_IMAGE */
 #endif
 
@@ -391,26 +518,37 @@ typedef struct {
     int32_t k512; /* k + 512 */
 } ptlf_simd_w;
 
+/* Plane a with weight w, split, into v's lists. */
+static void ptlf_simd_add1(ptlf_simd_w *v, const uint8_t *a, int32_t w)
+{
+    uint32_t u = (uint32_t)w;
+    uint32_t sl = ((u & 0xffffu) ^ 0x8000u) - 0x8000u, sh = (u - sl) >> 16;
+    ptlf_simd_pl1 *d = sh & 0xffffu ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
+    d->a = a;
+    /* the low 16 bits of each as int16 */
+    d->wl = (int16_t)((int32_t)(sl & 0xffffu) - (int32_t)((sl & 0x8000u) << 1));
+    d->wh = (int16_t)((int32_t)(sh & 0xffffu) - (int32_t)((sh & 0x8000u) << 1));
+}
+
 static void ptlf_simd_prepare(const ptlf_relight_setup *s,
                               const ptlf_planes *p, size_t plane,
                               ptlf_simd_w *v)
 {
     int k, h;
     v->nhl = v->nlo = 0;
+#if PTLF_MODEL
+    if (s->model) /* §15.5's nine planes */
+        for (k = 0; k < PTLF_MODEL_K_MAX; k++)
+            ptlf_simd_add1(v, p->lum_model + (size_t)k * plane, s->w[k]);
+    else
+#endif
     for (h = 0; h < 2; h++) {
         const uint8_t *base = h ? p->lum_back : p->lum_front;
         const int32_t *w = h ? s->wb : s->wf;
         if (!(h ? s->use_back : s->use_front))
             continue;
-        for (k = 0; k < 6; k++) {
-            uint32_t u = (uint32_t)w[k];
-            uint32_t sl = ((u & 0xffffu) ^ 0x8000u) - 0x8000u, sh = (u - sl) >> 16;
-            ptlf_simd_pl1 *d = sh & 0xffffu ? &v->hl[v->nhl++] : &v->lo[v->nlo++];
-            d->a = base + (size_t)k * plane;
-            /* the low 16 bits of each as int16 */
-            d->wl = (int16_t)((int32_t)(sl & 0xffffu) - (int32_t)((sl & 0x8000u) << 1));
-            d->wh = (int16_t)((int32_t)(sh & 0xffffu) - (int32_t)((sh & 0x8000u) << 1));
-        }
+        for (k = 0; k < 6; k++)
+            ptlf_simd_add1(v, base + (size_t)k * plane, w[k]);
     }
     v->k512 = (int32_t)((uint32_t)s->k + 512u);
 }
@@ -428,65 +566,163 @@ static uint8x16_t ptlf_simd_shade(const uint32x4_t y[4], const uint8_t *ch)
                        vqmovn_u16(vcombine_u16(vqmovn_u32(t2), vqmovn_u32(t3))));
 }
 
+/* acc = L + 512 of the 16 pixels at at. */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_dot16(const ptlf_simd_w *v, size_t at, int32x4_t acc[4])
+{
+    int16x8_t hi0 = vdupq_n_s16(0), hi1 = vdupq_n_s16(0);
+    int i, h;
+    for (h = 0; h < 4; h++)
+        acc[h] = vdupq_n_s32(v->k512);
+    for (i = 0; i < v->nhl; i++) {
+        uint8x16_t b = vld1q_u8(v->hl[i].a + at);
+        int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                  x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+        acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->hl[i].wl);
+        acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->hl[i].wl);
+        acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->hl[i].wl);
+        acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->hl[i].wl);
+        hi0 = vmlaq_n_s16(hi0, x0, v->hl[i].wh);
+        hi1 = vmlaq_n_s16(hi1, x1, v->hl[i].wh);
+    }
+    for (i = 0; i < v->nlo; i++) {
+        uint8x16_t b = vld1q_u8(v->lo[i].a + at);
+        int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                  x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+        acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->lo[i].wl);
+        acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->lo[i].wl);
+        acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->lo[i].wl);
+        acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->lo[i].wl);
+    }
+    acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
+    acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
+    acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
+    acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+}
+
+/* 16 pixels' R, G, B to o as RGB565 or RGB888. */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_store16(uint8x16x3_t rgb, uint8_t *o, int rgb565)
+{
+    int h;
+    if (rgb565) {
+        uint16_t *d = (uint16_t *)(void *)o;
+        for (h = 0; h < 2; h++) {
+            uint8x8_t r = h ? vget_high_u8(rgb.val[0]) : vget_low_u8(rgb.val[0]),
+                      g = h ? vget_high_u8(rgb.val[1]) : vget_low_u8(rgb.val[1]),
+                      b = h ? vget_high_u8(rgb.val[2]) : vget_low_u8(rgb.val[2]);
+            uint16x8_t px = vshll_n_u8(r, 8);
+            px = vsriq_n_u16(px, vshll_n_u8(g, 8), 5);
+            px = vsriq_n_u16(px, vshll_n_u8(b, 8), 11);
+            vst1q_u16(d + 8 * h, px);
+        }
+    } else
+        vst3q_u8(o, rgb);
+}
+
 static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
                           size_t plane, size_t q, uint32_t n, int rgb565,
                           uint8_t *o)
 {
     uint32_t j;
-    int i, h;
+    int h;
     for (j = 0; j < n; j += PTLF_SIMD_N) {
         int32x4_t acc[4];
-        int16x8_t hi0 = vdupq_n_s16(0), hi1 = vdupq_n_s16(0);
         uint32x4_t y[4];
         uint8x16x3_t rgb;
         size_t at = q + j;
-        for (h = 0; h < 4; h++)
-            acc[h] = vdupq_n_s32(v->k512);
-        for (i = 0; i < v->nhl; i++) {
-            uint8x16_t b = vld1q_u8(v->hl[i].a + at);
-            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
-                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
-            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->hl[i].wl);
-            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->hl[i].wl);
-            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->hl[i].wl);
-            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->hl[i].wl);
-            hi0 = vmlaq_n_s16(hi0, x0, v->hl[i].wh);
-            hi1 = vmlaq_n_s16(hi1, x1, v->hl[i].wh);
-        }
-        for (i = 0; i < v->nlo; i++) {
-            uint8x16_t b = vld1q_u8(v->lo[i].a + at);
-            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
-                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
-            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->lo[i].wl);
-            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->lo[i].wl);
-            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->lo[i].wl);
-            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->lo[i].wl);
-        }
-        acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
-        acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
-        acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
-        acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+        ptlf_simd_dot16(v, at, acc);
         for (h = 0; h < 4; h++) /* acc = L + 512: Y = max(0, acc >> 10) */
             y[h] = vreinterpretq_u32_s32(
                 vmaxq_s32(vshrq_n_s32(acc[h], 10), vdupq_n_s32(0)));
         rgb.val[0] = ptlf_simd_shade(y, chroma + at);
         rgb.val[1] = ptlf_simd_shade(y, chroma + plane + at);
         rgb.val[2] = ptlf_simd_shade(y, chroma + 2 * plane + at);
-        if (rgb565) {
-            uint16_t *d = (uint16_t *)(void *)(o + 2 * (size_t)j);
-            for (h = 0; h < 2; h++) {
-                uint8x8_t r = h ? vget_high_u8(rgb.val[0]) : vget_low_u8(rgb.val[0]),
-                          g = h ? vget_high_u8(rgb.val[1]) : vget_low_u8(rgb.val[1]),
-                          b = h ? vget_high_u8(rgb.val[2]) : vget_low_u8(rgb.val[2]);
-                uint16x8_t px = vshll_n_u8(r, 8);
-                px = vsriq_n_u16(px, vshll_n_u8(g, 8), 5);
-                px = vsriq_n_u16(px, vshll_n_u8(b, 8), 11);
-                vst1q_u16(d + 8 * h, px);
-            }
-        } else
-            vst3q_u8(o + 3 * (size_t)j, rgb);
+        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565);
     }
 }
+
+#if PTLF_MODEL
+/* §15.5 as the SSE2 ptlf_simd_model_row: Y clamped; the horizon in int16
+ * lanes (vabs), h by vmull/vmlal_s16 (|h| < 2^24); V in int16 lanes from
+ * vtst of each bit; Y' = rshr(Y V, 14) by vmul (Y V <= 2^31) and vrshr;
+ * then shade's rshr(Y' c, 14). */
+static void ptlf_simd_model_row(const ptlf_simd_w *v,
+                                const ptlf_relight_setup *s,
+                                const ptlf_planes *p, size_t plane, size_t q,
+                                uint32_t row, uint32_t n, int rgb565,
+                                uint8_t *o)
+{
+    static const uint16_t bm[8] = {1, 2, 4, 8, 16, 32, 64, 128};
+    const uint16x8_t bitm = vld1q_u16(bm);
+    const int16x8_t c255 = vdupq_n_s16(255);
+    const uint8_t *bits[3] = {NULL, NULL, NULL};
+    uint32_t j;
+    int h, c, e, vis = s->visibility && !s->vis_all;
+    if (vis) {
+        size_t r = ((size_t)p->width + 7) / 8, b = r * p->height;
+        for (e = 0; e < 3; e++)
+            bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
+    }
+    for (j = 0; j < n; j += PTLF_SIMD_N) {
+        int32x4_t acc[4];
+        uint32x4_t y[4];
+        uint8x16x3_t rgb;
+        size_t at = q + j;
+        ptlf_simd_dot16(v, at, acc);
+        for (h = 0; h < 4; h++)
+            y[h] = vminq_u32(vreinterpretq_u32_s32(vmaxq_s32(vshrq_n_s32(acc[h], 10),
+                                                             vdupq_n_s32(0))),
+                             vdupq_n_u32(1u << 17));
+        if (s->horizon) {
+            uint8x16_t cu = vld1q_u8(p->horizon + at), cv = vld1q_u8(p->horizon + plane + at);
+            for (h = 0; h < 2; h++) {
+                int16x8_t U = vreinterpretq_s16_u16(vmovl_u8(h ? vget_high_u8(cu) : vget_low_u8(cu))),
+                          V = vreinterpretq_s16_u16(vmovl_u8(h ? vget_high_u8(cv) : vget_low_u8(cv)));
+                int16x8_t au, av, nz, nx, ny;
+                uint16x8_t mz;
+                U = vsubq_s16(vaddq_s16(U, U), c255);
+                V = vsubq_s16(vaddq_s16(V, V), c255);
+                au = vabsq_s16(U);
+                av = vabsq_s16(V);
+                nz = vsubq_s16(vsubq_s16(c255, au), av);
+                mz = vcltq_s16(nz, vdupq_n_s16(0));
+                /* nz < 0: sgn(U) (255 - |V'|), sgn(V') (255 - |U|) */
+                nx = vbslq_s16(mz, vbslq_s16(vcltq_s16(U, vdupq_n_s16(0)),
+                                             vsubq_s16(av, c255), vsubq_s16(c255, av)), U);
+                ny = vbslq_s16(mz, vbslq_s16(vcltq_s16(V, vdupq_n_s16(0)),
+                                             vsubq_s16(au, c255), vsubq_s16(c255, au)), V);
+                for (c = 0; c < 2; c++) {
+                    int16x4_t x4 = c ? vget_high_s16(nx) : vget_low_s16(nx),
+                              y4 = c ? vget_high_s16(ny) : vget_low_s16(ny),
+                              z4 = c ? vget_high_s16(nz) : vget_low_s16(nz);
+                    int32x4_t hv = vmull_n_s16(x4, s->lx_q14);
+                    hv = vmlal_n_s16(hv, y4, s->ly_q14);
+                    hv = vmlal_n_s16(hv, z4, s->lz_q14);
+                    y[2 * h + c] = vandq_u32(y[2 * h + c], vcgtq_s32(hv, vdupq_n_s32(0)));
+                }
+            }
+        }
+        if (vis) {
+            uint16x8_t V16[2] = {vdupq_n_u16(0), vdupq_n_u16(0)};
+            for (e = 0; e < 3; e++) {
+                const uint8_t *b = bits[e] + j / 8;
+                for (h = 0; h < 2; h++)
+                    V16[h] = vaddq_u16(V16[h], vandq_u16(vtstq_u16(vdupq_n_u16(b[h]), bitm),
+                                                         vdupq_n_u16(s->omega[e])));
+            }
+            for (h = 0; h < 4; h++) {
+                uint32x4_t V = vmovl_u16(h & 1 ? vget_high_u16(V16[h / 2])
+                                               : vget_low_u16(V16[h / 2]));
+                y[h] = vrshrq_n_u32(vmulq_u32(y[h], V), 14);
+            }
+        }
+        for (c = 0; c < 3; c++)
+            rgb.val[c] = ptlf_simd_shade(y, p->chroma + (size_t)c * plane + at);
+        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565);
+    }
+}
+#endif
 #endif /* !PTLF_SIMD_IMAGE */
 #endif
 

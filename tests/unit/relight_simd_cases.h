@@ -145,3 +145,115 @@ static void simd_random_lights(void)
     free(planes);
 }
 
+
+#if PTLF_MODEL
+/* Profile 3 setups (§15.5, s->model 1) against ptlf_model_pixel: QUAN-like
+ * scales and biases at Q1's bound (|L| < 9 2^27), every horizon and
+ * visibility case (none, no triangle, a random triangle's weights), lights
+ * on the axes and anywhere, random HNRM codes and VISB bits (set bits past
+ * the width among them), on the strips and formats of check(). */
+static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
+                        uint8_t *planes, uint32_t D)
+{
+    size_t plane = (size_t)w * h, r8 = (w + 7) / 8, i, q;
+    ptlf_planes p;
+    uint8_t *out = malloc(plane * 3 + 64 * h + 64);
+    uint32_t fmt, row0, rows, r, j;
+    for (i = 0; i < 14 * plane + D * r8 * h; i++)
+        planes[i] = (uint8_t)next();
+    memset(&p, 0, sizeof p);
+    p.width = w;
+    p.height = h;
+    p.lum_model = planes;
+    p.chroma = planes + 9 * plane;
+    p.horizon = s->horizon ? planes + 12 * plane : NULL;
+    p.visibility = s->visibility ? planes + 14 * plane : NULL;
+    for (fmt = 0; fmt < 2; fmt++) {
+        size_t bpp = fmt ? 2 : 3, stride = w * bpp + next() % 9;
+        ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
+        row0 = next() % h;
+        rows = 1 + next() % (h - row0);
+        memset(out, 0xA5, stride * rows);
+        if (ptlf_relight_rows(s, &p, row0, rows, f, out, stride) != PTLF_OK)
+            SIMD_FAIL(("model w %u: ptlf_relight_rows failed", w));
+        for (r = 0; r < rows; r++) {
+            const uint8_t *o = out + r * stride;
+            for (j = 0; j < w; j++) {
+                uint32_t c[3];
+                q = (size_t)(row0 + r) * w + j;
+                ptlf_model_pixel(s, &p, q, c);
+                if (fmt == 0) {
+                    if (o[3 * j] != c[0] || o[3 * j + 1] != c[1] ||
+                        o[3 * j + 2] != c[2])
+                        SIMD_FAIL(("model hz %u vis %u/%u w %u row %u col %u: "
+                                   "%u %u %u, scalar %u %u %u",
+                                   s->horizon, s->visibility, s->vis_all, w,
+                                   row0 + r, j, o[3 * j], o[3 * j + 1],
+                                   o[3 * j + 2], c[0], c[1], c[2]));
+                } else {
+                    uint16_t v, e = (uint16_t)((c[0] >> 3) << 11 |
+                                               (c[1] >> 2) << 5 | (c[2] >> 3));
+                    memcpy(&v, o + 2 * j, 2);
+                    if (v != e)
+                        SIMD_FAIL(("model 565 w %u row %u col %u: %04x, scalar %04x",
+                                   w, row0 + r, j, v, e));
+                }
+            }
+            for (j = (uint32_t)(w * bpp); j < stride; j++)
+                if (o[j] != 0xA5)
+                    SIMD_FAIL(("model w %u row %u: padding byte %u written", w,
+                               row0 + r, j));
+        }
+    }
+    free(out);
+}
+
+static void simd_random_models(void)
+{
+    /* 14 planes of 80 x 6, and up to 8 bit planes of 10 x 6 bytes */
+    uint8_t *planes = malloc(14 * 80 * 6 + 8 * 10 * 6);
+    int t, k;
+    for (t = 0; t < 1500; t++) {
+        ptlf_relight_setup s;
+        uint32_t kk = 0, D = 3 + next() % 6, m = next() % 4;
+        int32_t l[3];
+        memset(&s, 0, sizeof s);
+        s.model = 1;
+        s.horizon = (uint8_t)(t % 2);
+        s.visibility = (uint8_t)(t / 2 % 2);
+        s.vis_all = (uint8_t)(s.visibility && next() % 5 == 0);
+        for (k = 0; k < PTLF_MODEL_K_MAX; k++) {
+            /* Q1: s (255 + |b|) <= 2^27, |W| <= s */
+            int32_t b = m == 0 ? (int32_t)(next() % 65536) - 32768
+                               : (int32_t)(next() % 256),
+                    sc = (int32_t)((1u << 27) / (255u + (uint32_t)(b < 0 ? -b : b)));
+            if (next() % 2)
+                sc = 1 + (int32_t)(next() % (uint32_t)sc);
+            s.w[k] = next() % 3 == 0 ? (next() % 2 ? sc : -sc)
+                                     : (int32_t)(next() % (2u * (uint32_t)sc + 1)) - sc;
+            kk -= (uint32_t)s.w[k] * (uint32_t)b;
+        }
+        s.k = (int32_t)(kk < 0x80000000u ? (int32_t)kk : -(int32_t)(~kk) - 1);
+        if (next() % 4 == 0) { /* an axis */
+            l[0] = l[1] = l[2] = 0;
+            l[next() % 3] = next() % 2 ? 16384 : -16384;
+        } else
+            for (k = 0; k < 3; k++)
+                l[k] = (int32_t)(next() % 32769) - 16384;
+        s.lx_q14 = (int16_t)l[0];
+        s.ly_q14 = (int16_t)l[1];
+        s.lz_q14 = (int16_t)l[2];
+        s.omega[0] = (uint16_t)(next() % 16385);
+        s.omega[1] = (uint16_t)(next() % (16385u - s.omega[0]));
+        s.omega[2] = (uint16_t)(16384 - s.omega[0] - s.omega[1]);
+        if (next() % 4 == 0) { /* one direction holds it all */
+            s.omega[0] = s.omega[1] = 0;
+            s.omega[2] = 16384;
+        }
+        for (k = 0; k < 3; k++)
+            s.dir[k] = (uint16_t)(next() % D);
+        check_model(&s, 1 + next() % 80, 1 + next() % 6, planes, D);
+    }
+    free(planes);
+}
+#endif
