@@ -322,11 +322,8 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
     wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
 #if PTLF_SIMD_AVX2
-#if PTLF_MODEL
-    if (!s->model) /* profile 3: the SSE2 kernel alone */
-#endif
-        if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
-            wa = w / 32 * 32;
+    if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
+        wa = w / 32 * 32;
 #endif
 #endif
     for (r = 0; r < rows; r++) {
@@ -353,7 +350,14 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
 #if PTLF_SIMD
 #if PTLF_MODEL
         if (wv && s->model) {
-            ptlf_simd_model_row(&sv, s, p, plane, base, row0 + r, wv,
+#if PTLF_SIMD_AVX2
+            if (wa)
+                ptlf_simd_model_row_avx2(&sv, s, p, plane, base, row0 + r, wa,
+                                         fmt == PTLF_RGB565, o);
+            i0 = wa;
+            if (wv > wa) /* 16 columns from wa, its bit rows' byte wa / 8 */
+#endif
+            ptlf_simd_model_row(&sv, s, p, plane, base, row0 + r, wv, i0,
                                 fmt == PTLF_RGB565, o);
             i0 = wv;
         }

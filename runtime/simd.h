@@ -300,7 +300,8 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
 
 #if PTLF_MODEL
 /* §15.5 (profile 3, s->model 1; the planes paired by ptlf_simd_prepare)
- * for n pixels (a multiple of 16) of row `row` from q (its column 0) on:
+ * for columns j0 .. n - 1 (multiples of 16) of row `row`, q and o at its
+ * column 0:
  *  - Y = min(max(0, acc >> 10), 2^17) of dot16's acc = L + 512;
  *  - the horizon in int16 lanes: U = 2 cu - 255 (odd, |U| <= 255), |U| =
  *    max(U, -U), sgn(U) x = (x ^ m) - m with m = U >> 15, the select by
@@ -313,8 +314,8 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
 static void ptlf_simd_model_row(const ptlf_simd_w *v,
                                 const ptlf_relight_setup *s,
                                 const ptlf_planes *p, size_t plane, size_t q,
-                                uint32_t row, uint32_t n, int rgb565,
-                                uint8_t *o)
+                                uint32_t row, uint32_t n, uint32_t j0,
+                                int rgb565, uint8_t *o)
 {
     const __m128i z = _mm_setzero_si128(), top = _mm_set1_epi32(1 << 17),
                   c255 = _mm_set1_epi16(255),
@@ -331,7 +332,7 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
         for (e = 0; e < 3; e++)
             bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
     }
-    for (j = 0; j < n; j += PTLF_SIMD_N) {
+    for (j = j0; j < n; j += PTLF_SIMD_N) {
         __m128i y[4], yl4[2], yh[2], rgb[3];
         size_t at = q + j;
         ptlf_simd_dot16(v, at, y);
@@ -495,6 +496,142 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
         }
     }
 }
+
+#if PTLF_MODEL
+/* ptlf_simd_model_row for n a multiple of 32, 32 pixels a step in the two
+ * 128-bit lanes as ptlf_simd_row_avx2: every vector of a step holds the
+ * pixels of dot's order (pixels 0-3 and 16-19, ...; as words 0-7 and
+ * 16-23, then 8-15 and 24-31), the visibility masks too (lane 0 from the
+ * step's bytes 0 and 1, lane 1 from bytes 2 and 3). */
+__attribute__((target("avx2"))) static void
+ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
+                         const ptlf_planes *p, size_t plane, size_t q,
+                         uint32_t row, uint32_t n, int rgb565, uint8_t *o)
+{
+    const __m256i z = _mm256_setzero_si256(), top = _mm256_set1_epi32(1 << 17),
+                  c255 = _mm256_set1_epi16(255),
+                  k = _mm256_broadcastsi128_si256(v->k512),
+                  lxy = _mm256_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
+                                                    (uint32_t)(uint16_t)s->ly_q14 << 16)),
+                  lz0 = _mm256_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  bitm = _mm256_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8,
+                                           16, 32, 64, 128),
+                  r13 = _mm256_set1_epi64x(8192);
+    const uint8_t *bits[3] = {NULL, NULL, NULL};
+    uint32_t j;
+    int i, h, c, e, vis = s->visibility && !s->vis_all;
+    if (vis) {
+        size_t r = ((size_t)p->width + 7) / 8, b = r * p->height;
+        for (e = 0; e < 3; e++)
+            bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
+    }
+    for (j = 0; j < n; j += 32) {
+        __m256i y[4], hi[4], yl4[2], yh[2], rgb[3];
+        size_t at = q + j;
+        for (h = 0; h < 4; h++) {
+            y[h] = k;
+            hi[h] = z;
+        }
+        for (i = 0; i < v->nhl + v->nlo; i++) {
+            const ptlf_simd_pl2 *d = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
+            __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(d->a + at)),
+                    b = _mm256_loadu_si256((const __m256i *)(const void *)(d->b + at));
+            __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+            __m256i x[4], wl = _mm256_broadcastsi128_si256(d->wlo);
+            x[0] = _mm256_unpacklo_epi8(l, z);
+            x[1] = _mm256_unpackhi_epi8(l, z);
+            x[2] = _mm256_unpacklo_epi8(u, z);
+            x[3] = _mm256_unpackhi_epi8(u, z);
+            for (h = 0; h < 4; h++)
+                y[h] = _mm256_add_epi32(y[h], _mm256_madd_epi16(x[h], wl));
+            if (i < v->nhl) {
+                __m256i wh = _mm256_broadcastsi128_si256(d->whi);
+                for (h = 0; h < 4; h++)
+                    hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+            }
+        }
+        for (h = 0; h < 4; h++) { /* Y = min(max(0, (L + 512) >> 10), 2^17) */
+            __m256i t = _mm256_srai_epi32(_mm256_add_epi32(y[h], _mm256_slli_epi32(hi[h], 16)), 10);
+            y[h] = _mm256_min_epi32(_mm256_max_epi32(t, z), top);
+        }
+        if (s->horizon) {
+            __m256i cu = _mm256_loadu_si256((const __m256i *)(const void *)(p->horizon + at)),
+                    cv = _mm256_loadu_si256((const __m256i *)(const void *)(p->horizon + plane + at));
+            for (h = 0; h < 2; h++) {
+                __m256i U = h ? _mm256_unpackhi_epi8(cu, z) : _mm256_unpacklo_epi8(cu, z),
+                        V = h ? _mm256_unpackhi_epi8(cv, z) : _mm256_unpacklo_epi8(cv, z);
+                __m256i au, av, nz, mz, nx, ny;
+                U = _mm256_sub_epi16(_mm256_add_epi16(U, U), c255);
+                V = _mm256_sub_epi16(_mm256_add_epi16(V, V), c255);
+                au = _mm256_abs_epi16(U);
+                av = _mm256_abs_epi16(V);
+                nz = _mm256_sub_epi16(_mm256_sub_epi16(c255, au), av);
+                mz = _mm256_srai_epi16(nz, 15);
+                /* sgn(U) (255 - |V'|) by psignw (U is never 0) */
+                nx = _mm256_blendv_epi8(U, _mm256_sign_epi16(_mm256_sub_epi16(c255, av), U), mz);
+                ny = _mm256_blendv_epi8(V, _mm256_sign_epi16(_mm256_sub_epi16(c255, au), V), mz);
+                for (c = 0; c < 2; c++) {
+                    __m256i xy = c ? _mm256_unpackhi_epi16(nx, ny) : _mm256_unpacklo_epi16(nx, ny),
+                            zz = c ? _mm256_unpackhi_epi16(nz, z) : _mm256_unpacklo_epi16(nz, z);
+                    __m256i hv = _mm256_add_epi32(_mm256_madd_epi16(xy, lxy),
+                                                  _mm256_madd_epi16(zz, lz0));
+                    y[2 * h + c] = _mm256_and_si256(y[2 * h + c], _mm256_cmpgt_epi32(hv, z));
+                }
+            }
+        }
+        if (vis) {
+            __m256i V16[2] = {z, z};
+            for (e = 0; e < 3; e++) {
+                const uint8_t *b = bits[e] + j / 8;
+                __m256i w = _mm256_set1_epi16((int16_t)s->omega[e]);
+                for (h = 0; h < 2; h++) {
+                    __m256i t = _mm256_inserti128_si256(
+                        _mm256_castsi128_si256(_mm_set1_epi16((int16_t)b[h])),
+                        _mm_set1_epi16((int16_t)b[h + 2]), 1);
+                    t = _mm256_and_si256(t, bitm);
+                    V16[h] = _mm256_add_epi16(V16[h], _mm256_and_si256(_mm256_cmpeq_epi16(t, bitm), w));
+                }
+            }
+            for (h = 0; h < 4; h++) {
+                __m256i V = h & 1 ? _mm256_unpackhi_epi16(V16[h / 2], z)
+                                  : _mm256_unpacklo_epi16(V16[h / 2], z);
+                __m256i ev = _mm256_mul_epu32(y[h], V),
+                        od = _mm256_mul_epu32(_mm256_srli_epi64(y[h], 32), _mm256_srli_epi64(V, 32));
+                ev = _mm256_srli_epi64(_mm256_add_epi64(ev, r13), 14);
+                od = _mm256_srli_epi64(_mm256_add_epi64(od, r13), 14);
+                y[h] = _mm256_or_si256(ev, _mm256_slli_epi64(od, 32));
+            }
+        }
+        for (h = 0; h < 2; h++) {
+            yh[h] = _mm256_packs_epi32(_mm256_srli_epi32(y[2 * h], 14),
+                                       _mm256_srli_epi32(y[2 * h + 1], 14));
+            yl4[h] = _mm256_packs_epi32(
+                _mm256_srai_epi32(_mm256_slli_epi32(y[2 * h], 18), 16),
+                _mm256_srai_epi32(_mm256_slli_epi32(y[2 * h + 1], 18), 16));
+        }
+        for (c = 0; c < 3; c++) {
+            __m256i ch = _mm256_loadu_si256(
+                (const __m256i *)(const void *)(p->chroma + (size_t)c * plane + at));
+            __m256i t[2];
+            for (h = 0; h < 2; h++) {
+                __m256i cw = h ? _mm256_unpackhi_epi8(ch, z) : _mm256_unpacklo_epi8(ch, z);
+                __m256i f = _mm256_mulhi_epu16(yl4[h], _mm256_add_epi16(cw, cw));
+                t[h] = _mm256_add_epi16(_mm256_mullo_epi16(yh[h], cw),
+                                        _mm256_avg_epu16(f, z));
+            }
+            rgb[c] = _mm256_packus_epi16(t[0], t[1]);
+        }
+        for (h = 0; h < 2; h++) {
+            __m128i r3[3];
+            for (c = 0; c < 3; c++)
+                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
+                          : _mm256_castsi256_si128(rgb[c]);
+            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
+                              rgb565, h == 1 && j + 32 >= n);
+        }
+    }
+}
+#endif
 #endif /* !PTLF_SIMD_IMAGE */
 #endif
 
@@ -650,8 +787,8 @@ static void ptlf_simd_row(const ptlf_simd_w *v, const uint8_t *chroma,
 static void ptlf_simd_model_row(const ptlf_simd_w *v,
                                 const ptlf_relight_setup *s,
                                 const ptlf_planes *p, size_t plane, size_t q,
-                                uint32_t row, uint32_t n, int rgb565,
-                                uint8_t *o)
+                                uint32_t row, uint32_t n, uint32_t j0,
+                                int rgb565, uint8_t *o)
 {
     static const uint16_t bm[8] = {1, 2, 4, 8, 16, 32, 64, 128};
     const uint16x8_t bitm = vld1q_u16(bm);
@@ -664,7 +801,7 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
         for (e = 0; e < 3; e++)
             bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
     }
-    for (j = 0; j < n; j += PTLF_SIMD_N) {
+    for (j = j0; j < n; j += PTLF_SIMD_N) {
         int32x4_t acc[4];
         uint32x4_t y[4];
         uint8x16x3_t rgb;

@@ -151,7 +151,8 @@ static void simd_random_lights(void)
  * scales and biases at Q1's bound (|L| < 9 2^27), every horizon and
  * visibility case (none, no triangle, a random triangle's weights), lights
  * on the axes and anywhere, random HNRM codes and VISB bits (set bits past
- * the width among them), on the strips and formats of check(). */
+ * the width among them), on the strips and formats of check(); a third
+ * of the setups on the build's own kernel (simd = 1: SSE2 on x86-64). */
 static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
                         uint8_t *planes, uint32_t D)
 {
@@ -219,6 +220,8 @@ static void simd_random_models(void)
         int32_t l[3];
         memset(&s, 0, sizeof s);
         s.model = 1;
+        s.simd = (uint8_t)(t % 3 == 0); /* 1: the build's own kernel (SSE2,
+                                         * NEON); 0: the CPU's (AVX2) */
         s.horizon = (uint8_t)(t % 2);
         s.visibility = (uint8_t)(t / 2 % 2);
         s.vis_all = (uint8_t)(s.visibility && next() % 5 == 0);
