@@ -293,14 +293,25 @@ static int planes_ok(const ptlf_relight_setup *s, const ptlf_planes *p)
     return p->lum_front && (!s->use_back || p->lum_back);
 }
 
+/* Builds with SIMD kernels: profiles 1-3 in camera_rows, out of line, so
+ * that profile 4's rows (and their kernels' frames) do not stack on its
+ * frame; the others (builds for size among them) as one function. */
+#if PTLF_IMAGE_MODEL && PTLF_SIMD
+#define CAMERA_ROWS 1
+__attribute__((noinline)) static ptlf_status
+camera_rows(const ptlf_relight_setup *s, const ptlf_planes *p, uint32_t row0,
+            uint32_t rows, ptlf_pixel_format fmt, void *dst, size_t stride)
+#else
+#define CAMERA_ROWS 0
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
                               size_t stride)
+#endif
 {
     size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
     uint32_t r, j, w;
-#if PTLF_IMAGE_MODEL
+#if PTLF_IMAGE_MODEL && !CAMERA_ROWS
     if (s && s->model == 2)
         return ptlf_image_rows(s, p, row0, rows, fmt, dst, stride);
 #endif
@@ -412,6 +423,18 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     }
     return PTLF_OK;
 }
+
+#if CAMERA_ROWS
+ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, uint32_t row0,
+                              uint32_t rows, ptlf_pixel_format fmt, void *dst,
+                              size_t stride)
+{
+    if (s && s->model == 2)
+        return ptlf_image_rows(s, p, row0, rows, fmt, dst, stride);
+    return camera_rows(s, p, row0, rows, fmt, dst, stride);
+}
+#endif
 
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
                           int32_t cam_q16[3])

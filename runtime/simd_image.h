@@ -34,12 +34,13 @@
 
 #ifndef PTLF_SIMD_IMAGE_BODY
 
-/* The planes in pairs (an odd last plane paired with itself, weight 0):
- * off, the pair's byte offsets from plane 0 (RGB: channel 0's, channel ch
- * adds choff[ch]); w[ch][i], pair i's split weights in channel ch as
- * int16 pairs, (wl_a, wl_b) then (wh_a, wh_b), a in the low half. */
+/* The planes in pairs: pair i of channel ch is planes 2 i and 2 i + 1
+ * from choff[ch] (bytes from plane 0; RGB: channel ch's first plane), an
+ * odd last plane paired with itself (lastb = 0: its b at a, weight 0);
+ * w[ch][i], pair i's split weights in channel ch as int16 pairs, (wl_a,
+ * wl_b) then (wh_a, wh_b), a in the low half. */
 typedef struct {
-    size_t off[PTLF_IMAGE_PLANES_MAX / 2][2], choff[3];
+    size_t plane, lastb, choff[3];
     int32_t w[3][PTLF_IMAGE_PLANES_MAX / 2][2];
     uint32_t np, hi[3]; /* pairs a channel; channel ch has a wh other than 0 */
     uint32_t nch, lum;
@@ -69,10 +70,8 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
     v->lum = s->layout == PTLF_LAYOUT_LUM;
     v->nch = v->lum ? 1u : 3u;
     v->np = (pn + 1) / 2;
-    for (i = 0; i < v->np; i++) {
-        v->off[i][0] = (size_t)(2 * i) * plane;
-        v->off[i][1] = (size_t)(2 * i + 1 < pn ? 2 * i + 1 : 2 * i) * plane;
-    }
+    v->plane = plane;
+    v->lastb = pn % 2 ? 0 : plane;
     for (ch = 0; ch < v->nch; ch++) {
         uint32_t p0 = s->layout == PTLF_LAYOUT_RGB ? ch * k : 0,
                  wb = s->layout == PTLF_LAYOUT_MRGB ? ch * P : 0;
@@ -123,6 +122,8 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #define SI_V __m128i
 #define SI_N 16
 #define SI_ATTR
+#define SI_INLINE __inline__ __attribute__((always_inline))
+#define SI_NOINLINE __attribute__((noinline)) /* its frame off image_rows' */
 #define SI_NAME(x) ptlf_simd_image_##x
 #define SI_Z() _mm_setzero_si128()
 #define SI_SET1(x) _mm_set1_epi32(x)
@@ -137,6 +138,8 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #undef SI_V
 #undef SI_N
 #undef SI_ATTR
+#undef SI_INLINE
+#undef SI_NOINLINE
 #undef SI_NAME
 #undef SI_Z
 #undef SI_SET1
@@ -152,6 +155,8 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #define SI_V __m256i
 #define SI_N 32
 #define SI_ATTR __attribute__((target("avx2")))
+#define SI_INLINE __inline__ __attribute__((always_inline))
+#define SI_NOINLINE
 #define SI_NAME(x) ptlf_simd_image_##x##_avx2
 #define SI_Z() _mm256_setzero_si256()
 #define SI_SET1(x) _mm256_set1_epi32(x)
@@ -166,6 +171,8 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #undef SI_V
 #undef SI_N
 #undef SI_ATTR
+#undef SI_INLINE
+#undef SI_NOINLINE
 #undef SI_NAME
 #undef SI_Z
 #undef SI_SET1
@@ -193,9 +200,9 @@ static void ptlf_simd_image_dot(const ptlf_simd_iw *v, uint32_t ch,
     lum += v->choff[ch];
     for (h = 0; h < 4; h++)
         acc[h] = vdupq_n_s32(v->k[ch]);
-    for (i = 0; i < v->np; i++)
+    for (i = 0; i < v->np; i++, lum += 2 * v->plane)
         for (t = 0; t < 2; t++) {
-            uint8x16_t b = vld1q_u8(lum + v->off[i][t]);
+            uint8x16_t b = vld1q_u8(t ? lum + (i + 1 < v->np ? v->plane : v->lastb) : lum);
             int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
                       x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
             int16_t wl = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][0] >> 16 * t),
@@ -284,7 +291,7 @@ static void ptlf_simd_image_row(const ptlf_simd_iw *v, const uint8_t *lum,
 
 /* The pairs' codes at lum as int16 pairs (a, b) of x[0..3]. */
 #define SI_PAIR(i)                                                             \
-    SI_V a = SI_LOAD(lum + v->off[i][0]), b = SI_LOAD(lum + v->off[i][1]);    \
+    SI_V a = SI_LOAD(lum), b = SI_LOAD(lum + (i + 1 < np ? plane : v->lastb)); \
     SI_V l = SI_OP(unpacklo_epi8)(a, b), u = SI_OP(unpackhi_epi8)(a, b), x[4]; \
     x[0] = SI_OP(unpacklo_epi8)(l, z);                                         \
     x[1] = SI_OP(unpackhi_epi8)(l, z);                                         \
@@ -294,18 +301,19 @@ static void ptlf_simd_image_row(const ptlf_simd_iw *v, const uint8_t *lum,
 /* acc = A of channel ch for SI_N pixels at lum (codes of plane 0): the
  * high halves' products shifted in pair by pair (no second set of
  * accumulators: 16 vector registers hold the loop). */
-static SI_ATTR void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
-                                 const uint8_t *lum, SI_V out[4])
+static SI_ATTR SI_INLINE void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
+                                           const uint8_t *lum, SI_V out[4])
 {
     const SI_V z = SI_Z();
     const int32_t (*w)[2] = v->w[ch];
+    const size_t plane = v->plane;
     uint32_t i, h, np = v->np;
     SI_V acc[4]; /* local: stores through out would be kept in the loop */
     lum += v->choff[ch];
     for (h = 0; h < 4; h++)
         acc[h] = SI_SET1(v->k[ch]);
     if (v->hi[ch])
-        for (i = 0; i < np; i++) {
+        for (i = 0; i < np; i++, lum += 2 * plane) {
             SI_PAIR(i);
             SI_V wl = SI_SET1(w[i][0]), wh = SI_SET1(w[i][1]);
             for (h = 0; h < 4; h++)
@@ -314,7 +322,7 @@ static SI_ATTR void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
                                              SI_OP(slli_epi32)(SI_OP(madd_epi16)(x[h], wh), 16)));
         }
     else
-        for (i = 0; i < np; i++) {
+        for (i = 0; i < np; i++, lum += 2 * plane) {
             SI_PAIR(i);
             SI_V wl = SI_SET1(w[i][0]);
             for (h = 0; h < 4; h++)
@@ -327,7 +335,7 @@ static SI_ATTR void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
 
 /* Four int32 vectors (pixels in the order of dot's acc) to bytes, with
  * signed saturation to int16 and unsigned to bytes. */
-static SI_ATTR SI_V SI_NAME(narrow)(const SI_V r[4])
+static SI_ATTR SI_INLINE SI_V SI_NAME(narrow)(const SI_V r[4])
 {
     return SI_OP(packus_epi16)(SI_OP(packs_epi32)(r[0], r[1]),
                                SI_OP(packs_epi32)(r[2], r[3]));
@@ -335,7 +343,7 @@ static SI_ATTR SI_V SI_NAME(narrow)(const SI_V r[4])
 
 /* Channel ch of LUM: min(255, rshr(Y C, 38)) of SI_N pixels, Y from dot's
  * acc order, c the CHRM codes. */
-static SI_ATTR SI_V SI_NAME(shade)(const ptlf_simd_iw *v, uint32_t ch,
+static SI_ATTR SI_INLINE SI_V SI_NAME(shade)(const ptlf_simd_iw *v, uint32_t ch,
                                    const SI_V y[4], const uint8_t *c)
 {
     const SI_V z = SI_Z(), top = SI_SET1(1 << 27), r37 = SI_SET1_64((int64_t)1 << 37);
@@ -372,7 +380,7 @@ static SI_ATTR SI_V SI_NAME(shade)(const ptlf_simd_iw *v, uint32_t ch,
 
 /* n pixels (a multiple of SI_N) of one row: lum and chroma at the row's
  * first pixel, to o in fmt. */
-static SI_ATTR void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_t *lum,
+static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_t *lum,
                                  const uint8_t *chroma, size_t plane,
                                  uint32_t n, int rgb565, uint8_t *o)
 {
