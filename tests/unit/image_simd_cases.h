@@ -148,15 +148,21 @@ static void img_check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
 {
     size_t plane = (size_t)w * h, i, q;
     ptlf_planes p;
-    uint8_t *out = malloc(plane * 3 + 64 * h + 64);
+    uint8_t *out = malloc(plane * 3 + 64 * h + 64), *lum, *chroma;
     uint32_t fmt, row0, rows, r, j;
     for (i = 0; i < 51 * plane; i++)
         planes[i] = (uint8_t)(extremes ? (img_next() & 1 ? 255 : 0) : img_next());
+    /* the planes the setup reads, in buffers of their exact size (a read
+     * past them is the sanitizers' to see) */
+    lum = malloc(s->planes * plane);
+    chroma = malloc(3 * plane);
+    memcpy(lum, planes, s->planes * plane);
+    memcpy(chroma, planes + 48 * plane, 3 * plane);
     memset(&p, 0, sizeof p);
     p.width = w;
     p.height = h;
-    p.lum_model = planes;
-    p.chroma = s->layout == PTLF_LAYOUT_LUM ? planes + 48 * plane : NULL;
+    p.lum_model = lum;
+    p.chroma = s->layout == PTLF_LAYOUT_LUM ? chroma : NULL;
     for (fmt = 0; fmt < 2; fmt++) {
         size_t bpp = fmt ? 2 : 3, stride = w * bpp + img_next() % 9;
         ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
@@ -196,6 +202,8 @@ static void img_check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
         }
     }
     free(out);
+    free(lum);
+    free(chroma);
 }
 
 /* The x86-64 builds' AVX2 kernel is there to test. */

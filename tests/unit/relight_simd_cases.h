@@ -154,12 +154,14 @@ static void simd_random_lights(void)
  * the width among them), on the strips and formats of check(); a third
  * of the setups on the build's own kernel (simd = 1: SSE2 on x86-64). */
 static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
-                        uint8_t *planes, uint32_t D)
+                        uint32_t D)
 {
     size_t plane = (size_t)w * h, r8 = (w + 7) / 8, i, q;
     ptlf_planes p;
     uint8_t *out = malloc(plane * 3 + 64 * h + 64);
     uint32_t fmt, row0, rows, r, j;
+    /* planes of their exact size: a read past them is the sanitizers' */
+    uint8_t *planes = malloc(14 * plane + D * r8 * h);
     for (i = 0; i < 14 * plane + D * r8 * h; i++)
         planes[i] = (uint8_t)next();
     memset(&p, 0, sizeof p);
@@ -207,12 +209,11 @@ static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
         }
     }
     free(out);
+    free(planes);
 }
 
 static void simd_random_models(void)
 {
-    /* 14 planes of 80 x 6, and up to 8 bit planes of 10 x 6 bytes */
-    uint8_t *planes = malloc(14 * 80 * 6 + 8 * 10 * 6);
     int t, k;
     for (t = 0; t < 1500; t++) {
         ptlf_relight_setup s;
@@ -255,8 +256,7 @@ static void simd_random_models(void)
         }
         for (k = 0; k < 3; k++)
             s.dir[k] = (uint16_t)(next() % D);
-        check_model(&s, 1 + next() % 80, 1 + next() % 6, planes, D);
+        check_model(&s, 1 + next() % 80, 1 + next() % 6, D);
     }
-    free(planes);
 }
 #endif
