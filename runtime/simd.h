@@ -1,15 +1,18 @@
 /*
- * simd.h - the one place the runtime uses SIMD: kernels for the §9
- * relight's row loop (relight.c): SSE2 on x86 targets that have it (every
- * x86-64 one: the distribution baseline), with an AVX2 twin chosen at run
- * time by cpuid on x86-64 with gcc or clang (-DPTLF_NO_AVX2: SSE2 only);
- * NEON on ARM targets that have it (aarch64; arm32 -mfpu=neon). Builds for size
- * (__OPTIMIZE_SIZE__), targets without SSE2 and builds with
- * -DPTLF_NO_SIMD use the scalar block loop of relight.c, the reference;
- * the kernels compute the same integers (bit for bit, tests/unit's
- * test_relight_simd.c). Profile 4's kernels (§16.8) are simd_image.h's,
- * included at the end for relight_image.c (PTLF_SIMD_IMAGE defined),
- * which then sees only them and the helpers they share.
+ * simd.h - the one place the runtime uses SIMD (with its sibling
+ * simd_image.h): kernels for the row loop of relight.c, the §9 relight
+ * and profile 3's §15.5 (ptlf_simd_model_row*, below the §9 ones): SSE2
+ * on x86 targets that have it (every x86-64 one: the distribution
+ * baseline), with an AVX2 twin chosen at run time by cpuid on x86-64 with
+ * gcc or clang (-DPTLF_NO_AVX2: SSE2 only); NEON on ARM targets that have
+ * it (aarch64; arm32 -mfpu=neon). Builds for size (__OPTIMIZE_SIZE__),
+ * targets without SSE2 and builds with -DPTLF_NO_SIMD use the scalar block
+ * loop of relight.c, the reference; the kernels compute the same integers
+ * (bit for bit, tests/unit's test_relight_simd.c, against
+ * ptlf_relight_pixel and ptlf_model_pixel). Profile 4's kernels (§16.8)
+ * are simd_image.h's, included at the end for relight_image.c
+ * (PTLF_SIMD_IMAGE defined), which then sees only them and the helpers
+ * they share.
  *
  * The arithmetic, 16 pixels at a time, for SSE2's 16-bit multiplies:
  *  - each weight w = wh 2^16 + wl modulo 2^32, wl and wh in int16; pairs of
