@@ -293,14 +293,25 @@ static int planes_ok(const ptlf_relight_setup *s, const ptlf_planes *p)
     return p->lum_front && (!s->use_back || p->lum_back);
 }
 
+/* Builds with SIMD kernels: profiles 1-3 in camera_rows, out of line, so
+ * that profile 4's rows (and their kernels' frames) do not stack on its
+ * frame; the others (builds for size among them) as one function. */
+#if PTLF_IMAGE_MODEL && PTLF_SIMD
+#define CAMERA_ROWS 1
+__attribute__((noinline)) static ptlf_status
+camera_rows(const ptlf_relight_setup *s, const ptlf_planes *p, uint32_t row0,
+            uint32_t rows, ptlf_pixel_format fmt, void *dst, size_t stride)
+#else
+#define CAMERA_ROWS 0
 ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
                               const ptlf_planes *p, uint32_t row0,
                               uint32_t rows, ptlf_pixel_format fmt, void *dst,
                               size_t stride)
+#endif
 {
     size_t bpp = fmt == PTLF_RGB565 ? 2u : 3u;
     uint32_t r, j, w;
-#if PTLF_IMAGE_MODEL
+#if PTLF_IMAGE_MODEL && !CAMERA_ROWS
     if (s && s->model == 2)
         return ptlf_image_rows(s, p, row0, rows, fmt, dst, stride);
 #endif
@@ -319,17 +330,12 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     uint32_t wa = 0; /* of them, the AVX2 one's */
 #endif
     sv.nhl = sv.nlo = 0;
-#if PTLF_MODEL
-    if (!s->model)
-#endif
-    {
-        ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
-        wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
+    ptlf_simd_prepare(s, p, (size_t)w * p->height, &sv);
+    wv = w / PTLF_SIMD_N * PTLF_SIMD_N;
 #if PTLF_SIMD_AVX2
-        if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
-            wa = w / 32 * 32;
+    if (s->simd ? s->simd == 2 : ptlf_simd_has_avx2())
+        wa = w / 32 * 32;
 #endif
-    }
 #endif
     for (r = 0; r < rows; r++) {
         uint8_t *o = (uint8_t *)dst + (size_t)r * stride;
@@ -353,7 +359,21 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
         size_t plane = (size_t)w * p->height;
         uint32_t i0 = 0;
 #if PTLF_SIMD
-        if (wv) {
+#if PTLF_MODEL
+        if (wv && s->model) {
+#if PTLF_SIMD_AVX2
+            if (wa)
+                ptlf_simd_model_row_avx2(&sv, s, p, plane, base, row0 + r, wa,
+                                         fmt == PTLF_RGB565, o);
+            i0 = wa;
+            if (wv > wa) /* 16 columns from wa, its bit rows' byte wa / 8 */
+#endif
+            ptlf_simd_model_row(&sv, s, p, plane, base, row0 + r, wv, i0,
+                                fmt == PTLF_RGB565, o);
+            i0 = wv;
+        }
+#endif
+        if (wv && !i0) {
 #if PTLF_SIMD_AVX2
             if (wa) {
                 ptlf_simd_row_avx2(&sv, p->chroma, plane, base, wa,
@@ -403,6 +423,18 @@ ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
     }
     return PTLF_OK;
 }
+
+#if CAMERA_ROWS
+ptlf_status ptlf_relight_rows(const ptlf_relight_setup *s,
+                              const ptlf_planes *p, uint32_t row0,
+                              uint32_t rows, ptlf_pixel_format fmt, void *dst,
+                              size_t stride)
+{
+    if (s && s->model == 2)
+        return ptlf_image_rows(s, p, row0, rows, fmt, dst, stride);
+    return camera_rows(s, p, row0, rows, fmt, dst, stride);
+}
+#endif
 
 void ptlf_world_to_camera(const ptlf_camera *cam, const int32_t world_q16[3],
                           int32_t cam_q16[3])
