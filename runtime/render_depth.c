@@ -78,7 +78,7 @@ int ptlf_probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
     int k;
     for (k = 0; k < 3; k++)
         pr->vc[k] = c->eye_c[k] + (int32_t)ptlf_asr64(t * dc[k], 30);
-    r = (int64_t)ptlf_fast_sqrt((uint64_t)((int64_t)pr->vc[0] * pr->vc[0] +
+    r = (int64_t)FAST_SQRT((uint64_t)((int64_t)pr->vc[0] * pr->vc[0] +
                                       (int64_t)pr->vc[1] * pr->vc[1] +
                                       (int64_t)pr->vc[2] * pr->vc[2]));
     den = r - pr->vc[2]; /* r (1 - cos) with the camera looking along -z */

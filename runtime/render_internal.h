@@ -36,8 +36,10 @@
  * bound of ptlf_render_rows). */
 #if defined(__GNUC__)
 #define OUT_OF_LINE __attribute__((noinline))
+#define ALWAYS_INLINE __attribute__((always_inline))
 #else
 #define OUT_OF_LINE
+#define ALWAYS_INLINE
 #endif
 
 /* Per-camera geometry, decoded once at init. */
@@ -148,9 +150,96 @@ static inline int bit_length(uint64_t v)
 #endif
 }
 
-/* The fixed-point square roots (render.c). */
+/* 2^15 / sqrt((i + 1/2) / 16) for i = 16 .. 63, midpoints of [1, 4) in
+ * sixteenths: the start of the Newton iteration in rsqrt_norm (six
+ * correct bits are all it needs, so 16-bit entries do). */
+static const uint16_t rsqrt_q15[48] = {
+    32268, 31332, 30474, 29682, 28949, 28268, 27632, 27038,
+    26481, 25956, 25462, 24994, 24552, 24132, 23733, 23354,
+    22992, 22646, 22315, 21999, 21695, 21404, 21124, 20855,
+    20596, 20346, 20106, 19873, 19649, 19431, 19221, 19018,
+    18821, 18630, 18444, 18264, 18090, 17920, 17755, 17594,
+    17438, 17285, 17137, 16992, 16851, 16714, 16579, 16448};
+
+/* v = x 4^k with x in [2^30, 2^32); returns y ~ 2^45 / sqrt(x) (q30 of
+ * 1 / sqrt(x / 2^30)) by table and Newton steps, multiplications only. */
+ALWAYS_INLINE static inline uint64_t rsqrt_norm_inl(uint64_t v, uint64_t *xo, int *ko)
+{
+    uint64_t x = v, y;
+    int k = 0, i;
+#if defined(__GNUC__)
+    {
+        /* one shift to put the top bit at 30 or 31 (an even shift) */
+        int top = 63 - __builtin_clzll(v), sh = (top - 30) & ~1;
+        if (sh > 0)
+            x = v >> sh;
+        else if (sh < 0)
+            x = v << -sh;
+        k = sh / 2;
+    }
+#else
+    while (x >= ((uint64_t)1 << 40)) {
+        x >>= 10;
+        k += 5;
+    }
+    while (x >= ((uint64_t)1 << 32)) {
+        x >>= 2;
+        k++;
+    }
+    while (x < ((uint64_t)1 << 20)) {
+        x <<= 10;
+        k -= 5;
+    }
+    while (x < ((uint64_t)1 << 30)) {
+        x <<= 2;
+        k--;
+    }
+#endif
+    /* 6 correct bits from the table, 12 after one Newton step, 24 after
+     * two: a relative 2^-24 is far below a depth step. */
+    y = (uint64_t)rsqrt_q15[(x >> 26) - 16] << 15;
+    for (i = 0; i < 2; i++) {
+        uint64_t y2 = (y * y) >> 30;
+        uint64_t xy2 = (x * y2) >> 30;
+        y = (y * (((uint64_t)3 << 30) - xy2)) >> 31;
+    }
+    *xo = x;
+    *ko = k;
+    return y;
+}
+
+/* sqrt(v) for 0 < v < 2^62 to a relative 2^-24: the geometry's hot path
+ * takes a square root per camera projection, and an exact bit-by-bit root
+ * or a division-based Newton step costs several times more. (The
+ * normative relight of §9 uses the exact isqrt.) */
+static inline uint64_t sqrt_from_rsqrt(uint64_t x, uint64_t y, int k)
+{
+    uint64_t s = (x * y) >> 30; /* 2^30 sqrt(x / 2^30) = 2^15 sqrt(x) */
+    return k >= 15 ? s << (k - 15) : s >> (15 - k);
+}
+
+static inline uint64_t fast_sqrt_inl(uint64_t v)
+{
+    uint64_t x, y;
+    int k;
+    if (v == 0)
+        return 0;
+    y = rsqrt_norm_inl(v, &x, &k);
+    return sqrt_from_rsqrt(x, y, k);
+}
+
+/* The same, out of line (render.c); builds for size call these, fast
+ * builds inline the hot paths' (FAST_SQRT, RSQRT_NORM: the same code,
+ * the same results, without the calls). */
 uint64_t ptlf_rsqrt_norm(uint64_t v, uint64_t *xo, int *ko);
 uint64_t ptlf_fast_sqrt(uint64_t v);
+#if PTLF_RENDER_FAST
+#define FAST_SQRT fast_sqrt_inl
+#define RSQRT_NORM rsqrt_norm_inl
+#else
+#define FAST_SQRT ptlf_fast_sqrt
+#define RSQRT_NORM ptlf_rsqrt_norm
+#endif
 
 /* What one camera sees of one point of the view ray: the point in the
  * camera's frame, its distance, the bilinear taps of its image position,

@@ -236,7 +236,7 @@ static void ray_dir(const ptlf_renderer *r, int32_t sx, int32_t sy,
         (uint64_t)((int64_t)sy * sy);
     /* q = x 4^kk, yr ~ 2^45 / sqrt(x) in (2^29, 2^30]: |d| = sqrt(x)
      * 2^kk / 2^16 */
-    yr = (int32_t)ptlf_rsqrt_norm(q, &xn, &kk);
+    yr = (int32_t)RSQRT_NORM(q, &xn, &kk);
     for (k = 0; k < 3; k++) {
         /* the unnormalised direction in q23 (below 2^31), then scaled by
          * 1/|d|: q23 * 2^23 y / (2^45 2^kk) is q30 */
@@ -287,7 +287,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     disc = b * b - cc;
     if (disc <= 0)
         return PTLF_OK;
-    disc = (int64_t)ptlf_fast_sqrt((uint64_t)disc); /* 2^-24: a bound, not an answer */
+    disc = (int64_t)FAST_SQRT((uint64_t)disc); /* 2^-24: a bound, not an answer */
     t_in = -b - disc;
     t_out = -b + disc;
     if (t_out <= 0)
