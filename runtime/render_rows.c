@@ -118,20 +118,26 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
 }
 
 #if PTLF_RENDER_FAST
+/* Cache entry c of slot s relit for camera pixel q. Out of line: only a
+ * miss pays for the call (most taps are hits). */
+OUT_OF_LINE static const uint8_t *relit_miss(const rslot *s, uint32_t q,
+                                             rcache *c)
+{
+    uint32_t o[3];
+    PTLF_PIXEL(SLOT_SETUP(s), &s->planes, q, o);
+    c->q = q;
+    c->rgb[0] = (uint8_t)o[0];
+    c->rgb[1] = (uint8_t)o[1];
+    c->rgb[2] = (uint8_t)o[2];
+    return c->rgb;
+}
+
 /* Camera pixel q, cache entry e of slot s: its colour, relit now when the
  * entry holds another pixel (or none). */
-static const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
+static inline const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
 {
     rcache *c = &s->cache[e];
-    if (c->q != q) {
-        uint32_t o[3];
-        PTLF_PIXEL(SLOT_SETUP(s), &s->planes, q, o);
-        c->q = q;
-        c->rgb[0] = (uint8_t)o[0];
-        c->rgb[1] = (uint8_t)o[1];
-        c->rgb[2] = (uint8_t)o[2];
-    }
-    return c->rgb;
+    return c->q == q ? c->rgb : relit_miss(s, q, c);
 }
 #endif
 
