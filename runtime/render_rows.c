@@ -65,7 +65,12 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
 
 /* The triangle the ray enters through, with q14 barycentric weights:
  * three dot products per triangle tried (the terms set_view folded). */
-OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
+#if PTLF_RENDER_FAST
+#define TRI_INLINE static inline /* the stack is not tight there */
+#else
+#define TRI_INLINE OUT_OF_LINE static
+#endif
+TRI_INLINE int find_triangle(ptlf_renderer *r, const int32_t dir[3],
                                      uint32_t *tri, int32_t w[3])
 {
     const rtri *tr = (const rtri *)r->tris;
