@@ -65,7 +65,12 @@ static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
 
 /* The triangle the ray enters through, with q14 barycentric weights:
  * three dot products per triangle tried (the terms set_view folded). */
-OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
+#if PTLF_RENDER_FAST
+#define TRI_INLINE static inline /* the stack is not tight there */
+#else
+#define TRI_INLINE OUT_OF_LINE static
+#endif
+TRI_INLINE int find_triangle(ptlf_renderer *r, const int32_t dir[3],
                                      uint32_t *tri, int32_t w[3])
 {
     const rtri *tr = (const rtri *)r->tris;
@@ -118,20 +123,26 @@ OUT_OF_LINE static int find_triangle(ptlf_renderer *r, const int32_t dir[3],
 }
 
 #if PTLF_RENDER_FAST
+/* Cache entry c of slot s relit for camera pixel q. Out of line: only a
+ * miss pays for the call (most taps are hits). */
+OUT_OF_LINE static const uint8_t *relit_miss(const rslot *s, uint32_t q,
+                                             rcache *c)
+{
+    uint32_t o[3];
+    PTLF_PIXEL(SLOT_SETUP(s), &s->planes, q, o);
+    c->q = q;
+    c->rgb[0] = (uint8_t)o[0];
+    c->rgb[1] = (uint8_t)o[1];
+    c->rgb[2] = (uint8_t)o[2];
+    return c->rgb;
+}
+
 /* Camera pixel q, cache entry e of slot s: its colour, relit now when the
  * entry holds another pixel (or none). */
-static const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
+static inline const uint8_t *relit(const rslot *s, uint32_t q, uint32_t e)
 {
     rcache *c = &s->cache[e];
-    if (c->q != q) {
-        uint32_t o[3];
-        PTLF_PIXEL(SLOT_SETUP(s), &s->planes, q, o);
-        c->q = q;
-        c->rgb[0] = (uint8_t)o[0];
-        c->rgb[1] = (uint8_t)o[1];
-        c->rgb[2] = (uint8_t)o[2];
-    }
-    return c->rgb;
+    return c->q == q ? c->rgb : relit_miss(s, q, c);
 }
 #endif
 
@@ -236,7 +247,7 @@ static void ray_dir(const ptlf_renderer *r, int32_t sx, int32_t sy,
         (uint64_t)((int64_t)sy * sy);
     /* q = x 4^kk, yr ~ 2^45 / sqrt(x) in (2^29, 2^30]: |d| = sqrt(x)
      * 2^kk / 2^16 */
-    yr = (int32_t)ptlf_rsqrt_norm(q, &xn, &kk);
+    yr = (int32_t)RSQRT_NORM(q, &xn, &kk);
     for (k = 0; k < 3; k++) {
         /* the unnormalised direction in q23 (below 2^31), then scaled by
          * 1/|d|: q23 * 2^23 y / (2^45 2^kk) is q30 */
@@ -287,7 +298,7 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
     disc = b * b - cc;
     if (disc <= 0)
         return PTLF_OK;
-    disc = (int64_t)ptlf_fast_sqrt((uint64_t)disc); /* 2^-24: a bound, not an answer */
+    disc = (int64_t)FAST_SQRT((uint64_t)disc); /* 2^-24: a bound, not an answer */
     t_in = -b - disc;
     t_out = -b + disc;
     if (t_out <= 0)
