@@ -216,3 +216,22 @@ bench-relight-image: $(B)/bench/image_bench_native $(B)/bench/image_bench_generi
 	  t0=$$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' $(B)/bench/callgrind.im0.log); \
 	  echo "callgrind (generic build), $$(sed 's/relit 4 frames of //' $(B)/bench/im.out): $$(( (t4 - t0) * 100 / (4*512*512) )) / 100 instructions per pixel"; \
 	done
+
+# Where novel views lose against the acquisition cameras relit (issue 15):
+# bench/view_diag.c on the light fields of bench-mesh-views (LF_CACHE,
+# made there when missing) for the torus, the bust and the car, 42 cameras
+# 256x256 as the README's figures; contact sheets in $(B)/view-diag/.
+VIEW_DIAG_CACHE ?= $(B)/lfcache
+VIEW_DIAG_ARGS ?= --every 7 --test-lights 20
+.PHONY: bench-view-diag
+bench-view-diag: $(B)/ptlf $(B)/bench/img_compare $(B)/bench/view_diag
+	@mkdir -p $(B)/view-diag/torus $(B)/view-diag/bust $(B)/view-diag/car
+	@export B=$(B) LF_CACHE=$(VIEW_DIAG_CACHE) SIZE=256 OUT=256; \
+	DIAG_OPTS="$(VIEW_DIAG_ARGS) --sheets $(B)/view-diag/torus" sh bench/view_diag.sh builtin "" 42; \
+	if [ -r $(MESHES)/car.drc ]; then \
+	  DIAG_OPTS="$(VIEW_DIAG_ARGS) --sheets $(B)/view-diag/bust" sh bench/view_diag.sh $(MESHES)/demosthenes-low-res.drc "--uv spherical" 42; \
+	  DIAG_OPTS="$(VIEW_DIAG_ARGS) --sheets $(B)/view-diag/car" sh bench/view_diag.sh $(MESHES)/car.drc --flip-v 42; \
+	else echo "bench-view-diag: $(MESHES) absent, bust and car skipped"; fi
+$(B)/bench/view_diag: bench/view_diag.c bench/budget_common.h bench/bench_common.h tests/unit/ref_render.h $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE)
+	$(CC) -std=c11 -O2 -D_GNU_SOURCE -Wall -Wextra $(ENC_INC) -Itests/unit -o $@ bench/view_diag.c \
+	    $(B)/libptlf_encoder.a $(RT_BENCH_NATIVE) $(ENC_LIBS) -lpthread
