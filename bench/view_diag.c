@@ -588,15 +588,16 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
     size_t px = (size_t)N * N, cpx = (size_t)s->cam[0].w * s->cam[0].h;
     uint8_t *gt = malloc(3 * px), *ren = malloc(3 * px), *orc = malloc(3 * px),
             *relit = malloc(3 * cpx * ncam), *band = malloc(px), *mt = malloc(px),
-            *mr = malloc(px);
+            *mr = malloc(px), *de = malloc(px), *dedge = malloc(px);
     float *dist = malloc(px * sizeof(float)), *pos = malloc(3 * px * sizeof(float));
-    budget_acc all = {0, 0}, E[C_N][O_N], dren = {0, 0}, bs[3];
+    budget_acc all = {0, 0}, E[C_N][O_N], dren = {0, 0}, bs[3], DE[2][2];
     double cnt[C_N] = {0, 0, 0};
     double tol = s->object / 32 + 64 / 65536.0, fl = BLEND_FLOOR / 16384.0;
     int v, cat, m;
     memset(E, 0, sizeof E);
     memset(bs, 0, sizeof bs);
-    if (!gt || !ren || !orc || !relit || !band || !dist || !pos || !mt || !mr)
+    memset(DE, 0, sizeof DE);
+    if (!gt || !ren || !orc || !relit || !band || !dist || !pos || !mt || !mr || !de || !dedge)
         return -1;
     for (v = 0; v < o->views; v++) {
         view_params vp;
@@ -641,6 +642,20 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
             mr[i] = memcmp(ren + 3 * i, MAG, 3) != 0;
         }
         band_of(mt, mr, N, band);
+        /* the truth's inner depth edges: a 4-neighbour on the object more
+         * than 2% of the distance nearer or farther (self-occlusion),
+         * dilated 2 px like the band */
+        for (i = 0; i < px; i++) {
+            uint32_t xx = (uint32_t)(i % N), yy = (uint32_t)(i / N);
+            float dd = dist[i];
+            de[i] = 0;
+            if (!(dd > 0))
+                continue;
+            if ((xx + 1 < N && dist[i + 1] > 0 && fabsf(dist[i + 1] - dd) > 0.02f * dd) ||
+                (yy + 1 < N && dist[i + N] > 0 && fabsf(dist[i + N] - dd) > 0.02f * dd))
+                de[i] = 1;
+        }
+        band_of(de, de, N, dedge);
         view_frame(&vp, f, r, u);
         for (y = 0; y < N; y++)
             for (x = 0; x < N; x++) {
@@ -765,6 +780,8 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
                 for (m = 0; m < O_N; m++)
                     acc_px(&E[cat][m], o8[m], gt + 3 * q);
                 acc_px(&dren, ren + 3 * q, o8[O_EQ9]);
+                acc_px(&DE[dedge[q]][0], ren + 3 * q, gt + 3 * q);
+                acc_px(&DE[dedge[q]][1], o8[O_EQ9], gt + 3 * q);
                 memcpy(orc + 3 * q, o8[O_EQ9], 3);
             }
         if (o->sheets && v < 4) {
@@ -830,11 +847,16 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
                 w.se = E[C_BAND][O_REN].se + in9.se;
                 printf("  the view with the interior's colours from the oracle: %.2f dB\n",
                        psnr(&w));
+            printf("  interior within 2 px of the truth's inner depth edges (2%% of the "
+                   "distance): %.1f%% of the interior, view %.2f dB, Eq.9 at the true "
+                   "point %.2f; elsewhere view %.2f, Eq.9 at the true point %.2f\n",
+                   100 * DE[1][0].n / (DE[0][0].n + DE[1][0].n), psnr(&DE[1][0]),
+                   psnr(&DE[1][1]), psnr(&DE[0][0]), psnr(&DE[0][1]));
             }
         }
     }
     free(gt), free(ren), free(orc), free(relit), free(band), free(dist), free(pos);
-    free(mt), free(mr);
+    free(mt), free(mr), free(de), free(dedge);
     return 0;
 }
 
