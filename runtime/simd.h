@@ -429,6 +429,42 @@ static int ptlf_simd_has_avx2(void)
 }
 
 #ifndef PTLF_SIMD_IMAGE
+/* ptlf_simd_dot16 for 32 pixels in the two 128-bit lanes (the unpacks
+ * are per lane: pixels 0-3 and 16-19 in lo[0], and so on): acc = L + 512
+ * for both AVX2 kernels. */
+static __inline__ __attribute__((always_inline, target("avx2"))) void
+ptlf_simd_dot32(const ptlf_simd_w *v, size_t at, __m256i lo[4])
+{
+    const __m256i z = _mm256_setzero_si256(),
+                  k = _mm256_broadcastsi128_si256(v->k512);
+    __m256i hi[4];
+    int i, h;
+    for (h = 0; h < 4; h++) {
+        lo[h] = k;
+        hi[h] = z;
+    }
+    for (i = 0; i < v->nhl + v->nlo; i++) {
+        const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
+        __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
+                b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
+        __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+        __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
+        x[0] = _mm256_unpacklo_epi8(l, z);
+        x[1] = _mm256_unpackhi_epi8(l, z);
+        x[2] = _mm256_unpacklo_epi8(u, z);
+        x[3] = _mm256_unpackhi_epi8(u, z);
+        for (h = 0; h < 4; h++)
+            lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
+        if (i < v->nhl) {
+            __m256i wh = _mm256_broadcastsi128_si256(e->whi);
+            for (h = 0; h < 4; h++)
+                hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+        }
+    }
+    for (h = 0; h < 4; h++)
+        lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
+}
+
 /* ptlf_simd_row for n a multiple of 32, 32 pixels a step in the two
  * 128-bit lanes (the unpacks and packs are per lane: they compose to the
  * pixels' order again), stored 16 at a time. */
@@ -437,37 +473,13 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
                    size_t q, uint32_t n, int rgb565, uint8_t *o)
 {
     const __m256i z = _mm256_setzero_si256(),
-                  m4 = _mm256_set1_epi16((int16_t)0xfffc),
-                  k = _mm256_broadcastsi128_si256(v->k512);
+                  m4 = _mm256_set1_epi16((int16_t)0xfffc);
     uint32_t j;
-    int i, h, c;
+    int h, c;
     for (j = 0; j < n; j += 32) {
-        __m256i lo[4], hi[4], yl4[2], yh[2], rgb[3];
+        __m256i lo[4], yl4[2], yh[2], rgb[3];
         size_t at = q + j;
-        for (h = 0; h < 4; h++) {
-            lo[h] = k;
-            hi[h] = z;
-        }
-        for (i = 0; i < v->nhl + v->nlo; i++) {
-            const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
-            __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
-                    b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
-            __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
-            __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
-            x[0] = _mm256_unpacklo_epi8(l, z);
-            x[1] = _mm256_unpackhi_epi8(l, z);
-            x[2] = _mm256_unpacklo_epi8(u, z);
-            x[3] = _mm256_unpackhi_epi8(u, z);
-            for (h = 0; h < 4; h++)
-                lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
-            if (i < v->nhl) {
-                __m256i wh = _mm256_broadcastsi128_si256(e->whi);
-                for (h = 0; h < 4; h++)
-                    hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
-            }
-        }
-        for (h = 0; h < 4; h++)
-            lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
+        ptlf_simd_dot32(v, at, lo);
         for (h = 0; h < 2; h++) {
             yh[h] = _mm256_packs_epi32(_mm256_srai_epi32(lo[2 * h], 24),
                                        _mm256_srai_epi32(lo[2 * h + 1], 24));
@@ -513,7 +525,6 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
 {
     const __m256i z = _mm256_setzero_si256(), top = _mm256_set1_epi32(1 << 17),
                   c255 = _mm256_set1_epi16(255),
-                  k = _mm256_broadcastsi128_si256(v->k512),
                   lxy = _mm256_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
                                                     (uint32_t)(uint16_t)s->ly_q14 << 16)),
                   lz0 = _mm256_set1_epi32((int32_t)(uint16_t)s->lz_q14),
@@ -522,39 +533,18 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
                   r13 = _mm256_set1_epi64x(8192);
     const uint8_t *bits[3] = {NULL, NULL, NULL};
     uint32_t j;
-    int i, h, c, e, vis = s->visibility && !s->vis_all;
+    int h, c, e, vis = s->visibility && !s->vis_all;
     if (vis) {
         size_t r = ((size_t)p->width + 7) / 8, b = r * p->height;
         for (e = 0; e < 3; e++)
             bits[e] = p->visibility + (size_t)s->dir[e] * b + row * r;
     }
     for (j = 0; j < n; j += 32) {
-        __m256i y[4], hi[4], yl4[2], yh[2], rgb[3];
+        __m256i y[4], yl4[2], yh[2], rgb[3];
         size_t at = q + j;
-        for (h = 0; h < 4; h++) {
-            y[h] = k;
-            hi[h] = z;
-        }
-        for (i = 0; i < v->nhl + v->nlo; i++) {
-            const ptlf_simd_pl2 *d = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
-            __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(d->a + at)),
-                    b = _mm256_loadu_si256((const __m256i *)(const void *)(d->b + at));
-            __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
-            __m256i x[4], wl = _mm256_broadcastsi128_si256(d->wlo);
-            x[0] = _mm256_unpacklo_epi8(l, z);
-            x[1] = _mm256_unpackhi_epi8(l, z);
-            x[2] = _mm256_unpacklo_epi8(u, z);
-            x[3] = _mm256_unpackhi_epi8(u, z);
-            for (h = 0; h < 4; h++)
-                y[h] = _mm256_add_epi32(y[h], _mm256_madd_epi16(x[h], wl));
-            if (i < v->nhl) {
-                __m256i wh = _mm256_broadcastsi128_si256(d->whi);
-                for (h = 0; h < 4; h++)
-                    hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
-            }
-        }
+        ptlf_simd_dot32(v, at, y);
         for (h = 0; h < 4; h++) { /* Y = min(max(0, (L + 512) >> 10), 2^17) */
-            __m256i t = _mm256_srai_epi32(_mm256_add_epi32(y[h], _mm256_slli_epi32(hi[h], 16)), 10);
+            __m256i t = _mm256_srai_epi32(y[h], 10);
             y[h] = _mm256_min_epi32(_mm256_max_epi32(t, z), top);
         }
         if (s->horizon) {
