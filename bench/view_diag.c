@@ -539,44 +539,6 @@ static int part_a(budget *b, rt *t, ref_scene *s, const dopt *o)
 }
 
 /* ---- part B ---- */
-/* The triangle the ray from eye along d enters through (ref_render's
- * search) and its barycentrics; -1 when none. */
-static int tri_of(const ref_scene *s, const double eye[3], const double d[3],
-                  double bw[3])
-{
-    uint32_t i;
-    int k;
-    for (i = 0; i < s->ntri; i++) {
-        const double *A = s->cam[s->tri[i][0]].pos, *B = s->cam[s->tri[i][1]].pos,
-                     *C = s->cam[s->tri[i][2]].pos;
-        double e1[3], e2[3], p[3], tv[3], qv[3], det, uu, vv;
-        for (k = 0; k < 3; k++) {
-            e1[k] = B[k] - A[k];
-            e2[k] = C[k] - A[k];
-            tv[k] = eye[k] - A[k];
-        }
-        p[0] = d[1] * e2[2] - d[2] * e2[1];
-        p[1] = d[2] * e2[0] - d[0] * e2[2];
-        p[2] = d[0] * e2[1] - d[1] * e2[0];
-        det = ref_dot(e1, p);
-        if (det <= 0)
-            continue;
-        uu = ref_dot(tv, p);
-        if (uu < 0 || uu > det)
-            continue;
-        qv[0] = tv[1] * e1[2] - tv[2] * e1[1];
-        qv[1] = tv[2] * e1[0] - tv[0] * e1[2];
-        qv[2] = tv[0] * e1[1] - tv[1] * e1[0];
-        vv = ref_dot(d, qv);
-        if (vv < 0 || uu + vv > det || ref_dot(e2, qv) <= 0)
-            continue;
-        bw[1] = uu / det;
-        bw[2] = vv / det;
-        bw[0] = 1 - bw[1] - bw[2];
-        return (int)i;
-    }
-    return -1;
-}
 
 enum { C_BAND, C_AGREE, C_DIS, C_N };
 enum { O_REN, O_EQ9, O_MAIN, O_BEST, O_ANG, O_ULR, O_N };
@@ -677,7 +639,7 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
                     continue;
                 }
                 view_ray(&vp, f, r, u, x, y, d);
-                tri = tri_of(s, vp.eye, d, bw);
+                tri = ref_find_triangle(s, vp.eye, d, bw);
                 for (k = 0; k < 3; k++) {
                     X[k] = pos[(size_t)k * px + q]; /* 3 planes */
                     lo[k] = 1e9, hi[k] = -1e9;

@@ -255,6 +255,47 @@ static inline int ref_is_free(const ref_cam *const cs[3], int mc,
     return 0;
 }
 
+/* The camera-sphere triangle the ray from eye along the unit d enters
+ * through (Moller-Trumbore against the cameras' positions; the first
+ * front face, the sphere being convex) and its barycentrics; -1 when
+ * none. */
+static inline int ref_find_triangle(const ref_scene *s, const double eye[3],
+                                    const double d[3], double bw[3])
+{
+    uint32_t i;
+    int k;
+    for (i = 0; i < s->ntri; i++) {
+        const double *A = s->cam[s->tri[i][0]].pos, *B = s->cam[s->tri[i][1]].pos,
+                     *C = s->cam[s->tri[i][2]].pos;
+        double e1[3], e2[3], p[3], tv[3], qv[3], det, uu, vv;
+        for (k = 0; k < 3; k++) {
+            e1[k] = B[k] - A[k];
+            e2[k] = C[k] - A[k];
+            tv[k] = eye[k] - A[k];
+        }
+        p[0] = d[1] * e2[2] - d[2] * e2[1];
+        p[1] = d[2] * e2[0] - d[0] * e2[2];
+        p[2] = d[0] * e2[1] - d[1] * e2[0];
+        det = ref_dot(e1, p);
+        if (det <= 0)
+            continue;
+        uu = ref_dot(tv, p);
+        if (uu < 0 || uu > det)
+            continue;
+        qv[0] = tv[1] * e1[2] - tv[2] * e1[1];
+        qv[1] = tv[2] * e1[0] - tv[0] * e1[2];
+        qv[2] = tv[0] * e1[1] - tv[1] * e1[0];
+        vv = ref_dot(d, qv);
+        if (vv < 0 || uu + vv > det || ref_dot(e2, qv) <= 0)
+            continue;
+        bw[1] = uu / det;
+        bw[2] = vv / det;
+        bw[0] = 1 - bw[1] - bw[2];
+        return (int)i;
+    }
+    return -1;
+}
+
 /* The reference of ptlf_render_rows for a whole view. mask gets 1 where
  * the object was hit. */
 static inline void ref_render(const ref_scene *s, const view_params *v,
@@ -290,7 +331,6 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
             double d[3], b, cc, disc, tin, tout, bw[3] = {0, 0, 0}, tt = 0;
             double tol = s->object / 32 + 64 / 65536.0;
             int tri = -1, mc = 0, found = 0, m;
-            uint32_t i;
             for (k = 0; k < 3; k++) {
                 d[k] = f[k] + sx * r[k] + sy * u[k];
                 rgb[3 * q + k] = v->background[k];
@@ -306,36 +346,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
                 continue; /* as the runtime: the row's last hit stays */
             tin = fmax(0, -b - sqrt(disc));
             tout = -b + sqrt(disc);
-            for (i = 0; i < s->ntri && tri < 0; i++) {
-                const double *A = s->cam[s->tri[i][0]].pos,
-                             *B = s->cam[s->tri[i][1]].pos,
-                             *C = s->cam[s->tri[i][2]].pos;
-                double e1[3], e2[3], p[3], tv[3], qv[3], det, uu, vv;
-                for (k = 0; k < 3; k++) {
-                    e1[k] = B[k] - A[k];
-                    e2[k] = C[k] - A[k];
-                    tv[k] = v->eye[k] - A[k];
-                }
-                p[0] = d[1] * e2[2] - d[2] * e2[1];
-                p[1] = d[2] * e2[0] - d[0] * e2[2];
-                p[2] = d[0] * e2[1] - d[1] * e2[0];
-                det = ref_dot(e1, p);
-                if (det <= 0)
-                    continue;
-                uu = ref_dot(tv, p);
-                if (uu < 0 || uu > det)
-                    continue;
-                qv[0] = tv[1] * e1[2] - tv[2] * e1[1];
-                qv[1] = tv[2] * e1[0] - tv[0] * e1[2];
-                qv[2] = tv[0] * e1[1] - tv[1] * e1[0];
-                vv = ref_dot(d, qv);
-                if (vv < 0 || uu + vv > det || ref_dot(e2, qv) <= 0)
-                    continue;
-                bw[1] = uu / det;
-                bw[2] = vv / det;
-                bw[0] = 1 - bw[1] - bw[2];
-                tri = (int)i;
-            }
+            tri = ref_find_triangle(s, v->eye, d, bw);
             if (tri < 0)
                 continue;
             for (m = 1; m < 3; m++)
