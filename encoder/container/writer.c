@@ -14,36 +14,9 @@
 #include <zstd.h>
 
 #include "atomic_file.h"
+#include "writer_internal.h"
 
 #define ZSTD_WINDOW_LOG_MAX 23 /* spec §7 */
-
-struct ptlfw_writer {
-    atomic_file out;
-    ptlfw_desc desc;
-    ptlfw_options opt;
-    ptlf_camera *cameras;
-    uint8_t (*entries)[PTLF_INDEX_ENTRY_SIZE];
-    uint32_t chunk_count, next_chunk, next_camera;
-    uint64_t next_offset, end;
-    ZSTD_CCtx *zc;
-    uint8_t *scratch[2];
-    size_t scratch_cap;
-    ptlfw_extra *extra;
-    /* profile 3: copies of the model's arrays, the QUAN records and where
-     * their chunk goes (written at finish, like CAMS) */
-    ptlfw_model model;
-    int16_t (*dirs)[3];
-    uint16_t (*dtri)[3];
-    ptlfw_quan *quan;
-    uint32_t quan_entry;
-    uint64_t quan_offset;
-    ptlfw_image image; /* profile 4: a copy (its arrays are used at open) */
-};
-
-static int is_model(const ptlfw_writer *w)
-{
-    return w->desc.profile == PTLF_PROFILE_LIGHT_FIELD_MODEL;
-}
 
 static int is_image(const ptlfw_writer *w)
 {
@@ -101,33 +74,44 @@ static void encode_camera(uint8_t *r, const ptlf_camera *c)
     }
 }
 
+uint64_t ptlfw_add_entry(ptlfw_writer *w, uint32_t type, uint32_t camera,
+                         uint32_t codec, uint32_t filter, uint32_t crc,
+                         uint64_t stored_len, uint64_t raw_len)
+{
+    uint8_t *e = w->entries[w->next_chunk++];
+    uint64_t at = w->next_offset;
+    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
+    put32(e, type);
+    put32(e + 4, camera);
+    e[8] = (uint8_t)codec;
+    e[9] = (uint8_t)filter;
+    put32(e + 12, crc);
+    put64(e + 16, at);
+    put64(e + 24, stored_len);
+    put64(e + 32, raw_len);
+    w->end = at + stored_len;
+    w->next_offset = align64(w->end);
+    return at;
+}
+
 /* Store one chunk at the next aligned offset and record its entry. */
 static int put_chunk(ptlfw_writer *w, uint32_t type, uint32_t camera,
                      uint32_t codec, uint32_t filter, const uint8_t *stored,
                      uint64_t stored_len, uint64_t raw_len, char *err,
                      size_t cap)
 {
-    uint8_t *e;
+    uint64_t at;
     if (w->next_chunk >= w->chunk_count) {
         msg(err, cap, "internal error: more chunks than planned");
         return -1;
     }
-    e = w->entries[w->next_chunk++];
-    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
-    put32(e, type);
-    put32(e + 4, camera);
-    e[8] = (uint8_t)codec;
-    e[9] = (uint8_t)filter;
-    put32(e + 12, ptlf_crc32c(0, stored, (size_t)stored_len));
-    put64(e + 16, w->next_offset);
-    put64(e + 24, stored_len);
-    put64(e + 32, raw_len);
-    if (atomic_file_write_at(&w->out, w->next_offset, stored,
-                             (size_t)stored_len, err, cap) != 0)
-        return -1;
-    w->end = w->next_offset + stored_len;
-    w->next_offset = align64(w->end);
-    return 0;
+    at = ptlfw_add_entry(w, type, camera, codec, filter,
+                         ptlf_crc32c(0, stored, (size_t)stored_len), stored_len,
+                         raw_len);
+    return atomic_file_write_at(&w->out, at, stored, (size_t)stored_len, err,
+                                cap) != 0
+               ? -1
+               : 0;
 }
 
 static int ensure_scratch(ptlfw_writer *w, size_t need, char *err, size_t cap)
@@ -308,17 +292,7 @@ static int put_meta(ptlfw_writer *w, char *err, size_t cap)
  * place now. Returns its offset. */
 static uint64_t reserve_global(ptlfw_writer *w, uint32_t type, size_t n)
 {
-    uint8_t *e = w->entries[w->next_chunk++];
-    uint64_t off = w->next_offset;
-    memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
-    put32(e, type);
-    put32(e + 4, PTLF_GLOBAL);
-    put64(e + 16, off);
-    put64(e + 24, n);
-    put64(e + 32, n);
-    w->end = off + n;
-    w->next_offset = align64(w->end);
-    return off;
+    return ptlfw_add_entry(w, type, PTLF_GLOBAL, 0, 0, 0, n, n);
 }
 
 /* Profile 3's MODL, QUAN (its place only: written at finish) and VDIR. */
@@ -768,139 +742,6 @@ int ptlfw_set_camera(ptlfw_writer *w, uint32_t c, const ptlf_camera *cam,
 
 /* The chunk types of a camera group, in order, for the file's flags
  * and model. */
-static uint32_t group_types(const ptlfw_writer *w, uint32_t t[5])
-{
-    uint32_t n = 0, flags = w->desc.flags;
-    if (is_model(w)) {
-        t[n++] = PTLF_CHUNK_CHRM;
-        t[n++] = PTLF_CHUNK_DPTH;
-        t[n++] = PTLF_CHUNK_LUMQ;
-        if (w->model.horizon)
-            t[n++] = PTLF_CHUNK_HNRM;
-        if (w->model.visibility)
-            t[n++] = PTLF_CHUNK_VISB;
-        return n;
-    }
-    t[n++] = PTLF_CHUNK_LUMF;
-    if (flags & PTLF_FLAG_HAS_BACK)
-        t[n++] = PTLF_CHUNK_LUMB;
-    t[n++] = PTLF_CHUNK_CHRM;
-    if (flags & PTLF_FLAG_HAS_DEPTH)
-        t[n++] = PTLF_CHUNK_DPTH;
-    return n;
-}
-
-static const char *fourcc_name(uint32_t t, char s[5])
-{
-    int i;
-    for (i = 0; i < 4; i++) {
-        char ch = (char)(t >> (8 * i));
-        s[i] = ch >= 0x21 && ch <= 0x7e ? ch : '?';
-    }
-    s[4] = 0;
-    return s;
-}
-
-int ptlfw_add_camera_stored(ptlfw_writer *w, const ptlfw_stored *chunks,
-                            uint32_t n, ptlfw_read_fn read, void *user,
-                            char *err, size_t cap)
-{
-    enum { BLOCK = 1u << 20 };
-    const ptlf_camera *c;
-    uint32_t types[5], nt, k;
-    uint64_t px;
-    uint8_t *buf;
-    char name[5];
-    if (w->next_camera >= w->desc.camera_count) {
-        msg(err, cap, "more cameras than declared (%u)", w->desc.camera_count);
-        return -1;
-    }
-    c = &w->cameras[w->next_camera];
-    px = (uint64_t)c->width * c->height;
-    nt = group_types(w, types);
-    if (n != nt) {
-        msg(err, cap, "%u chunks, the file's flags need %u", n, nt);
-        return -1;
-    }
-    for (k = 0; k < n; k++) {
-        uint32_t t = chunks[k].type;
-        uint64_t raw = t == PTLF_CHUNK_CHRM   ? 3 * px
-                       : t == PTLF_CHUNK_DPTH ? 2 * px
-                       : t == PTLF_CHUNK_LUMQ ? (uint64_t)w->model.coef_count * px
-                       : t == PTLF_CHUNK_HNRM ? 2 * px
-                       : t == PTLF_CHUNK_VISB
-                           ? (uint64_t)w->model.dir_count *
-                                 ((c->width + 7) / 8) * c->height
-                           : 6 * px;
-        if (t != types[k] || chunks[k].raw_length != raw ||
-            chunks[k].stored_length < 1 || chunks[k].codec > 1 ||
-            chunks[k].filter > 1 ||
-            (t == PTLF_CHUNK_VISB && chunks[k].filter != 0)) {
-            msg(err, cap, "chunk %s: not what camera %u's record and the "
-                          "file's flags need", fourcc_name(t, name),
-                w->next_camera);
-            return -1;
-        }
-    }
-    buf = malloc(BLOCK);
-    if (!buf) {
-        msg(err, cap, "out of memory");
-        return -1;
-    }
-    for (k = 0; k < n; k++) {
-        const ptlfw_stored *s = &chunks[k];
-        uint64_t at = w->next_offset, done = 0;
-        uint32_t crc = 0;
-        uint8_t *e;
-        if (w->next_chunk >= w->chunk_count) {
-            msg(err, cap, "internal error: more chunks than planned");
-            free(buf);
-            return -1;
-        }
-        while (done < s->stored_length) {
-            uint64_t left = s->stored_length - done;
-            size_t len = left < BLOCK ? (size_t)left : BLOCK;
-            if (read(user, s->src_offset + done, buf, len) != 0) {
-                msg(err, cap, "chunk %s: cannot read its %llu stored bytes at "
-                              "offset %llu (file truncated?)",
-                    fourcc_name(s->type, name),
-                    (unsigned long long)s->stored_length,
-                    (unsigned long long)s->src_offset);
-                free(buf);
-                return -1;
-            }
-            crc = ptlf_crc32c(crc, buf, len);
-            if (atomic_file_write_at(&w->out, at + done, buf, len, err, cap)) {
-                free(buf);
-                return -1;
-            }
-            done += len;
-        }
-        if (crc != s->crc) {
-            msg(err, cap, "chunk %s: CRC-32C 0x%08x of its stored bytes, the "
-                          "index says 0x%08x (corrupt)",
-                fourcc_name(s->type, name), crc, s->crc);
-            free(buf);
-            return -1;
-        }
-        e = w->entries[w->next_chunk++];
-        memset(e, 0, PTLF_INDEX_ENTRY_SIZE);
-        put32(e, s->type);
-        put32(e + 4, w->next_camera);
-        e[8] = (uint8_t)s->codec;
-        e[9] = (uint8_t)s->filter;
-        put32(e + 12, crc);
-        put64(e + 16, at);
-        put64(e + 24, s->stored_length);
-        put64(e + 32, s->raw_length);
-        w->end = at + s->stored_length;
-        w->next_offset = align64(w->end);
-    }
-    free(buf);
-    w->next_camera++;
-    return 0;
-}
-
 uint64_t ptlfw_bytes_written(const ptlfw_writer *w) { return w->end; }
 
 static void free_writer(ptlfw_writer *w)
