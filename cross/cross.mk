@@ -259,7 +259,7 @@ test-examples: $(CROSS_B)/examples/embedded_view_host $(CROSS_B)/examples/embedd
 # the host's runs check its AVX2 kernel (where the CPU has AVX2) and, built
 # -DPTLF_NO_AVX2, the SSE2 one alone (tests/unit/test_relight_simd.c does
 # the first under cmocka).
-SIMD_CHECK_DEPS := cross/relight_simd_check.c tests/unit/relight_simd_cases.h tests/unit/image_simd_cases.h $(RT_SRC) $(RT_HDR)
+SIMD_CHECK_DEPS := cross/relight_simd_check.c tests/unit/relight_simd_cases.h tests/unit/image_simd_cases.h tests/unit/simd_rows_check.h $(RT_SRC) $(RT_HDR)
 SIMD_CHECK_FLAGS := -std=c11 -Wall -Wextra -Werror -O2 -static -Iruntime -Itests/unit -DPTLF_NO_ZSTD
 $(CROSS_B)/simd/aarch64: $(SIMD_CHECK_DEPS)
 	@mkdir -p $(dir $@)

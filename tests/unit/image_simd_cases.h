@@ -17,6 +17,8 @@
  * defines SIMD_FAIL((fmt, ...)) and includes <stdio.h>, <stdlib.h>,
  * <string.h> and ptlf_internal.h first.
  */
+#include "simd_rows_check.h"
+
 static uint32_t img_rng = 88172645u;
 
 static uint32_t img_next(void)
@@ -146,10 +148,9 @@ static void img_setup(ptlf_relight_setup *s, uint32_t t)
 static void img_check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
                       uint8_t *planes, int extremes)
 {
-    size_t plane = (size_t)w * h, i, q;
+    size_t plane = (size_t)w * h, i;
     ptlf_planes p;
     uint8_t *out = malloc(plane * 3 + 64 * h + 64), *lum, *chroma;
-    uint32_t fmt, row0, rows, r, j;
     for (i = 0; i < 51 * plane; i++)
         planes[i] = (uint8_t)(extremes ? (img_next() & 1 ? 255 : 0) : img_next());
     /* the planes the setup reads, in buffers of their exact size (a read
@@ -163,43 +164,11 @@ static void img_check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
     p.height = h;
     p.lum_model = lum;
     p.chroma = s->layout == PTLF_LAYOUT_LUM ? chroma : NULL;
-    for (fmt = 0; fmt < 2; fmt++) {
-        size_t bpp = fmt ? 2 : 3, stride = w * bpp + img_next() % 9;
-        ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
-        row0 = img_next() % h;
-        rows = 1 + img_next() % (h - row0);
-        memset(out, 0xA5, stride * rows);
-        if (ptlf_relight_rows(s, &p, row0, rows, f, out, stride) != PTLF_OK)
-            SIMD_FAIL(("image w %u: ptlf_relight_rows failed", w));
-        for (r = 0; r < rows; r++) {
-            const uint8_t *o = out + r * stride;
-            for (j = 0; j < w; j++) {
-                uint32_t c[3];
-                q = (size_t)(row0 + r) * w + j;
-                img_ref_pixel(s, &p, q, c);
-                if (fmt == 0) {
-                    if (o[3 * j] != c[0] || o[3 * j + 1] != c[1] ||
-                        o[3 * j + 2] != c[2])
-                        SIMD_FAIL(("image layout %u P %u e %u simd %u w %u row %u col %u: "
-                                   "%u %u %u, reference %u %u %u",
-                                   s->layout, s->planes, s->shift_e, s->simd, w,
-                                   row0 + r, j, o[3 * j], o[3 * j + 1],
-                                   o[3 * j + 2], c[0], c[1], c[2]));
-                } else {
-                    uint16_t v, e = (uint16_t)((c[0] >> 3) << 11 |
-                                               (c[1] >> 2) << 5 | (c[2] >> 3));
-                    memcpy(&v, o + 2 * j, 2);
-                    if (v != e)
-                        SIMD_FAIL(("image 565 layout %u w %u row %u col %u: %04x, "
-                                   "reference %04x",
-                                   s->layout, w, row0 + r, j, v, e));
-                }
-            }
-            for (j = (uint32_t)(w * bpp); j < stride; j++)
-                if (o[j] != 0xA5)
-                    SIMD_FAIL(("image w %u row %u: padding byte %u written", w,
-                               row0 + r, j));
-        }
+    {
+        char desc[64];
+        snprintf(desc, sizeof desc, "image layout %u P %u e %u simd %u",
+                 s->layout, s->planes, s->shift_e, s->simd);
+        simd_check_rows(s, &p, out, img_next, img_ref_pixel, desc);
     }
     free(out);
     free(lum);

@@ -13,6 +13,8 @@
  * kernel); the includer defines SIMD_FAIL((fmt, ...)) and includes
  * <stdio.h>, <stdlib.h>, <string.h> and ptlf_internal.h first.
  */
+#include "simd_rows_check.h"
+
 static uint32_t rng = 2463534242u;
 
 static uint32_t next(void)
@@ -40,10 +42,9 @@ static int32_t weight(int32_t lim)
 static void check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
                   uint8_t *planes, uint8_t dark)
 {
-    size_t plane = (size_t)w * h, i, q;
+    size_t plane = (size_t)w * h, i;
     ptlf_planes p;
     uint8_t *out = malloc(plane * 3 + 64 * h + 64);
-    uint32_t fmt, row0, rows, r, j;
     for (i = 0; i < 15 * plane; i++)
         planes[i] = (uint8_t)next();
     if (dark) /* chroma near 255 and 0: clamps on both sides */
@@ -55,41 +56,7 @@ static void check(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
     p.lum_front = planes;
     p.lum_back = planes + 6 * plane;
     p.chroma = planes + 12 * plane;
-    for (fmt = 0; fmt < 2; fmt++) {
-        size_t bpp = fmt ? 2 : 3, stride = w * bpp + next() % 9;
-        ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
-        row0 = next() % h;
-        rows = 1 + next() % (h - row0);
-        memset(out, 0xA5, stride * rows);
-        if (ptlf_relight_rows(s, &p, row0, rows, f, out, stride) != PTLF_OK)
-            SIMD_FAIL(("w %u: ptlf_relight_rows failed", w));
-        for (r = 0; r < rows; r++) {
-            const uint8_t *o = out + r * stride;
-            for (j = 0; j < w; j++) {
-                uint32_t c[3];
-                q = (size_t)(row0 + r) * w + j;
-                ptlf_relight_pixel(s, &p, q, c);
-                if (fmt == 0) {
-                    if (o[3 * j] != c[0] || o[3 * j + 1] != c[1] ||
-                        o[3 * j + 2] != c[2])
-                        SIMD_FAIL(("w %u row %u col %u: %u %u %u, scalar %u %u %u",
-                                   w, row0 + r, j, o[3 * j], o[3 * j + 1],
-                                   o[3 * j + 2], c[0], c[1], c[2]));
-                } else {
-                    uint16_t v, e = (uint16_t)((c[0] >> 3) << 11 |
-                                               (c[1] >> 2) << 5 | (c[2] >> 3));
-                    memcpy(&v, o + 2 * j, 2);
-                    if (v != e)
-                        SIMD_FAIL(("565 w %u row %u col %u: %04x, scalar %04x", w,
-                                   row0 + r, j, v, e));
-                }
-            }
-            for (j = (uint32_t)(w * bpp); j < stride; j++)
-                if (o[j] != 0xA5)
-                    SIMD_FAIL(("w %u row %u: padding byte %u written", w,
-                               row0 + r, j));
-        }
-    }
+    simd_check_rows(s, &p, out, next, ptlf_relight_pixel, "profile 1");
     free(out);
 }
 
@@ -156,10 +123,9 @@ static void simd_random_lights(void)
 static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
                         uint32_t D)
 {
-    size_t plane = (size_t)w * h, r8 = (w + 7) / 8, i, q;
+    size_t plane = (size_t)w * h, r8 = (w + 7) / 8, i;
     ptlf_planes p;
     uint8_t *out = malloc(plane * 3 + 64 * h + 64);
-    uint32_t fmt, row0, rows, r, j;
     /* planes of their exact size: a read past them is the sanitizers' */
     uint8_t *planes = malloc(14 * plane + D * r8 * h);
     for (i = 0; i < 14 * plane + D * r8 * h; i++)
@@ -171,42 +137,11 @@ static void check_model(const ptlf_relight_setup *s, uint32_t w, uint32_t h,
     p.chroma = planes + 9 * plane;
     p.horizon = s->horizon ? planes + 12 * plane : NULL;
     p.visibility = s->visibility ? planes + 14 * plane : NULL;
-    for (fmt = 0; fmt < 2; fmt++) {
-        size_t bpp = fmt ? 2 : 3, stride = w * bpp + next() % 9;
-        ptlf_pixel_format f = fmt ? PTLF_RGB565 : PTLF_RGB888;
-        row0 = next() % h;
-        rows = 1 + next() % (h - row0);
-        memset(out, 0xA5, stride * rows);
-        if (ptlf_relight_rows(s, &p, row0, rows, f, out, stride) != PTLF_OK)
-            SIMD_FAIL(("model w %u: ptlf_relight_rows failed", w));
-        for (r = 0; r < rows; r++) {
-            const uint8_t *o = out + r * stride;
-            for (j = 0; j < w; j++) {
-                uint32_t c[3];
-                q = (size_t)(row0 + r) * w + j;
-                ptlf_model_pixel(s, &p, q, c);
-                if (fmt == 0) {
-                    if (o[3 * j] != c[0] || o[3 * j + 1] != c[1] ||
-                        o[3 * j + 2] != c[2])
-                        SIMD_FAIL(("model hz %u vis %u/%u w %u row %u col %u: "
-                                   "%u %u %u, scalar %u %u %u",
-                                   s->horizon, s->visibility, s->vis_all, w,
-                                   row0 + r, j, o[3 * j], o[3 * j + 1],
-                                   o[3 * j + 2], c[0], c[1], c[2]));
-                } else {
-                    uint16_t v, e = (uint16_t)((c[0] >> 3) << 11 |
-                                               (c[1] >> 2) << 5 | (c[2] >> 3));
-                    memcpy(&v, o + 2 * j, 2);
-                    if (v != e)
-                        SIMD_FAIL(("model 565 w %u row %u col %u: %04x, scalar %04x",
-                                   w, row0 + r, j, v, e));
-                }
-            }
-            for (j = (uint32_t)(w * bpp); j < stride; j++)
-                if (o[j] != 0xA5)
-                    SIMD_FAIL(("model w %u row %u: padding byte %u written", w,
-                               row0 + r, j));
-        }
+    {
+        char desc[64];
+        snprintf(desc, sizeof desc, "model hz %u vis %u/%u", s->horizon,
+                 s->visibility, s->vis_all);
+        simd_check_rows(s, &p, out, next, ptlf_model_pixel, desc);
     }
     free(out);
     free(planes);
