@@ -293,27 +293,6 @@ static void to8(const double c[3], uint8_t o[3])
 }
 
 /* view ray of pixel (x, y) (unit) for view vp */
-static void view_frame(const view_params *v, double f[3], double r[3],
-                       double u[3])
-{
-    double n;
-    int k;
-    for (k = 0; k < 3; k++)
-        f[k] = v->target[k] - v->eye[k];
-    n = sqrt(ref_dot(f, f));
-    for (k = 0; k < 3; k++)
-        f[k] /= n;
-    r[0] = f[1] * v->up[2] - f[2] * v->up[1];
-    r[1] = f[2] * v->up[0] - f[0] * v->up[2];
-    r[2] = f[0] * v->up[1] - f[1] * v->up[0];
-    n = sqrt(ref_dot(r, r));
-    for (k = 0; k < 3; k++)
-        r[k] /= n;
-    u[0] = r[1] * f[2] - r[2] * f[1];
-    u[1] = r[2] * f[0] - r[0] * f[2];
-    u[2] = r[0] * f[1] - r[1] * f[0];
-}
-
 static void view_ray(const view_params *v, const double f[3], const double r[3],
                      const double u[3], uint32_t x, uint32_t y, double d[3])
 {
@@ -450,7 +429,7 @@ static int part_a(budget *b, rt *t, ref_scene *s, const dopt *o)
                 vp.width = vp.height = W;
                 if (gt_view(b, &vp, gtv, dv, pv) != 0 || rt_view(t, &vp, ren) != 0)
                     return -1;
-                view_frame(&vp, f, r, u);
+                ref_view_frame(&vp, f, r, u);
                 for (q = 0; q < px; q++) {
                     ma[q] = dv[q] > 0;
                     mb[q] = memcmp(ren + 3 * q, MAG, 3) != 0;
@@ -618,7 +597,7 @@ static int part_b(budget *b, rt *t, ref_scene *s, const dopt *o)
                 de[i] = 1;
         }
         band_of(de, de, N, dedge);
-        view_frame(&vp, f, r, u);
+        ref_view_frame(&vp, f, r, u);
         for (y = 0; y < N; y++)
             for (x = 0; x < N; x++) {
                 size_t q = (size_t)y * N + x;

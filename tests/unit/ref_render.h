@@ -255,6 +255,29 @@ static inline int ref_is_free(const ref_cam *const cs[3], int mc,
     return 0;
 }
 
+/* The view's frame: forward f from the eye to the target, right r = f x
+ * up, up u = r x f, all unit. */
+static inline void ref_view_frame(const view_params *v, double f[3],
+                                  double r[3], double u[3])
+{
+    double n;
+    int k;
+    for (k = 0; k < 3; k++)
+        f[k] = v->target[k] - v->eye[k];
+    n = sqrt(ref_dot(f, f));
+    for (k = 0; k < 3; k++)
+        f[k] /= n;
+    r[0] = f[1] * v->up[2] - f[2] * v->up[1];
+    r[1] = f[2] * v->up[0] - f[0] * v->up[2];
+    r[2] = f[0] * v->up[1] - f[1] * v->up[0];
+    n = sqrt(ref_dot(r, r));
+    for (k = 0; k < 3; k++)
+        r[k] /= n;
+    u[0] = r[1] * f[2] - r[2] * f[1];
+    u[1] = r[2] * f[0] - r[0] * f[2];
+    u[2] = r[0] * f[1] - r[1] * f[0];
+}
+
 /* The camera-sphere triangle the ray from eye along the unit d enters
  * through (Moller-Trumbore against the cameras' positions; the first
  * front face, the sphere being convex) and its barycentrics; -1 when
@@ -304,20 +327,7 @@ static inline void ref_render(const ref_scene *s, const view_params *v,
     double f[3], r[3], u[3], n, t = tan(v->fov_deg * M_PI / 360), lw[3];
     uint32_t x, y;
     int k;
-    for (k = 0; k < 3; k++)
-        f[k] = v->target[k] - v->eye[k];
-    n = sqrt(ref_dot(f, f));
-    for (k = 0; k < 3; k++)
-        f[k] /= n;
-    r[0] = f[1] * v->up[2] - f[2] * v->up[1];
-    r[1] = f[2] * v->up[0] - f[0] * v->up[2];
-    r[2] = f[0] * v->up[1] - f[1] * v->up[0];
-    n = sqrt(ref_dot(r, r));
-    for (k = 0; k < 3; k++)
-        r[k] /= n;
-    u[0] = r[1] * f[2] - r[2] * f[1];
-    u[1] = r[2] * f[0] - r[0] * f[2];
-    u[2] = r[0] * f[1] - r[1] * f[0];
+    ref_view_frame(v, f, r, u);
     n = sqrt(ref_dot(v->light, v->light));
     for (k = 0; k < 3; k++)
         lw[k] = v->light[k] / n;
