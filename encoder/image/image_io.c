@@ -12,6 +12,8 @@
 
 #include <jpeglib.h>
 
+#include "jpeg_err.h"
+
 #define IMAGE_FILE_MAX (1ul << 30) /* bytes of one encoded image file */
 
 static int decode_png(const char *name, const uint8_t *data, size_t size,
@@ -61,18 +63,6 @@ static int decode_png(const char *name, const uint8_t *data, size_t size,
     return 0;
 }
 
-typedef struct jerr {
-    struct jpeg_error_mgr mgr;
-    jmp_buf jump;
-    int warnings;
-} jerr;
-
-static void jpeg_fail(j_common_ptr ci) { longjmp(((jerr *)ci->err)->jump, 1); }
-static void jpeg_warn(j_common_ptr ci, int level)
-{
-    if (level < 0)
-        ((jerr *)ci->err)->warnings++;
-}
 
 static int decode_jpeg(const char *name, const uint8_t *data, size_t size,
                        uint64_t max_pixels, rgb_image *img, char *err,
@@ -82,10 +72,7 @@ static int decode_jpeg(const char *name, const uint8_t *data, size_t size,
     jerr e;
     char text[JMSG_LENGTH_MAX];
     memset(&ci, 0, sizeof ci);
-    memset(&e, 0, sizeof e);
-    ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = jpeg_fail;
-    e.mgr.emit_message = jpeg_warn;
+    ci.err = jerr_init(&e);
     if (setjmp(e.jump)) {
         (*ci.err->format_message)((j_common_ptr)&ci, text);
         snprintf(err, cap, "%s: JPEG: %s", name, text);

@@ -9,21 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <jpeglib.h>
-
-typedef struct jerr {
-    struct jpeg_error_mgr mgr;
-    jmp_buf jump;
-    int warnings;
-} jerr;
-
-static void on_error(j_common_ptr ci) { longjmp(((jerr *)ci->err)->jump, 1); }
-
-static void on_message(j_common_ptr ci, int level)
-{
-    if (level < 0) /* a warning: premature end of data, corrupt entropy */
-        ((jerr *)ci->err)->warnings++;
-}
+#include "jpeg_err.h"
 
 /* Read a JPEG's header and, when rgb is given, its pixels, which must be
  * *w x *h; without rgb only the size is read into *w, *h. One function for
@@ -37,14 +23,11 @@ static int jpeg_read(const char *name, const uint8_t *data, size_t size,
     jerr e;
     char text[JMSG_LENGTH_MAX];
     memset(&ci, 0, sizeof ci);
-    memset(&e, 0, sizeof e);
     if (size < 4 || data[0] != 0xFF || data[1] != 0xD8) {
         msg(err, cap, "%s: not a JPEG file", name);
         return -1;
     }
-    ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = on_error;
-    e.mgr.emit_message = on_message;
+    ci.err = jerr_init(&e);
     if (setjmp(e.jump)) {
         (*ci.err->format_message)((j_common_ptr)&ci, text);
         msg(err, cap, "%s: corrupt JPEG: %s", name, text);
@@ -123,12 +106,9 @@ int relight_jpeg_encode(const uint8_t *rgb, uint32_t w, uint32_t h,
     char text[JMSG_LENGTH_MAX];
     int k;
     memset(&ci, 0, sizeof ci);
-    memset(&e, 0, sizeof e);
     *out = NULL;
     *size = 0;
-    ci.err = jpeg_std_error(&e.mgr);
-    e.mgr.error_exit = on_error;
-    e.mgr.emit_message = on_message;
+    ci.err = jerr_init(&e);
     if (setjmp(e.jump)) {
         (*ci.err->format_message)((j_common_ptr)&ci, text);
         msg(err, cap, "JPEG encoder: %s", text);
