@@ -4,7 +4,7 @@
  * it enters through, the resident cameras, the surface search of
  * render_depth.c, the relight and blend of the taps, the caller's strips.
  */
-#include "render_internal.h"
+#include "render_probe.h"
 
 /* Resident camera c, loading it into the least recently used slot. */
 static ptlf_status get_slot(ptlf_renderer *r, uint32_t c, rslot **out)
@@ -400,10 +400,10 @@ static ptlf_status shade_pixel(ptlf_renderer *r, row_state *st, uint32_t x,
             if (m == P.main_cam) {
                 if (pm_ok)
                     pr = &pm; /* the search's last look at the point */
-                else if (!ptlf_probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr))
+                else if (!PROBE_AT(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr))
                     continue;
             } else if (P.w[m] <= BLEND_FLOOR ||
-                       !ptlf_probe_at(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr)) {
+                       !PROBE_AT(P.c[m], &P.sl[m]->planes, P.dc[m], t, pr)) {
                 continue;
             }
             if (pr->f == NO_SURFACE)
