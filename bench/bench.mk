@@ -120,6 +120,14 @@ bench: bench-mesh-views
 bench-mesh-views: $(B)/ptlf $(B)/bench/img_compare
 	@B=$(B) sh bench/mesh_views_all.sh $(MESHES) "$(MESH_VIEW_COUNTS)"
 
+# How far fewer probes could take the novel views: instructions per pixel
+# with the background and the depth search given by an oracle
+# (bench/view_oracle.sh; not part of `make bench`).
+.PHONY: bench-view-oracle
+bench-view-oracle: $(B)/ptlf $(B)/libptlf_encoder.a \
+                   $(foreach n,$(or $(CAMS),42),$(B)/bench/speed-$(n).ptlf $(B)/bench/speed-q9-$(n).ptlf)
+	@B=$(B) sh bench/view_oracle.sh $(or $(CAMS),42)
+
 # The working tree's novel-view speed against git revision REV's, side by
 # side in one run (`make bench-view-vs REV=3d52fe8`).
 .PHONY: bench-view-vs
