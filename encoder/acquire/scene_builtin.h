@@ -138,6 +138,13 @@ int synth_rig_init(synth_rig *r, const synth_config *cfg, char *err,
                    size_t err_cap);
 void synth_rig_free(synth_rig *r);
 
+/* The four metadata entries of a `ptlf synth` file (spec §7: producer,
+ * object, units, acquisition) into meta, the acquisition text into
+ * acq[cap]: the rig and the scene, then fit (how the pixels were fitted,
+ * which the paper and quad9 passes say differently). */
+void synth_metadata(const synth_rig *r, const char *fit, char *acq, size_t cap,
+                    ptlfw_meta meta[4]);
+
 /* World direction of a camera-frame direction of camera c. */
 void synth_camera_to_world(const synth_rig *r, uint32_t c, const double in[3],
                            double out[3]);

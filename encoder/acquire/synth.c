@@ -36,6 +36,30 @@ void synth_camera_to_world(const synth_rig *r, uint32_t c, const double in[3],
     rig_to_world((const double(*)[3])r->frame[c], in, out);
 }
 
+void synth_metadata(const synth_rig *r, const char *fit, char *acq, size_t cap,
+                    ptlfw_meta meta[4])
+{
+    snprintf(acq, cap,
+             "ptlf synth: %u cameras (icosphere level %d) at radius %.1f "
+             "looking at the origin; %u directional lights per camera "
+             "(icosphere level %d, camera frame); %ux%u parabolic images, "
+             "extent %.5f; depth bracket %.5f..%.5f; analytic relief sphere "
+             "r=%.2f relief %.3f, Lambert kd %.2f + Blinn-Phong ks %.2f "
+             "n %.0f, horizon self-shadowing; %s",
+             r->camera_count, r->cam_sphere.level, SYNTH_CAMERA_RADIUS,
+             r->light_count, r->light_sphere.level, r->size, r->size, r->extent,
+             r->near, r->far, SCENE_RADIUS, SCENE_RELIEF, SCENE_KD, SCENE_KS,
+             SCENE_SHININESS, fit);
+    meta[0].key = "producer";
+    meta[0].value = (const uint8_t *)"ptlf synth";
+    meta[1].key = "object";
+    meta[1].value = (const uint8_t *)"builtin-relief-sphere";
+    meta[2].key = "units";
+    meta[2].value = (const uint8_t *)"unit";
+    meta[3].key = "acquisition";
+    meta[3].value = (const uint8_t *)acq;
+}
+
 void synth_rig_free(synth_rig *r)
 {
     icosphere_free(&r->cam_sphere);
@@ -473,27 +497,15 @@ int synth_run(const synth_config *cfg, const char *path, synth_stats *st,
     }
 
     /* The writer: global chunks now, cameras as they come. */
-    snprintf(acq, sizeof acq,
-             "ptlf synth: %u cameras (icosphere level %d) at radius %.1f "
-             "looking at the origin; %u directional lights per camera "
-             "(icosphere level %d, camera frame); %ux%u parabolic images, "
-             "extent %.5f; depth bracket %.5f..%.5f; analytic relief sphere "
-             "r=%.2f relief %.3f, Lambert kd %.2f + Blinn-Phong ks %.2f "
-             "n %.0f, horizon self-shadowing; front/back PTMs by one "
-             "censored least-squares fit of the blended, clamped model "
-             "(seam margin %.2f at weight %.2f, ridge %g), tau %.3f",
-             r.camera_count, r.cam_sphere.level, SYNTH_CAMERA_RADIUS,
-             r.light_count, r.light_sphere.level, size, size, r.extent,
-             r.near, r.far, SCENE_RADIUS, SCENE_RELIEF, SCENE_KD, SCENE_KS, SCENE_SHININESS,
-             PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge, r.tau);
-    meta[0].key = "producer";
-    meta[0].value = (const uint8_t *)"ptlf synth";
-    meta[1].key = "object";
-    meta[1].value = (const uint8_t *)"builtin-relief-sphere";
-    meta[2].key = "units";
-    meta[2].value = (const uint8_t *)"unit";
-    meta[3].key = "acquisition";
-    meta[3].value = (const uint8_t *)acq;
+    {
+        char fit[256];
+        snprintf(fit, sizeof fit,
+                 "front/back PTMs by one censored least-squares fit of the "
+                 "blended, clamped model (seam margin %.2f at weight %.2f, "
+                 "ridge %g), tau %.3f",
+                 PTM_FIT_SEAM_MARGIN, PTM_RELIT_SEAM_WEIGHT, r.relit.ridge, r.tau);
+        synth_metadata(&r, fit, acq, sizeof acq, meta);
+    }
     w = cam_pass_open(path, r.cams, r.camera_count, r.tau_q14, r.lght,
                       r.light_count, &r.cam_sphere, meta, 4, cfg->zstd_level,
                       err, cap);

@@ -181,28 +181,15 @@ int synth_run_model(const synth_config *cfg, const char *path,
         lights[i] = r.lght[i];
         lights[i].use = 1;
     }
-    snprintf(acq, sizeof acq,
-             "ptlf synth: %u cameras (icosphere level %d) at radius %.1f "
-             "looking at the origin; %u directional lights per camera "
-             "(icosphere level %d, camera frame); %ux%u parabolic images, "
-             "extent %.5f; depth bracket %.5f..%.5f; analytic relief sphere "
-             "r=%.2f relief %.3f, Lambert kd %.2f + Blinn-Phong ks %.2f "
-             "n %.0f, horizon self-shadowing; QUAD9 fitted on the lit "
-             "samples (ridge %g), horizon %s, visibility %s (%u directions)",
-             r.camera_count, r.cam_sphere.level, SYNTH_CAMERA_RADIUS,
-             r.light_count, r.light_sphere.level, size, size, r.extent,
-             r.near, r.far, SCENE_RADIUS, SCENE_RELIEF, SCENE_KD, SCENE_KS,
-             SCENE_SHININESS, MODEL_FIT_RIDGE,
-             cfg->model.horizon ? "oct8" : "none",
-             cfg->model.visibility ? "bits" : "none", vdir.count);
-    meta[0].key = "producer";
-    meta[0].value = (const uint8_t *)"ptlf synth";
-    meta[1].key = "object";
-    meta[1].value = (const uint8_t *)"builtin-relief-sphere";
-    meta[2].key = "units";
-    meta[2].value = (const uint8_t *)"unit";
-    meta[3].key = "acquisition";
-    meta[3].value = (const uint8_t *)acq;
+    {
+        char fit[256];
+        snprintf(fit, sizeof fit,
+                 "QUAD9 fitted on the lit samples (ridge %g), horizon %s, "
+                 "visibility %s (%u directions)",
+                 MODEL_FIT_RIDGE, cfg->model.horizon ? "oct8" : "none",
+                 cfg->model.visibility ? "bits" : "none", vdir.count);
+        synth_metadata(&r, fit, acq, sizeof acq, meta);
+    }
     memset(&md, 0, sizeof md);
     md.basis = 1;
     md.coef_count = MODEL_K;
