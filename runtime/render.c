@@ -28,8 +28,9 @@
  * The stages, one file each (types and shared helpers in
  * render_internal.h): render.c the workspace, init and the view's setup
  * (the camera-sphere triangles' ray terms, culling) with the fixed-point
- * square roots; render_depth.c steps 2-3, what a camera sees at a point
- * of the ray and the search for the surface; render_rows.c step 1 and 4
+ * square roots; render_probe.h what a camera sees at a point of the ray
+ * (inlined where fast builds probe); render_depth.c steps 2-3, the search
+ * for the surface; render_rows.c step 1 and 4
  * and the loop: each pixel's ray and triangle, the resident cameras, the
  * relight and blend of the taps, the strips.
  */
