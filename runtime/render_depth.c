@@ -1,7 +1,8 @@
 /*
  * render_depth.c - the novel-view renderer's depth search (render.c,
- * steps 2-3): what one camera sees at a point of the view ray, whether
- * the point is in free space, and the refinement towards the surface.
+ * steps 2-3): whether a point of the view ray is in free space, and the
+ * refinement towards the surface, on what the cameras see there
+ * (render_probe.h).
  */
 #include "render_probe.h"
 
