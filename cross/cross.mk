@@ -283,6 +283,13 @@ test-simd-cross: $(CROSS_B)/simd/aarch64 $(CROSS_B)/simd/arm32-neon $(CROSS_B)/s
 	else echo "test-simd-cross: aarch64 SKIPPED (no qemu-aarch64)"; fi
 .PHONY: test-simd-cross
 
+# Instructions per pixel of the relight kernels on aarch64 and arm32,
+# NEON and scalar, counted under qemu-user (cross/neon_count.sh; about ten
+# minutes, not part of `make bench`).
+.PHONY: bench-neon
+bench-neon:
+	@sh cross/neon_count.sh
+
 cross-check-tools:
 	@for t in $(CROSS_TOOLS); do command -v $$t >/dev/null 2>&1 || { echo "missing $$t"; exit 1; }; done
 
