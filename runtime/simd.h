@@ -428,6 +428,48 @@ static int ptlf_simd_has_avx2(void)
 #endif
 }
 
+/* ptlf_simd_store32_avx2's byte shuffles: out[k] (bytes 16 k .. 16 k + 15
+ * of 16 pixels' RGB888) = OR over c of pshufb(channel c, m[k][c]), both
+ * 128-bit lanes alike (-1: a zero byte). */
+static const int8_t ptlf_simd_rgb3[3][3][32] = {
+    {{0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
+     {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
+     {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1}},
+    {{-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
+     {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
+     {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, -1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1}},
+    {{-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
+     {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
+     {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, 10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15}}};
+
+/* 32 pixels' R, G, B bytes (pixels 0-15 in the low lane, 16-31 in the
+ * high one) to d as RGB888 (9 byte shuffles, 6 16-byte stores: no byte
+ * past the 32 pixels) or RGB565 (ptlf_simd_store16 twice; last as
+ * there). */
+static __inline__ __attribute__((always_inline, target("avx2"))) void
+ptlf_simd_store32_avx2(const __m256i rgb[3], uint8_t *d, int rgb565, int last)
+{
+    int h, k;
+    if (rgb565) {
+        for (h = 0; h < 2; h++) {
+            __m128i r3[3];
+            for (k = 0; k < 3; k++)
+                r3[k] = h ? _mm256_extracti128_si256(rgb[k], 1)
+                          : _mm256_castsi256_si128(rgb[k]);
+            ptlf_simd_store16(r3, d + 32 * h, 1, h == 1 && last);
+        }
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        __m256i x = _mm256_setzero_si256();
+        for (h = 0; h < 3; h++)
+            x = _mm256_or_si256(x, _mm256_shuffle_epi8(rgb[h], _mm256_loadu_si256(
+                                       (const __m256i *)(const void *)ptlf_simd_rgb3[k][h])));
+        _mm_storeu_si128((__m128i *)(void *)(d + 16 * k), _mm256_castsi256_si128(x));
+        _mm_storeu_si128((__m128i *)(void *)(d + 48 + 16 * k), _mm256_extracti128_si256(x, 1));
+    }
+}
+
 #ifndef PTLF_SIMD_IMAGE
 /* ptlf_simd_dot16 for 32 pixels in the two 128-bit lanes (the unpacks
  * are per lane: pixels 0-3 and 16-19 in lo[0], and so on): acc = L + 512
@@ -501,14 +543,8 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
             }
             rgb[c] = _mm256_packus_epi16(t[0], t[1]);
         }
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (c = 0; c < 3; c++)
-                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
-                          : _mm256_castsi256_si128(rgb[c]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
-                              rgb565, h == 1 && j + 32 >= n);
-        }
+        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                               j + 32 >= n);
     }
 }
 
@@ -614,14 +650,8 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
             }
             rgb[c] = _mm256_packus_epi16(t[0], t[1]);
         }
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (c = 0; c < 3; c++)
-                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
-                          : _mm256_castsi256_si128(rgb[c]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
-                              rgb565, h == 1 && j + 32 >= n);
-        }
+        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                               j + 32 >= n);
     }
 }
 #endif

@@ -416,14 +416,8 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
         ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
                           j + SI_N >= n);
 #else
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (ch = 0; ch < 3; ch++)
-                r3[ch] = h ? _mm256_extracti128_si256(rgb[ch], 1)
-                           : _mm256_castsi256_si128(rgb[ch]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * h),
-                              rgb565, h == 1 && j + SI_N >= n);
-        }
+        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                               j + SI_N >= n);
 #endif
     }
 }
