@@ -43,12 +43,15 @@ typedef struct {
     size_t plane, lastb, choff[3];
     int32_t w[3][PTLF_IMAGE_PLANES_MAX / 2][2];
     uint32_t np, hi[3]; /* pairs a channel; channel ch has a wh other than 0 */
-    uint32_t nch, lum;
+    uint32_t nch, lum, mrgb; /* mrgb: the channels share the planes */
     int32_t k[3];
     /* RGB, MRGB: q = A >> qs; LUM: Y as above; cs, co: CHRM's QLIN */
     int32_t qs, rnd, sr, lim, sl;
     int32_t cs[3], co[3];
     int16_t csl[3], csh[3]; /* cs split as the weights */
+#if PTLF_SIMD_AVX2
+    int32_t wf[3][PTLF_IMAGE_PLANES_MAX]; /* MRGB: the weights whole */
+#endif
 } ptlf_simd_iw;
 
 /* w's (wl, wh) as int16 values, wh modulo 2^16. */
@@ -68,6 +71,7 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
     uint32_t P = s->planes, k = s->coef_count, F = 40u - s->shift_e, ch, q;
     uint32_t pn = s->layout == PTLF_LAYOUT_RGB ? k : P, i;
     v->lum = s->layout == PTLF_LAYOUT_LUM;
+    v->mrgb = s->layout == PTLF_LAYOUT_MRGB;
     v->nch = v->lum ? 1u : 3u;
     v->np = (pn + 1) / 2;
     v->plane = plane;
@@ -89,6 +93,11 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
             v->hi[ch] |= v->w[ch][i][1] != 0;
         }
         v->k[ch] = s->ik[ch];
+#if PTLF_SIMD_AVX2
+        if (v->mrgb)
+            for (i = 0; i < P; i++)
+                v->wf[ch][i] = s->iw[wb + i];
+#endif
     }
     v->qs = F - 1 > 31 ? 31 : (int32_t)F - 1;
     if (F > 14) {
@@ -333,12 +342,112 @@ static SI_ATTR SI_INLINE void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
 }
 #undef SI_PAIR
 
+/* dot's acc for MRGB's three channels at once (each pair's codes loaded
+ * and unpacked once for the three), in two halves of the SI_N pixels
+ * (acc[0..1], then acc[2..3]: 6 accumulators, the high halves' products
+ * shifted in pair by pair as dot's). hi: some channel has a wh other than
+ * 0 (a compile-time constant where inlined). */
+static SI_ATTR SI_INLINE void SI_NAME(dot3h)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                             uint32_t half, int hi, SI_V out[3][4])
+{
+    const SI_V z = SI_Z();
+    const size_t plane = v->plane;
+    uint32_t i, ch, t, np = v->np;
+    SI_V lo[3][2];
+    for (ch = 0; ch < 3; ch++)
+        for (t = 0; t < 2; t++)
+            lo[ch][t] = SI_SET1(v->k[ch]);
+    for (i = 0; i < np; i++, lum += 2 * plane) {
+        SI_V a = SI_LOAD(lum), b = SI_LOAD(lum + (i + 1 < np ? plane : v->lastb));
+        SI_V l = half ? SI_OP(unpackhi_epi8)(a, b) : SI_OP(unpacklo_epi8)(a, b), x[2];
+        x[0] = SI_OP(unpacklo_epi8)(l, z);
+        x[1] = SI_OP(unpackhi_epi8)(l, z);
+        for (ch = 0; ch < 3; ch++) {
+            SI_V wl = SI_SET1(v->w[ch][i][0]);
+            if (hi) {
+                SI_V wh = SI_SET1(v->w[ch][i][1]);
+                for (t = 0; t < 2; t++)
+                    lo[ch][t] = SI_OP(add_epi32)(
+                        lo[ch][t], SI_OP(add_epi32)(SI_OP(madd_epi16)(x[t], wl),
+                                                    SI_OP(slli_epi32)(SI_OP(madd_epi16)(x[t], wh), 16)));
+            } else
+                for (t = 0; t < 2; t++)
+                    lo[ch][t] = SI_OP(add_epi32)(lo[ch][t], SI_OP(madd_epi16)(x[t], wl));
+        }
+    }
+    for (ch = 0; ch < 3; ch++)
+        for (t = 0; t < 2; t++)
+            out[ch][2 * half + t] = lo[ch][t];
+}
+
+static SI_ATTR SI_INLINE void SI_NAME(dot3)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                            SI_V out[3][4])
+{
+    uint32_t half;
+    if (v->hi[0] | v->hi[1] | v->hi[2])
+        for (half = 0; half < 2; half++)
+            SI_NAME(dot3h)(v, lum, half, 1, out);
+    else
+        for (half = 0; half < 2; half++)
+            SI_NAME(dot3h)(v, lum, half, 0, out);
+}
+
+#if PTLF_SIMD_IMAGE_BODY == 2
+/* AVX2, MRGB with a wh other than 0: A = K + sum W c modulo 2^32 plane by
+ * plane by vpmulld of the whole weights (wf) and the codes zero-extended
+ * to int32 straight from memory (fewer instructions than the split
+ * weights' two pmaddwd, shift and adds, and faster measured), in two
+ * halves of 16 pixels (6 accumulators); out[ch][t] holds pixels 8 t .. 8 t
+ * + 7 in order (not dot's): rshr's bytes then have their dwords in the
+ * order 0, 2, 4, 6, 1, 3, 5, 7 (vpermd puts them back). */
+static SI_ATTR SI_INLINE void SI_NAME(dot3w)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                             SI_V out[3][4])
+{
+    const size_t plane = v->plane;
+    uint32_t i, ch, t, half, P = 2 * v->np - (v->lastb ? 0u : 1u);
+    for (half = 0; half < 2; half++) {
+        const uint8_t *p = lum + 16 * half;
+        SI_V acc[3][2];
+        for (ch = 0; ch < 3; ch++)
+            for (t = 0; t < 2; t++)
+                acc[ch][t] = SI_SET1(v->k[ch]);
+        for (i = 0; i < P; i++, p += plane) {
+            SI_V c[2];
+            for (t = 0; t < 2; t++)
+                c[t] = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(const void *)(p + 8 * t)));
+            for (ch = 0; ch < 3; ch++) {
+                SI_V w = SI_SET1(v->wf[ch][i]);
+                for (t = 0; t < 2; t++)
+                    acc[ch][t] = SI_OP(add_epi32)(acc[ch][t], SI_OP(mullo_epi32)(c[t], w));
+            }
+        }
+        for (ch = 0; ch < 3; ch++)
+            for (t = 0; t < 2; t++)
+                out[ch][2 * half + t] = acc[ch][t];
+    }
+}
+#endif
+
 /* Four int32 vectors (pixels in the order of dot's acc) to bytes, with
  * signed saturation to int16 and unsigned to bytes. */
 static SI_ATTR SI_INLINE SI_V SI_NAME(narrow)(const SI_V r[4])
 {
     return SI_OP(packus_epi16)(SI_OP(packs_epi32)(r[0], r[1]),
                                SI_OP(packs_epi32)(r[2], r[3]));
+}
+
+/* RGB, MRGB: clamp(rshr(A, F), 0, 255) of dot's acc, q = A >> qs as bytes. */
+static SI_ATTR SI_INLINE SI_V SI_NAME(rshr)(const SI_V acc[4], __m128i qs)
+{
+    const SI_V z = SI_Z();
+    SI_V q[2];
+    uint32_t h;
+    for (h = 0; h < 2; h++) {
+        q[h] = SI_OP(packs_epi32)(SI_OP(sra_epi32)(acc[2 * h], qs),
+                                  SI_OP(sra_epi32)(acc[2 * h + 1], qs));
+        q[h] = SI_OP(avg_epu16)(SI_OP(max_epi16)(q[h], z), z);
+    }
+    return SI_OP(packus_epi16)(q[0], q[1]);
 }
 
 /* Channel ch of LUM: min(255, rshr(Y C, 38)) of SI_N pixels, Y from dot's
@@ -384,7 +493,7 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
                                  const uint8_t *chroma, size_t plane,
                                  uint32_t n, int rgb565, uint8_t *o)
 {
-    const SI_V z = SI_Z(), rnd = SI_SET1(v->rnd), lim = SI_SET1(v->lim);
+    const SI_V rnd = SI_SET1(v->rnd), lim = SI_SET1(v->lim);
     const __m128i qs = _mm_cvtsi32_si128(v->qs), sr = _mm_cvtsi32_si128(v->sr),
                   sl = _mm_cvtsi32_si128(v->sl);
     uint32_t j, ch, h;
@@ -401,16 +510,25 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
             }
             for (ch = 0; ch < 3; ch++)
                 rgb[ch] = SI_NAME(shade)(v, ch, acc, chroma + (size_t)ch * plane + j);
+        } else if (v->mrgb) {
+            SI_V a3[3][4];
+#if PTLF_SIMD_IMAGE_BODY == 2
+            if (v->hi[0] | v->hi[1] | v->hi[2]) {
+                const __m256i ord = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+                SI_NAME(dot3w)(v, lum + j, a3);
+                for (ch = 0; ch < 3; ch++)
+                    rgb[ch] = _mm256_permutevar8x32_epi32(SI_NAME(rshr)(a3[ch], qs), ord);
+            } else
+#endif
+            {
+                SI_NAME(dot3)(v, lum + j, a3);
+                for (ch = 0; ch < 3; ch++)
+                    rgb[ch] = SI_NAME(rshr)(a3[ch], qs);
+            }
         } else
             for (ch = 0; ch < 3; ch++) {
-                SI_V q[2];
                 SI_NAME(dot)(v, ch, lum + j, acc);
-                for (h = 0; h < 2; h++) {
-                    q[h] = SI_OP(packs_epi32)(SI_OP(sra_epi32)(acc[2 * h], qs),
-                                              SI_OP(sra_epi32)(acc[2 * h + 1], qs));
-                    q[h] = SI_OP(avg_epu16)(SI_OP(max_epi16)(q[h], z), z);
-                }
-                rgb[ch] = SI_OP(packus_epi16)(q[0], q[1]);
+                rgb[ch] = SI_NAME(rshr)(acc, qs);
             }
 #if PTLF_SIMD_IMAGE_BODY == 1
         ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,

@@ -123,6 +123,8 @@ static void img_setup(ptlf_relight_setup *s, uint32_t t)
         if (mode == 1 || mode == 2)
             K = K / 4;
         budget -= K < 0 ? -(int64_t)K : K;
+        if (s->layout == PTLF_LAYOUT_MRGB && t % 7 == 1)
+            mode = 3; /* the three channels without high halves (simd_image.h's dot3) */
         lim = (int32_t)(budget / (255 * (int64_t)(mode == 2 ? 1 : pn)));
         if (mode == 3) /* small weights: no high halves */
             lim = lim < 32767 ? lim : 32767;
