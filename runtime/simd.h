@@ -471,6 +471,20 @@ ptlf_simd_store32_avx2(const __m256i rgb[3], uint8_t *d, int rgb565, int last)
 }
 
 #ifndef PTLF_SIMD_IMAGE
+/* ptlf_simd_load2 for 32 bytes of two planes, per 128-bit lane. */
+static __inline__ __attribute__((always_inline, target("avx2"))) void
+ptlf_simd_load2_avx2(const uint8_t *pa, const uint8_t *pb, __m256i x[4])
+{
+    const __m256i z = _mm256_setzero_si256();
+    __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)pa),
+            b = _mm256_loadu_si256((const __m256i *)(const void *)pb);
+    __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+    x[0] = _mm256_unpacklo_epi8(l, z);
+    x[1] = _mm256_unpackhi_epi8(l, z);
+    x[2] = _mm256_unpacklo_epi8(u, z);
+    x[3] = _mm256_unpackhi_epi8(u, z);
+}
+
 /* ptlf_simd_dot16 for 32 pixels in the two 128-bit lanes (the unpacks
  * are per lane: pixels 0-3 and 16-19 in lo[0], and so on): acc = L + 512
  * for both AVX2 kernels. */
@@ -485,23 +499,22 @@ ptlf_simd_dot32(const ptlf_simd_w *v, size_t at, __m256i lo[4])
         lo[h] = k;
         hi[h] = z;
     }
-    for (i = 0; i < v->nhl + v->nlo; i++) {
-        const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
-        __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
-                b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
-        __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+    for (i = 0; i < v->nhl; i++) { /* pairs with a wh other than 0 */
+        const ptlf_simd_pl2 *e = &v->hl[i];
+        __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo),
+                      wh = _mm256_broadcastsi128_si256(e->whi);
+        ptlf_simd_load2_avx2(e->a + at, e->b + at, x);
+        for (h = 0; h < 4; h++) {
+            lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
+            hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+        }
+    }
+    for (i = 0; i < v->nlo; i++) {
+        const ptlf_simd_pl2 *e = &v->lo[i];
         __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
-        x[0] = _mm256_unpacklo_epi8(l, z);
-        x[1] = _mm256_unpackhi_epi8(l, z);
-        x[2] = _mm256_unpacklo_epi8(u, z);
-        x[3] = _mm256_unpackhi_epi8(u, z);
+        ptlf_simd_load2_avx2(e->a + at, e->b + at, x);
         for (h = 0; h < 4; h++)
             lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
-        if (i < v->nhl) {
-            __m256i wh = _mm256_broadcastsi128_si256(e->whi);
-            for (h = 0; h < 4; h++)
-                hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
-        }
     }
     for (h = 0; h < 4; h++)
         lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
@@ -566,7 +579,16 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
                   lz0 = _mm256_set1_epi32((int32_t)(uint16_t)s->lz_q14),
                   bitm = _mm256_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8,
                                            16, 32, 64, 128),
-                  r13 = _mm256_set1_epi64x(8192);
+                  r13 = _mm256_set1_epi32(8192);
+    /* V16[h]'s words from byte h of the step's 4 (low lane) and h + 2 */
+    const __m256i bsel[2] = {
+        _mm256_setr_epi8(0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1,
+                         2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1),
+        _mm256_setr_epi8(1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1,
+                         3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1)};
+    const __m256i w[3] = {_mm256_set1_epi16((int16_t)s->omega[0]),
+                          _mm256_set1_epi16((int16_t)s->omega[1]),
+                          _mm256_set1_epi16((int16_t)s->omega[2])};
     const uint8_t *bits[3] = {NULL, NULL, NULL};
     uint32_t j;
     int h, c, e, vis = s->visibility && !s->vis_all;
@@ -611,24 +633,19 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
         if (vis) {
             __m256i V16[2] = {z, z};
             for (e = 0; e < 3; e++) {
-                const uint8_t *b = bits[e] + j / 8;
-                __m256i w = _mm256_set1_epi16((int16_t)s->omega[e]);
+                uint32_t b4; /* the step's 4 bytes of direction e */
+                __m256i b;
+                memcpy(&b4, bits[e] + j / 8, 4);
+                b = _mm256_set1_epi32((int32_t)b4);
                 for (h = 0; h < 2; h++) {
-                    __m256i t = _mm256_inserti128_si256(
-                        _mm256_castsi128_si256(_mm_set1_epi16((int16_t)b[h])),
-                        _mm_set1_epi16((int16_t)b[h + 2]), 1);
-                    t = _mm256_and_si256(t, bitm);
-                    V16[h] = _mm256_add_epi16(V16[h], _mm256_and_si256(_mm256_cmpeq_epi16(t, bitm), w));
+                    __m256i t = _mm256_and_si256(_mm256_shuffle_epi8(b, bsel[h]), bitm);
+                    V16[h] = _mm256_add_epi16(V16[h], _mm256_and_si256(_mm256_cmpeq_epi16(t, bitm), w[e]));
                 }
             }
-            for (h = 0; h < 4; h++) {
+            for (h = 0; h < 4; h++) { /* Y V <= 2^31: vpmulld, + 2^13 < 2^32 */
                 __m256i V = h & 1 ? _mm256_unpackhi_epi16(V16[h / 2], z)
                                   : _mm256_unpacklo_epi16(V16[h / 2], z);
-                __m256i ev = _mm256_mul_epu32(y[h], V),
-                        od = _mm256_mul_epu32(_mm256_srli_epi64(y[h], 32), _mm256_srli_epi64(V, 32));
-                ev = _mm256_srli_epi64(_mm256_add_epi64(ev, r13), 14);
-                od = _mm256_srli_epi64(_mm256_add_epi64(od, r13), 14);
-                y[h] = _mm256_or_si256(ev, _mm256_slli_epi64(od, 32));
+                y[h] = _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(y[h], V), r13), 14);
             }
         }
         for (h = 0; h < 2; h++) {

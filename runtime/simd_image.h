@@ -487,6 +487,36 @@ static SI_ATTR SI_INLINE SI_V SI_NAME(shade)(const ptlf_simd_iw *v, uint32_t ch,
     return SI_NAME(narrow)(r);
 }
 
+#if PTLF_SIMD_IMAGE_BODY == 2
+/* shade with AVX2's 32-bit multiply and min/max: C = s c + o by vpmulld
+ * (exact as above), Y C's odd pixels' 64-bit products shifted by 6 only
+ * (their 32-bit result lands in the odd dword: vpblendd); yo: y's odd
+ * pixels in the even dwords (shared by the three channels). */
+static SI_ATTR SI_INLINE SI_V SI_NAME(shade32)(const ptlf_simd_iw *v, uint32_t ch,
+                                               const SI_V y[4], const SI_V yo[4],
+                                               const uint8_t *c)
+{
+    const SI_V z = SI_Z(), top = SI_SET1(1 << 27), r37 = SI_SET1_64((int64_t)1 << 37);
+    const SI_V cs = SI_SET1(v->cs[ch]), o = SI_SET1(v->co[ch]);
+    SI_V cb = SI_LOAD(c), r[4];
+    uint32_t h, t;
+    for (h = 0; h < 2; h++) {
+        SI_V cw = h ? SI_OP(unpackhi_epi8)(cb, z) : SI_OP(unpacklo_epi8)(cb, z);
+        for (t = 0; t < 2; t++) {
+            SI_V C = t ? SI_OP(unpackhi_epi16)(cw, z) : SI_OP(unpacklo_epi16)(cw, z), ev, od;
+            C = SI_OP(add_epi32)(SI_OP(mullo_epi32)(C, cs), o);
+            C = SI_OP(min_epi32)(SI_OP(max_epi32)(C, z), top);
+            ev = SI_OP(mul_epu32)(y[2 * h + t], C);
+            od = SI_OP(mul_epu32)(yo[2 * h + t], SI_OP(srli_epi64)(C, 32));
+            ev = SI_OP(srli_epi64)(SI_OP(add_epi64)(ev, r37), 38);
+            od = SI_OP(srli_epi64)(SI_OP(add_epi64)(od, r37), 6);
+            r[2 * h + t] = SI_OP(blend_epi32)(ev, od, 0xaa);
+        }
+    }
+    return SI_NAME(narrow)(r);
+}
+#endif
+
 /* n pixels (a multiple of SI_N) of one row: lum and chroma at the row's
  * first pixel, to o in fmt. */
 static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_t *lum,
@@ -501,6 +531,19 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
         SI_V acc[4], rgb[3];
         if (v->lum) {
             SI_NAME(dot)(v, 0, lum + j, acc);
+#if PTLF_SIMD_IMAGE_BODY == 2
+            {
+                SI_V yo[4];
+                for (h = 0; h < 4; h++) {
+                    SI_V t = SI_OP(max_epi32)(acc[h], SI_Z());
+                    t = SI_OP(srl_epi32)(SI_OP(add_epi32)(t, rnd), sr);
+                    acc[h] = SI_OP(sll_epi32)(SI_OP(min_epi32)(t, lim), sl);
+                    yo[h] = SI_OP(srli_epi64)(acc[h], 32);
+                }
+                for (ch = 0; ch < 3; ch++)
+                    rgb[ch] = SI_NAME(shade32)(v, ch, acc, yo, chroma + (size_t)ch * plane + j);
+            }
+#else
             for (h = 0; h < 4; h++) {
                 SI_V t = SI_ANDNOT(SI_OP(srai_epi32)(acc[h], 31), acc[h]), m;
                 t = SI_OP(srl_epi32)(SI_OP(add_epi32)(t, rnd), sr);
@@ -510,6 +553,7 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
             }
             for (ch = 0; ch < 3; ch++)
                 rgb[ch] = SI_NAME(shade)(v, ch, acc, chroma + (size_t)ch * plane + j);
+#endif
         } else if (v->mrgb) {
             SI_V a3[3][4];
 #if PTLF_SIMD_IMAGE_BODY == 2
