@@ -517,6 +517,43 @@ static SI_ATTR SI_INLINE SI_V SI_NAME(shade32)(const ptlf_simd_iw *v, uint32_t c
 }
 #endif
 
+/* The SI_N pixels from j of n to o. */
+static SI_ATTR SI_INLINE void SI_NAME(store)(const SI_V rgb[3], uint8_t *o, uint32_t j,
+                                             uint32_t n, int rgb565)
+{
+#if PTLF_SIMD_IMAGE_BODY == 1
+    ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565, j + SI_N >= n);
+#else
+    ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565, j + SI_N >= n);
+#endif
+}
+
+/* row for MRGB (its own function: the other layouts' loop keeps its
+ * registers). */
+static SI_ATTR SI_NOINLINE void SI_NAME(row_mrgb)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                                  uint32_t n, int rgb565, uint8_t *o)
+{
+    const __m128i qs = _mm_cvtsi32_si128(v->qs);
+    uint32_t j, ch;
+    for (j = 0; j < n; j += SI_N) {
+        SI_V a3[3][4], rgb[3];
+#if PTLF_SIMD_IMAGE_BODY == 2
+        if (v->hi[0] | v->hi[1] | v->hi[2]) {
+            const __m256i ord = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+            SI_NAME(dot3w)(v, lum + j, a3);
+            for (ch = 0; ch < 3; ch++)
+                rgb[ch] = _mm256_permutevar8x32_epi32(SI_NAME(rshr)(a3[ch], qs), ord);
+        } else
+#endif
+        {
+            SI_NAME(dot3)(v, lum + j, a3);
+            for (ch = 0; ch < 3; ch++)
+                rgb[ch] = SI_NAME(rshr)(a3[ch], qs);
+        }
+        SI_NAME(store)(rgb, o, j, n, rgb565);
+    }
+}
+
 /* n pixels (a multiple of SI_N) of one row: lum and chroma at the row's
  * first pixel, to o in fmt. */
 static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_t *lum,
@@ -527,6 +564,10 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
     const __m128i qs = _mm_cvtsi32_si128(v->qs), sr = _mm_cvtsi32_si128(v->sr),
                   sl = _mm_cvtsi32_si128(v->sl);
     uint32_t j, ch, h;
+    if (v->mrgb) {
+        SI_NAME(row_mrgb)(v, lum, n, rgb565, o);
+        return;
+    }
     for (j = 0; j < n; j += SI_N) {
         SI_V acc[4], rgb[3];
         if (v->lum) {
@@ -554,33 +595,12 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
             for (ch = 0; ch < 3; ch++)
                 rgb[ch] = SI_NAME(shade)(v, ch, acc, chroma + (size_t)ch * plane + j);
 #endif
-        } else if (v->mrgb) {
-            SI_V a3[3][4];
-#if PTLF_SIMD_IMAGE_BODY == 2
-            if (v->hi[0] | v->hi[1] | v->hi[2]) {
-                const __m256i ord = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
-                SI_NAME(dot3w)(v, lum + j, a3);
-                for (ch = 0; ch < 3; ch++)
-                    rgb[ch] = _mm256_permutevar8x32_epi32(SI_NAME(rshr)(a3[ch], qs), ord);
-            } else
-#endif
-            {
-                SI_NAME(dot3)(v, lum + j, a3);
-                for (ch = 0; ch < 3; ch++)
-                    rgb[ch] = SI_NAME(rshr)(a3[ch], qs);
-            }
         } else
             for (ch = 0; ch < 3; ch++) {
                 SI_NAME(dot)(v, ch, lum + j, acc);
                 rgb[ch] = SI_NAME(rshr)(acc, qs);
             }
-#if PTLF_SIMD_IMAGE_BODY == 1
-        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
-                          j + SI_N >= n);
-#else
-        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
-                               j + SI_N >= n);
-#endif
+        SI_NAME(store)(rgb, o, j, n, rgb565);
     }
 }
 
