@@ -324,7 +324,7 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
                   c255 = _mm_set1_epi16(255),
                   lxy = _mm_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
                                                  (uint32_t)(uint16_t)s->ly_q14 << 16)),
-                  lz0 = _mm_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  nlz0 = _mm_set1_epi32((int32_t)(uint16_t)(-s->lz_q14)), /* |lz| <= 2^14 */
                   bitm = _mm_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128),
                   r13 = _mm_set1_epi64x(8192);
     const uint8_t *bits[3] = {NULL, NULL, NULL};
@@ -351,25 +351,26 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
             for (h = 0; h < 2; h++) {
                 __m128i U = h ? _mm_unpackhi_epi8(cu, z) : _mm_unpacklo_epi8(cu, z),
                         V = h ? _mm_unpackhi_epi8(cv, z) : _mm_unpacklo_epi8(cv, z);
-                __m128i au, av, nz, mz, su, sv, nx, ny, ax, ay;
+                __m128i au, av, tu, tv, nz, su, sv, nx, ny;
                 U = _mm_sub_epi16(_mm_add_epi16(U, U), c255);
                 V = _mm_sub_epi16(_mm_add_epi16(V, V), c255);
                 au = _mm_max_epi16(U, _mm_sub_epi16(z, U));
                 av = _mm_max_epi16(V, _mm_sub_epi16(z, V));
-                nz = _mm_sub_epi16(_mm_sub_epi16(c255, au), av);
+                tu = _mm_sub_epi16(c255, au);
+                tv = _mm_sub_epi16(c255, av);
+                nz = _mm_sub_epi16(tu, av);
                 su = _mm_srai_epi16(U, 15);
                 sv = _mm_srai_epi16(V, 15);
-                ax = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, av), su), su);
-                ay = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, au), sv), sv);
-                mz = _mm_srai_epi16(nz, 15);
-                nx = _mm_or_si128(_mm_andnot_si128(mz, U), _mm_and_si128(mz, ax));
-                ny = _mm_or_si128(_mm_andnot_si128(mz, V), _mm_and_si128(mz, ay));
-                for (c = 0; c < 2; c++) {
+                /* |nx| = min(|U|, 255 - |V'|): |U| where nz >= 0, else
+                 * 255 - |V'|; the sign U's (x ^ m) - m; ny alike */
+                nx = _mm_sub_epi16(_mm_xor_si128(_mm_min_epi16(au, tv), su), su);
+                ny = _mm_sub_epi16(_mm_xor_si128(_mm_min_epi16(av, tu), sv), sv);
+                for (c = 0; c < 2; c++) { /* h > 0: nx lx + ny ly > nz (-lz) */
                     __m128i xy = c ? _mm_unpackhi_epi16(nx, ny) : _mm_unpacklo_epi16(nx, ny),
                             zz = c ? _mm_unpackhi_epi16(nz, z) : _mm_unpacklo_epi16(nz, z);
-                    __m128i hv = _mm_add_epi32(_mm_madd_epi16(xy, lxy),
-                                               _mm_madd_epi16(zz, lz0));
-                    y[2 * h + c] = _mm_and_si128(y[2 * h + c], _mm_cmpgt_epi32(hv, z));
+                    y[2 * h + c] = _mm_and_si128(
+                        y[2 * h + c], _mm_cmpgt_epi32(_mm_madd_epi16(xy, lxy),
+                                                      _mm_madd_epi16(zz, nlz0)));
                 }
             }
         }
@@ -576,7 +577,7 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
                   c255 = _mm256_set1_epi16(255),
                   lxy = _mm256_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
                                                     (uint32_t)(uint16_t)s->ly_q14 << 16)),
-                  lz0 = _mm256_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  nlz0 = _mm256_set1_epi32((int32_t)(uint16_t)(-s->lz_q14)), /* |lz| <= 2^14 */
                   bitm = _mm256_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8,
                                            16, 32, 64, 128),
                   r13 = _mm256_set1_epi32(8192);
@@ -611,22 +612,25 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
             for (h = 0; h < 2; h++) {
                 __m256i U = h ? _mm256_unpackhi_epi8(cu, z) : _mm256_unpacklo_epi8(cu, z),
                         V = h ? _mm256_unpackhi_epi8(cv, z) : _mm256_unpacklo_epi8(cv, z);
-                __m256i au, av, nz, mz, nx, ny;
+                __m256i au, av, tu, tv, nz, nx, ny;
                 U = _mm256_sub_epi16(_mm256_add_epi16(U, U), c255);
                 V = _mm256_sub_epi16(_mm256_add_epi16(V, V), c255);
                 au = _mm256_abs_epi16(U);
                 av = _mm256_abs_epi16(V);
-                nz = _mm256_sub_epi16(_mm256_sub_epi16(c255, au), av);
-                mz = _mm256_srai_epi16(nz, 15);
-                /* sgn(U) (255 - |V'|) by psignw (U is never 0) */
-                nx = _mm256_blendv_epi8(U, _mm256_sign_epi16(_mm256_sub_epi16(c255, av), U), mz);
-                ny = _mm256_blendv_epi8(V, _mm256_sign_epi16(_mm256_sub_epi16(c255, au), V), mz);
-                for (c = 0; c < 2; c++) {
+                tu = _mm256_sub_epi16(c255, au);
+                tv = _mm256_sub_epi16(c255, av);
+                nz = _mm256_sub_epi16(tu, av);
+                /* |nx| = |U| where nz >= 0 (|U| <= 255 - |V'|), else 255 -
+                 * |V'| (< |U|): min(|U|, 255 - |V'|) either way, its sign
+                 * U's by psignw (U is never 0); ny alike */
+                nx = _mm256_sign_epi16(_mm256_min_epi16(au, tv), U);
+                ny = _mm256_sign_epi16(_mm256_min_epi16(av, tu), V);
+                for (c = 0; c < 2; c++) { /* h > 0: nx lx + ny ly > nz (-lz) */
                     __m256i xy = c ? _mm256_unpackhi_epi16(nx, ny) : _mm256_unpacklo_epi16(nx, ny),
                             zz = c ? _mm256_unpackhi_epi16(nz, z) : _mm256_unpacklo_epi16(nz, z);
-                    __m256i hv = _mm256_add_epi32(_mm256_madd_epi16(xy, lxy),
-                                                  _mm256_madd_epi16(zz, lz0));
-                    y[2 * h + c] = _mm256_and_si256(y[2 * h + c], _mm256_cmpgt_epi32(hv, z));
+                    y[2 * h + c] = _mm256_and_si256(
+                        y[2 * h + c], _mm256_cmpgt_epi32(_mm256_madd_epi16(xy, lxy),
+                                                         _mm256_madd_epi16(zz, nlz0)));
                 }
             }
         }
