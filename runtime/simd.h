@@ -324,7 +324,7 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
                   c255 = _mm_set1_epi16(255),
                   lxy = _mm_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
                                                  (uint32_t)(uint16_t)s->ly_q14 << 16)),
-                  lz0 = _mm_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  nlz0 = _mm_set1_epi32((int32_t)(uint16_t)(-s->lz_q14)), /* |lz| <= 2^14 */
                   bitm = _mm_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128),
                   r13 = _mm_set1_epi64x(8192);
     const uint8_t *bits[3] = {NULL, NULL, NULL};
@@ -351,25 +351,26 @@ static void ptlf_simd_model_row(const ptlf_simd_w *v,
             for (h = 0; h < 2; h++) {
                 __m128i U = h ? _mm_unpackhi_epi8(cu, z) : _mm_unpacklo_epi8(cu, z),
                         V = h ? _mm_unpackhi_epi8(cv, z) : _mm_unpacklo_epi8(cv, z);
-                __m128i au, av, nz, mz, su, sv, nx, ny, ax, ay;
+                __m128i au, av, tu, tv, nz, su, sv, nx, ny;
                 U = _mm_sub_epi16(_mm_add_epi16(U, U), c255);
                 V = _mm_sub_epi16(_mm_add_epi16(V, V), c255);
                 au = _mm_max_epi16(U, _mm_sub_epi16(z, U));
                 av = _mm_max_epi16(V, _mm_sub_epi16(z, V));
-                nz = _mm_sub_epi16(_mm_sub_epi16(c255, au), av);
+                tu = _mm_sub_epi16(c255, au);
+                tv = _mm_sub_epi16(c255, av);
+                nz = _mm_sub_epi16(tu, av);
                 su = _mm_srai_epi16(U, 15);
                 sv = _mm_srai_epi16(V, 15);
-                ax = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, av), su), su);
-                ay = _mm_sub_epi16(_mm_xor_si128(_mm_sub_epi16(c255, au), sv), sv);
-                mz = _mm_srai_epi16(nz, 15);
-                nx = _mm_or_si128(_mm_andnot_si128(mz, U), _mm_and_si128(mz, ax));
-                ny = _mm_or_si128(_mm_andnot_si128(mz, V), _mm_and_si128(mz, ay));
-                for (c = 0; c < 2; c++) {
+                /* |nx| = min(|U|, 255 - |V'|): |U| where nz >= 0, else
+                 * 255 - |V'|; the sign U's (x ^ m) - m; ny alike */
+                nx = _mm_sub_epi16(_mm_xor_si128(_mm_min_epi16(au, tv), su), su);
+                ny = _mm_sub_epi16(_mm_xor_si128(_mm_min_epi16(av, tu), sv), sv);
+                for (c = 0; c < 2; c++) { /* h > 0: nx lx + ny ly > nz (-lz) */
                     __m128i xy = c ? _mm_unpackhi_epi16(nx, ny) : _mm_unpacklo_epi16(nx, ny),
                             zz = c ? _mm_unpackhi_epi16(nz, z) : _mm_unpacklo_epi16(nz, z);
-                    __m128i hv = _mm_add_epi32(_mm_madd_epi16(xy, lxy),
-                                               _mm_madd_epi16(zz, lz0));
-                    y[2 * h + c] = _mm_and_si128(y[2 * h + c], _mm_cmpgt_epi32(hv, z));
+                    y[2 * h + c] = _mm_and_si128(
+                        y[2 * h + c], _mm_cmpgt_epi32(_mm_madd_epi16(xy, lxy),
+                                                      _mm_madd_epi16(zz, nlz0)));
                 }
             }
         }
@@ -428,7 +429,63 @@ static int ptlf_simd_has_avx2(void)
 #endif
 }
 
+/* ptlf_simd_store32_avx2's byte shuffles: out[k] (bytes 16 k .. 16 k + 15
+ * of 16 pixels' RGB888) = OR over c of pshufb(channel c, m[k][c]), both
+ * 128-bit lanes alike (-1: a zero byte). */
+static const int8_t ptlf_simd_rgb3[3][3][32] = {
+    {{0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
+     {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
+     {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1}},
+    {{-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
+     {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
+     {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, -1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1}},
+    {{-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
+     {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
+     {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, 10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15}}};
+
+/* 32 pixels' R, G, B bytes (pixels 0-15 in the low lane, 16-31 in the
+ * high one) to d as RGB888 (9 byte shuffles, 6 16-byte stores: no byte
+ * past the 32 pixels) or RGB565 (ptlf_simd_store16 twice; last as
+ * there). */
+static __inline__ __attribute__((always_inline, target("avx2"))) void
+ptlf_simd_store32_avx2(const __m256i rgb[3], uint8_t *d, int rgb565, int last)
+{
+    int h, k;
+    if (rgb565) {
+        for (h = 0; h < 2; h++) {
+            __m128i r3[3];
+            for (k = 0; k < 3; k++)
+                r3[k] = h ? _mm256_extracti128_si256(rgb[k], 1)
+                          : _mm256_castsi256_si128(rgb[k]);
+            ptlf_simd_store16(r3, d + 32 * h, 1, h == 1 && last);
+        }
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        __m256i x = _mm256_setzero_si256();
+        for (h = 0; h < 3; h++)
+            x = _mm256_or_si256(x, _mm256_shuffle_epi8(rgb[h], _mm256_loadu_si256(
+                                       (const __m256i *)(const void *)ptlf_simd_rgb3[k][h])));
+        _mm_storeu_si128((__m128i *)(void *)(d + 16 * k), _mm256_castsi256_si128(x));
+        _mm_storeu_si128((__m128i *)(void *)(d + 48 + 16 * k), _mm256_extracti128_si256(x, 1));
+    }
+}
+
 #ifndef PTLF_SIMD_IMAGE
+/* ptlf_simd_load2 for 32 bytes of two planes, per 128-bit lane. */
+static __inline__ __attribute__((always_inline, target("avx2"))) void
+ptlf_simd_load2_avx2(const uint8_t *pa, const uint8_t *pb, __m256i x[4])
+{
+    const __m256i z = _mm256_setzero_si256();
+    __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)pa),
+            b = _mm256_loadu_si256((const __m256i *)(const void *)pb);
+    __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+    x[0] = _mm256_unpacklo_epi8(l, z);
+    x[1] = _mm256_unpackhi_epi8(l, z);
+    x[2] = _mm256_unpacklo_epi8(u, z);
+    x[3] = _mm256_unpackhi_epi8(u, z);
+}
+
 /* ptlf_simd_dot16 for 32 pixels in the two 128-bit lanes (the unpacks
  * are per lane: pixels 0-3 and 16-19 in lo[0], and so on): acc = L + 512
  * for both AVX2 kernels. */
@@ -443,23 +500,22 @@ ptlf_simd_dot32(const ptlf_simd_w *v, size_t at, __m256i lo[4])
         lo[h] = k;
         hi[h] = z;
     }
-    for (i = 0; i < v->nhl + v->nlo; i++) {
-        const ptlf_simd_pl2 *e = i < v->nhl ? &v->hl[i] : &v->lo[i - v->nhl];
-        __m256i a = _mm256_loadu_si256((const __m256i *)(const void *)(e->a + at)),
-                b = _mm256_loadu_si256((const __m256i *)(const void *)(e->b + at));
-        __m256i l = _mm256_unpacklo_epi8(a, b), u = _mm256_unpackhi_epi8(a, b);
+    for (i = 0; i < v->nhl; i++) { /* pairs with a wh other than 0 */
+        const ptlf_simd_pl2 *e = &v->hl[i];
+        __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo),
+                      wh = _mm256_broadcastsi128_si256(e->whi);
+        ptlf_simd_load2_avx2(e->a + at, e->b + at, x);
+        for (h = 0; h < 4; h++) {
+            lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
+            hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
+        }
+    }
+    for (i = 0; i < v->nlo; i++) {
+        const ptlf_simd_pl2 *e = &v->lo[i];
         __m256i x[4], wl = _mm256_broadcastsi128_si256(e->wlo);
-        x[0] = _mm256_unpacklo_epi8(l, z);
-        x[1] = _mm256_unpackhi_epi8(l, z);
-        x[2] = _mm256_unpacklo_epi8(u, z);
-        x[3] = _mm256_unpackhi_epi8(u, z);
+        ptlf_simd_load2_avx2(e->a + at, e->b + at, x);
         for (h = 0; h < 4; h++)
             lo[h] = _mm256_add_epi32(lo[h], _mm256_madd_epi16(x[h], wl));
-        if (i < v->nhl) {
-            __m256i wh = _mm256_broadcastsi128_si256(e->whi);
-            for (h = 0; h < 4; h++)
-                hi[h] = _mm256_add_epi32(hi[h], _mm256_madd_epi16(x[h], wh));
-        }
     }
     for (h = 0; h < 4; h++)
         lo[h] = _mm256_add_epi32(lo[h], _mm256_slli_epi32(hi[h], 16));
@@ -501,14 +557,8 @@ ptlf_simd_row_avx2(const ptlf_simd_w *v, const uint8_t *chroma, size_t plane,
             }
             rgb[c] = _mm256_packus_epi16(t[0], t[1]);
         }
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (c = 0; c < 3; c++)
-                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
-                          : _mm256_castsi256_si128(rgb[c]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
-                              rgb565, h == 1 && j + 32 >= n);
-        }
+        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                               j + 32 >= n);
     }
 }
 
@@ -527,10 +577,19 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
                   c255 = _mm256_set1_epi16(255),
                   lxy = _mm256_set1_epi32((int32_t)((uint32_t)(uint16_t)s->lx_q14 |
                                                     (uint32_t)(uint16_t)s->ly_q14 << 16)),
-                  lz0 = _mm256_set1_epi32((int32_t)(uint16_t)s->lz_q14),
+                  nlz0 = _mm256_set1_epi32((int32_t)(uint16_t)(-s->lz_q14)), /* |lz| <= 2^14 */
                   bitm = _mm256_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128, 1, 2, 4, 8,
                                            16, 32, 64, 128),
-                  r13 = _mm256_set1_epi64x(8192);
+                  r13 = _mm256_set1_epi32(8192);
+    /* V16[h]'s words from byte h of the step's 4 (low lane) and h + 2 */
+    const __m256i bsel[2] = {
+        _mm256_setr_epi8(0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1, 0, -1,
+                         2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1, 2, -1),
+        _mm256_setr_epi8(1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1, 1, -1,
+                         3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1, 3, -1)};
+    const __m256i w[3] = {_mm256_set1_epi16((int16_t)s->omega[0]),
+                          _mm256_set1_epi16((int16_t)s->omega[1]),
+                          _mm256_set1_epi16((int16_t)s->omega[2])};
     const uint8_t *bits[3] = {NULL, NULL, NULL};
     uint32_t j;
     int h, c, e, vis = s->visibility && !s->vis_all;
@@ -553,46 +612,44 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
             for (h = 0; h < 2; h++) {
                 __m256i U = h ? _mm256_unpackhi_epi8(cu, z) : _mm256_unpacklo_epi8(cu, z),
                         V = h ? _mm256_unpackhi_epi8(cv, z) : _mm256_unpacklo_epi8(cv, z);
-                __m256i au, av, nz, mz, nx, ny;
+                __m256i au, av, tu, tv, nz, nx, ny;
                 U = _mm256_sub_epi16(_mm256_add_epi16(U, U), c255);
                 V = _mm256_sub_epi16(_mm256_add_epi16(V, V), c255);
                 au = _mm256_abs_epi16(U);
                 av = _mm256_abs_epi16(V);
-                nz = _mm256_sub_epi16(_mm256_sub_epi16(c255, au), av);
-                mz = _mm256_srai_epi16(nz, 15);
-                /* sgn(U) (255 - |V'|) by psignw (U is never 0) */
-                nx = _mm256_blendv_epi8(U, _mm256_sign_epi16(_mm256_sub_epi16(c255, av), U), mz);
-                ny = _mm256_blendv_epi8(V, _mm256_sign_epi16(_mm256_sub_epi16(c255, au), V), mz);
-                for (c = 0; c < 2; c++) {
+                tu = _mm256_sub_epi16(c255, au);
+                tv = _mm256_sub_epi16(c255, av);
+                nz = _mm256_sub_epi16(tu, av);
+                /* |nx| = |U| where nz >= 0 (|U| <= 255 - |V'|), else 255 -
+                 * |V'| (< |U|): min(|U|, 255 - |V'|) either way, its sign
+                 * U's by psignw (U is never 0); ny alike */
+                nx = _mm256_sign_epi16(_mm256_min_epi16(au, tv), U);
+                ny = _mm256_sign_epi16(_mm256_min_epi16(av, tu), V);
+                for (c = 0; c < 2; c++) { /* h > 0: nx lx + ny ly > nz (-lz) */
                     __m256i xy = c ? _mm256_unpackhi_epi16(nx, ny) : _mm256_unpacklo_epi16(nx, ny),
                             zz = c ? _mm256_unpackhi_epi16(nz, z) : _mm256_unpacklo_epi16(nz, z);
-                    __m256i hv = _mm256_add_epi32(_mm256_madd_epi16(xy, lxy),
-                                                  _mm256_madd_epi16(zz, lz0));
-                    y[2 * h + c] = _mm256_and_si256(y[2 * h + c], _mm256_cmpgt_epi32(hv, z));
+                    y[2 * h + c] = _mm256_and_si256(
+                        y[2 * h + c], _mm256_cmpgt_epi32(_mm256_madd_epi16(xy, lxy),
+                                                         _mm256_madd_epi16(zz, nlz0)));
                 }
             }
         }
         if (vis) {
             __m256i V16[2] = {z, z};
             for (e = 0; e < 3; e++) {
-                const uint8_t *b = bits[e] + j / 8;
-                __m256i w = _mm256_set1_epi16((int16_t)s->omega[e]);
+                uint32_t b4; /* the step's 4 bytes of direction e */
+                __m256i b;
+                memcpy(&b4, bits[e] + j / 8, 4);
+                b = _mm256_set1_epi32((int32_t)b4);
                 for (h = 0; h < 2; h++) {
-                    __m256i t = _mm256_inserti128_si256(
-                        _mm256_castsi128_si256(_mm_set1_epi16((int16_t)b[h])),
-                        _mm_set1_epi16((int16_t)b[h + 2]), 1);
-                    t = _mm256_and_si256(t, bitm);
-                    V16[h] = _mm256_add_epi16(V16[h], _mm256_and_si256(_mm256_cmpeq_epi16(t, bitm), w));
+                    __m256i t = _mm256_and_si256(_mm256_shuffle_epi8(b, bsel[h]), bitm);
+                    V16[h] = _mm256_add_epi16(V16[h], _mm256_and_si256(_mm256_cmpeq_epi16(t, bitm), w[e]));
                 }
             }
-            for (h = 0; h < 4; h++) {
+            for (h = 0; h < 4; h++) { /* Y V <= 2^31: vpmulld, + 2^13 < 2^32 */
                 __m256i V = h & 1 ? _mm256_unpackhi_epi16(V16[h / 2], z)
                                   : _mm256_unpacklo_epi16(V16[h / 2], z);
-                __m256i ev = _mm256_mul_epu32(y[h], V),
-                        od = _mm256_mul_epu32(_mm256_srli_epi64(y[h], 32), _mm256_srli_epi64(V, 32));
-                ev = _mm256_srli_epi64(_mm256_add_epi64(ev, r13), 14);
-                od = _mm256_srli_epi64(_mm256_add_epi64(od, r13), 14);
-                y[h] = _mm256_or_si256(ev, _mm256_slli_epi64(od, 32));
+                y[h] = _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(y[h], V), r13), 14);
             }
         }
         for (h = 0; h < 2; h++) {
@@ -614,14 +671,8 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
             }
             rgb[c] = _mm256_packus_epi16(t[0], t[1]);
         }
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (c = 0; c < 3; c++)
-                r3[c] = h ? _mm256_extracti128_si256(rgb[c], 1)
-                          : _mm256_castsi256_si128(rgb[c]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * (size_t)h),
-                              rgb565, h == 1 && j + 32 >= n);
-        }
+        ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
+                               j + 32 >= n);
     }
 }
 #endif

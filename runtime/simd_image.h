@@ -43,12 +43,15 @@ typedef struct {
     size_t plane, lastb, choff[3];
     int32_t w[3][PTLF_IMAGE_PLANES_MAX / 2][2];
     uint32_t np, hi[3]; /* pairs a channel; channel ch has a wh other than 0 */
-    uint32_t nch, lum;
+    uint32_t nch, lum, mrgb; /* mrgb: the channels share the planes */
     int32_t k[3];
     /* RGB, MRGB: q = A >> qs; LUM: Y as above; cs, co: CHRM's QLIN */
     int32_t qs, rnd, sr, lim, sl;
     int32_t cs[3], co[3];
     int16_t csl[3], csh[3]; /* cs split as the weights */
+#if PTLF_SIMD_AVX2
+    int32_t wf[3][PTLF_IMAGE_PLANES_MAX]; /* MRGB: the weights whole */
+#endif
 } ptlf_simd_iw;
 
 /* w's (wl, wh) as int16 values, wh modulo 2^16. */
@@ -68,6 +71,7 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
     uint32_t P = s->planes, k = s->coef_count, F = 40u - s->shift_e, ch, q;
     uint32_t pn = s->layout == PTLF_LAYOUT_RGB ? k : P, i;
     v->lum = s->layout == PTLF_LAYOUT_LUM;
+    v->mrgb = s->layout == PTLF_LAYOUT_MRGB;
     v->nch = v->lum ? 1u : 3u;
     v->np = (pn + 1) / 2;
     v->plane = plane;
@@ -89,6 +93,11 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
             v->hi[ch] |= v->w[ch][i][1] != 0;
         }
         v->k[ch] = s->ik[ch];
+#if PTLF_SIMD_AVX2
+        if (v->mrgb)
+            for (i = 0; i < P; i++)
+                v->wf[ch][i] = s->iw[wb + i];
+#endif
     }
     v->qs = F - 1 > 31 ? 31 : (int32_t)F - 1;
     if (F > 14) {
@@ -333,12 +342,112 @@ static SI_ATTR SI_INLINE void SI_NAME(dot)(const ptlf_simd_iw *v, uint32_t ch,
 }
 #undef SI_PAIR
 
+/* dot's acc for MRGB's three channels at once (each pair's codes loaded
+ * and unpacked once for the three), in two halves of the SI_N pixels
+ * (acc[0..1], then acc[2..3]: 6 accumulators, the high halves' products
+ * shifted in pair by pair as dot's). hi: some channel has a wh other than
+ * 0 (a compile-time constant where inlined). */
+static SI_ATTR SI_INLINE void SI_NAME(dot3h)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                             uint32_t half, int hi, SI_V out[3][4])
+{
+    const SI_V z = SI_Z();
+    const size_t plane = v->plane;
+    uint32_t i, ch, t, np = v->np;
+    SI_V lo[3][2];
+    for (ch = 0; ch < 3; ch++)
+        for (t = 0; t < 2; t++)
+            lo[ch][t] = SI_SET1(v->k[ch]);
+    for (i = 0; i < np; i++, lum += 2 * plane) {
+        SI_V a = SI_LOAD(lum), b = SI_LOAD(lum + (i + 1 < np ? plane : v->lastb));
+        SI_V l = half ? SI_OP(unpackhi_epi8)(a, b) : SI_OP(unpacklo_epi8)(a, b), x[2];
+        x[0] = SI_OP(unpacklo_epi8)(l, z);
+        x[1] = SI_OP(unpackhi_epi8)(l, z);
+        for (ch = 0; ch < 3; ch++) {
+            SI_V wl = SI_SET1(v->w[ch][i][0]);
+            if (hi) {
+                SI_V wh = SI_SET1(v->w[ch][i][1]);
+                for (t = 0; t < 2; t++)
+                    lo[ch][t] = SI_OP(add_epi32)(
+                        lo[ch][t], SI_OP(add_epi32)(SI_OP(madd_epi16)(x[t], wl),
+                                                    SI_OP(slli_epi32)(SI_OP(madd_epi16)(x[t], wh), 16)));
+            } else
+                for (t = 0; t < 2; t++)
+                    lo[ch][t] = SI_OP(add_epi32)(lo[ch][t], SI_OP(madd_epi16)(x[t], wl));
+        }
+    }
+    for (ch = 0; ch < 3; ch++)
+        for (t = 0; t < 2; t++)
+            out[ch][2 * half + t] = lo[ch][t];
+}
+
+static SI_ATTR SI_INLINE void SI_NAME(dot3)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                            SI_V out[3][4])
+{
+    uint32_t half;
+    if (v->hi[0] | v->hi[1] | v->hi[2])
+        for (half = 0; half < 2; half++)
+            SI_NAME(dot3h)(v, lum, half, 1, out);
+    else
+        for (half = 0; half < 2; half++)
+            SI_NAME(dot3h)(v, lum, half, 0, out);
+}
+
+#if PTLF_SIMD_IMAGE_BODY == 2
+/* AVX2, MRGB with a wh other than 0: A = K + sum W c modulo 2^32 plane by
+ * plane by vpmulld of the whole weights (wf) and the codes zero-extended
+ * to int32 straight from memory (fewer instructions than the split
+ * weights' two pmaddwd, shift and adds, and faster measured), in two
+ * halves of 16 pixels (6 accumulators); out[ch][t] holds pixels 8 t .. 8 t
+ * + 7 in order (not dot's): rshr's bytes then have their dwords in the
+ * order 0, 2, 4, 6, 1, 3, 5, 7 (vpermd puts them back). */
+static SI_ATTR SI_INLINE void SI_NAME(dot3w)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                             SI_V out[3][4])
+{
+    const size_t plane = v->plane;
+    uint32_t i, ch, t, half, P = 2 * v->np - (v->lastb ? 0u : 1u);
+    for (half = 0; half < 2; half++) {
+        const uint8_t *p = lum + 16 * half;
+        SI_V acc[3][2];
+        for (ch = 0; ch < 3; ch++)
+            for (t = 0; t < 2; t++)
+                acc[ch][t] = SI_SET1(v->k[ch]);
+        for (i = 0; i < P; i++, p += plane) {
+            SI_V c[2];
+            for (t = 0; t < 2; t++)
+                c[t] = _mm256_cvtepu8_epi32(_mm_loadl_epi64((const __m128i *)(const void *)(p + 8 * t)));
+            for (ch = 0; ch < 3; ch++) {
+                SI_V w = SI_SET1(v->wf[ch][i]);
+                for (t = 0; t < 2; t++)
+                    acc[ch][t] = SI_OP(add_epi32)(acc[ch][t], SI_OP(mullo_epi32)(c[t], w));
+            }
+        }
+        for (ch = 0; ch < 3; ch++)
+            for (t = 0; t < 2; t++)
+                out[ch][2 * half + t] = acc[ch][t];
+    }
+}
+#endif
+
 /* Four int32 vectors (pixels in the order of dot's acc) to bytes, with
  * signed saturation to int16 and unsigned to bytes. */
 static SI_ATTR SI_INLINE SI_V SI_NAME(narrow)(const SI_V r[4])
 {
     return SI_OP(packus_epi16)(SI_OP(packs_epi32)(r[0], r[1]),
                                SI_OP(packs_epi32)(r[2], r[3]));
+}
+
+/* RGB, MRGB: clamp(rshr(A, F), 0, 255) of dot's acc, q = A >> qs as bytes. */
+static SI_ATTR SI_INLINE SI_V SI_NAME(rshr)(const SI_V acc[4], __m128i qs)
+{
+    const SI_V z = SI_Z();
+    SI_V q[2];
+    uint32_t h;
+    for (h = 0; h < 2; h++) {
+        q[h] = SI_OP(packs_epi32)(SI_OP(sra_epi32)(acc[2 * h], qs),
+                                  SI_OP(sra_epi32)(acc[2 * h + 1], qs));
+        q[h] = SI_OP(avg_epu16)(SI_OP(max_epi16)(q[h], z), z);
+    }
+    return SI_OP(packus_epi16)(q[0], q[1]);
 }
 
 /* Channel ch of LUM: min(255, rshr(Y C, 38)) of SI_N pixels, Y from dot's
@@ -378,20 +487,104 @@ static SI_ATTR SI_INLINE SI_V SI_NAME(shade)(const ptlf_simd_iw *v, uint32_t ch,
     return SI_NAME(narrow)(r);
 }
 
+#if PTLF_SIMD_IMAGE_BODY == 2
+/* shade with AVX2's 32-bit multiply and min/max: C = s c + o by vpmulld
+ * (exact as above), Y C's odd pixels' 64-bit products shifted by 6 only
+ * (their 32-bit result lands in the odd dword: vpblendd); yo: y's odd
+ * pixels in the even dwords (shared by the three channels). */
+static SI_ATTR SI_INLINE SI_V SI_NAME(shade32)(const ptlf_simd_iw *v, uint32_t ch,
+                                               const SI_V y[4], const SI_V yo[4],
+                                               const uint8_t *c)
+{
+    const SI_V z = SI_Z(), top = SI_SET1(1 << 27), r37 = SI_SET1_64((int64_t)1 << 37);
+    const SI_V cs = SI_SET1(v->cs[ch]), o = SI_SET1(v->co[ch]);
+    SI_V cb = SI_LOAD(c), r[4];
+    uint32_t h, t;
+    for (h = 0; h < 2; h++) {
+        SI_V cw = h ? SI_OP(unpackhi_epi8)(cb, z) : SI_OP(unpacklo_epi8)(cb, z);
+        for (t = 0; t < 2; t++) {
+            SI_V C = t ? SI_OP(unpackhi_epi16)(cw, z) : SI_OP(unpacklo_epi16)(cw, z), ev, od;
+            C = SI_OP(add_epi32)(SI_OP(mullo_epi32)(C, cs), o);
+            C = SI_OP(min_epi32)(SI_OP(max_epi32)(C, z), top);
+            ev = SI_OP(mul_epu32)(y[2 * h + t], C);
+            od = SI_OP(mul_epu32)(yo[2 * h + t], SI_OP(srli_epi64)(C, 32));
+            ev = SI_OP(srli_epi64)(SI_OP(add_epi64)(ev, r37), 38);
+            od = SI_OP(srli_epi64)(SI_OP(add_epi64)(od, r37), 6);
+            r[2 * h + t] = SI_OP(blend_epi32)(ev, od, 0xaa);
+        }
+    }
+    return SI_NAME(narrow)(r);
+}
+#endif
+
+/* The SI_N pixels from j of n to o. */
+static SI_ATTR SI_INLINE void SI_NAME(store)(const SI_V rgb[3], uint8_t *o, uint32_t j,
+                                             uint32_t n, int rgb565)
+{
+#if PTLF_SIMD_IMAGE_BODY == 1
+    ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565, j + SI_N >= n);
+#else
+    ptlf_simd_store32_avx2(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565, j + SI_N >= n);
+#endif
+}
+
+/* row for MRGB (its own function: the other layouts' loop keeps its
+ * registers). */
+static SI_ATTR SI_NOINLINE void SI_NAME(row_mrgb)(const ptlf_simd_iw *v, const uint8_t *lum,
+                                                  uint32_t n, int rgb565, uint8_t *o)
+{
+    const __m128i qs = _mm_cvtsi32_si128(v->qs);
+    uint32_t j, ch;
+    for (j = 0; j < n; j += SI_N) {
+        SI_V a3[3][4], rgb[3];
+#if PTLF_SIMD_IMAGE_BODY == 2
+        if (v->hi[0] | v->hi[1] | v->hi[2]) {
+            const __m256i ord = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+            SI_NAME(dot3w)(v, lum + j, a3);
+            for (ch = 0; ch < 3; ch++)
+                rgb[ch] = _mm256_permutevar8x32_epi32(SI_NAME(rshr)(a3[ch], qs), ord);
+        } else
+#endif
+        {
+            SI_NAME(dot3)(v, lum + j, a3);
+            for (ch = 0; ch < 3; ch++)
+                rgb[ch] = SI_NAME(rshr)(a3[ch], qs);
+        }
+        SI_NAME(store)(rgb, o, j, n, rgb565);
+    }
+}
+
 /* n pixels (a multiple of SI_N) of one row: lum and chroma at the row's
  * first pixel, to o in fmt. */
 static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_t *lum,
                                  const uint8_t *chroma, size_t plane,
                                  uint32_t n, int rgb565, uint8_t *o)
 {
-    const SI_V z = SI_Z(), rnd = SI_SET1(v->rnd), lim = SI_SET1(v->lim);
+    const SI_V rnd = SI_SET1(v->rnd), lim = SI_SET1(v->lim);
     const __m128i qs = _mm_cvtsi32_si128(v->qs), sr = _mm_cvtsi32_si128(v->sr),
                   sl = _mm_cvtsi32_si128(v->sl);
     uint32_t j, ch, h;
+    if (v->mrgb) {
+        SI_NAME(row_mrgb)(v, lum, n, rgb565, o);
+        return;
+    }
     for (j = 0; j < n; j += SI_N) {
         SI_V acc[4], rgb[3];
         if (v->lum) {
             SI_NAME(dot)(v, 0, lum + j, acc);
+#if PTLF_SIMD_IMAGE_BODY == 2
+            {
+                SI_V yo[4];
+                for (h = 0; h < 4; h++) {
+                    SI_V t = SI_OP(max_epi32)(acc[h], SI_Z());
+                    t = SI_OP(srl_epi32)(SI_OP(add_epi32)(t, rnd), sr);
+                    acc[h] = SI_OP(sll_epi32)(SI_OP(min_epi32)(t, lim), sl);
+                    yo[h] = SI_OP(srli_epi64)(acc[h], 32);
+                }
+                for (ch = 0; ch < 3; ch++)
+                    rgb[ch] = SI_NAME(shade32)(v, ch, acc, yo, chroma + (size_t)ch * plane + j);
+            }
+#else
             for (h = 0; h < 4; h++) {
                 SI_V t = SI_ANDNOT(SI_OP(srai_epi32)(acc[h], 31), acc[h]), m;
                 t = SI_OP(srl_epi32)(SI_OP(add_epi32)(t, rnd), sr);
@@ -401,30 +594,13 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
             }
             for (ch = 0; ch < 3; ch++)
                 rgb[ch] = SI_NAME(shade)(v, ch, acc, chroma + (size_t)ch * plane + j);
+#endif
         } else
             for (ch = 0; ch < 3; ch++) {
-                SI_V q[2];
                 SI_NAME(dot)(v, ch, lum + j, acc);
-                for (h = 0; h < 2; h++) {
-                    q[h] = SI_OP(packs_epi32)(SI_OP(sra_epi32)(acc[2 * h], qs),
-                                              SI_OP(sra_epi32)(acc[2 * h + 1], qs));
-                    q[h] = SI_OP(avg_epu16)(SI_OP(max_epi16)(q[h], z), z);
-                }
-                rgb[ch] = SI_OP(packus_epi16)(q[0], q[1]);
+                rgb[ch] = SI_NAME(rshr)(acc, qs);
             }
-#if PTLF_SIMD_IMAGE_BODY == 1
-        ptlf_simd_store16(rgb, o + (rgb565 ? 2u : 3u) * (size_t)j, rgb565,
-                          j + SI_N >= n);
-#else
-        for (h = 0; h < 2; h++) {
-            __m128i r3[3];
-            for (ch = 0; ch < 3; ch++)
-                r3[ch] = h ? _mm256_extracti128_si256(rgb[ch], 1)
-                           : _mm256_castsi256_si128(rgb[ch]);
-            ptlf_simd_store16(r3, o + (rgb565 ? 2u : 3u) * ((size_t)j + 16u * h),
-                              rgb565, h == 1 && j + SI_N >= n);
-        }
-#endif
+        SI_NAME(store)(rgb, o, j, n, rgb565);
     }
 }
 
