@@ -229,6 +229,47 @@ static void ptlf_simd_image_dot(const ptlf_simd_iw *v, uint32_t ch,
     acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
 }
 
+#if defined(__aarch64__)
+/* MRGB: the three channels' dot products in one pass over the planes
+ * they share (each plane's 16 bytes loaded and widened once, not three
+ * times): the same sums as ptlf_simd_image_dot's per channel. aarch64
+ * only: its 32 vector registers hold the twelve accumulators and six
+ * high-half sums; arm32's 16 would spill them. */
+static void ptlf_simd_image_dot3(const ptlf_simd_iw *v, const uint8_t *lum,
+                                 int32x4_t acc[3][4])
+{
+    int16x8_t hi[3][2];
+    uint32_t i, h, t, ch;
+    for (ch = 0; ch < 3; ch++) {
+        for (h = 0; h < 4; h++)
+            acc[ch][h] = vdupq_n_s32(v->k[ch]);
+        hi[ch][0] = hi[ch][1] = vdupq_n_s16(0);
+    }
+    for (i = 0; i < v->np; i++, lum += 2 * v->plane)
+        for (t = 0; t < 2; t++) {
+            uint8x16_t b = vld1q_u8(t ? lum + (i + 1 < v->np ? v->plane : v->lastb) : lum);
+            int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
+                      x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
+            for (ch = 0; ch < 3; ch++) {
+                int16_t wl = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][0] >> 16 * t),
+                        wh = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][1] >> 16 * t);
+                acc[ch][0] = vmlal_n_s16(acc[ch][0], vget_low_s16(x0), wl);
+                acc[ch][1] = vmlal_n_s16(acc[ch][1], vget_high_s16(x0), wl);
+                acc[ch][2] = vmlal_n_s16(acc[ch][2], vget_low_s16(x1), wl);
+                acc[ch][3] = vmlal_n_s16(acc[ch][3], vget_high_s16(x1), wl);
+                hi[ch][0] = vmlaq_n_s16(hi[ch][0], x0, wh);
+                hi[ch][1] = vmlaq_n_s16(hi[ch][1], x1, wh);
+            }
+        }
+    for (ch = 0; ch < 3; ch++) {
+        acc[ch][0] = vaddq_s32(acc[ch][0], vshll_n_s16(vget_low_s16(hi[ch][0]), 16));
+        acc[ch][1] = vaddq_s32(acc[ch][1], vshll_n_s16(vget_high_s16(hi[ch][0]), 16));
+        acc[ch][2] = vaddq_s32(acc[ch][2], vshll_n_s16(vget_low_s16(hi[ch][1]), 16));
+        acc[ch][3] = vaddq_s32(acc[ch][3], vshll_n_s16(vget_high_s16(hi[ch][1]), 16));
+    }
+}
+#endif
+
 static uint8x16_t ptlf_simd_image_narrow(const uint32x4_t r[4])
 {
     return vcombine_u8(vqmovn_u16(vcombine_u16(vqmovn_u32(r[0]), vqmovn_u32(r[1]))),
@@ -271,6 +312,17 @@ static void ptlf_simd_image_row(const ptlf_simd_iw *v, const uint8_t *lum,
                 }
                 rgb.val[ch] = ptlf_simd_image_narrow(r);
             }
+#if defined(__aarch64__)
+        } else if (v->mrgb) {
+            int32x4_t acc3[3][4];
+            ptlf_simd_image_dot3(v, lum + j, acc3);
+            for (ch = 0; ch < 3; ch++) {
+                uint32x4_t r[4];
+                for (h = 0; h < 4; h++) /* clamp(rshr(A, F), 0, 2^16 - 1) */
+                    r[h] = vmovl_u16(vqmovun_s32(vrshlq_s32(acc3[ch][h], nq)));
+                rgb.val[ch] = ptlf_simd_image_narrow(r);
+            }
+#endif
         } else
             for (ch = 0; ch < 3; ch++) {
                 uint32x4_t r[4];
