@@ -687,6 +687,28 @@ ptlf_simd_model_row_avx2(const ptlf_simd_w *v, const ptlf_relight_setup *s,
  * vst3. */
 #define PTLF_SIMD_N 16
 
+/* One plane's 16 codes (x0: pixels 0-7, x1: 8-15, as int16) into a dot
+ * product's four 32-bit accumulators, times wl; fold16 adds the high
+ * halves' 16-bit sums, shifted by 16 (profile 4's rows in simd_image.h
+ * too). */
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_mla16(int32x4_t acc[4], int16x8_t x0, int16x8_t x1, int16_t wl)
+{
+    acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), wl);
+    acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), wl);
+    acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), wl);
+    acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), wl);
+}
+
+static __inline__ __attribute__((always_inline)) void
+ptlf_simd_fold16(int32x4_t acc[4], int16x8_t hi0, int16x8_t hi1)
+{
+    acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
+    acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
+    acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
+    acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+}
+
 #ifndef PTLF_SIMD_IMAGE
 typedef struct {
     const uint8_t *a;
@@ -759,10 +781,7 @@ ptlf_simd_dot16(const ptlf_simd_w *v, size_t at, int32x4_t acc[4])
         uint8x16_t b = vld1q_u8(v->hl[i].a + at);
         int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
                   x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
-        acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->hl[i].wl);
-        acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->hl[i].wl);
-        acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->hl[i].wl);
-        acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->hl[i].wl);
+        ptlf_simd_mla16(acc, x0, x1, v->hl[i].wl);
         hi0 = vmlaq_n_s16(hi0, x0, v->hl[i].wh);
         hi1 = vmlaq_n_s16(hi1, x1, v->hl[i].wh);
     }
@@ -770,15 +789,9 @@ ptlf_simd_dot16(const ptlf_simd_w *v, size_t at, int32x4_t acc[4])
         uint8x16_t b = vld1q_u8(v->lo[i].a + at);
         int16x8_t x0 = vreinterpretq_s16_u16(vmovl_u8(vget_low_u8(b))),
                   x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
-        acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), v->lo[i].wl);
-        acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), v->lo[i].wl);
-        acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), v->lo[i].wl);
-        acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), v->lo[i].wl);
+        ptlf_simd_mla16(acc, x0, x1, v->lo[i].wl);
     }
-    acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
-    acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
-    acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
-    acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+    ptlf_simd_fold16(acc, hi0, hi1);
 }
 
 /* 16 pixels' R, G, B to o as RGB565 or RGB888. */

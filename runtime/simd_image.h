@@ -142,22 +142,7 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #define SI_AND _mm_and_si128
 #define SI_ANDNOT _mm_andnot_si128
 #define SI_OR _mm_or_si128
-#include "simd_image.h"
-#undef PTLF_SIMD_IMAGE_BODY
-#undef SI_V
-#undef SI_N
-#undef SI_ATTR
-#undef SI_INLINE
-#undef SI_NOINLINE
-#undef SI_NAME
-#undef SI_Z
-#undef SI_SET1
-#undef SI_SET1_64
-#undef SI_LOAD
-#undef SI_OP
-#undef SI_AND
-#undef SI_ANDNOT
-#undef SI_OR
+#include "simd_image.h" /* which undefines them again */
 
 #if PTLF_SIMD_AVX2
 #define PTLF_SIMD_IMAGE_BODY 2
@@ -175,22 +160,7 @@ static int ptlf_simd_image_prepare(const ptlf_relight_setup *s,
 #define SI_AND _mm256_and_si256
 #define SI_ANDNOT _mm256_andnot_si256
 #define SI_OR _mm256_or_si256
-#include "simd_image.h"
-#undef PTLF_SIMD_IMAGE_BODY
-#undef SI_V
-#undef SI_N
-#undef SI_ATTR
-#undef SI_INLINE
-#undef SI_NOINLINE
-#undef SI_NAME
-#undef SI_Z
-#undef SI_SET1
-#undef SI_SET1_64
-#undef SI_LOAD
-#undef SI_OP
-#undef SI_AND
-#undef SI_ANDNOT
-#undef SI_OR
+#include "simd_image.h" /* which undefines them again */
 #endif
 #endif /* PTLF_SIMD_SSE2 */
 
@@ -216,17 +186,11 @@ static void ptlf_simd_image_dot(const ptlf_simd_iw *v, uint32_t ch,
                       x1 = vreinterpretq_s16_u16(vmovl_u8(vget_high_u8(b)));
             int16_t wl = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][0] >> 16 * t),
                     wh = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][1] >> 16 * t);
-            acc[0] = vmlal_n_s16(acc[0], vget_low_s16(x0), wl);
-            acc[1] = vmlal_n_s16(acc[1], vget_high_s16(x0), wl);
-            acc[2] = vmlal_n_s16(acc[2], vget_low_s16(x1), wl);
-            acc[3] = vmlal_n_s16(acc[3], vget_high_s16(x1), wl);
+            ptlf_simd_mla16(acc, x0, x1, wl);
             hi0 = vmlaq_n_s16(hi0, x0, wh);
             hi1 = vmlaq_n_s16(hi1, x1, wh);
         }
-    acc[0] = vaddq_s32(acc[0], vshll_n_s16(vget_low_s16(hi0), 16));
-    acc[1] = vaddq_s32(acc[1], vshll_n_s16(vget_high_s16(hi0), 16));
-    acc[2] = vaddq_s32(acc[2], vshll_n_s16(vget_low_s16(hi1), 16));
-    acc[3] = vaddq_s32(acc[3], vshll_n_s16(vget_high_s16(hi1), 16));
+    ptlf_simd_fold16(acc, hi0, hi1);
 }
 
 #if defined(__aarch64__)
@@ -253,20 +217,13 @@ static void ptlf_simd_image_dot3(const ptlf_simd_iw *v, const uint8_t *lum,
             for (ch = 0; ch < 3; ch++) {
                 int16_t wl = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][0] >> 16 * t),
                         wh = (int16_t)(uint16_t)((uint32_t)v->w[ch][i][1] >> 16 * t);
-                acc[ch][0] = vmlal_n_s16(acc[ch][0], vget_low_s16(x0), wl);
-                acc[ch][1] = vmlal_n_s16(acc[ch][1], vget_high_s16(x0), wl);
-                acc[ch][2] = vmlal_n_s16(acc[ch][2], vget_low_s16(x1), wl);
-                acc[ch][3] = vmlal_n_s16(acc[ch][3], vget_high_s16(x1), wl);
+                ptlf_simd_mla16(acc[ch], x0, x1, wl);
                 hi[ch][0] = vmlaq_n_s16(hi[ch][0], x0, wh);
                 hi[ch][1] = vmlaq_n_s16(hi[ch][1], x1, wh);
             }
         }
-    for (ch = 0; ch < 3; ch++) {
-        acc[ch][0] = vaddq_s32(acc[ch][0], vshll_n_s16(vget_low_s16(hi[ch][0]), 16));
-        acc[ch][1] = vaddq_s32(acc[ch][1], vshll_n_s16(vget_high_s16(hi[ch][0]), 16));
-        acc[ch][2] = vaddq_s32(acc[ch][2], vshll_n_s16(vget_low_s16(hi[ch][1]), 16));
-        acc[ch][3] = vaddq_s32(acc[ch][3], vshll_n_s16(vget_high_s16(hi[ch][1]), 16));
-    }
+    for (ch = 0; ch < 3; ch++)
+        ptlf_simd_fold16(acc[ch], hi[ch][0], hi[ch][1]);
 }
 #endif
 
@@ -656,4 +613,20 @@ static SI_ATTR SI_NOINLINE void SI_NAME(row)(const ptlf_simd_iw *v, const uint8_
     }
 }
 
+/* the instantiation's macros, so that the next one can define its own */
+#undef PTLF_SIMD_IMAGE_BODY
+#undef SI_V
+#undef SI_N
+#undef SI_ATTR
+#undef SI_INLINE
+#undef SI_NOINLINE
+#undef SI_NAME
+#undef SI_Z
+#undef SI_SET1
+#undef SI_SET1_64
+#undef SI_LOAD
+#undef SI_OP
+#undef SI_AND
+#undef SI_ANDNOT
+#undef SI_OR
 #endif /* PTLF_SIMD_IMAGE_BODY */
