@@ -36,11 +36,11 @@ echo "== novel views 512x512, $N cameras, $VIEWS views: callgrind instructions p
 printf '%-26s %10s %18s %22s\n' file "as it is" "background free" "background, hits free"
 for f in "$B/bench/speed-$N.ptlf" "$B/bench/speed-q9-$N.ptlf"; do
     printf '%-26s' "$(basename "$f")"
-    for m in 0 3 2; do
-        ORACLE=$m valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$T/cg" \
+    for mw in 0:10 3:18 2:22; do # mode:column width
+        ORACLE=${mw%:*} valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$T/cg" \
             "$T/vs" "$f" --size 512 --views "$VIEWS" --callgrind >/dev/null 2>"$T/log"
         c=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$T/log")
-        printf ' %*d' $([ $m = 0 ] && echo 10 || { [ $m = 3 ] && echo 18 || echo 22; }) $((c / VIEWS / 262144))
+        printf ' %*d' "${mw#*:}" $((c / VIEWS / 262144))
     done
     echo
 done
