@@ -6,12 +6,15 @@
  */
 #include "render_probe.h"
 
-/* The probe out of line: builds for size call this one (render_probe.h). */
+#if !PTLF_RENDER_FAST
+/* The probe out of line: builds for size call this one (render_probe.h);
+ * fast builds inline it everywhere. */
 int ptlf_probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
                   int64_t t, probe *pr)
 {
     return probe_at_inl(c, p, dc, t, pr);
 }
+#endif
 
 /* Is the ray point at t in free space? The main camera decides where it
  * sees the point in front of its surface (or past its silhouette, or not

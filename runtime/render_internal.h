@@ -264,9 +264,12 @@ typedef struct pix {
     int64_t tol;      /* depth disagreement that counts as free space */
 } pix;
 
-/* The depth search (render_depth.c). */
+/* The depth search (render_depth.c); the probe out of line in builds
+ * for size only. */
+#if !PTLF_RENDER_FAST
 int ptlf_probe_at(const rcam *c, const ptlf_planes *p, const int32_t dc[3],
                   int64_t t, probe *pr);
+#endif
 int ptlf_ray_is_free(const pix *P, int64_t t, probe *pm, int *pm_ok);
 int ptlf_refine_hit(const pix *P, int64_t t0, int64_t lo, int64_t hi,
                     int64_t *t, probe *pm);
